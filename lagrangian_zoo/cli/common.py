@@ -1,0 +1,50 @@
+"""Helpers shared by the subcommands: --set KEY=VALUE parsing, output paths."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from ..errors import ParameterError, ZooError
+
+
+def add_set_option(parser):
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a parameter (SI units); repeatable, e.g. --set m3=0.05")
+    parser.add_argument("--variant", default="consistent",
+                        help="model variant (default: consistent; e.g. paper_assumptions)")
+
+
+def parse_overrides(items) -> dict:
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ParameterError(f"--set {item!r}: expected KEY=VALUE, e.g. --set m3=0.05")
+        out[key.strip()] = value.strip()  # checked (number, physical) by the mechanism's parameters
+    return out
+
+
+def writable_output(path: str | os.PathLike, what: str = "output") -> Path:
+    """Create the parent folder of ``path`` if needed and check it is writable."""
+    path = Path(path)
+    parent = path.parent if str(path.parent) else Path(".")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ZooError(f"cannot create the {what} folder {parent}: {exc.strerror or exc}") from None
+    if not os.access(parent, os.W_OK):
+        raise ZooError(f"the {what} folder {parent} is not writable")
+    if path.is_dir():
+        raise ZooError(f"{what} {path} is a folder; give a file name")
+    return path
+
+
+def writable_dir(path) -> Path:
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ZooError(f"cannot create output folder {path}: {exc.strerror or exc}") from None
+    if not os.access(path, os.W_OK):
+        raise ZooError(f"output folder {path} is not writable")
+    return path

@@ -1,0 +1,32 @@
+"""lagrangian-zoo simulate NAME --scenario S [...] -o FILE.npz"""
+import time
+
+from ..mechanism import load
+from ..run import run_scenario
+from .common import add_set_option, parse_overrides, writable_output
+
+
+def add_parser(sub):
+    p = sub.add_parser("simulate", help="simulate a scenario and save the trajectory (.npz)",
+                       description="Simulate one of a mechanism's scenarios; save t, q, v, tau, energy, ... as .npz.")
+    p.add_argument("name", help="mechanism name")
+    p.add_argument("--scenario", help="scenario name (default: the mechanism's default)")
+    p.add_argument("--t-final", type=float, help="horizon [s] (default: the scenario's)")
+    p.add_argument("--dt", type=float, help="RK4 step and recording interval [s] (default: the scenario's)")
+    p.add_argument("--integrator", choices=("rk4", "adaptive"), default="rk4")
+    add_set_option(p)
+    p.add_argument("-o", "--output", required=True, help="trajectory file to write (.npz)")
+    p.set_defaults(run=run)
+
+
+def run(args):
+    path = writable_output(args.output, "trajectory")
+    mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
+    start = time.perf_counter()
+    traj = run_scenario(mech, args.scenario, t_final=args.t_final, dt=args.dt, integrator=args.integrator)
+    elapsed = time.perf_counter() - start
+    traj.save(path)
+    final = ", ".join(f"{k} = {v:.6g}" for k, v in traj.final().items())
+    print(f"{mech.name}/{traj.scenario}: {len(traj) - 1} steps of {traj.dt:g} s in {elapsed:.3f} s "
+          f"({(len(traj) - 1) / elapsed:.0f} steps/s); final {final}; wrote {path}")
+    return 0

@@ -1,0 +1,115 @@
+"""Maps between a paper's generalised coordinates p and Pinocchio's configuration (q, v).
+
+Papers use plain angles and lengths (absolute or relative, their own signs and zeros); Pinocchio
+uses its joint configuration spaces (a ``continuous`` joint is (cos, sin), nq = 2; a free-flyer is
+position + quaternion, nq = 7). A map gives both directions and the velocity Jacobian
+J = dv/dp_dot (nv x n_p), which transforms the dynamics: M_p = J^T M J, forces f_p = J^T f.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import StateError, unknown
+
+_ANGLE_JOINTS = {"JointModelRUBX", "JointModelRUBY", "JointModelRUBZ", "JointModelRevoluteUnboundedUnaligned"}
+_SCALAR_JOINTS = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelPX", "JointModelPY",
+                  "JointModelPZ", "JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned"}
+
+
+def as_vector(x, size: int, what: str) -> np.ndarray:
+    """A finite float vector of exactly ``size`` entries, or a StateError naming the problem."""
+    try:
+        arr = np.asarray(x, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise StateError(f"{what} must be a vector of {size} numbers, got {x!r}") from None
+    if arr.size != size:
+        raise StateError(f"{what} has {arr.size} entries; expected {size}")
+    if not np.all(np.isfinite(arr)):
+        raise StateError(f"{what} has non-finite entries (NaN or inf): {arr.tolist()}")
+    return arr
+
+
+class JointCoordinateMap:
+    """Paper coordinates that are affine in the 1-dof joint coordinates of the URDF.
+
+    theta = S p + c, where theta are the URDF joints' angles or displacements (in ``joints`` order),
+    S is invertible (signs, absolute vs relative angles) and c the zero offsets. Joints may be
+    revolute, prismatic or continuous (angle stored as cos/sin in q).
+    """
+
+    def __init__(self, names, joints, S=None, offset=None, units=None):
+        self.names = tuple(names)
+        self.joints = tuple(joints)
+        n = len(self.names)
+        if len(self.joints) != n:
+            raise ValueError("one URDF joint per paper coordinate is required")
+        self.S = np.eye(n) if S is None else np.asarray(S, dtype=float)
+        self.c = np.zeros(n) if offset is None else np.asarray(offset, dtype=float)
+        self.S_inv = np.linalg.inv(self.S)
+        self.units = tuple(units) if units is not None else ("rad",) * n
+
+    @property
+    def size(self) -> int:
+        return len(self.names)
+
+    def _joints(self, model: pin.Model):
+        out = []
+        for name in self.joints:
+            if not model.existJointName(name):
+                raise unknown("joint", name, [n for n in model.names[1:]])
+            j = model.joints[model.getJointId(name)]
+            kind = j.shortname()
+            if kind not in _ANGLE_JOINTS | _SCALAR_JOINTS:
+                raise ValueError(f"joint {name} ({kind}) is not a 1-dof joint")
+            out.append((j.idx_q, j.idx_v, kind in _ANGLE_JOINTS))
+        return out
+
+    def jacobian(self, model: pin.Model, p=None) -> np.ndarray:
+        """J (nv x n_p) with v = J p_dot; constant for this map."""
+        J = np.zeros((model.nv, self.size))
+        for k, (_, iv, _) in enumerate(self._joints(model)):
+            J[iv, :] = self.S[k]
+        return J
+
+    def to_model(self, model: pin.Model, p, pd=None, q_rest=None):
+        """(q, v) for paper coordinates p and velocities pd; joints not in the map take q_rest
+        (default: pin.neutral) and zero velocity."""
+        p = as_vector(p, self.size, "paper coordinates " + ",".join(self.names))
+        pd = np.zeros(self.size) if pd is None else as_vector(pd, self.size, "paper velocities")
+        q = pin.neutral(model) if q_rest is None else np.array(q_rest, dtype=float)
+        v = np.zeros(model.nv)
+        theta = self.S @ p + self.c
+        thetad = self.S @ pd
+        for k, (iq, iv, is_angle) in enumerate(self._joints(model)):
+            if is_angle:
+                q[iq], q[iq + 1] = np.cos(theta[k]), np.sin(theta[k])
+            else:
+                q[iq] = theta[k]
+            v[iv] = thetad[k]
+        return q, v
+
+    def from_model(self, model: pin.Model, q, v=None):
+        """(p, pd) of a configuration; continuous-joint angles come back in (-pi, pi]."""
+        theta = np.empty(self.size)
+        thetad = np.zeros(self.size)
+        for k, (iq, iv, is_angle) in enumerate(self._joints(model)):
+            theta[k] = np.arctan2(q[iq + 1], q[iq]) if is_angle else q[iq]
+            if v is not None:
+                thetad[k] = v[iv]
+        return self.S_inv @ (theta - self.c), self.S_inv @ thetad
+
+    def from_trajectory(self, model: pin.Model, Q, V):
+        """Paper coordinates along a trajectory, continuous angles unwrapped in time."""
+        P = np.empty((len(Q), self.size))
+        PD = np.empty((len(Q), self.size))
+        thetas = np.empty((len(Q), self.size))
+        joints = self._joints(model)
+        for k, (iq, iv, is_angle) in enumerate(joints):
+            thetas[:, k] = np.arctan2(Q[:, iq + 1], Q[:, iq]) if is_angle else Q[:, iq]
+            if is_angle:
+                thetas[:, k] = np.unwrap(thetas[:, k])
+            PD[:, k] = V[:, iv]
+        P[:] = (thetas - self.c) @ self.S_inv.T
+        PD[:] = PD @ self.S_inv.T
+        return P, PD

@@ -1,0 +1,74 @@
+"""Dynamics terms of a Pinocchio model, friction applied explicitly, forward dynamics.
+
+Conventions: M(q) a + h(q, v) = tau + tau_friction + tau_elements + J^T f_ext, with
+h = C(q, v) v + g(q) (Pinocchio's "nonlinear effects"). tau_friction opposes motion.
+
+Pinocchio's ABA ignores the URDF's <dynamics damping friction>; Pinocchio only parses them into
+``model.damping`` and ``model.friction``. This module applies them:
+  viscous:  -b v
+  Coulomb:  -mu tanh(v / v_eps)  (regularised: continuous, so RK4 and DOP853 keep their order;
+            v_eps is the width of the transition, 1e-3 rad/s or m/s unless the caller says).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+COULOMB_V_EPS = 1e-3
+
+
+def mass_matrix(model, data, q) -> np.ndarray:
+    """M(q) by CRBA, full symmetric matrix (Pinocchio fills only the upper triangle)."""
+    M = pin.crba(model, data, q)
+    return np.triu(M) + np.triu(M, 1).T
+
+
+def nonlinear_effects(model, data, q, v) -> np.ndarray:
+    """h(q, v) = C(q, v) v + g(q)."""
+    return pin.nonLinearEffects(model, data, q, v).copy()
+
+
+def gravity(model, data, q) -> np.ndarray:
+    """g(q) = dV/dq, the generalised gravity force (on the left-hand side)."""
+    return pin.computeGeneralizedGravity(model, data, q).copy()
+
+
+def coriolis_matrix(model, data, q, v) -> np.ndarray:
+    """Pinocchio's C(q, v), with dM/dt - 2C skew-symmetric and C v = h - g."""
+    return pin.computeCoriolisMatrix(model, data, q, v).copy()
+
+
+def joint_friction(model, v, damping=None, coulomb=None, v_eps: float = COULOMB_V_EPS) -> np.ndarray:
+    """Generalised friction force (opposes v): -b v - mu tanh(v/v_eps).
+
+    damping, coulomb: per-velocity coefficient vectors, default the URDF's (model.damping,
+    model.friction).
+    """
+    b = model.damping if damping is None else damping
+    mu = model.friction if coulomb is None else coulomb
+    tau = -np.asarray(b) * v
+    if np.any(mu):
+        tau -= np.asarray(mu) * np.tanh(v / v_eps)
+    return tau
+
+
+def forward_dynamics(model, data, q, v, tau, fext=None) -> np.ndarray:
+    """a = M^-1 (tau - h) by ABA; tau must already contain friction and force elements."""
+    if fext is None:
+        return pin.aba(model, data, q, v, tau).copy()
+    return pin.aba(model, data, q, v, tau, fext).copy()
+
+
+def kinetic_energy(model, data, q, v) -> float:
+    return float(pin.computeKineticEnergy(model, data, q, v))
+
+
+def potential_energy(model, data, q) -> float:
+    """Gravity potential sum m g.(-c) with Pinocchio's gravity vector (zero at world z = 0)."""
+    return float(pin.computePotentialEnergy(model, data, q))
+
+
+def body_kinetic_energies(model, data, q, v) -> dict[str, float]:
+    """Kinetic energy of each body (by joint name), 1/2 v_i^T I_i v_i in the body frame."""
+    pin.forwardKinematics(model, data, q, v)
+    return {model.names[i]: 0.5 * float(model.inertias[i].vtiv(data.v[i])) for i in range(1, model.njoints)}

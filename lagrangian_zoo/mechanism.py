@@ -1,0 +1,94 @@
+"""Loading a mechanism: parameters -> xacro -> URDF -> validated Pinocchio model."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from . import mechanisms
+from .errors import ModelError, unknown
+from .plant import Plant
+from .spec import MechanismSpec
+from .urdf_build import build_urdf
+from .validation import validate_inertias, validate_urdf_text
+
+
+@dataclass
+class Mechanism:
+    """A loaded mechanism. ``params`` are the resolved SI values used to build ``urdf``."""
+    spec: MechanismSpec
+    variant: str
+    params: dict
+    urdf: str
+    model: pin.Model
+    data: pin.Data = field(repr=False)
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def joint_names(self) -> list[str]:
+        return list(self.model.names[1:])
+
+    @property
+    def coordinates(self):
+        return self.spec.coordinates
+
+    def input_matrix(self) -> np.ndarray:
+        """B (nv x nu): actuator input k drives the velocity of joint ``spec.actuated[k]``."""
+        B = np.zeros((self.model.nv, len(self.spec.actuated)))
+        for k, joint in enumerate(self.spec.actuated):
+            B[self.model.joints[self.model.getJointId(joint)].idx_v, k] = 1.0
+        return B
+
+    def plant(self, friction: bool = True, **kwargs) -> Plant:
+        build = self.spec.extras.get("plant_extras")
+        extras = build(self) if build else {}
+        extras.update(kwargs)
+        return Plant(self.model, B=self.input_matrix(), friction=friction, **extras)
+
+    def to_model(self, p, pd=None):
+        return self.coordinates.to_model(self.model, p, pd)
+
+    def from_model(self, q, v=None):
+        return self.coordinates.from_model(self.model, q, v)
+
+    def with_variant(self, variant: str) -> "Mechanism":
+        return load(self.name, variant=variant, **{k: self.params[k] for k in self._overrides})
+
+    _overrides: tuple = ()
+
+
+def build_mechanism_urdf(spec: MechanismSpec, params: dict, variant: str) -> str:
+    if variant not in spec.variants:
+        raise unknown(f"variant of {spec.name}", variant, spec.variants)
+    args = {p.name: params[p.name] for p in spec.parameters if p.target == "xacro"}
+    args.update(spec.variants[variant])
+    return build_urdf(spec.xacro, args)
+
+
+def load(name: str, variant: str = "consistent", **overrides) -> Mechanism:
+    """Load mechanism ``name`` with parameter ``overrides`` (SI units), validated.
+
+    >>> mech = load("rotary_pendulum", m3=0.05)
+    """
+    spec = mechanisms.get(name)
+    params = spec.resolve(overrides)
+    urdf = build_mechanism_urdf(spec, params, variant)
+    validate_urdf_text(urdf, name)
+    try:
+        model = pin.buildModelFromXML(urdf)
+    except Exception as exc:  # Pinocchio raises RuntimeError/ValueError on URDF it cannot take
+        raise ModelError(f"Pinocchio cannot build {name} from its URDF: {exc}") from None
+    validate_inertias(model, spec.variant_allow.get(variant, frozenset()))
+    if "g" in params:
+        model.gravity.linear = np.array([0.0, 0.0, -params["g"]])
+    mech = Mechanism(spec=spec, variant=variant, params=params, urdf=urdf, model=model, data=model.createData())
+    mech._overrides = tuple(overrides)
+    return mech
+
+
+def list_mechanisms() -> list[str]:
+    return mechanisms.names()

@@ -1,0 +1,116 @@
+"""The plant: a Pinocchio model with everything ABA leaves out, as one right-hand side.
+
+    M a + h = B u + tau_friction(v) + sum(element forces) + A^T lambda,   A v = 0 (if constrained)
+
+``Plant.acceleration`` is the single function every integrator, the linearisation and the batch
+engine call. Kinematics needed by force elements are computed once per call.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from . import dynamics
+from .constraints import constrained_acceleration
+from .coordinates import as_vector
+from .errors import StateError
+
+
+class Plant:
+    """model, data and the forces ABA does not know about.
+
+    B: (nv x nu) input map from actuator inputs u to generalised forces.
+    friction: apply the URDF's damping/friction (see ``dynamics.joint_friction``).
+    elements: force elements (``lagrangian_zoo.forces``); constraints: velocity constraints.
+    """
+
+    def __init__(self, model, B=None, friction=True, elements=(), constraints=(), v_eps=dynamics.COULOMB_V_EPS):
+        self.model = model
+        self.data = model.createData()
+        self.B = np.eye(model.nv) if B is None else np.asarray(B, dtype=float)
+        self.friction = friction
+        self.v_eps = v_eps
+        self.elements = [e.bind(model) for e in elements]
+        self.constraints = [c.bind(model) for c in constraints]
+        self.nu = self.B.shape[1]
+
+    @property
+    def nq(self):
+        return self.model.nq
+
+    @property
+    def nv(self):
+        return self.model.nv
+
+    def check_state(self, q, v):
+        q = as_vector(q, self.nq, "configuration q")
+        v = as_vector(v, self.nv, "velocity v")
+        return q, v
+
+    def check_input(self, u):
+        try:
+            u = np.asarray(u, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise StateError(f"input u must be {self.nu} numbers, got {u!r}") from None
+        if u.size != self.nu:
+            raise StateError(f"input u has {u.size} entries; this plant has {self.nu} actuated inputs")
+        if not np.all(np.isfinite(u)):
+            raise StateError(f"input u has non-finite entries: {u.tolist()}")
+        return u
+
+    def friction_force(self, v) -> np.ndarray:
+        if not self.friction:
+            return np.zeros(self.nv)
+        return dynamics.joint_friction(self.model, v, v_eps=self.v_eps)
+
+    def element_force(self, q, v, t=0.0) -> np.ndarray:
+        if not self.elements:
+            return np.zeros(self.nv)
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        return sum(e.generalized_force(self.model, self.data, q, v, t) for e in self.elements)
+
+    def acceleration(self, q, v, u, t=0.0) -> np.ndarray:
+        """a for input u (nu,), friction and force elements included; constraints enforced."""
+        tau = self.B @ u + self.friction_force(v)
+        if self.elements:
+            tau = tau + self.element_force(q, v, t)
+        if not self.constraints:
+            return dynamics.forward_dynamics(self.model, self.data, q, v, tau)
+        M = dynamics.mass_matrix(self.model, self.data, q)
+        h = dynamics.nonlinear_effects(self.model, self.data, q, v)
+        A = np.vstack([c.matrix(self.model, self.data, q) for c in self.constraints])
+        drift = np.concatenate([c.drift(self.model, self.data, q, v) for c in self.constraints])
+        a, _ = constrained_acceleration(M, tau - h, A, drift)
+        return a
+
+    def powers(self, q, v, u, t=0.0):
+        """(input power u.B^T v, friction power, element power excluding stored energy)."""
+        p_in = float((self.B @ u) @ v)
+        p_fr = float(self.friction_force(v) @ v)
+        p_el = 0.0
+        if self.elements:
+            # conservative parts are in the energy; only dissipative/external work is power
+            pin.computeJointJacobians(self.model, self.data, q)
+            pin.updateFramePlacements(self.model, self.data)
+            for e in self.elements:
+                f = e.generalized_force(self.model, self.data, q, v, t)
+                stored = getattr(e, "k", 0.0)
+                if stored:
+                    f = f - _conservative_part(e, self.model, self.data, q, t)
+                p_el += float(f @ v)
+        return p_in, p_fr, p_el
+
+    def energy(self, q, v) -> float:
+        """Kinetic + gravity potential + energy stored in force elements [J]."""
+        e = dynamics.kinetic_energy(self.model, self.data, q, v) + dynamics.potential_energy(self.model, self.data, q)
+        if self.elements:
+            pin.forwardKinematics(self.model, self.data, q)
+            pin.updateFramePlacements(self.model, self.data)
+            e += sum(el.potential_energy(self.model, self.data, q) for el in self.elements)
+        return e
+
+
+def _conservative_part(element, model, data, q, t):
+    """The element's force at zero velocity (its spring part)."""
+    return element.generalized_force(model, data, q, np.zeros(model.nv), t)

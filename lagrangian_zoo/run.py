@@ -1,0 +1,33 @@
+"""Run a mechanism's scenario and package the result as a Trajectory."""
+from __future__ import annotations
+
+from .mechanism import Mechanism, load
+from .simulate import simulate
+from .trajectory import Trajectory
+
+
+def trajectory_from_result(mech: Mechanism, result: dict, scenario: str, integrator: str, dt: float) -> Trajectory:
+    p, pd = mech.coordinates.from_trajectory(mech.model, result["q"], result["v"])
+    return Trajectory(
+        t=result["t"], q=result["q"], v=result["v"], u=result["u"], tau=result["tau"],
+        energy=result["energy"], work_input=result["work_input"], work_friction=result["work_friction"],
+        p=p, pd=pd, joint_names=mech.joint_names, coordinate_names=list(mech.coordinates.names),
+        input_names=list(mech.spec.actuated), mechanism=mech.name, variant=mech.variant,
+        scenario=scenario, integrator=integrator, dt=dt, params=dict(mech.params))
+
+
+def run_scenario(mech: Mechanism | str, scenario: str | None = None, t_final: float | None = None,
+                 dt: float | None = None, integrator: str = "rk4", **sim_kwargs) -> Trajectory:
+    """Simulate ``scenario`` (default: the mechanism's default) of a loaded mechanism or a name."""
+    if isinstance(mech, str):
+        mech = load(mech)
+    name = scenario or mech.spec.default_scenario
+    sc = mech.spec.scenario(name, mech)
+    if sc.variant and sc.variant != mech.variant:
+        mech = mech.with_variant(sc.variant)
+    dt = sc.dt if dt is None else dt
+    t_final = sc.t_final if t_final is None else t_final
+    plant = mech.plant(friction=sc.friction)
+    q0, v0 = mech.to_model(sc.p0, sc.pd0)
+    result = simulate(plant, q0, v0, t_final, inputs=sc.inputs, dt=dt, integrator=integrator, **sim_kwargs)
+    return trajectory_from_result(mech, result, name, integrator, dt)

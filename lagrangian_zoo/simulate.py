@@ -1,0 +1,199 @@
+"""Time integration of a Plant: fixed-step RK4 and adaptive DOP853 (scipy), on the configuration
+manifold.
+
+The state is (q, v) with q in Pinocchio's configuration space (nq may exceed nv). Each step works in
+a local chart around the step's start q_a: q = integrate(q_a, delta), delta in R^nv, with
+d(delta)/dt = Jint(delta)^-1 v (Jint = pin.dIntegrate w.r.t. delta). For joints whose tangent map is
+the identity (revolute, prismatic, continuous) Jint = I and that solve is skipped. RK4 in this chart
+is a Runge-Kutta-Munthe-Kaas step (4th order on the group); the adaptive integrator restarts its
+chart whenever |delta| exceeds CHART_RADIUS. Never q + v dt: that breaks quaternions and (cos, sin).
+
+Two work integrals are integrated with the state: W_in = int u.B^T v dt and W_fr = int
+tau_friction.v dt (+ dissipative element work), so that E(t) - E(0) = W_in + W_fr can be checked.
+Input schedules switch only at segment boundaries (their breakpoints), never inside a step.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from scipy.integrate import solve_ivp
+
+from .errors import ZooError
+from .inputs import Zero
+
+CHART_RADIUS = 1.0
+_IDENTITY_TANGENT = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelPX", "JointModelPY",
+                     "JointModelPZ", "JointModelRUBX", "JointModelRUBY", "JointModelRUBZ",
+                     "JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned",
+                     "JointModelRevoluteUnboundedUnaligned", "JointModelTranslation"}
+INTEGRATORS = ("rk4", "adaptive")
+
+
+def needs_chart_jacobian(model) -> bool:
+    return any(j.shortname() not in _IDENTITY_TANGENT for j in model.joints[1:])
+
+
+def is_vector_space(model) -> bool:
+    """True when q lives in R^nv (no continuous, spherical or free-flyer joints)."""
+    return model.nq == model.nv and not needs_chart_jacobian(model)
+
+
+class _RHS:
+    """Right-hand side in the chart at q_a: y = (delta, v, W_in, W_fr)."""
+
+    def __init__(self, plant):
+        self.plant = plant
+        self.model = plant.model
+        self.nv = plant.nv
+        self.chart_jac = needs_chart_jacobian(plant.model)
+
+    def __call__(self, t, y, q_a, u_fn):
+        nv = self.nv
+        delta, v = y[:nv], y[nv:2 * nv]
+        q = pin.integrate(self.model, q_a, delta)
+        u = u_fn(t, q, v)
+        a = self.plant.acceleration(q, v, u, t)
+        if self.chart_jac:
+            Jint = pin.dIntegrate(self.model, q_a, delta, pin.ArgumentPosition.ARG1)
+            ddelta = np.linalg.solve(Jint, v)
+        else:
+            ddelta = v
+        p_in, p_fr, p_el = self.plant.powers(q, v, u, t)
+        return np.concatenate([ddelta, a, [p_in, p_fr + p_el]])
+
+
+def _time_grid(t_final, dt, breaks):
+    n = int(round(t_final / dt))
+    grid = np.arange(n + 1) * dt
+    if abs(grid[-1] - t_final) > 1e-12 * max(1.0, t_final):
+        grid = np.append(grid[grid < t_final - 1e-12], t_final)
+    allt = np.union1d(grid, np.asarray(breaks, dtype=float))
+    keep = np.concatenate([[True], np.diff(allt) > 1e-12])
+    return grid, allt[keep]
+
+
+def _check_args(plant, t_final, dt, integrator):
+    if integrator not in INTEGRATORS:
+        raise ZooError(f"unknown integrator {integrator!r}; allowed: {', '.join(INTEGRATORS)}")
+    if not (np.isfinite(t_final) and t_final > 0):
+        raise ZooError(f"t_final = {t_final!r} s is not allowed; it must be > 0")
+    if not (np.isfinite(dt) and dt > 0):
+        raise ZooError(f"dt = {dt!r} s is not allowed; it must be > 0")
+    if dt > t_final:
+        raise ZooError(f"dt = {dt} s is larger than t_final = {t_final} s")
+
+
+def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rtol=1e-10, atol=1e-12,
+             max_step=np.inf):
+    """Integrate from (q0, v0) over [0, t_final].
+
+    dt: the RK4 step, and for both integrators the recording interval [s].
+    Returns a dict of arrays: t, q, v, u, tau (= B u), energy, work_input, work_friction.
+    """
+    _check_args(plant, t_final, dt, integrator)
+    q0, v0 = plant.check_state(q0, v0)
+    inputs = Zero(plant.nu) if inputs is None else inputs
+    if hasattr(inputs, "reset"):
+        inputs.reset()
+    breaks = [b for b in inputs.breakpoints(0.0, t_final)]
+    grid, steps = _time_grid(t_final, dt, breaks)
+    segment_starts = np.array([0.0] + breaks)
+
+    rhs = _RHS(plant)
+    nv = plant.nv
+    record = {"t": [], "q": [], "v": [], "u": [], "work": []}
+    state = {"q": q0.copy(), "v": v0.copy(), "W": np.zeros(2)}
+    u_held = None
+
+    def u_of(t, q, v):
+        return plant.check_input(inputs(t, q, v))
+
+    def seg_index(t):
+        return int(np.searchsorted(segment_starts, t + 1e-12, side="right") - 1)
+
+    def push(t, q, v, W, u):
+        record["t"].append(t)
+        record["q"].append(q.copy())
+        record["v"].append(v.copy())
+        record["u"].append(u.copy())
+        record["work"].append(W.copy())
+
+    def current_u(t, q, v):
+        nonlocal u_held
+        if inputs.hold:
+            return u_held
+        return u_of(t, q, v)
+
+    if integrator == "rk4":
+        current_seg = -1
+        grid_set = set(np.round(grid / dt).astype(int).tolist()) if len(grid) else set()
+        for k in range(len(steps)):
+            t = steps[k]
+            q, v, W = state["q"], state["v"], state["W"]
+            s = seg_index(t)
+            if inputs.hold and s != current_seg:
+                u_held = u_of(t, q, v)
+                current_seg = s
+            on_grid = abs(t / dt - round(t / dt)) < 1e-6 and int(round(t / dt)) in grid_set
+            if on_grid or k == len(steps) - 1:
+                push(t, q, v, W, current_u(t, q, v))
+            if k == len(steps) - 1:
+                break
+            h = steps[k + 1] - t
+            y = np.concatenate([np.zeros(nv), v, W])
+            f = lambda tt, yy: rhs(tt, yy, q, current_u)  # noqa: E731
+            k1 = f(t, y)
+            k2 = f(t + h / 2, y + h / 2 * k1)
+            k3 = f(t + h / 2, y + h / 2 * k2)
+            k4 = f(t + h, y + h * k3)
+            y1 = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            state["q"] = pin.integrate(plant.model, q, y1[:nv])
+            state["v"] = y1[nv:2 * nv]
+            state["W"] = y1[2 * nv:]
+            if not np.all(np.isfinite(y1)):
+                raise ZooError(f"simulation diverged at t = {t:.6g} s (non-finite state); reduce dt")
+    else:
+        bounds = np.concatenate([[0.0], breaks, [t_final]])
+        vector_space = is_vector_space(plant.model)
+        for s in range(len(bounds) - 1):
+            ta, tb = bounds[s], bounds[s + 1]
+            if inputs.hold:
+                u_held = u_of(ta, state["q"], state["v"])
+            rec = grid[(grid >= ta - 1e-12) & (grid < tb - 1e-12)]
+            if s == len(bounds) - 2:
+                rec = grid[(grid >= ta - 1e-12)]
+            t = ta
+            while True:
+                q_a = state["q"]
+                y0 = np.concatenate([np.zeros(nv), state["v"], state["W"]])
+                events = None
+                if not vector_space:
+                    def leave_chart(tt, yy):
+                        return CHART_RADIUS - np.max(np.abs(yy[:nv]))
+                    leave_chart.terminal = True
+                    events = leave_chart
+                sol = solve_ivp(lambda tt, yy: rhs(tt, yy, q_a, current_u), (t, tb), y0, method="DOP853",
+                                rtol=rtol, atol=atol, dense_output=True, events=events, max_step=max_step)
+                if sol.status < 0:
+                    raise ZooError(f"adaptive integration failed at t = {sol.t[-1]:.6g} s: {sol.message}")
+                t_end = sol.t[-1]
+                for tr in rec[(rec >= t - 1e-12) & (rec <= t_end + 1e-12)]:
+                    if record["t"] and tr <= record["t"][-1] + 1e-12:
+                        continue
+                    yy = sol.sol(tr)
+                    qq = pin.integrate(plant.model, q_a, yy[:nv])
+                    push(tr, qq, yy[nv:2 * nv], yy[2 * nv:], current_u(tr, qq, yy[nv:2 * nv]))
+                yend = sol.y[:, -1]
+                state["q"] = pin.integrate(plant.model, q_a, yend[:nv])
+                state["v"] = yend[nv:2 * nv]
+                state["W"] = yend[2 * nv:]
+                t = t_end
+                if t >= tb - 1e-12:
+                    break
+    out = {k: np.array(val) for k, val in record.items()}
+    out["tau"] = out["u"] @ plant.B.T
+    out["energy"] = np.array([plant.energy(q, v) for q, v in zip(out["q"], out["v"])])
+    out["work_input"] = out["work"][:, 0]
+    out["work_friction"] = out["work"][:, 1]
+    del out["work"]
+    return out

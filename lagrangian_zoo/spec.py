@@ -1,0 +1,115 @@
+"""What a mechanism module declares: its parameters, variants, coordinate map and scenarios.
+
+A mechanism module (``lagrangian_zoo/mechanisms/<name>.py``) builds one ``MechanismSpec``; the
+generic core (loading, simulation, cross-check, control, replay, CLI) needs nothing else.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+from .errors import ParameterError, unknown
+
+# What each kind of parameter may be. "positive": > 0 (masses, lengths, inertias, gravity);
+# "nonnegative": >= 0 (damping, friction); "any": any finite number.
+KINDS = {"positive": (lambda x: x > 0, "> 0"),
+         "nonnegative": (lambda x: x >= 0, ">= 0"),
+         "any": (lambda x: True, "any finite number")}
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One physical parameter.
+
+    default: a number, or a function of the other (resolved) parameters, e.g. ``l1 = L1/2``.
+    source: where the default comes from (paper table, reference set, or "chosen: <why>").
+    target: "xacro" (passed as a xacro argument) or "model" (applied in Python, e.g. gravity).
+    """
+    name: str
+    default: float | Callable[[dict], float]
+    unit: str
+    kind: str
+    source: str
+    doc: str = ""
+    target: str = "xacro"
+
+    def check(self, value) -> float:
+        try:
+            x = float(value)
+        except (TypeError, ValueError):
+            raise ParameterError(
+                f"parameter {self.name!r}: {value!r} is not a number (unit {self.unit})") from None
+        ok, allowed = KINDS[self.kind]
+        if not math.isfinite(x) or not ok(x):
+            raise ParameterError(
+                f"parameter {self.name!r} = {value!r} {self.unit} is not physical; allowed: {allowed}")
+        return x
+
+
+@dataclass
+class Scenario:
+    """Initial state in the paper's coordinates, horizon and inputs of one simulation.
+
+    inputs: None, an input schedule or a controller (see ``lagrangian_zoo.inputs``); it returns
+    the actuator inputs u (one per actuated coordinate), mapped to generalised forces by B.
+    """
+    name: str
+    description: str
+    p0: Any                       # paper coordinates
+    pd0: Any                      # paper velocities
+    t_final: float
+    inputs: Any = None
+    dt: float = 1e-3
+    friction: bool = True         # False: the URDF's damping/friction is switched off
+    variant: str | None = None    # None: the variant the mechanism was loaded with
+
+
+@dataclass
+class MechanismSpec:
+    name: str
+    title: str
+    paper: str                     # shared/seeds file and citation
+    xacro: Path
+    parameters: tuple[Parameter, ...]
+    coordinates: Any               # a CoordinateMap
+    actuated: tuple[str, ...]      # URDF joint names driven by the inputs u, in order
+    scenarios: dict[str, Callable[[Any], Scenario]]
+    default_scenario: str
+    demo_scenarios: tuple[str, ...] = ()   # run by `lagrangian-zoo demo` (default: default_scenario)
+    variants: dict[str, dict] = field(default_factory=lambda: {"consistent": {}})
+    # variant -> link names allowed to violate the triangle inequality (paper simplifications)
+    variant_allow: dict[str, frozenset] = field(default_factory=dict)
+    printed_terms: Any = None      # for the cross-check (lagrangian_zoo.crosscheck)
+    extras: dict = field(default_factory=dict)
+
+    def parameter(self, name: str) -> Parameter:
+        for p in self.parameters:
+            if p.name == name:
+                return p
+        raise unknown(f"parameter of {self.name}", name, [p.name for p in self.parameters])
+
+    def resolve(self, overrides: dict) -> dict[str, float]:
+        """Defaults with ``overrides`` applied; derived defaults computed from the result."""
+        names = {p.name for p in self.parameters}
+        for key in overrides:
+            if key not in names:
+                raise unknown(f"parameter of {self.name}", key, names)
+        values: dict[str, float] = {}
+        pending = []
+        for p in self.parameters:
+            if p.name in overrides:
+                values[p.name] = p.check(overrides[p.name])
+            elif callable(p.default):
+                pending.append(p)
+            else:
+                values[p.name] = p.check(p.default)
+        for p in pending:  # derived defaults are declared after what they derive from
+            values[p.name] = p.check(p.default(values))
+        return values
+
+    def scenario(self, name: str, mech) -> Scenario:
+        if name not in self.scenarios:
+            raise unknown(f"scenario of {self.name}", name, self.scenarios)
+        return self.scenarios[name](mech)

@@ -1,0 +1,73 @@
+"""Validation of a model on load: the URDF by yourdfpy, the inertias by physics.
+
+A rigid body's inertia about its centre of mass must be symmetric positive definite and its
+principal moments must satisfy the triangle inequality (I1 + I2 >= I3 for every permutation);
+otherwise no mass distribution has it. A named model variant may deliberately reproduce a paper's
+simplification (e.g. a pendulum whose only inertia is about its pivot axis): its links are listed
+in ``allow`` and are then only required to be positive semi-definite.
+"""
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import ModelError
+
+# Relative slack for the triangle inequality and definiteness: the URDF stores decimal text and
+# xacro computes inertias in floating point, so exact equality (a thin rod, a flat plate) must pass.
+INERTIA_RTOL = 1e-9
+
+
+def validate_urdf_text(urdf: str, name: str = "model") -> None:
+    """Parse and validate the URDF with yourdfpy (strict handler: any schema error fails)."""
+    import yourdfpy
+
+    try:
+        robot = yourdfpy.URDF.load(io.StringIO(urdf), build_scene_graph=False, load_meshes=False)
+    except Exception as exc:  # yourdfpy raises lxml / its own errors
+        raise ModelError(f"URDF of {name} does not parse: {exc}") from None
+    if not robot.validate():
+        errors = "; ".join(str(e) for e in getattr(robot, "_errors", [])) or "see yourdfpy"
+        raise ModelError(f"URDF of {name} is invalid: {errors}")
+
+
+def check_inertia(link: str, mass: float, inertia: np.ndarray, semidefinite_ok: bool = False) -> None:
+    """Raise ModelError if (mass, rotational inertia about the COM) is not physical."""
+    if not np.isfinite(mass) or mass <= 0.0:
+        raise ModelError(f"link {link!r}: mass {mass!r} kg is not allowed; a link's mass must be > 0")
+    inertia = np.asarray(inertia, dtype=float)
+    if not np.all(np.isfinite(inertia)):
+        raise ModelError(f"link {link!r}: inertia has non-finite entries: {inertia.tolist()}")
+    scale = max(np.abs(inertia).max(), np.finfo(float).tiny)
+    if np.abs(inertia - inertia.T).max() > INERTIA_RTOL * scale:
+        raise ModelError(f"link {link!r}: inertia is not symmetric: {inertia.tolist()}")
+    eig = np.linalg.eigvalsh(inertia)
+    floor = -INERTIA_RTOL * scale if semidefinite_ok else INERTIA_RTOL * scale
+    if eig.min() < floor:
+        kind = "positive semi-definite" if semidefinite_ok else "positive definite"
+        raise ModelError(
+            f"link {link!r}: inertia principal moments {eig.tolist()} kg m^2 are not {kind}")
+    if semidefinite_ok:
+        return
+    a, b, c = eig
+    if a + b < c * (1.0 - INERTIA_RTOL):
+        raise ModelError(
+            f"link {link!r}: principal moments {eig.tolist()} kg m^2 violate the triangle "
+            f"inequality ({a:.6g} + {b:.6g} < {c:.6g}); no rigid body has this inertia")
+
+
+def validate_inertias(model: pin.Model, allow: frozenset[str] = frozenset()) -> None:
+    """Check every body of a Pinocchio model (the universe, index 0, excluded).
+
+    ``allow``: link names of a named paper-assumption variant (see module docstring).
+    Pinocchio merges links attached by fixed joints into their parent body, so the check is on the
+    bodies that actually move.
+    """
+    for jid in range(1, model.njoints):
+        inertia = model.inertias[jid]
+        # name the body by the first link frame attached to this joint
+        link = next((f.name for f in model.frames if f.parentJoint == jid and f.type == pin.FrameType.BODY),
+                    model.names[jid])
+        check_inertia(link, float(inertia.mass), np.array(inertia.inertia), semidefinite_ok=link in allow)
