@@ -1,0 +1,51 @@
+"""lagrangian-zoo demo [--out DIR]: every mechanism, its demo scenarios, all outputs."""
+import json
+import time
+
+from tqdm import tqdm
+
+from ..mechanism import list_mechanisms, load
+from ..mechanisms import get
+from ..plotting import plot_trajectory
+from ..replay import write_replay
+from ..run import run_scenario
+from .common import writable_dir
+
+
+def add_parser(sub):
+    p = sub.add_parser("demo", help="run every mechanism's demo scenarios; write URDF, .npz, PNG, HTML",
+                       description="For every mechanism: write its URDF, run its demo scenarios, save the "
+                                   "trajectories, a plot and a replay page each, and print a summary table.")
+    p.add_argument("--out", default="demo_out", help="output folder (default: demo_out)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(run=run)
+
+
+def run(args):
+    out = writable_dir(args.out)
+    jobs = [(name, sc) for name in list_mechanisms()
+            for sc in (get(name).demo_scenarios or (get(name).default_scenario,))]
+    rows = []
+    for name, scenario in tqdm(jobs, desc="demo", unit="run", disable=args.no_progress):
+        mech = load(name)
+        folder = writable_dir(out / name)
+        (folder / f"{name}.urdf").write_text(mech.urdf)
+        start = time.perf_counter()
+        traj = run_scenario(mech, scenario)
+        elapsed = time.perf_counter() - start
+        traj.save(folder / f"{scenario}.npz")
+        plot_trajectory(traj, folder / f"{scenario}.png")
+        write_replay(traj, folder / f"{scenario}.html")
+        balance = abs((traj.energy[-1] - traj.energy[0]) - (traj.work_input[-1] + traj.work_friction[-1]))
+        rows.append({"mechanism": name, "scenario": scenario, "t_final": float(traj.t[-1]),
+                     "steps": len(traj) - 1, "seconds": elapsed, "final": traj.final(),
+                     "energy_balance_error_J": balance})
+    (out / "summary.json").write_text(json.dumps(rows, indent=2))
+    print(f"{'mechanism':18s} {'scenario':24s} {'t [s]':>6s} {'steps':>7s} {'wall [s]':>8s} "
+          f"{'|dE - W| [J]':>12s}  final state (paper coordinates)")
+    for r in rows:
+        final = ", ".join(f"{k}={v:.4g}" for k, v in r["final"].items())
+        print(f"{r['mechanism']:18s} {r['scenario']:24s} {r['t_final']:6.2f} {r['steps']:7d} "
+              f"{r['seconds']:8.2f} {r['energy_balance_error_J']:12.2e}  {final}")
+    print(f"outputs in {out}/<mechanism>/ (URDF, .npz, .png, .html); summary in {out / 'summary.json'}")
+    return 0

@@ -1,0 +1,34 @@
+"""Plots of trajectories (matplotlib, Agg backend: no display needed)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def plot_trajectory(traj, path=None):
+    """Paper coordinates, inputs and energy against time; saved as PNG when ``path`` is given."""
+    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    for k, name in enumerate(traj.coordinate_names):
+        axes[0].plot(traj.t, traj.p[:, k], label=name)
+    axes[0].set_ylabel("paper coordinates [rad, m]")
+    axes[0].legend(loc="best")
+    for k, name in enumerate(traj.input_names):
+        axes[1].plot(traj.t, traj.u[:, k], label=f"u ({name})")
+    axes[1].set_ylabel("inputs [N m, N]")
+    if traj.input_names:
+        axes[1].legend(loc="best")
+    axes[2].plot(traj.t, traj.energy - traj.energy[0], label="E(t) - E(0)")
+    axes[2].plot(traj.t, traj.work_input + traj.work_friction, "--", label="input + friction work")
+    axes[2].set_ylabel("energy [J]")
+    axes[2].set_xlabel("t [s]")
+    axes[2].legend(loc="best")
+    fig.suptitle(f"{traj.mechanism} / {traj.scenario} ({traj.integrator}, dt = {traj.dt:g} s)")
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(Path(path), dpi=90)
+        plt.close(fig)
+    return fig
