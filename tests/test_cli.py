@@ -1,0 +1,95 @@
+"""The command line, run in-process through lagrangian_zoo.cli.main (and once as a subprocess)."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from lagrangian_zoo.cli import main
+from lagrangian_zoo.trajectory import Trajectory
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_list(capsys):
+    code, out, _ = run(capsys, "list")
+    assert code == 0 and "rotary_pendulum" in out and "paper_torque_test" in out
+
+
+def test_urdf_with_overrides(capsys, tmp_path):
+    code, out, _ = run(capsys, "urdf", "rotary_pendulum", "--set", "m3=0.05")
+    assert code == 0 and '<mass value="0.05"/>' in out
+    code, _, err = run(capsys, "urdf", "rotary_pendulum", "-o", str(tmp_path / "sub" / "p.urdf"))
+    assert code == 0 and (tmp_path / "sub" / "p.urdf").read_text().startswith("<?xml")
+
+
+def test_simulate_then_replay(capsys, tmp_path):
+    npz, html = tmp_path / "t.npz", tmp_path / "t.html"
+    code, out, _ = run(capsys, "simulate", "rotary_pendulum", "--scenario", "paper_torque_test",
+                       "--t-final", "0.5", "--dt", "0.002", "--set", "m3=0.05", "-o", str(npz))
+    assert code == 0 and "steps/s" in out
+    traj = Trajectory.load(npz)
+    assert traj.t[-1] == pytest.approx(0.5) and np.diff(traj.t).max() == pytest.approx(0.002)
+    assert traj.params["m3"] == 0.05
+    code, out, _ = run(capsys, "replay", str(npz), "-o", str(html))
+    assert code == 0 and html.stat().st_size < 3e6
+
+
+@pytest.mark.parametrize("argv,pattern", [
+    (["urdf", "furuta"], "unknown mechanism 'furuta'"),
+    (["urdf", "rotary_pendulum", "--set", "mass=1"], "unknown parameter of rotary_pendulum 'mass'"),
+    (["urdf", "rotary_pendulum", "--set", "m3"], "expected KEY=VALUE"),
+    (["urdf", "rotary_pendulum", "--set", "m3=heavy"], "'m3': 'heavy' is not a number"),
+    (["urdf", "rotary_pendulum", "--set", "L1=-0.1"], "'L1' = '-0.1' m is not physical"),
+    (["simulate", "rotary_pendulum", "--scenario", "nope", "-o", "x.npz"], "unknown scenario"),
+])
+def test_errors_are_one_clear_line(capsys, tmp_path, monkeypatch, argv, pattern):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    assert pattern in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_replay_missing_and_corrupt_files(capsys, tmp_path):
+    code, _, err = run(capsys, "replay", str(tmp_path / "none.npz"), "-o", str(tmp_path / "x.html"))
+    assert code == 2 and "trajectory file not found" in err
+    bad = tmp_path / "bad.npz"
+    bad.write_text("garbage")
+    code, _, err = run(capsys, "replay", str(bad), "-o", str(tmp_path / "x.html"))
+    assert code == 2 and "not a readable .npz" in err
+
+
+def test_output_folder_that_cannot_be_created(capsys, tmp_path):
+    blocker = tmp_path / "afile"
+    blocker.write_text("")
+    code, _, err = run(capsys, "simulate", "rotary_pendulum", "-o", str(blocker / "t.npz"))
+    assert code == 2 and "cannot create the trajectory folder" in err
+    code, _, err = run(capsys, "demo", "--out", str(blocker / "demo"))
+    assert code == 2 and "cannot create output folder" in err
+
+
+def test_demo_writes_every_output(capsys, tmp_path):
+    code, out, _ = run(capsys, "demo", "--out", str(tmp_path / "d"), "--no-progress")
+    assert code == 0
+    rows = json.loads((tmp_path / "d" / "summary.json").read_text())
+    from lagrangian_zoo import list_mechanisms
+    assert {r["mechanism"] for r in rows} == set(list_mechanisms())
+    for r in rows:
+        folder = tmp_path / "d" / r["mechanism"]
+        for suffix in (".npz", ".png", ".html"):
+            assert (folder / f"{r['scenario']}{suffix}").stat().st_size > 0
+        assert (folder / f"{r['mechanism']}.urdf").is_file()
+        assert r["energy_balance_error_J"] < 1e-5
+
+
+def test_console_script_help():
+    for cmd in ([], ["simulate"], ["replay"], ["demo"], ["urdf"], ["list"]):
+        res = subprocess.run([sys.executable, "-m", "lagrangian_zoo", *cmd, "--help"], capture_output=True, text=True)
+        assert res.returncode == 0 and "usage: lagrangian-zoo" in res.stdout
