@@ -113,3 +113,28 @@ class JointCoordinateMap:
         P[:] = (thetas - self.c) @ self.S_inv.T
         PD[:] = PD @ self.S_inv.T
         return P, PD
+
+
+def joint_limit_violations(model: pin.Model, Q, tol: float = 0.0) -> list[dict]:
+    """Where configurations exceed the position limits of 1-dof revolute and prismatic joints.
+
+    Neither Pinocchio's dynamics nor ``simulate`` enforce the URDF's <limit lower upper>: a joint
+    passes through its limits as if they were absent. A mechanism whose stops matter must model
+    them (a force element or a constraint), or check its trajectories with this function.
+    Q: one configuration (nq,) or a trajectory (N, nq); tol: allowed excess [rad or m].
+    Returns one dict per violated (joint, side): joint, side ("lower" | "upper"), limit, worst (the
+    extreme value reached), first (index of the first violating sample).
+    """
+    Q = np.atleast_2d(np.asarray(Q, dtype=float))
+    out = []
+    for jid in range(1, model.njoints):
+        joint = model.joints[jid]
+        if joint.shortname() not in _SCALAR_JOINTS:
+            continue  # continuous joints are unlimited; multi-dof joints carry no URDF limits
+        x = Q[:, joint.idx_q]
+        lo, hi = model.lowerPositionLimit[joint.idx_q], model.upperPositionLimit[joint.idx_q]
+        for side, bad, limit, worst in (("lower", x < lo - tol, lo, x.min()), ("upper", x > hi + tol, hi, x.max())):
+            if np.any(bad):
+                out.append({"joint": model.names[jid], "side": side, "limit": float(limit),
+                            "worst": float(worst), "first": int(np.argmax(bad))})
+    return out
