@@ -8,13 +8,19 @@ Pinocchio's ABA ignores the URDF's <dynamics damping friction>; Pinocchio only p
   viscous:  -b v
   Coulomb:  -mu tanh(v / v_eps)  (regularised: continuous, so RK4 and DOP853 keep their order;
             v_eps is the width of the transition, 1e-3 rad/s or m/s unless the caller says).
+The regularisation makes the ODE stiff near v = 0: there friction acts as a damper mu / v_eps,
+with rates up to ``friction_stiffness`` [1/s]. Fixed-step RK4 needs dt * rate < RK4_STABILITY,
+else a stopped joint chatters at amplitude ~v_eps instead of resting (the adaptive integrator
+shortens its steps by itself).
 """
 from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+import scipy.linalg
 
 COULOMB_V_EPS = 1e-3
+RK4_STABILITY = 2.785  # classical RK4 is stable for h * lambda in [-2.785, 0] on the real axis
 
 
 def mass_matrix(model, data, q) -> np.ndarray:
@@ -50,6 +56,13 @@ def joint_friction(model, v, damping=None, coulomb=None, v_eps: float = COULOMB_
     if np.any(mu):
         tau -= np.asarray(mu) * np.tanh(v / v_eps)
     return tau
+
+
+def friction_stiffness(model, data, q, v_eps: float = COULOMB_V_EPS) -> float:
+    """Fastest rate [1/s] of joint friction linearised at v = 0: the largest eigenvalue of
+    M^-1 diag(b + mu / v_eps) (b = model.damping, mu = model.friction)."""
+    D = np.diag(np.asarray(model.damping) + np.asarray(model.friction) / v_eps)
+    return float(scipy.linalg.eigh(D, mass_matrix(model, data, q), eigvals_only=True).max())
 
 
 def forward_dynamics(model, data, q, v, tau, fext=None) -> np.ndarray:
