@@ -20,7 +20,7 @@ import numpy as np
 import pinocchio as pin
 import umsgpack
 from meshcat.animation import Animation
-from meshcat.commands import SetAnimation, SetObject, SetTransform
+from meshcat.commands import SetAnimation, SetObject, SetProperty, SetTransform
 from meshcat.path import Path as MPath
 
 from .errors import ZooError
@@ -85,16 +85,35 @@ def scene_commands(model, gmodel, times, Q, fps: float) -> list[str]:
         cmds.append(_pack(SetTransform(fix, node.append("shape"))))
         shapes.append((i, node))
     anim = Animation(default_framerate=fps)
+    centres = []
     for frame, q in enumerate(Q):
         pin.framesForwardKinematics(model, data, q)
         pin.updateGeometryPlacements(model, data, gmodel, gdata, q)
         for i, node in shapes:
             T = np.array(gdata.oMg[i].homogeneous)
             anim.at_frame(_Node(node), frame).set_transform(T)
+            centres.append(T[:3, 3])
             if frame == 0:
                 cmds.append(_pack(SetTransform(T, node)))
+    cmds.extend(_camera_commands(np.array(centres)))
     cmds.append(_pack(SetAnimation(anim, play=True, repetitions=1000)))
     return cmds
+
+
+def _camera_commands(points) -> list[str]:
+    """Aim meshcat's default camera at the scene's bounding box (its defaults suit a ~10 m scene)
+    and hide the world axes, which would dwarf a 0.5 m mechanism."""
+    if len(points) == 0:
+        return []
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre = (lo + hi) / 2
+    d = max(float(np.linalg.norm(hi - lo)), 0.2) * 1.2
+    target = np.eye(4)
+    target[:3, 3] = centre
+    # the camera's own position is in meshcat's y-up frame under /Cameras/default/rotated
+    return [_pack(SetTransform(target, MPath(("Cameras", "default")))),
+            _pack(SetProperty("position", [d, 0.6 * d, 0.8 * d], MPath(("Cameras", "default", "rotated", "<object>")))),
+            _pack(SetProperty("visible", False, MPath(("Axes",))))]
 
 
 class _Node:
