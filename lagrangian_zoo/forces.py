@@ -1,9 +1,13 @@
 """Force elements: springs and dampers between bodies, joint springs, external forces at frames.
 
 Each element maps to a generalised force by the Jacobian transpose (virtual work): a force f applied
-at a point with linear Jacobian J contributes J^T f. Elements that store energy report it so that
-energy balances include them. Kinematics (joint Jacobians, frame placements) must be current:
-``Plant`` computes them once per evaluation for all elements.
+at a point with linear Jacobian J contributes J^T f. Kinematics (joint Jacobians, frame placements)
+must be current: ``Plant`` computes them once per evaluation for all elements.
+
+Element protocol: ``bind(model) -> self``; ``generalized_force(model, data, q, v, t) -> (nv,)``;
+``potential_energy(model, data, q) -> float``; ``stores_energy``: True when the force at v = 0 is
+-dV/dq of that potential (springs), so that ``Plant.energy`` holds V and ``Plant.powers`` counts only
+the rest (dampers) as dissipated power; False when all its work is external (then V = 0).
 """
 from __future__ import annotations
 
@@ -23,9 +27,15 @@ def _frame_id(model, name: str) -> int:
     return model.getFrameId(name)
 
 
+def _frame_jacobian(model, data, fid) -> np.ndarray:
+    """Jacobian (6 x nv: linear, angular) of a frame in world axes at its origin. Reshaped because
+    Pinocchio's Python binding returns a flat (6,) array when nv = 1."""
+    return np.reshape(pin.getFrameJacobian(model, data, fid, WORLD), (6, model.nv))
+
+
 def _point_jacobian(model, data, fid) -> np.ndarray:
     """Linear Jacobian (3 x nv) of a frame's origin, in world axes."""
-    return pin.getFrameJacobian(model, data, fid, WORLD)[:3]
+    return _frame_jacobian(model, data, fid)[:3]
 
 
 @dataclass
@@ -36,6 +46,7 @@ class SpringDamper:
     k: float
     c: float = 0.0
     l0: float = 0.0
+    stores_energy = True
 
     def bind(self, model):
         self._a, self._b = _frame_id(model, self.frame_a), _frame_id(model, self.frame_b)
@@ -67,25 +78,35 @@ class JointSpring:
     k: float
     c: float = 0.0
     theta0: float = 0.0
+    stores_energy = True
 
     def bind(self, model):
         from .errors import unknown
         if not model.existJointName(self.joint):
             raise unknown("joint", self.joint, list(model.names[1:]))
         j = model.joints[model.getJointId(self.joint)]
+        if j.nv != 1:
+            from .errors import ModelError
+            raise ModelError(f"JointSpring needs a 1-dof joint; {self.joint} ({j.shortname()}) has {j.nv} dofs")
         self._iq, self._iv, self._angle = j.idx_q, j.idx_v, j.nq == 2
         return self
 
-    def _theta(self, q):
-        return np.arctan2(q[self._iq + 1], q[self._iq]) if self._angle else q[self._iq]
+    def _deflection(self, q):
+        """theta - theta0; on a continuous joint (cos, sin) only known modulo 2 pi, so taken in
+        (-pi, pi] (the spring is continuous everywhere except opposite theta0)."""
+        if self._angle:
+            c, s = q[self._iq], q[self._iq + 1]
+            c0, s0 = np.cos(self.theta0), np.sin(self.theta0)
+            return np.arctan2(s * c0 - c * s0, c * c0 + s * s0)
+        return q[self._iq] - self.theta0
 
     def generalized_force(self, model, data, q, v, t) -> np.ndarray:
         tau = np.zeros(model.nv)
-        tau[self._iv] = -self.k * (self._theta(q) - self.theta0) - self.c * v[self._iv]
+        tau[self._iv] = -self.k * self._deflection(q) - self.c * v[self._iv]
         return tau
 
     def potential_energy(self, model, data, q) -> float:
-        return 0.5 * self.k * (self._theta(q) - self.theta0) ** 2
+        return 0.5 * self.k * self._deflection(q) ** 2
 
 
 @dataclass
@@ -93,6 +114,7 @@ class ExternalForce:
     """A force (3,) or wrench (6,: force, torque) in world axes at a frame, from fn(t, q, v)."""
     frame: str
     fn: Callable
+    stores_energy = False
 
     def bind(self, model):
         self._f = _frame_id(model, self.frame)
@@ -100,7 +122,7 @@ class ExternalForce:
 
     def generalized_force(self, model, data, q, v, t) -> np.ndarray:
         w = np.asarray(self.fn(t, q, v), dtype=float)
-        J = pin.getFrameJacobian(model, data, self._f, WORLD)
+        J = _frame_jacobian(model, data, self._f)
         return J[: w.size].T @ w if w.size == 3 else J.T @ w
 
     def potential_energy(self, model, data, q) -> float:

@@ -95,8 +95,7 @@ class Plant:
             pin.updateFramePlacements(self.model, self.data)
             for e in self.elements:
                 f = e.generalized_force(self.model, self.data, q, v, t)
-                stored = getattr(e, "k", 0.0)
-                if stored:
+                if getattr(e, "stores_energy", False):
                     f = f - _conservative_part(e, self.model, self.data, q, t)
                 p_el += float(f @ v)
         return p_in, p_fr, p_el
@@ -112,5 +111,5 @@ class Plant:
 
 
 def _conservative_part(element, model, data, q, t):
-    """The element's force at zero velocity (its spring part)."""
+    """The force at zero velocity of an element with ``stores_energy``: -dV/dq of its potential."""
     return element.generalized_force(model, data, q, np.zeros(model.nv), t)
