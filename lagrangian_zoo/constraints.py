@@ -3,9 +3,12 @@ rolling without slipping), enforced by Lagrange multipliers.
 
 Pinocchio's constrained dynamics (``RigidConstraintModel``) bind fixed frames on bodies; a rolling
 contact point moves over the wheel, so this module solves the KKT system itself:
-    [M  A^T] [a     ]   [tau - h     ]
-    [A  0  ] [-lambda] = [-Adot v - baumgarte]
-A constraint supplies ``matrix(model, data, q)`` (m x nv) and ``drift(model, data, q, v)`` (Adot v).
+    [M  A^T] [a      ]   [tau - h ]
+    [A  0  ] [-lambda] = [-Adot v ]
+i.e. M a = tau - h + A^T lambda, A a + Adot v = 0. A constraint supplies ``matrix(model, data, q)``
+(m x nv) and ``drift(model, data, q, v)`` (Adot v). The constraint holds at acceleration level only
+(no Baumgarte stabilisation): along a simulation A v keeps its initial value up to the integrator's
+error, so the initial velocity must satisfy A v = 0 (``simulate`` checks it).
 """
 from __future__ import annotations
 
@@ -14,7 +17,8 @@ import scipy.linalg
 
 
 def constrained_acceleration(M, rhs, A, drift):
-    """Solve the KKT system; returns (a, lam), lam the constraint forces (A^T lam generalised)."""
+    """Solve the KKT system; returns (a, lam): M a = rhs + A^T lam, A^T lam the generalised
+    constraint force."""
     m = A.shape[0]
     n = M.shape[0]
     K = np.zeros((n + m, n + m))
@@ -22,7 +26,7 @@ def constrained_acceleration(M, rhs, A, drift):
     K[:n, n:] = A.T
     K[n:, :n] = A
     sol = scipy.linalg.solve(K, np.concatenate([rhs, -drift]), assume_a="sym")
-    return sol[:n], sol[n:]
+    return sol[:n], -sol[n:]  # the unknown is -lambda (keeps K symmetric)
 
 
 class LinearVelocityConstraint:
@@ -33,7 +37,8 @@ class LinearVelocityConstraint:
 
     def bind(self, model):
         if self.A.shape[1] != model.nv:
-            raise ValueError(f"constraint matrix has {self.A.shape[1]} columns; model nv = {model.nv}")
+            from .errors import ModelError
+            raise ModelError(f"constraint matrix has {self.A.shape[1]} columns; model nv = {model.nv}")
         return self
 
     def matrix(self, model, data, q):

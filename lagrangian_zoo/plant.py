@@ -84,6 +84,22 @@ class Plant:
         a, _ = constrained_acceleration(M, tau - h, A, drift)
         return a
 
+    def constraint_matrix(self, q) -> np.ndarray:
+        """A(q) (m x nv) of all velocity constraints, stacked; (0 x nv) without constraints."""
+        if not self.constraints:
+            return np.zeros((0, self.nv))
+        return np.vstack([c.matrix(self.model, self.data, q) for c in self.constraints])
+
+    def project_velocity(self, q, v) -> np.ndarray:
+        """The velocity satisfying A(q) v = 0 nearest to v in the kinetic-energy metric:
+        v - M^-1 A^T (A M^-1 A^T)^-1 A v (what a perfectly plastic constraint impulse leaves)."""
+        A = self.constraint_matrix(q)
+        if A.shape[0] == 0:
+            return np.array(v, dtype=float)
+        M = dynamics.mass_matrix(self.model, self.data, q)
+        MinvAT = np.linalg.solve(M, A.T)
+        return v - MinvAT @ np.linalg.solve(A @ MinvAT, A @ v)
+
     def powers(self, q, v, u, t=0.0):
         """(input power u.B^T v, friction power, element power excluding stored energy)."""
         p_in = float((self.B @ u) @ v)

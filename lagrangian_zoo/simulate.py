@@ -18,7 +18,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.integrate import solve_ivp
 
-from .errors import ZooError
+from .errors import StateError, ZooError
 from .inputs import Zero
 
 CHART_RADIUS = 1.0
@@ -83,6 +83,17 @@ def _check_args(plant, t_final, dt, integrator):
         raise ZooError(f"dt = {dt} s is larger than t_final = {t_final} s")
 
 
+def _check_constraints(plant, q0, v0, rtol=1e-9):
+    """Velocity constraints hold at acceleration level only, so A v0 = 0 must hold at the start."""
+    if not getattr(plant, "constraints", None):
+        return
+    A = plant.constraint_matrix(q0)
+    residual = A @ v0
+    if np.abs(residual).max() > rtol * max(1.0, np.abs(A).max() * np.abs(v0).max()):
+        raise StateError(f"initial velocity violates the plant's velocity constraints: A v0 = {residual.tolist()}; "
+                         f"start from plant.project_velocity(q0, v0)")
+
+
 def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rtol=1e-10, atol=1e-12,
              max_step=np.inf):
     """Integrate from (q0, v0) over [0, t_final].
@@ -92,6 +103,7 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
     """
     _check_args(plant, t_final, dt, integrator)
     q0, v0 = plant.check_state(q0, v0)
+    _check_constraints(plant, q0, v0)
     inputs = Zero(plant.nu) if inputs is None else inputs
     if hasattr(inputs, "reset"):
         inputs.reset()
