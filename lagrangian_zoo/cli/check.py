@@ -1,0 +1,27 @@
+"""lagrangian-zoo check NAME [--json] [--states N] [--seed S]"""
+from ..crosscheck import run_check
+from .common import parse_overrides
+
+
+def add_parser(sub):
+    p = sub.add_parser(
+        "check", help="cross-check the paper's printed terms against its energies and the URDF",
+        description="Evaluate every printed term of the mechanism's paper, the Euler-Lagrange terms of the "
+                    "paper's (typo-corrected) energies and Pinocchio on the URDF at seeded random and special "
+                    "states; classify each term (agrees, paper typo, modelling assumption, unexplained). "
+                    "Exit status 0 only if no term is unexplained.")
+    p.add_argument("name", help="mechanism name")
+    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument("--states", type=int, default=200, help="number of random states (default 200, >= 1)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random states (default 0, >= 0)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a parameter (SI units); repeatable")
+    p.set_defaults(run=run)
+
+
+def run(args):
+    report = run_check(args.name, n_states=args.states, seed=args.seed, **parse_overrides(args.overrides))
+    print(report.to_json() if args.json else report.to_table())
+    if not args.json:
+        print(f"checked in {report.elapsed_s:.2f} s")
+    return 1 if report.totals["unexplained"] else 0
