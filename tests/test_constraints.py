@@ -10,7 +10,6 @@ Euler about the COM, I_c w' = -a F, give
 and x' = u cos(th), y' = u sin(th), th' = w. T = m u^2 / 2 + (I_c + m a^2) w^2 / 2 is conserved.
 """
 import numpy as np
-import pinocchio as pin
 import pytest
 import scipy.integrate
 import scipy.linalg
@@ -98,7 +97,8 @@ def _hand_sleigh(state0, t):
     """The hand-derived Chaplygin sleigh equations, integrated by scipy (rtol 1e-12)."""
     def f(_, s):
         x, y, th, u, w = s
-        return [u * np.cos(th), u * np.sin(th), w, A_COM * w**2, -M_SLEIGH * A_COM * u * w / (I_COM + M_SLEIGH * A_COM**2)]
+        w_dot = -M_SLEIGH * A_COM * u * w / (I_COM + M_SLEIGH * A_COM**2)
+        return [u * np.cos(th), u * np.sin(th), w, A_COM * w**2, w_dot]
     sol = scipy.integrate.solve_ivp(f, (t[0], t[-1]), state0, method="DOP853", t_eval=t, rtol=1e-12, atol=1e-12)
     return sol.y.T
 

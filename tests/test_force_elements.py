@@ -156,8 +156,8 @@ def test_joint_spring_needs_one_dof_and_wraps_continuous_angles():
 @pytest.mark.parametrize("integrator,tol", [("adaptive", 1e-8), ("rk4", 1e-6)])
 def test_springs_conserve_energy_including_their_potential(integrator, tol):
     """Gravity, four springs, no dampers, no friction: T + V_gravity + V_springs is conserved.
-    Measured drift: 2e-10 (adaptive), 3e-10 (RK4, 1 ms). Without the spring potential the
-    'energy' varies by order 1 (the springs matter)."""
+    Measured relative drift: 2.0e-9 (adaptive), 1.8e-9 (RK4, 1 ms) of E0 = 4.5 J. Without the
+    spring potential the 'energy' varies by order 1 (the springs matter)."""
     model = G.free_flyer()
     plant = Plant(model, friction=False, elements=_springs())
     q0 = pin.neutral(model)
@@ -175,12 +175,13 @@ def test_springs_conserve_energy_including_their_potential(integrator, tol):
 
 def test_power_balance_with_dampers_friction_inputs_and_external_force():
     """Everything at once: E(t) - E(0) = W_input + W_friction (element damping, joint friction and
-    the external force's work in W_friction). Adaptive, rtol 1e-10: measured 1e-10 relative to
-    max|E - E0|; 1e-8 is the bound."""
+    the external force's work in W_friction). Adaptive, rtol 1e-10: measured 1.9e-10 relative to
+    max|E - E0| = 72 J; 1e-8 is the bound."""
     model = G.free_flyer()
     B = np.zeros((model.nv, 1))
     B[6, 0] = 1.0
-    elements = [SpringDamper("base_anchor", "arm_tip", k=40.0, c=0.5, l0=0.3), JointSpring("slider_joint", k=20.0, c=0.3),
+    elements = [SpringDamper("base_anchor", "arm_tip", k=40.0, c=0.5, l0=0.3),
+                JointSpring("slider_joint", k=20.0, c=0.3),
                 ExternalForce("slider", lambda t, q, v: np.array([0.0, 2.0 * np.sin(3 * t), 5.0]))]
     plant = Plant(model, B=B, friction=True, elements=elements)
     q0 = pin.neutral(model)
@@ -194,7 +195,7 @@ def test_power_balance_with_dampers_friction_inputs_and_external_force():
 
 def test_external_force_work_is_force_times_displacement():
     """A constant world force f at a frame does work f . (p(t) - p(0)): an independent check of the
-    external power Plant.powers integrates into work_friction. Measured error 3e-12 J."""
+    external power Plant.powers integrates into work_friction. Measured error 3e-11 J (bound 1e-9)."""
     model = G.free_flyer()
     f = np.array([1.0, -0.5, 3.0])
     plant = Plant(model, friction=False, elements=[ExternalForce("arm_tip", lambda t, q, v: f)])
@@ -244,5 +245,5 @@ def test_user_element_protocol_stores_energy():
     v0 = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.0])
     out = simulate(plant, q0, v0, 1.0, dt=1e-3, integrator="adaptive")
     assert np.ptp([plant.energy(q, np.zeros(model.nv)) for q in out["q"]]) > 0.5  # the spring stores energy
-    assert np.abs(out["energy"] - out["energy"][0]).max() < 1e-9
-    assert np.abs(out["work_friction"]).max() < 1e-9  # no dissipation reported
+    assert np.abs(out["energy"] - out["energy"][0]).max() < 1e-8 * abs(out["energy"][0])  # measured 1e-10
+    assert np.abs(out["work_friction"]).max() < 1e-12  # no dissipation reported

@@ -130,8 +130,10 @@ def test_zero_gravity_momentum_conserved_with_internal_forces(integrator):
     about the COM; pin.computeCentroidalMomentum) is constant and the COM moves on a straight
     line at constant speed, while energy is not conserved (it balances with the work integrals).
 
-    Tolerances: 1e-8 relative to |h_G(0)| = 2.1 (measured 6e-10 adaptive, 5e-12 RK4); without the
-    chart Jacobian the RK4 error is 1.4e-6. COM line: 1e-9 m (measured 5e-11 m).
+    Tolerances: 1e-8 relative to |h_G(0)| = 2.06 (measured 1.6e-10 adaptive, 3.6e-10 RK4 1 ms);
+    with the chart Jacobian replaced by the identity the error is 0.12 / 4.6e-6. COM line: 1e-9 m
+    (measured 2.5e-11 / 1.3e-10 m). Energy balance: 1e-8 of max|E - E0| = 1.2 J (measured 2.3e-10
+    / 2.7e-9).
     """
     model = G.free_flyer(gravity=False)
     data = model.createData()
