@@ -33,6 +33,9 @@ class Plant:
         self.elements = [e.bind(model) for e in elements]
         self.constraints = [c.bind(model) for c in constraints]
         self.nu = self.B.shape[1]
+        # snapshot of the URDF's coefficients: reading model.damping converts from Eigen each time
+        self._damping = np.array(model.damping)
+        self._coulomb = np.array(model.friction) if np.any(model.friction) else None
 
     @property
     def nq(self):
@@ -61,7 +64,11 @@ class Plant:
     def friction_force(self, v) -> np.ndarray:
         if not self.friction:
             return np.zeros(self.nv)
-        return dynamics.joint_friction(self.model, v, v_eps=self.v_eps)
+        # the law of dynamics.joint_friction, inlined: this is the integrators' inner loop
+        tau = -self._damping * v
+        if self._coulomb is not None:
+            tau -= self._coulomb * np.tanh(v / self.v_eps)
+        return tau
 
     def element_force(self, q, v, t=0.0) -> np.ndarray:
         if not self.elements:
@@ -72,17 +79,46 @@ class Plant:
 
     def acceleration(self, q, v, u, t=0.0) -> np.ndarray:
         """a for input u (nu,), friction and force elements included; constraints enforced."""
-        tau = self.B @ u + self.friction_force(v)
+        return self.evaluate(q, v, u, t)[0]
+
+    def evaluate(self, q, v, u, t=0.0):
+        """(a, input power, dissipated power) in one pass: the integrators' right-hand side.
+
+        Friction and element forces are computed once and serve both the dynamics and the powers
+        (the work integrals), so the bookkeeping costs no second evaluation.
+        """
+        tau_in = self.B @ u
+        tau_fr = self.friction_force(v)
+        tau = tau_in + tau_fr
+        p_diss = float(tau_fr @ v)
         if self.elements:
-            tau = tau + self.element_force(q, v, t)
+            f_el, p_el = self._elements(q, v, t)
+            tau = tau + f_el
+            p_diss += p_el
         if not self.constraints:
-            return dynamics.forward_dynamics(self.model, self.data, q, v, tau)
-        M = dynamics.mass_matrix(self.model, self.data, q)
-        h = dynamics.nonlinear_effects(self.model, self.data, q, v)
-        A = np.vstack([c.matrix(self.model, self.data, q) for c in self.constraints])
-        drift = np.concatenate([c.drift(self.model, self.data, q, v) for c in self.constraints])
-        a, _ = constrained_acceleration(M, tau - h, A, drift)
-        return a
+            a = dynamics.forward_dynamics(self.model, self.data, q, v, tau)
+        else:
+            M = dynamics.mass_matrix(self.model, self.data, q)
+            h = dynamics.nonlinear_effects(self.model, self.data, q, v)
+            A = np.vstack([c.matrix(self.model, self.data, q) for c in self.constraints])
+            drift = np.concatenate([c.drift(self.model, self.data, q, v) for c in self.constraints])
+            a, _ = constrained_acceleration(M, tau - h, A, drift)
+        return a, float(tau_in @ v), p_diss
+
+    def _elements(self, q, v, t):
+        """(total element force, power of its non-conservative part)."""
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        total = np.zeros(self.nv)
+        power = 0.0
+        for e in self.elements:
+            f = e.generalized_force(self.model, self.data, q, v, t)
+            total += f
+            if getattr(e, "stores_energy", False):
+                # conservative part is in the energy; only dissipative/external work is power
+                f = f - _conservative_part(e, self.model, self.data, q, t)
+            power += float(f @ v)
+        return total, power
 
     def constraint_matrix(self, q) -> np.ndarray:
         """A(q) (m x nv) of all velocity constraints, stacked; (0 x nv) without constraints."""
@@ -104,16 +140,7 @@ class Plant:
         """(input power u.B^T v, friction power, element power excluding stored energy)."""
         p_in = float((self.B @ u) @ v)
         p_fr = float(self.friction_force(v) @ v)
-        p_el = 0.0
-        if self.elements:
-            # conservative parts are in the energy; only dissipative/external work is power
-            pin.computeJointJacobians(self.model, self.data, q)
-            pin.updateFramePlacements(self.model, self.data)
-            for e in self.elements:
-                f = e.generalized_force(self.model, self.data, q, v, t)
-                if getattr(e, "stores_energy", False):
-                    f = f - _conservative_part(e, self.model, self.data, q, t)
-                p_el += float(f @ v)
+        p_el = self._elements(q, v, t)[1] if self.elements else 0.0
         return p_in, p_fr, p_el
 
     def energy(self, q, v) -> float:

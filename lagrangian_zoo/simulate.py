@@ -52,14 +52,13 @@ class _RHS:
         delta, v = y[:nv], y[nv:2 * nv]
         q = pin.integrate(self.model, q_a, delta)
         u = u_fn(t, q, v)
-        a = self.plant.acceleration(q, v, u, t)
+        a, p_in, p_diss = self.plant.evaluate(q, v, u, t)
         if self.chart_jac:
             Jint = pin.dIntegrate(self.model, q_a, delta, pin.ArgumentPosition.ARG1)
             ddelta = np.linalg.solve(Jint, v)
         else:
             ddelta = v
-        p_in, p_fr, p_el = self.plant.powers(q, v, u, t)
-        return np.concatenate([ddelta, a, [p_in, p_fr + p_el]])
+        return np.concatenate([ddelta, a, (p_in, p_diss)])
 
 
 def _time_grid(t_final, dt, breaks):

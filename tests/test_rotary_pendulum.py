@@ -137,3 +137,11 @@ def test_torque_test_matches_paper_magnitude(torque_test):
     tr = torque_test
     late = (tr.t >= 1.0) & (tr.t <= 2.0)
     assert np.abs(np.abs(tr.p[late, 2]) - np.pi / 2).max() < 0.27
+
+
+def test_plant_friction_is_the_dynamics_law():
+    """Plant inlines dynamics.joint_friction for speed: both must give the same force."""
+    mech = lz.load("rotary_pendulum")
+    mech.model.friction[:] = [0.01, 0.0, 0.02]  # Coulomb on, to exercise both branches
+    v = np.array([0.3, -2e-4, -5.0])
+    np.testing.assert_array_equal(mech.plant().friction_force(v), dynamics.joint_friction(mech.model, v))
