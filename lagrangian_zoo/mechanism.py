@@ -56,7 +56,7 @@ class Mechanism:
         return self.coordinates.from_model(self.model, q, v)
 
     def with_variant(self, variant: str) -> "Mechanism":
-        return load(self.name, variant=variant, **{k: self.params[k] for k in self._overrides})
+        return load(self.spec, variant=variant, **{k: self.params[k] for k in self._overrides})
 
     _overrides: tuple = ()
 
@@ -69,19 +69,32 @@ def build_mechanism_urdf(spec: MechanismSpec, params: dict, variant: str) -> str
     return build_urdf(spec.xacro, args)
 
 
-def load(name: str, variant: str = "consistent", **overrides) -> Mechanism:
-    """Load mechanism ``name`` with parameter ``overrides`` (SI units), validated.
+ROOT_JOINTS = {"free_flyer": pin.JointModelFreeFlyer, "planar": pin.JointModelPlanar}
+
+
+def build_model(urdf: str, root_joint: str | None = None, name: str = "model") -> pin.Model:
+    """Pinocchio model of URDF text, with an optional root joint (free-flyer: nq 7, nv 6)."""
+    if root_joint is not None and root_joint not in ROOT_JOINTS:
+        raise unknown("root joint", root_joint, ROOT_JOINTS)
+    try:
+        if root_joint is None:
+            return pin.buildModelFromXML(urdf)
+        return pin.buildModelFromXML(urdf, ROOT_JOINTS[root_joint]())
+    except Exception as exc:  # Pinocchio raises RuntimeError/ValueError on URDF it cannot take
+        raise ModelError(f"Pinocchio cannot build {name} from its URDF: {exc}") from None
+
+
+def load(name: "str | MechanismSpec", variant: str = "consistent", **overrides) -> Mechanism:
+    """Load mechanism ``name`` (a registered name, or a MechanismSpec of your own) with parameter
+    ``overrides`` (SI units), validated.
 
     >>> mech = load("rotary_pendulum", m3=0.05)
     """
-    spec = mechanisms.get(name)
+    spec = name if isinstance(name, MechanismSpec) else mechanisms.get(name)
     params = spec.resolve(overrides)
     urdf = build_mechanism_urdf(spec, params, variant)
-    validate_urdf_text(urdf, name)
-    try:
-        model = pin.buildModelFromXML(urdf)
-    except Exception as exc:  # Pinocchio raises RuntimeError/ValueError on URDF it cannot take
-        raise ModelError(f"Pinocchio cannot build {name} from its URDF: {exc}") from None
+    validate_urdf_text(urdf, spec.name)
+    model = build_model(urdf, spec.root_joint, spec.name)
     validate_inertias(model, spec.variant_allow.get(variant, frozenset()))
     if "g" in params:
         model.gravity.linear = np.array([0.0, 0.0, -params["g"]])
