@@ -28,6 +28,8 @@ def run_scenario(mech: Mechanism | str, scenario: str | None = None, t_final: fl
     dt = sc.dt if dt is None else dt
     t_final = sc.t_final if t_final is None else t_final
     plant = mech.plant(friction=sc.friction)
+    if sc.elements:  # the scenario's own force elements come on top of the mechanism's
+        plant = mech.plant(friction=sc.friction, elements=[*plant.elements, *sc.elements])
     q0, v0 = mech.to_model(sc.p0, sc.pd0)
     result = simulate(plant, q0, v0, t_final, inputs=sc.inputs, dt=dt, integrator=integrator, **sim_kwargs)
     return trajectory_from_result(mech, result, name, integrator, dt)

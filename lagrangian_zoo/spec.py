@@ -64,6 +64,7 @@ class Scenario:
     dt: float = 1e-3
     friction: bool = True         # False: the URDF's damping/friction is switched off
     variant: str | None = None    # None: the variant the mechanism was loaded with
+    elements: tuple = ()          # extra force elements for this scenario only (e.g. a disturbance push)
 
 
 @dataclass
@@ -82,7 +83,11 @@ class MechanismSpec:
     # variant -> link names allowed to violate the triangle inequality (paper simplifications)
     variant_allow: dict[str, frozenset] = field(default_factory=dict)
     printed_terms: Any = None      # for the cross-check (lagrangian_zoo.crosscheck)
+    # root joint added by the loader: None (fixed base), "free_flyer" (nq 7, nv 6) or "planar"
+    root_joint: str | None = None
     extras: dict = field(default_factory=dict)
+    # equilibrium name -> paper coordinates (at rest), e.g. {"upright": [0, 0, 0]}; lagrangian_zoo.control
+    equilibria: dict = field(default_factory=dict)
 
     def parameter(self, name: str) -> Parameter:
         for p in self.parameters:
