@@ -21,9 +21,10 @@ Each term is classified:
   unexplained          anything else.
 
 Errors are relative to a scale per group of terms (all entries of M; all G; all C q' rows; all
-energies; ...): at each state the largest magnitude of the reference values (energy and urdf) in
-the group, floored at 1e-3 of its median over the states so that states where the whole group
-vanishes (zero velocity, upright) do not divide round-off by ~0. ``TOLERANCE`` = 1e-9 relative:
+energies; ...): at each state, max(the largest magnitude of the group's reference values (energy
+and urdf) at that state, the median of that over the states), so that states where the whole
+group vanishes (zero velocity, upright, q = 0 for C q') compare with the group's typical magnitude
+instead of dividing round-off by ~0. ``TOLERANCE`` = 1e-9 relative:
 double-precision evaluation of both references agrees to ~1e-15; the smallest physical discrepancy
 seen so far (the axial inertia of the rotary pendulum's rod) is ~1e-4.
 
@@ -52,7 +53,7 @@ from .coordinates import JointCoordinateMap
 from .errors import ModelError, ZooError
 
 TOLERANCE = 1e-9
-SCALE_FLOOR = 1e-3
+SCALE_FLOOR = 1.0   # times the median magnitude of the group: see the module docstring
 STATUSES = ("agrees", "paper typo", "modelling assumption", "unexplained")
 KINDS = ("M", "C", "G", "Fv", "Q", "energy")
 DEFAULT_RANGES = {"rad": (-math.pi, math.pi), "m": (-1.0, 1.0), "velocity": (-5.0, 5.0), "input": (-1.0, 1.0)}
@@ -397,7 +398,7 @@ class CrossCheckReport:
     def to_dict(self) -> dict:
         return {"mechanism": self.mechanism, "source": self.source, "n_states": self.n_states,
                 "n_special_states": self.n_special, "seed": self.seed, "tolerance": self.tolerance,
-                "relative_error": "abs error / max(group magnitude at the state, 1e-3 * its median)",
+                "relative_error": "abs error / max(group magnitude at the state, its median over the states)",
                 "totals": self.totals, "terms": [t.to_dict() for t in self.terms],
                 "coriolis": self.coriolis, "assumptions": self.assumptions,
                 "elapsed_s": self.elapsed_s}
@@ -504,7 +505,15 @@ def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float
     urdf = {v: urdf_terms(m, X) for v, m in variants.items()}
     assumption_of = {a.variant: a.name for a in pt.assumptions}
     values = _assemble(sym, pt, X, urdf)
-    coriolis = _coriolis_form(sym, pt, X, urdf, values, tolerance, labels)
+    c_values, coriolis = _coriolis(sym, pt, X, urdf, tolerance, labels)
+    values.update(c_values)
+    # report in the paper's order, the rows C q' right after the last C entry
+    order = [t.name for t in pt.terms]
+    rows = [k for k, v in c_values.items() if v["kind"] == "Cqdot"]
+    if rows:
+        last = max(i for i, t in enumerate(pt.terms) if t.kind == "C")
+        order[last + 1:last + 1] = rows
+    values = {k: values[k] for k in order}
     scales = _group_scales(values)
     results = []
     for name, v in values.items():
@@ -544,22 +553,17 @@ def _strip(a):
 
 def _assemble(sym: _Symbolic, pt: PrintedTerms, X, urdf) -> dict:
     """name -> {"printed", "corrected", "energy", "urdf": {variant: array}, ...} over the states
-    (reference state removed; energies offset by their reference values)."""
-    el, n = sym.el, len(sym.coords)
-    PD = X[1]
+    (reference state removed; energies offset by their reference values), for all but C terms."""
+    el = sym.el
     out = {}
 
-    def entry(t, printed, corrected, energy, u, kind=None, note=None, source_term=None, has_corr=None):
-        out[t.name if isinstance(t, Term) else t] = dict(
-            kind=kind or t.kind, printed=printed, corrected=corrected, energy=energy, urdf=u,
-            note=t.note if note is None else note, equation=getattr(t, "equation", ""),
-            printed_text=_printed_text(t) if isinstance(t, Term) else None,
-            corrected_text=sym.text.get(getattr(t, "name", ""), None),
-            has_correction=(pt.correction(_source(t)) is not None) if has_corr is None else has_corr,
-            source_term=source_term or _source(t), group=kind or t.kind)
+    def entry(t: Term, printed, corrected, energy, urdf_values):
+        out[t.name] = dict(kind=t.kind, group=t.kind, printed=printed, corrected=corrected, energy=energy,
+                           urdf=urdf_values, note=t.note, equation=t.equation, printed_text=_printed_text(t),
+                           corrected_text=sym.text.get(t.name), source_term=_source(t),
+                           has_correction=pt.correction(_source(t)) is not None)
 
     ev = sym.evaluate
-    cterms = [t for t in pt.terms if t.kind == "C"]
     for t in pt.terms:
         i = t.index[0] - 1 if t.index else None
         if t.kind == "M":
@@ -591,13 +595,11 @@ def _assemble(sym: _Symbolic, pt: PrintedTerms, X, urdf) -> dict:
                 u_vals[v] = offset({"kinetic": ke, "potential": pe, "lagrangian": ke - pe}[t.energy])
             entry(t, offset(ev(sym.printed[t.name], X)), offset(ev(sym.corrected[t.name], X)),
                   offset(ev(energy, X)), u_vals)
-    if cterms:
-        _assemble_coriolis(sym, pt, X, urdf, cterms, out, entry)
     return out
 
 
-def _source(t) -> str:
-    return (t.same_as or t.name) if isinstance(t, Term) else t
+def _source(t: Term) -> str:
+    return t.same_as or t.name
 
 
 def _printed_text(t: Term) -> str:
@@ -606,8 +608,18 @@ def _printed_text(t: Term) -> str:
     return "(not printed)" if t.printed is None else t.printed
 
 
-def _assemble_coriolis(sym, pt, X, urdf, cterms, out, entry):
-    """Rows C q' (always) and the entries; placeholders for the entries, filled by _coriolis_form."""
+def _coriolis(sym, pt, X, urdf, tol, labels):
+    """Values of the rows C(p, p')p' and of the printed C entries, and the form of the paper's C.
+
+    The corrected entries are compared with the Christoffel entries of the paper's energy (and with
+    dM/dt, the other common choice). If they all equal the Christoffel entries, entries are compared
+    one by one with the Christoffel entries of the energy and of the URDF; otherwise an entry C_ij is
+    judged by its row: sum_l C_il p'_l with C_ij as printed and the other entries corrected.
+    """
+    import sympy as sp
+    cterms = [t for t in pt.terms if t.kind == "C"]
+    if not cterms:
+        return {}, {"form": None, "summary": "no C terms printed", "entries": {}}
     el, ev = sym.el, sym.evaluate
     PD = _strip(X[1])
     n = len(sym.coords)
@@ -618,71 +630,56 @@ def _assemble_coriolis(sym, pt, X, urdf, cterms, out, entry):
         raise ModelError(f"C entries {', '.join(missing)} are not declared; declare every entry of a "
                          "printed row (printed=None for entries the paper does not print)")
     symbol = cterms[0].name.rstrip("0123456789_")
-    import sympy as sp
     Cqd = el.C * sp.Matrix(sym.qd)
-    for i in rows:
-        prow = sum(_strip(ev(sym.printed[by_index[i, j].name], X)) * PD[:, j] for j in range(n))
-        krow = sum(_strip(ev(sym.corrected[by_index[i, j].name], X)) * PD[:, j] for j in range(n))
-        corrected_terms = [by_index[i, j].name for j in range(n) if pt.correction(_source(by_index[i, j]))]
-        name = f"{symbol}qdot{i + 1}"
-        entry(name, prow, krow, _strip(ev(Cqd[i], X)), {v: _strip(u["Cqd"][:, i]) for v, u in urdf.items()},
-              kind="Cqdot", note=f"row {i + 1} of C(q,q')q'", source_term=name,
-              has_corr=bool(corrected_terms))
-        out[name]["equation"] = cterms[0].equation
-        out[name]["printed_text"] = " + ".join(f"{by_index[i, j].name}*d{sym.coords[j]}" for j in range(n))
-        out[name]["corrected_text"] = ("with corrected " + ", ".join(corrected_terms)) if corrected_terms else None
-    for (i, j), t in by_index.items():
-        out[t.name] = dict(kind="C", term=t, row=i, col=j, pending=True)
+    printed = {t.name: _strip(ev(sym.printed[t.name], X)) for t in cterms}
+    corrected = {t.name: _strip(ev(sym.corrected[t.name], X)) for t in cterms}
+    christ = {t.name: _strip(ev(el.C[i, j], X)) for (i, j), t in by_index.items()}
+    mdot = {t.name: _strip(ev(el.Mdot[i, j], X)) for (i, j), t in by_index.items()}
+    scale = _scale(list(christ.values()) + [_strip(u["Chr"][:, i, j]) for (i, j) in by_index for u in urdf.values()])
 
-
-def _coriolis_form(sym, pt, X, urdf, values, tol, labels) -> dict:
-    """Decide whether the printed C is the Christoffel form; fill in the C entries accordingly."""
-    entries = {k: v for k, v in values.items() if v.get("pending")}
-    if not entries:
-        return {"form": None, "summary": "no C terms printed", "entries": {}}
-    el, ev = sym.el, sym.evaluate
-    PD = _strip(X[1])
-    chr_e = {k: _strip(ev(el.C[v["row"], v["col"]], X)) for k, v in entries.items()}
-    mdot = {k: _strip(ev(el.Mdot[v["row"], v["col"]], X)) for k, v in entries.items()}
-    kor = {k: _strip(ev(sym.corrected[v["term"].name], X)) for k, v in entries.items()}
-    por = {k: _strip(ev(sym.printed[v["term"].name], X)) for k, v in entries.items()}
-    scale = _scale(list(chr_e.values()) + [u["Chr"][:-1, v["row"], v["col"]] for v in entries.values()
-                                           for u in urdf.values()])
-    flags = {k: {"christoffel": _err(kor[k], chr_e[k], scale, labels)[1] <= tol,
-                 "dM/dt": _err(kor[k], mdot[k], scale, labels)[1] <= tol,
-                 "printed_christoffel": _err(por[k], chr_e[k], scale, labels)[1] <= tol}
-             for k in entries}
+    def same(a, b):
+        return _err(a, b, scale, labels)[1] <= tol
+    flags = {k: {"christoffel": same(corrected[k], christ[k]), "dM/dt": same(corrected[k], mdot[k]),
+                 "printed_christoffel": same(printed[k], christ[k])} for k in christ}
     christoffel = all(f["christoffel"] for f in flags.values())
-    u_chr = {v: max(_err(_strip(u["Chr"][:, e["row"], e["col"]]), chr_e[k], scale, labels)[1]
-                    for k, e in entries.items()) for v, u in urdf.items()}
-    symbol = next(iter(entries.values()))["term"].name.rstrip("0123456789_")
-    for k, e in entries.items():
-        t, i, j = e["term"], e["row"], e["col"]
-        row = values[f"{symbol}qdot{i + 1}"]
-        has_corr = pt.correction(_source(t)) is not None
+    values = {}
+    for i in rows:
+        fixed = [by_index[i, j].name for j in range(n) if pt.correction(_source(by_index[i, j]))]
+        name = f"{symbol}qdot{i + 1}"
+        values[name] = dict(
+            kind="Cqdot", group="Cqdot", equation=cterms[0].equation, note=f"row {i + 1} of C(q,q')q'",
+            printed=sum(printed[by_index[i, j].name] * PD[:, j] for j in range(n)),
+            corrected=sum(corrected[by_index[i, j].name] * PD[:, j] for j in range(n)),
+            energy=_strip(ev(Cqd[i], X)), urdf={v: _strip(u["Cqd"][:, i]) for v, u in urdf.items()},
+            printed_text=" + ".join(f"{by_index[i, j].name}*d{sym.coords[j]}" for j in range(n)),
+            corrected_text=("with corrected " + ", ".join(fixed)) if fixed else None,
+            has_correction=bool(fixed), source_term=name)
+    for (i, j), t in sorted(by_index.items()):
         base = dict(kind="C", equation=t.equation, printed_text=_printed_text(t),
-                    corrected_text=sym.text.get(t.name), has_correction=has_corr, source_term=_source(t))
+                    corrected_text=sym.text.get(t.name), source_term=_source(t),
+                    has_correction=pt.correction(_source(t)) is not None)
         if christoffel:
-            values[k] = dict(base, printed=por[k], corrected=kor[k], energy=chr_e[k], group="C",
-                             urdf={v: _strip(u["Chr"][:, i, j]) for v, u in urdf.items()},
-                             note=t.note or "Christoffel entry")
+            values[t.name] = dict(base, group="C", printed=printed[t.name], corrected=corrected[t.name],
+                                  energy=christ[t.name], urdf={v: _strip(u["Chr"][:, i, j]) for v, u in urdf.items()},
+                                  note=t.note)
         else:
-            # judged within its row: the row with this entry as printed and the others corrected
-            values[k] = dict(base, printed=row["corrected"] + (por[k] - kor[k]) * PD[:, j],
-                             corrected=row["corrected"], energy=row["energy"],
-                             urdf=dict(row["urdf"]), group="Cqdot",
-                             note="; ".join(x for x in (t.note, f"judged by row {i + 1}'s product "
-                                                        "(C is not the Christoffel form)") if x))
+            row = values[f"{symbol}qdot{i + 1}"]
+            values[t.name] = dict(base, group="Cqdot", corrected=row["corrected"], energy=row["energy"],
+                                  printed=row["corrected"] + (printed[t.name] - corrected[t.name]) * PD[:, j],
+                                  urdf=dict(row["urdf"]),
+                                  note="; ".join(x for x in (t.note, f"judged by row {i + 1}'s product") if x))
     if christoffel:
         summary = "Christoffel form: every printed entry is compared with Gamma_ijk q'_k"
     else:
         chr_names = [k for k, f in flags.items() if f["christoffel"]]
         mdot_names = [k for k, f in flags.items() if f["dM/dt"]]
-        summary = ("not the Christoffel form (corrected entries equal to the Christoffel entries: "
+        summary = ("not the Christoffel form (corrected entries equal to Christoffel entries: "
                    f"{', '.join(chr_names) or 'none'}; equal to dM/dt entries: {', '.join(mdot_names) or 'none'}); "
                    "entries are judged by their rows' products")
-    return {"form": "christoffel" if christoffel else "other factorization", "summary": summary,
-            "entries": flags, "urdf_christoffel_max_rel_err": u_chr}
+    u_chr = {v: max(_err(_strip(u["Chr"][:, i, j]), christ[t.name], scale, labels)[1]
+                    for (i, j), t in by_index.items()) for v, u in urdf.items()}
+    return values, {"form": "christoffel" if christoffel else "other factorization", "summary": summary,
+                    "entries": flags, "energy_vs_urdf_christoffel_max_rel_err": u_chr}
 
 
 def _assumption_size(sym, a: Assumption, X, urdf, labels) -> dict:
