@@ -38,10 +38,13 @@ def bare_pinocchio(mech, n, dt):
         return pin.aba(model, data, q, v, tau_in - b * v)
 
     for _ in range(n):
-        k1v = v; k1a = f(q, v)
-        q2 = pin.integrate(model, q, 0.5 * dt * k1v); k2v = v + 0.5 * dt * k1a; k2a = f(q2, k2v)
-        q3 = pin.integrate(model, q, 0.5 * dt * k2v); k3v = v + 0.5 * dt * k2a; k3a = f(q3, k3v)
-        q4 = pin.integrate(model, q, dt * k3v); k4v = v + dt * k3a; k4a = f(q4, k4v)
+        k1v, k1a = v, f(q, v)
+        k2v = v + 0.5 * dt * k1a
+        k2a = f(pin.integrate(model, q, 0.5 * dt * k1v), k2v)
+        k3v = v + 0.5 * dt * k2a
+        k3a = f(pin.integrate(model, q, 0.5 * dt * k2v), k3v)
+        k4v = v + dt * k3a
+        k4a = f(pin.integrate(model, q, dt * k3v), k4v)
         q = pin.integrate(model, q, dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v))
         v = v + dt / 6 * (k1a + 2 * k2a + 2 * k3a + k4a)
 

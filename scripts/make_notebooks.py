@@ -30,8 +30,8 @@ stabilizing* (`shared/seeds/003_ca2ebd83a38c0c12.txt`). Model card: `robots/rota
 This notebook generates a URDF with custom parameters, simulates the paper's torque test, plots q(t),
 exports an offline replay page, and cross-checks the paper's printed equations against Pinocchio."""),
     new_code_cell(SETUP),
-    new_markdown_cell("## A URDF with your own parameters\nAny parameter of Table 1 can be overridden (SI units); "
-                      "derived ones (l3 = L3/2) follow unless set. The model is validated on load."),
+    new_markdown_cell("## A URDF with your own parameters\nAny parameter of Table 1 can be overridden "
+                      "(SI units); derived ones (l3 = L3/2) follow unless set. The model is validated on load."),
     new_code_cell('''custom = lz.load("rotary_pendulum", m3=0.05, L3=0.4)
 (OUT / "rotary_pendulum_custom.urdf").write_text(custom.urdf)
 print(custom.model.nq, custom.model.nv, custom.joint_names)
@@ -46,10 +46,14 @@ traj.final()'''),
     new_code_cell('''fig, ax = plt.subplots(figsize=(8, 4))
 for k, name in enumerate(traj.coordinate_names):
     ax.plot(traj.t, traj.p[:, k], label=name)
-ax.set_xlabel("t [s]"); ax.set_ylabel("angle [rad]"); ax.legend(); ax.grid(True)
+ax.set_xlabel("t [s]")
+ax.set_ylabel("angle [rad]")
+ax.legend()
+ax.grid(True)
 balance = np.abs((traj.energy - traj.energy[0]) - (traj.work_input + traj.work_friction)).max()
 print(f"energy balance |E(t) - E(0) - W(t)| <= {balance:.2e} J")'''),
-    new_markdown_cell("## An offline replay page\nOne HTML file, meshcat's viewer inlined; it opens with no server and no network."),
+    new_markdown_cell("## An offline replay page\n"
+                      "One HTML file, meshcat's viewer inlined; it opens with no server and no network."),
     new_code_cell('''from lagrangian_zoo.replay import write_replay
 
 info = write_replay(traj, OUT / "paper_torque_test.html")

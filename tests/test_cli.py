@@ -1,6 +1,5 @@
 """The command line, run in-process through lagrangian_zoo.cli.main (and once as a subprocess)."""
 import json
-import os
 import subprocess
 import sys
 

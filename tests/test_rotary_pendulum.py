@@ -128,7 +128,8 @@ def test_simulate_accepts_controller_callback(rotary):
 def test_model_card_results_are_current():
     """The card's generated results table equals what the code produces now (scripts/regenerate.py)."""
     from lagrangian_zoo.model_card import card_path, read_section, scenario_results_markdown
-    assert read_section(card_path("rotary_pendulum").read_text(), "results") == scenario_results_markdown("rotary_pendulum")
+    committed = read_section(card_path("rotary_pendulum").read_text(), "results")
+    assert committed == scenario_results_markdown("rotary_pendulum")
 
 
 def test_torque_test_matches_paper_magnitude(torque_test):

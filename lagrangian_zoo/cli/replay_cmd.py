@@ -6,7 +6,8 @@ from .common import writable_output
 
 def add_parser(sub):
     p = sub.add_parser("replay", help="write a trajectory as one self-contained offline HTML page",
-                       description="Write a self-contained HTML replay (meshcat viewer inlined, no server, no network).")
+                       description="Write a self-contained HTML replay (meshcat viewer inlined, "
+                                   "no server, no network).")
     p.add_argument("trajectory", help="trajectory file (.npz) written by `simulate`")
     p.add_argument("-o", "--output", required=True, help="HTML file to write")
     p.add_argument("--fps", type=float, default=30.0, help="frames per second of the replay (default 30)")
