@@ -209,6 +209,64 @@ def passive(mech) -> Scenario:
                     inputs=None, friction=False)
 
 
+# ====================================== control ===============================================
+# Equilibria at rest (paper coordinates). The arms turn about vertical axes, so any (q1, q2) is an
+# equilibrium; these two fix the arms at zero.
+EQUILIBRIA = {"upright": [0.0, 0.0, 0.0], "hanging": [0.0, 0.0, math.pi]}
+
+# The paper applies 0.15 N m (arm 1) and 0.13 N m (arm 2) in its section 4 test and gives no motor
+# ratings; those torques are taken as the actuators' limits.
+PAPER_TORQUES = (0.15, 0.13)
+
+# What lagrangian_zoo.control.recipes needs; all "chosen" values were tuned in simulation with the
+# default parameters (swing-up in ~2.4 s from hanging, see the model card) and are options.
+CONTROL = {
+    "passive_joint": "joint3",
+    "target": "upright",
+    "input_limits": PAPER_TORQUES,
+    # Bryson's rule, chosen: arm 2 (relative angle) kept within ~0.1 rad because the pivot's lever
+    # arm, hence the control authority, falls as arm 2 folds; arm 1 is free to wander (3 rad)
+    "lqr_scales": {"joint1": (3.0, 3.0), "joint2": (0.1, 3.0), "joint3": (0.1, 3.0)},
+    # Åström and Furuta's law at the arms' acceleration level (see control/swing_up.py), chosen:
+    # 40 rad/s^2 on arm 1 is a pivot acceleration of ~0.9 g at (L1 + L2); the gain saturates the
+    # command until |E0 - E| < 40/3000 J; E0 = 0.01 J (5 % of 2 m3 g l3) above upright makes up for
+    # the damping b3; home PD: arm 1 wn = 2 rad/s, arm 2 wn = 10 rad/s, both critically damped
+    "swing_up": {"accel_limits": 40.0, "gain": 3000.0, "home_gains": ((4.0, 100.0), (4.0, 20.0)),
+                 "target_energy": 0.01},
+    # hand over to LQR within 0.3 rad of upright at < 3 rad/s, arm 2 within 0.5 rad, arms < 10 rad/s
+    "catch": {"joint1": (math.inf, 10.0), "joint2": (0.5, 10.0), "joint3": (0.3, 3.0)},
+    "release_angle": 0.6,
+}
+
+
+def swing_up_and_balance_scenario(mech, torque_limits=PAPER_TORQUES, rate: float = 500.0,
+                                  t_final: float = 10.0, push_torque: float = 0.1, push_time: float = 5.0,
+                                  push_duration: float = 0.02, p0=(0.0, 0.0, math.pi), pd0=(0.0, 0.0, 0.0),
+                                  dt: float = 1e-3) -> Scenario:
+    """Energy swing-up from hanging at rest, LQR balance upright, a push on the pendulum mid-way.
+
+    torque_limits: (arm 1, arm 2) [N m], each > 0; rate: control rate [Hz] (zero-order hold);
+    push: a torque pulse on the pendulum joint of push_torque [N m] for push_duration [s] at
+    push_time [s] (0.1 N m for 20 ms: an impulse of 2e-3 N m s, the pendulum's rate jumps by ~0.5
+    rad/s, a tap of 0.2 N at the tip); push_torque = 0: no push.
+    """
+    from ..control import JointTorquePulse, swing_up_and_balance  # control imports the mechanism registry
+    from ..inputs import ZeroOrderHold
+    if not (math.isfinite(rate) and rate > 0):
+        from ..errors import ZooError
+        raise ZooError(f"control rate {rate!r} Hz is not allowed; it must be > 0")
+    controller = swing_up_and_balance(mech, input_limits=torque_limits, period=1.0 / rate)
+    push = (JointTorquePulse("joint3", push_torque, push_time, push_duration),) if push_torque else ()
+    return Scenario("swing_up_and_balance", swing_up_and_balance_scenario.__doc__, p0=list(p0), pd0=list(pd0),
+                    t_final=t_final, inputs=ZeroOrderHold(controller, 1.0 / rate), dt=dt, elements=push)
+
+
+def swing_up_and_balance(mech) -> Scenario:
+    """Swing-up and balance with the defaults of ``swing_up_and_balance_scenario``."""
+    return swing_up_and_balance_scenario(mech)
+# ==================================== end of control ==========================================
+
+
 SPEC = MechanismSpec(
     name="rotary_pendulum",
     title="Rotary inverted pendulum (two arms and a pendulum, 3 DOF)",
@@ -217,8 +275,12 @@ SPEC = MechanismSpec(
     parameters=PARAMETERS,
     coordinates=COORDINATES,
     actuated=("joint1", "joint2"),
-    scenarios={"paper_torque_test": paper_torque_test, "passive": passive},
+    scenarios={"paper_torque_test": paper_torque_test, "passive": passive,
+               "swing_up_and_balance": swing_up_and_balance},
     default_scenario="paper_torque_test",
+    demo_scenarios=("paper_torque_test", "swing_up_and_balance"),
+    equilibria=EQUILIBRIA,
+    extras={"control": CONTROL},
     variants={"consistent": {"variant": "consistent"}, "paper_assumptions": {"variant": "paper_assumptions"}},
     variant_allow={"paper_assumptions": frozenset({"pendulum"})},
     printed_terms=PRINTED_TERMS,

@@ -1,0 +1,45 @@
+"""Disturbances for control scenarios, as Plant force elements (``lagrangian_zoo.forces`` protocol).
+
+A ``JointTorquePulse`` is a generalised force on one joint for a finite time: a push on the
+pendulum of a rotary pendulum, a kick to a TWIP's body. Its work is external work (not stored),
+so the energy balance E(t) - E(0) = W_in + W_fr books it with the dissipated/external power.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ZooError, unknown
+
+
+class JointTorquePulse:
+    """tau_joint = torque [N m or N] for start <= t < start + duration [s], else 0.
+
+    The integrators do not split their steps at the pulse's edges: with start and duration
+    multiples of the RK4 step the impulse torque * duration is applied to within the weight of one
+    edge stage (h/6 of a step at each edge, which cancel to first order).
+    """
+    stores_energy = False
+
+    def __init__(self, joint: str, torque: float, start: float, duration: float):
+        if not (np.isfinite(torque) and np.isfinite(start) and np.isfinite(duration)) or duration <= 0:
+            raise ZooError(f"pulse on {joint}: torque, start must be finite and duration > 0 "
+                           f"(got {torque}, {start}, {duration})")
+        self.joint, self.torque, self.start, self.duration = joint, float(torque), float(start), float(duration)
+
+    def bind(self, model):
+        if not model.existJointName(self.joint):
+            raise unknown("joint", self.joint, list(model.names[1:]))
+        j = model.joints[model.getJointId(self.joint)]
+        if j.nv != 1:
+            raise ZooError(f"joint {self.joint} has {j.nv} velocities; a torque pulse needs a 1-dof joint")
+        self._iv = j.idx_v
+        return self
+
+    def generalized_force(self, model, data, q, v, t) -> np.ndarray:
+        tau = np.zeros(model.nv)
+        if self.start <= t < self.start + self.duration:
+            tau[self._iv] = self.torque
+        return tau
+
+    def potential_energy(self, model, data, q) -> float:
+        return 0.0
