@@ -1,0 +1,71 @@
+"""lagrangian-zoo linearize NAME [--at EQUILIBRIUM] [--set K=V ...] [--json]"""
+import json
+
+import numpy as np
+
+from ..control import count_unstable, default_weights, equilibrium_names, linearize_mechanism, lqr
+from ..errors import ZooError
+from ..mechanism import load
+from .common import add_set_option, parse_overrides
+
+ZERO_TOL = 1e-9  # |Re p| below this counts as a zero pole (free rotations); round-off is ~1e-15
+
+
+def add_parser(sub):
+    p = sub.add_parser("linearize", help="(A, B) about an equilibrium: controllability, open- and closed-loop poles",
+                       description="Linearise a mechanism about its equilibria (Pinocchio's analytical ABA "
+                                   "derivatives, friction included) and report the size of (A, B), the "
+                                   "controllability rank, the open-loop poles and the closed-loop poles of "
+                                   "LQR with the mechanism's default weights.")
+    p.add_argument("name", help="mechanism name")
+    p.add_argument("--at", metavar="EQUILIBRIUM", help="equilibrium name (default: all of the mechanism's)")
+    p.add_argument("--no-friction", action="store_true", help="linearise without the URDF's damping/friction")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    add_set_option(p)
+    p.set_defaults(run=run)
+
+
+def _poles(p):
+    return [[float(z.real), float(z.imag)] for z in p]
+
+
+def report(mech, at, friction=True) -> dict:
+    lin = linearize_mechanism(mech, at, friction=friction)
+    Q, R = default_weights(mech)
+    design = lqr(lin, Q, R)
+    ol, cl = lin.poles(), design.closed_loop_poles(lin)
+    return {"mechanism": mech.name, "variant": mech.variant, "equilibrium": at, "friction": friction,
+            "A_shape": list(lin.A.shape), "B_shape": list(lin.B.shape),
+            "controllability_rank": lin.controllability_rank(), "state_dimension": lin.nx,
+            "open_loop_poles": _poles(ol), "unstable_poles": count_unstable(ol, ZERO_TOL),
+            "zero_poles": int(np.sum(np.abs(ol.real) <= ZERO_TOL)),
+            "lqr_Q_diag": np.diag(design.Q).tolist(), "lqr_R_diag": np.diag(design.R).tolist(),
+            "lqr_closed_loop_poles": _poles(cl), "lqr_gain": design.K.tolist()}
+
+
+def _fmt(poles):
+    def one(re, im):
+        re = 0.0 if abs(re) <= ZERO_TOL else re
+        return f"{re:.4g}" if abs(im) <= ZERO_TOL else f"{re:.4g}{im:+.4g}j"
+    return ", ".join(one(re, im) for re, im in poles)
+
+
+def run(args):
+    mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
+    names = [args.at] if args.at else equilibrium_names(mech)
+    if not names:
+        raise ZooError(f"{mech.name} declares no equilibria (SPEC.equilibria)")
+    reports = [report(mech, at, friction=not args.no_friction) for at in names]
+    if args.json:
+        print(json.dumps(reports if len(reports) > 1 else reports[0], indent=2))
+        return 0
+    for r in reports:
+        print(f"{r['mechanism']} at {r['equilibrium']} ({r['variant']}, friction {'on' if r['friction'] else 'off'}): "
+              f"A {r['A_shape'][0]}x{r['A_shape'][1]}, B {r['B_shape'][0]}x{r['B_shape'][1]}, state (dq, v)")
+        print(f"  controllability rank {r['controllability_rank']} of {r['state_dimension']}"
+              f" ({'controllable' if r['controllability_rank'] == r['state_dimension'] else 'NOT controllable'})")
+        print(f"  open-loop poles [1/s]: {_fmt(r['open_loop_poles'])}")
+        print(f"    {r['unstable_poles']} unstable, {r['zero_poles']} at zero")
+        print(f"  LQR (Q diag {np.round(r['lqr_Q_diag'], 4).tolist()}, R diag {np.round(r['lqr_R_diag'], 4).tolist()})"
+              f" closed-loop poles [1/s]: {_fmt(r['lqr_closed_loop_poles'])}")
+    return 0
