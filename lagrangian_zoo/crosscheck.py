@@ -725,7 +725,8 @@ def errata_markdown(report: CrossCheckReport) -> str:
         off = t.errors[f"printed~urdf:{t.variant}" if t.variant else "printed~urdf"][1]
         evidence = (f"{t.reason} As printed it differs from Pinocchio on {against} by up to {off:.2g} "
                     f"(relative); corrected it agrees with the paper's energy and {against}.")
-        lines.append(f"| {t.term} ({t.equation}) | {printed} | {corrected} | {evidence} |")
+        where = f" ({t.equation})" if t.equation else ""
+        lines.append(f"| {t.term}{where} | {printed} | {corrected} | {evidence} |")
     rows = [t for t in report.terms if t.kind == "Cqdot"]
     if rows:
         lines += ["", "Rows of C(q, q')q' with every entry as printed (not-printed entries as 0): "
