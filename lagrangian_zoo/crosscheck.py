@@ -776,6 +776,7 @@ def plot_discrepancies(report: CrossCheckReport, ax=None):
     ax.set_xticks(x, names, rotation=90)
     ax.set_ylabel("max relative error, printed vs URDF")
     handles = [matplotlib.patches.Patch(color=c, label=s) for s, c in STATUS_COLORS.items()]
-    ax.legend(handles=handles + ax.get_legend_handles_labels()[0], fontsize=7, loc="upper right")
+    ax.legend(handles=handles + ax.get_legend_handles_labels()[0], fontsize=7, loc="upper left",
+              bbox_to_anchor=(1.01, 1.0))
     ax.set_title(f"{report.mechanism}: printed terms against Pinocchio ({report.n_states} states)")
     return ax
