@@ -58,6 +58,18 @@ print(f"energy balance |E(t) - E(0) - W(t)| <= {balance:.2e} J")'''),
 
 info = write_replay(traj, OUT / "paper_torque_test.html")
 info'''),
+    new_markdown_cell("""## Cross-check: the paper's printed terms against Pinocchio
+Each printed term of eqs. 5-16 is evaluated three ways at 200 seeded random states and special ones:
+as printed, from the paper's own energies (sympy Euler-Lagrange, obvious typos corrected), and from the
+URDF (Pinocchio). Status: *agrees* (within 1e-9 relative), *paper typo* (a corrected expression
+agrees), *modelling assumption* (the paper's energy neglects something; the `paper_assumptions`
+variant reproduces it), *unexplained*. The same table: `lagrangian-zoo check rotary_pendulum`."""),
+    new_code_cell('''from lagrangian_zoo import crosscheck
+
+report = crosscheck.run_check("rotary_pendulum", n_states=200, seed=0)
+print(report.to_table())'''),
+    new_code_cell('''ax = crosscheck.plot_discrepancies(report)
+ax.figure.savefig(OUT / "crosscheck.png", dpi=80)'''),
 ]
 
 
