@@ -119,7 +119,8 @@ def _friction_jacobian(plant, v) -> np.ndarray:
     b = np.asarray(getattr(plant, "_damping", plant.model.damping))
     mu = getattr(plant, "_coulomb", None)
     mu = np.zeros(plant.nv) if mu is None else np.asarray(mu)
-    return -np.diag(b + mu / plant.v_eps / np.cosh(v / plant.v_eps) ** 2)
+    sech2 = 1.0 - np.tanh(v / plant.v_eps) ** 2  # not 1/cosh^2, which overflows for |v| >> v_eps
+    return -np.diag(b + mu / plant.v_eps * sech2)
 
 
 def _fd_jacobians(fun, model, q, v, h=FD_STEP):

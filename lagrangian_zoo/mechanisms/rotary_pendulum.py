@@ -242,20 +242,22 @@ CONTROL = {
 def swing_up_and_balance_scenario(mech, torque_limits=PAPER_TORQUES, rate: float = 500.0,
                                   t_final: float = 10.0, push_torque: float = 0.1, push_time: float = 5.0,
                                   push_duration: float = 0.02, p0=(0.0, 0.0, math.pi), pd0=(0.0, 0.0, 0.0),
-                                  dt: float = 1e-3) -> Scenario:
+                                  dt: float = 1e-3, swing_up_options=None) -> Scenario:
     """Energy swing-up from hanging at rest, LQR balance upright, a push on the pendulum mid-way.
 
     torque_limits: (arm 1, arm 2) [N m], each > 0; rate: control rate [Hz] (zero-order hold);
     push: a torque pulse on the pendulum joint of push_torque [N m] for push_duration [s] at
     push_time [s] (0.1 N m for 20 ms: an impulse of 2e-3 N m s, the pendulum's rate jumps by ~0.5
-    rad/s, a tap of 0.2 N at the tip); push_torque = 0: no push.
+    rad/s, a tap of 0.2 N at the tip); push_torque = 0: no push. swing_up_options: overrides of
+    CONTROL["swing_up"] (e.g. a lower "accel_limits" to go with lower torque limits).
     """
     from ..control import JointTorquePulse, swing_up_and_balance  # control imports the mechanism registry
     from ..inputs import ZeroOrderHold
     if not (math.isfinite(rate) and rate > 0):
         from ..errors import ZooError
         raise ZooError(f"control rate {rate!r} Hz is not allowed; it must be > 0")
-    controller = swing_up_and_balance(mech, input_limits=torque_limits, period=1.0 / rate)
+    controller = swing_up_and_balance(mech, input_limits=torque_limits, period=1.0 / rate,
+                                      swing_up=swing_up_options)
     push = (JointTorquePulse("joint3", push_torque, push_time, push_duration),) if push_torque else ()
     return Scenario("swing_up_and_balance", swing_up_and_balance_scenario.__doc__, p0=list(p0), pd0=list(pd0),
                     t_final=t_final, inputs=ZeroOrderHold(controller, 1.0 / rate), dt=dt, elements=push)
