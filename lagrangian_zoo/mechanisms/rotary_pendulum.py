@@ -247,8 +247,8 @@ def swing_up_and_balance_scenario(mech, torque_limits=PAPER_TORQUES, rate: float
 
     torque_limits: (arm 1, arm 2) [N m], each > 0; rate: control rate [Hz] (zero-order hold);
     push: a torque pulse on the pendulum joint of push_torque [N m] for push_duration [s] at
-    push_time [s] (0.1 N m for 20 ms: an impulse of 2e-3 N m s, the pendulum's rate jumps by ~0.5
-    rad/s, a tap of 0.2 N at the tip); push_torque = 0: no push. swing_up_options: overrides of
+    push_time [s] (0.1 N m for 20 ms: an impulse of 2e-3 N m s, a tap of 0.2 N at the tip, worth
+    0.6 rad/s of pendulum rate with the arms held); push_torque = 0: no push. swing_up_options: overrides of
     CONTROL["swing_up"] (e.g. a lower "accel_limits" to go with lower torque limits).
     """
     from ..control import JointTorquePulse, swing_up_and_balance  # control imports the mechanism registry
