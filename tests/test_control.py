@@ -156,6 +156,24 @@ def test_free_arm_pendulum_eigenvalue_by_hand(rotary, at, sign):
     assert np.sum(np.abs(p_lin) <= 1e-9) == 4  # undamped: both arm velocities are free too
 
 
+def test_constrained_plant_linearisation_by_hand(rotary):
+    """Constrained plants go through the documented finite-difference fallback. Lock arm 2 to arm 1
+    (v2 = 0) without damping: the pendulum with arm 1 free has lam^2 = m3 g l3 / (M33 - M13^2 / M11)."""
+    from lagrangian_zoo.constraints import LinearVelocityConstraint
+    plant = Plant(rotary.model, B=rotary.input_matrix(), friction=False,
+                  constraints=[LinearVelocityConstraint([[0.0, 1.0, 0.0]])])
+    q_eq, _ = rotary.to_model([0.0, 0.0, 0.0])
+    lin = control.linearize(plant, q_eq)
+    M = pin.crba(rotary.model, rotary.model.createData(), q_eq)
+    M = np.triu(M) + np.triu(M, 1).T
+    p = rotary.params
+    lam2 = p["m3"] * p["g"] * p["l3"] / (M[2, 2] - M[0, 2] ** 2 / M[0, 0])
+    poles = lin.poles()
+    nonzero = poles[np.abs(poles) > 1e-4]   # the FD step (1e-6) leaves ~1e-6 on the exact zeros
+    np.testing.assert_allclose(np.sort(nonzero.real ** 2 - nonzero.imag ** 2), [lam2, lam2], rtol=1e-6)
+    assert control.count_unstable(poles, tol=1e-4) == 1
+
+
 def test_controllability_rank_of_known_pairs():
     double_integrator = (np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]]))
     assert control.controllability_rank(*double_integrator) == 2

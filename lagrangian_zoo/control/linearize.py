@@ -103,7 +103,10 @@ def holding_input(plant, q_eq) -> np.ndarray:
     static = pin.rnea(model, data, q_eq, zero, zero).copy()  # = g(q) at rest
     if plant.elements:
         static -= plant.element_force(q_eq, zero, 0.0)
-    u_eq, *_ = np.linalg.lstsq(plant.B, static, rcond=None)
+    # constraint forces A^T lam may share the load (e.g. a rolling contact): solve for (u, lam)
+    A = plant.constraint_matrix(q_eq) if plant.constraints else np.zeros((0, plant.nv))
+    sol, *_ = np.linalg.lstsq(np.hstack([plant.B, A.T]), static, rcond=None)
+    u_eq = sol[:plant.nu]
     a = plant.acceleration(q_eq, zero, u_eq, 0.0)
     if np.max(np.abs(a)) > EQUILIBRIUM_TOL:
         raise ZooError(f"the configuration is not an equilibrium: with the best holding input u = "
@@ -126,7 +129,8 @@ def _friction_jacobian(plant, v) -> np.ndarray:
 def _fd_jacobians(fun, model, q, v, h=FD_STEP):
     """Central differences of fun(q, v) in the tangent space: (d/dq, d/dv)."""
     nv = model.nv
-    Jq, Jv = np.zeros((fun(q, v).size, nv)), np.zeros((fun(q, v).size, nv))
+    m = fun(q, v).size
+    Jq, Jv = np.zeros((m, nv)), np.zeros((m, nv))
     for k in range(nv):
         e = np.zeros(nv)
         e[k] = h
@@ -140,8 +144,9 @@ def acceleration_jacobians(plant, q, v, u, t=0.0):
     model, data = plant.model, plant.data
     if plant.constraints:
         Jq, Jv = _fd_jacobians(lambda qq, vv: plant.acceleration(qq, vv, u, t), model, q, v)
-        Ju = np.column_stack([(plant.acceleration(q, v, u + h_e, t) - plant.acceleration(q, v, u - h_e, t))
-                              / (2 * FD_STEP) for h_e in np.eye(plant.nu) * FD_STEP])
+        steps = np.eye(plant.nu) * FD_STEP
+        Ju = np.column_stack([(plant.acceleration(q, v, u + d, t) - plant.acceleration(q, v, u - d, t))
+                              / (2 * FD_STEP) for d in steps])
         return Jq, Jv, Ju
     tau = plant.B @ u + plant.friction_force(v)
     if plant.elements:
