@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from .mechanism import Mechanism, load
 from .simulate import simulate
+from .spec import Scenario
 from .trajectory import Trajectory
 
 
@@ -16,13 +17,20 @@ def trajectory_from_result(mech: Mechanism, result: dict, scenario: str, integra
         scenario=scenario, integrator=integrator, dt=dt, params=dict(mech.params))
 
 
-def run_scenario(mech: Mechanism | str, scenario: str | None = None, t_final: float | None = None,
-                 dt: float | None = None, integrator: str = "rk4", **sim_kwargs) -> Trajectory:
-    """Simulate ``scenario`` (default: the mechanism's default) of a loaded mechanism or a name."""
+def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None, t_final: float | None = None,
+                 dt: float | None = None, integrator: str = "rk4", options: dict | None = None,
+                 **sim_kwargs) -> Trajectory:
+    """Simulate a scenario of a loaded mechanism (or a mechanism name).
+
+    scenario: a name (default: the mechanism's default), with ``options`` for its factory (e.g.
+    ``{"torque_limits": [0.1, 0.1]}``), or a ``Scenario`` built by the caller.
+    """
     if isinstance(mech, str):
         mech = load(mech)
-    name = scenario or mech.spec.default_scenario
-    sc = mech.spec.scenario(name, mech)
+    if isinstance(scenario, Scenario):
+        sc = scenario
+    else:
+        sc = mech.spec.scenario(scenario or mech.spec.default_scenario, mech, **(options or {}))
     if sc.variant and sc.variant != mech.variant:
         mech = mech.with_variant(sc.variant)
     dt = sc.dt if dt is None else dt
@@ -32,4 +40,4 @@ def run_scenario(mech: Mechanism | str, scenario: str | None = None, t_final: fl
         plant = mech.plant(friction=sc.friction, elements=[*plant.elements, *sc.elements])
     q0, v0 = mech.to_model(sc.p0, sc.pd0)
     result = simulate(plant, q0, v0, t_final, inputs=sc.inputs, dt=dt, integrator=integrator, **sim_kwargs)
-    return trajectory_from_result(mech, result, name, integrator, dt)
+    return trajectory_from_result(mech, result, sc.name, integrator, dt)

@@ -5,6 +5,7 @@ generic core (loading, simulation, cross-check, control, replay, CLI) needs noth
 """
 from __future__ import annotations
 
+import inspect
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -114,7 +115,14 @@ class MechanismSpec:
             values[p.name] = p.check(p.default(values))
         return values
 
-    def scenario(self, name: str, mech) -> Scenario:
+    def scenario(self, name: str, mech, **options) -> Scenario:
+        """Build scenario ``name``; ``options`` are keyword arguments of its factory
+        (e.g. ``torque_limits`` of a controlled scenario)."""
         if name not in self.scenarios:
             raise unknown(f"scenario of {self.name}", name, self.scenarios)
-        return self.scenarios[name](mech)
+        factory = self.scenarios[name]
+        allowed = [p for p in inspect.signature(factory).parameters if p != "mech"]
+        for key in options:
+            if key not in allowed:
+                raise unknown(f"option of scenario {name}", key, allowed)
+        return factory(mech, **options)

@@ -70,6 +70,28 @@ report = crosscheck.run_check("rotary_pendulum", n_states=200, seed=0)
 print(report.to_table())'''),
     new_code_cell('''ax = crosscheck.plot_discrepancies(report)
 ax.figure.savefig(OUT / "crosscheck.png", dpi=80)'''),
+    new_markdown_cell("""## Swinging up and balancing
+The paper's title promises both; here they are. Linearisation about the upright equilibrium (from
+Pinocchio's analytical ABA derivatives, damping included), then Åström and Furuta's energy swing-up
+handing over to LQR, under the paper's torques as limits. Same numbers:
+`lagrangian-zoo linearize rotary_pendulum --at upright`."""),
+    new_code_cell('''from lagrangian_zoo import control
+
+lin = control.linearize_mechanism(mech, "upright")
+print("open-loop poles:", np.round(lin.poles(), 3))
+print("controllability rank:", lin.controllability_rank(), "of", lin.nx)'''),
+    new_code_cell('''swing = lz.run_scenario(mech, "swing_up_and_balance", options={"torque_limits": [0.15, 0.13]})
+fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+a1.plot(swing.t, np.angle(np.exp(1j * swing.p[:, 2])), label="q3 (wrapped)")
+a1.axhline(0.05, ls=":", c="k")
+a1.axhline(-0.05, ls=":", c="k")
+a1.set_ylabel("pendulum [rad]")
+a1.legend()
+a2.plot(swing.t, swing.u)
+a2.set_ylabel("torques [N m]")
+a2.set_xlabel("t [s]")
+write_replay(swing, OUT / "swing_up_and_balance.html")
+print("peak torques:", np.abs(swing.u).max(axis=0))'''),
 ]
 
 

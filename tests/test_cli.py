@@ -92,3 +92,19 @@ def test_console_script_help():
     for cmd in ([], ["simulate"], ["replay"], ["demo"], ["urdf"], ["list"]):
         res = subprocess.run([sys.executable, "-m", "lagrangian_zoo", *cmd, "--help"], capture_output=True, text=True)
         assert res.returncode == 0 and "usage: lagrangian-zoo" in res.stdout
+
+
+def test_simulate_scenario_options(capsys, tmp_path):
+    npz = tmp_path / "s.npz"
+    code, out, err = run(capsys, "simulate", "rotary_pendulum", "--scenario", "swing_up_and_balance",
+                         "--option", "torque_limits=0.2,0.2", "--option", "t_final=0.3", "-o", str(npz))
+    assert code == 0, err
+    traj = Trajectory.load(npz)
+    assert traj.t[-1] == pytest.approx(0.3)
+    assert np.abs(traj.u).max() <= 0.2 + 1e-12 and np.abs(traj.u).max() > 0.13  # the new limit is used
+    code, _, err = run(capsys, "simulate", "rotary_pendulum", "--scenario", "swing_up_and_balance",
+                       "--option", "limit=1", "-o", str(npz))
+    assert code == 2 and "unknown option of scenario swing_up_and_balance 'limit'; allowed:" in err
+    code, _, err = run(capsys, "simulate", "rotary_pendulum", "--scenario", "swing_up_and_balance",
+                       "--option", "torque_limits=0,0.2", "-o", str(npz))
+    assert code == 2 and "limit" in err and "> 0" in err

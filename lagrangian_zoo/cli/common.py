@@ -24,6 +24,22 @@ def parse_overrides(items) -> dict:
     return out
 
 
+def parse_options(items) -> dict:
+    """--option KEY=VALUE: a number, a comma-separated list of numbers, or text."""
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ZooError(f"--option {item!r}: expected KEY=VALUE, e.g. --option torque_limits=0.1,0.1")
+        parts = [x.strip() for x in value.split(",")]
+        try:
+            nums = [float(x) for x in parts]
+            out[key.strip()] = nums if len(nums) > 1 else nums[0]
+        except ValueError:
+            out[key.strip()] = value.strip()
+    return out
+
+
 def writable_output(path: str | os.PathLike, what: str = "output") -> Path:
     """Create the parent folder of ``path`` if needed and check it is writable."""
     path = Path(path)

@@ -3,7 +3,7 @@ import time
 
 from ..mechanism import load
 from ..run import run_scenario
-from .common import add_set_option, parse_overrides, writable_output
+from .common import add_set_option, parse_options, parse_overrides, writable_output
 
 
 def add_parser(sub):
@@ -14,6 +14,8 @@ def add_parser(sub):
     p.add_argument("--t-final", type=float, help="horizon [s] (default: the scenario's)")
     p.add_argument("--dt", type=float, help="RK4 step and recording interval [s] (default: the scenario's)")
     p.add_argument("--integrator", choices=("rk4", "adaptive"), default="rk4")
+    p.add_argument("--option", dest="options", action="append", default=[], metavar="KEY=VALUE",
+                   help="scenario option, repeatable, e.g. --option torque_limits=0.1,0.1 --option rate=250")
     add_set_option(p)
     p.add_argument("-o", "--output", required=True, help="trajectory file to write (.npz)")
     p.set_defaults(run=run)
@@ -23,7 +25,8 @@ def run(args):
     path = writable_output(args.output, "trajectory")
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     start = time.perf_counter()
-    traj = run_scenario(mech, args.scenario, t_final=args.t_final, dt=args.dt, integrator=args.integrator)
+    traj = run_scenario(mech, args.scenario, t_final=args.t_final, dt=args.dt, integrator=args.integrator,
+                        options=parse_options(args.options))
     elapsed = time.perf_counter() - start
     traj.save(path)
     final = ", ".join(f"{k} = {v:.6g}" for k, v in traj.final().items())

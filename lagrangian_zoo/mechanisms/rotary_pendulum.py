@@ -263,9 +263,6 @@ def swing_up_and_balance_scenario(mech, torque_limits=PAPER_TORQUES, rate: float
                     t_final=t_final, inputs=ZeroOrderHold(controller, 1.0 / rate), dt=dt, elements=push)
 
 
-def swing_up_and_balance(mech) -> Scenario:
-    """Swing-up and balance with the defaults of ``swing_up_and_balance_scenario``."""
-    return swing_up_and_balance_scenario(mech)
 # ==================================== end of control ==========================================
 
 
@@ -278,7 +275,7 @@ SPEC = MechanismSpec(
     coordinates=COORDINATES,
     actuated=("joint1", "joint2"),
     scenarios={"paper_torque_test": paper_torque_test, "passive": passive,
-               "swing_up_and_balance": swing_up_and_balance},
+               "swing_up_and_balance": swing_up_and_balance_scenario},
     default_scenario="paper_torque_test",
     demo_scenarios=("paper_torque_test", "swing_up_and_balance"),
     equilibria=EQUILIBRIA,
