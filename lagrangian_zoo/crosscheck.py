@@ -363,7 +363,8 @@ class TermResult:
     def to_dict(self) -> dict:
         d = {k: getattr(self, k) for k in ("term", "status", "max_abs_err", "max_rel_err", "note",
                                            "corrected", "printed", "equation", "assumption", "variant", "worst_state")}
-        d["errors"] = {k: {"max_abs_err": a, "max_rel_err": r, "worst_state": w} for k, (a, r, w) in self.errors.items()}
+        d["errors"] = {k: {"max_abs_err": a, "max_rel_err": r, "worst_state": w}
+                       for k, (a, r, w) in self.errors.items()}
         return d
 
 
@@ -705,6 +706,10 @@ def _code(text: str) -> str:
     return f"`{text}`" if text else "(deleted)"
 
 
+def _row_verdict(rel_err: float, tol: float) -> str:
+    return "agrees" if rel_err <= tol else f"off by up to {rel_err:.2g}"
+
+
 def errata_markdown(report: CrossCheckReport) -> str:
     """The model card's errata section: typos (term, as printed, corrected, evidence), the modelling
     assumptions and the form of C. Only rounded, seed-determined numbers appear, so the text is
@@ -730,7 +735,7 @@ def errata_markdown(report: CrossCheckReport) -> str:
     rows = [t for t in report.terms if t.kind == "Cqdot"]
     if rows:
         lines += ["", "Rows of C(q, q')q' with every entry as printed (not-printed entries as 0): "
-                  + ", ".join(f"{t.term} {'agrees' if t.errors['printed~energy'][1] <= report.tolerance else 'off by up to %.2g' % t.errors['printed~energy'][1]}"
+                  + ", ".join(f"{t.term} {_row_verdict(t.errors['printed~energy'][1], report.tolerance)}"
                               for t in rows) + "; with the corrections above every row agrees. "
                   f"Form of the printed C: {report.coriolis['summary']}."]
     if report.assumptions:
@@ -768,7 +773,8 @@ def plot_discrepancies(report: CrossCheckReport, ax=None):
     x = np.arange(len(names))
     ax.bar(x, [max(t.max_rel_err, floor) for t in report.terms],
            color=[STATUS_COLORS[t.status] for t in report.terms])
-    best = [min([t.errors["corrected~urdf"][1]] + [e[1] for k, e in t.errors.items() if k.startswith("corrected~urdf:")])
+    best = [min([t.errors["corrected~urdf"][1]]
+                + [e[1] for k, e in t.errors.items() if k.startswith("corrected~urdf:")])
             for t in report.terms]
     ax.plot(x, [max(b, floor) for b in best], "k.", label="corrected vs URDF (best variant)")
     ax.axhline(report.tolerance, color="k", lw=0.8, ls="--", label=f"tolerance {report.tolerance:g}")

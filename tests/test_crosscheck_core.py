@@ -18,7 +18,7 @@ import pytest
 import sympy as sp
 
 from lagrangian_zoo import crosscheck as cc
-from lagrangian_zoo import dynamics, symbolic
+from lagrangian_zoo import symbolic
 from lagrangian_zoo.coordinates import JointCoordinateMap
 from lagrangian_zoo.crosscheck import Assumption, Correction, PrintedTerms, Term
 from lagrangian_zoo.errors import ModelError

@@ -8,7 +8,6 @@ import dataclasses
 import json
 
 import numpy as np
-import pinocchio as pin
 import pytest
 
 from lagrangian_zoo import crosscheck as cc
@@ -160,7 +159,8 @@ def test_m11_typo_by_hand(mechs):
         q2, q3 = p[1], p[2]
         printed = (P["J1"] + P["J2"] + P["m1"] * P["l1"] ** 2 + P["m2"] * P["L1"] ** 2 + P["m2"] * P["l2"] ** 2
                    + P["m3"] * P["L1"] ** 2 + P["m3"] * P["L2"] ** 2 + 2 * P["m2"] * P["L1"] * P["L2"] * np.cos(q2)
-                   + P["m3"] * P["l3"] ** 2 * np.sin(q3) ** 2 + 2 * P["m3"] * P["l3"] * P["L1"] * np.sin(q2) * np.sin(q3)
+                   + P["m3"] * P["l3"] ** 2 * np.sin(q3) ** 2
+                   + 2 * P["m3"] * P["l3"] * P["L1"] * np.sin(q2) * np.sin(q3)
                    + 2 * P["m3"] * P["L1"] * P["L2"] * np.cos(q2))
         assert printed - M[0, 0] == pytest.approx(2 * P["m2"] * P["L1"] * (P["L2"] - P["l2"]) * np.cos(q2),
                                                   rel=1e-10, abs=1e-15)
@@ -193,7 +193,8 @@ def test_energies_by_hand(mechs):
             return (0.5 * P["m2"] * (P["L1"] ** 2 * pd[0] ** 2 + P["l2"] ** 2 * ph ** 2
                                      + 2 * P["L1"] * P["l2"] * pd[0] * ph * c) + 0.5 * P["J2"] * ph ** 2)
         assert ek2(np.cos(p[1])) == pytest.approx(E["joint2"], rel=1e-12)
-        assert abs(ek2(np.cos(pd[1])) - E["joint2"]) > 1e-6 * abs(E["joint2"]) or np.isclose(np.cos(pd[1]), np.cos(p[1]))
+        assert (abs(ek2(np.cos(pd[1])) - E["joint2"]) > 1e-6 * abs(E["joint2"])
+                or np.isclose(np.cos(pd[1]), np.cos(p[1])))
         assert ek3_corrected(P, p, pd) == pytest.approx(E["joint3"], rel=1e-12)
         neglected = 0.5 * (P["J3"] * np.sin(p[2]) ** 2 + P["m3"] * P["r3"] ** 2 / 2 * np.cos(p[2]) ** 2) * ph ** 2
         assert Ec["joint3"] - E["joint3"] == pytest.approx(neglected, rel=1e-10, abs=1e-16)
