@@ -14,29 +14,29 @@ def add_set_option(parser):
                         help="model variant (default: consistent; e.g. paper_assumptions)")
 
 
-def parse_overrides(items) -> dict:
-    out = {}
+def _key_values(items, flag: str, example: str, error=ZooError):
+    """Split repeated ``flag KEY=VALUE`` arguments into (key, value) pairs."""
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
-            raise ParameterError(f"--set {item!r}: expected KEY=VALUE, e.g. --set m3=0.05")
-        out[key.strip()] = value.strip()  # checked (number, physical) by the mechanism's parameters
-    return out
+            raise error(f"{flag} {item!r}: expected KEY=VALUE, e.g. {flag} {example}")
+        yield key.strip(), value.strip()
+
+
+def parse_overrides(items) -> dict:
+    """--set KEY=VALUE; values are checked (number, physical) by the mechanism's parameters."""
+    return dict(_key_values(items, "--set", "m3=0.05", ParameterError))
 
 
 def parse_options(items) -> dict:
     """--option KEY=VALUE: a number, a comma-separated list of numbers, or text."""
     out = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            raise ZooError(f"--option {item!r}: expected KEY=VALUE, e.g. --option torque_limits=0.1,0.1")
-        parts = [x.strip() for x in value.split(",")]
+    for key, value in _key_values(items, "--option", "torque_limits=0.1,0.1"):
         try:
-            nums = [float(x) for x in parts]
-            out[key.strip()] = nums if len(nums) > 1 else nums[0]
+            nums = [float(x) for x in value.split(",")]
+            out[key] = nums if len(nums) > 1 else nums[0]
         except ValueError:
-            out[key.strip()] = value.strip()
+            out[key] = value
     return out
 
 
