@@ -14,6 +14,7 @@ import pytest
 import lagrangian_zoo as lz
 from lagrangian_zoo import control
 from lagrangian_zoo.cli import main
+from lagrangian_zoo.control import metrics as control_metrics
 from lagrangian_zoo.control.linearize import Linearization, acceleration_jacobians
 from lagrangian_zoo.errors import UnknownNameError, ZooError
 from lagrangian_zoo.forces import JointSpring, SpringDamper
@@ -284,11 +285,14 @@ def test_swing_up_pumps_energy_towards_the_target(rotary):
 # --------------------------------------------------------- swing-up and balance -----------------
 
 def settle_time(t, angle, tol=ANGLE_TOL):
-    """First time after which |angle| < tol until the end (None if it never settles)."""
-    bad = np.nonzero(np.abs(angle) >= tol)[0]
-    if len(bad) == 0:
-        return t[0]
-    return None if bad[-1] + 1 >= len(t) else t[bad[-1] + 1]
+    return control_metrics.settle_time(t, angle, tol)
+
+
+def test_settle_time_definition():
+    t = np.arange(6.0)
+    assert settle_time(t, [1, 1, 0.01, 1, 0.0, 0.0]) == 4.0   # after the last excursion
+    assert settle_time(t, np.zeros(6)) == 0.0
+    assert settle_time(t, [0, 0, 0, 0, 0, 1]) is None          # out of the band at the end
 
 
 def pendulum_angle(mech, q):
