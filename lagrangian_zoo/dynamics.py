@@ -24,7 +24,8 @@ RK4_STABILITY = 2.785  # classical RK4 is stable for h * lambda in [-2.785, 0] o
 
 
 def mass_matrix(model, data, q) -> np.ndarray:
-    """M(q) by CRBA, full symmetric matrix (Pinocchio fills only the upper triangle)."""
+    """M(q) by CRBA, full symmetric matrix. Pinocchio 2.x filled only the upper triangle; 4.1 fills
+    both, but the convention is not part of its documented API, so the lower half is rebuilt."""
     M = pin.crba(model, data, q)
     return np.triu(M) + np.triu(M, 1).T
 

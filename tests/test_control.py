@@ -100,6 +100,16 @@ def test_jacobians_at_moving_states_with_coulomb_friction(rotary):
             assert_rel_close(a, b, FD_RTOL, name)
 
 
+def test_holding_input_balances_a_loaded_spring(rotary):
+    """A joint spring on arm 1 with rest angle 0.3 rad exerts +0.3 k at q1 = 0: the motor must hold
+    -0.3 k (hand value); the pendulum upright needs nothing."""
+    from lagrangian_zoo.control.linearize import holding_input
+    k = 0.05
+    sprung = Plant(rotary.model, B=rotary.input_matrix(), elements=[JointSpring("joint1", k=k, theta0=0.3)])
+    q_eq, _ = rotary.to_model([0.0, 0.0, 0.0])
+    np.testing.assert_allclose(holding_input(sprung, q_eq), [-0.3 * k, 0.0], atol=1e-15)
+
+
 def test_force_elements_enter_the_linearisation(rotary):
     """A joint spring k on the pendulum adds exactly -k M^-1 e3 to A's (dq3) column (hand-derived:
     M a = ... - k (q3 - theta0)); a frame-to-frame spring-damper is checked against differences."""
@@ -317,7 +327,8 @@ def test_swing_up_and_balance_from_hanging(rotary):
     assert np.all(peak <= np.array(TORQUES) + 1e-15)
     assert np.max(np.abs(angle[traj.t >= 5.0])) > 0.01  # the push did move the pendulum
     # energy bookkeeping holds with the controller and the push (RK4 at 1 ms: ~1e-7 J measured)
-    assert abs((traj.energy[-1] - traj.energy[0]) - (traj.work_input[-1] + traj.work_friction[-1])) < 1e-5
+    dE = traj.energy - traj.energy[0]
+    assert np.abs(dE - (traj.work_input + traj.work_friction)).max() < 1e-5 * np.abs(dE).max()
 
 
 def test_swing_up_and_balance_from_random_starts(rotary):
@@ -353,9 +364,10 @@ def test_scenario_options_are_honoured(rotary):
     res = simulate(rotary.plant(), q0, v0, sc.t_final, sc.inputs, dt=sc.dt)
     peak = np.max(np.abs(res["u"]), axis=0)
     assert np.all(peak <= np.array([0.12, 0.1]) + 1e-15) and np.any(peak > 0.09)  # the limits bind
-    # held input: constant over each 4 ms control period
-    u = res["u"][: 2 * int(round(0.004 / 2e-3))]
-    np.testing.assert_array_equal(u[0], u[1])
+    # held input: constant within every 4 ms control period (2 samples of 2 ms), and it does change
+    u = res["u"][: (len(res["u"]) // 2) * 2].reshape(-1, 2, 2)
+    np.testing.assert_array_equal(u[:, 0], u[:, 1])
+    assert np.any(np.abs(np.diff(u[:, 0], axis=0)) > 0)
 
 
 # --------------------------------------------------------------------------- PID ----------------

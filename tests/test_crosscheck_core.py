@@ -109,12 +109,12 @@ def test_toy_classification(report):
     assert report.result("M22").assumption == "link 2's inertia about its COM"
     assert report.totals["unexplained"] == 1
     (a,) = report.assumptions
-    assert a["explained_max_rel_err"] <= cc.TOLERANCE
+    assert a["explained_max_rel_err"] <= 1e-9
 
 
 def test_christoffel_form_is_detected(report):
     assert report.coriolis["form"] == "christoffel"
-    assert report.coriolis["energy_vs_urdf_christoffel_max_rel_err"]["consistent"] <= cc.TOLERANCE
+    assert report.coriolis["energy_vs_urdf_christoffel_max_rel_err"]["consistent"] <= 1e-9
 
 
 def test_other_factorization_is_judged_by_rows():

@@ -16,7 +16,12 @@ from lagrangian_zoo.cli import main
 from lagrangian_zoo.errors import ModelError, ZooError
 from lagrangian_zoo.model_card import card_path, read_section
 
-TOL = cc.TOLERANCE
+TOL = 1e-9   # the "agrees" tolerance, stated here, not read from the code under test
+AGREES_MEASURED = 1e-12   # what "agrees" terms actually reach (round-off, ~1e-15 measured)
+
+
+def test_tolerance_is_the_stated_one():
+    assert cc.TOLERANCE <= TOL
 CLEARLY_OFF = 1e-3   # a discrepancy counts as real only if it is 6 orders above the tolerance
 PAPER = "paper_assumptions"
 
@@ -59,9 +64,9 @@ def test_every_term_is_reported_and_none_is_unexplained(report):
 def test_agrees(report, term):
     r = report.result(term)
     assert r.status == "agrees"
-    assert rel(report, term, "printed~energy") <= TOL
-    assert rel(report, term, "printed~urdf") <= TOL
-    assert rel(report, term, "energy~urdf") <= TOL
+    assert rel(report, term, "printed~energy") <= AGREES_MEASURED
+    assert rel(report, term, "printed~urdf") <= AGREES_MEASURED
+    assert rel(report, term, "energy~urdf") <= AGREES_MEASURED
 
 
 @pytest.mark.parametrize("term", [t for t, s in EXPECTED.items() if s == "paper typo"])

@@ -105,7 +105,8 @@ def test_torque_test_schedule_and_result(torque_test):
     np.testing.assert_array_equal(tr.u[i15], [0.0, 0.13])
     # the pendulum starts upright at rest and must fall (it is pushed off its unstable equilibrium)
     assert tr.p[0, 2] == 0.0
-    assert np.abs(tr.p[:, 2]).max() > 1.0
+    # falls to the side that the arms' reaction tilts it towards (negative q3 with this convention)
+    assert tr.p[:, 2].max() <= 1e-12 and tr.p[:, 2].min() < -2.0
 
 
 def test_rk4_and_adaptive_agree(rotary):
@@ -134,7 +135,8 @@ def test_model_card_results_are_current():
 
 def test_torque_test_matches_paper_magnitude(torque_test):
     """Paper, section 4: the pendulum reaches 'a radian angle of about 1.57'. Here it is held out near
-    the horizontal by the spinning arms: over 1-2 s |q3| stays within 0.25 rad of pi/2."""
+    the horizontal by the spinning arms: over 1-2 s |q3| stays within 0.27 rad of pi/2 (measured
+    -1.82 to -1.31 rad), while hanging straight down would be pi."""
     tr = torque_test
     late = (tr.t >= 1.0) & (tr.t <= 2.0)
     assert np.abs(np.abs(tr.p[late, 2]) - np.pi / 2).max() < 0.27

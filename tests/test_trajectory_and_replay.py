@@ -23,6 +23,19 @@ def test_npz_round_trip(torque_test, tmp_path):
         assert {"t", "q", "v", "tau", "energy", "joint_names", "mechanism", "params"} <= set(z.files)
 
 
+def test_npz_round_trip_keeps_every_metadata_field(tmp_path):
+    """Non-default metadata (variant, dt, names) must survive: load() has defaults that would hide a
+    field dropped on save."""
+    import lagrangian_zoo as lz
+    mech = lz.load("rotary_pendulum", variant="paper_assumptions", m3=0.05)
+    tr = lz.run_scenario(mech, "passive", t_final=0.05, dt=7e-4)
+    back = Trajectory.load(tr.save(tmp_path / "m.npz"))
+    for k in ("variant", "scenario", "integrator", "mechanism", "dt", "joint_names", "coordinate_names",
+              "input_names", "params"):
+        assert getattr(back, k) == getattr(tr, k), k
+    assert back.variant == "paper_assumptions" and back.dt == 7e-4 and back.params["m3"] == 0.05
+
+
 def _commands(page):
     blob = re.search(r"var ZOO_COMMANDS = (\[.*?\]);", page, re.S).group(1)
     return [umsgpack.unpackb(base64.b64decode(c)) for c in json.loads(blob)]
@@ -65,6 +78,36 @@ def test_replay_pendulum_tip_follows_the_state(torque_test):
         n = np.array([-np.sin(phi), np.cos(phi), 0])
         centre = pivot + p["L3"] / 2 * (-np.sin(q3) * n + np.array([0, 0, np.cos(q3)]))
         np.testing.assert_allclose(pos[frame], centre, atol=1e-9)
+
+
+def test_replay_orientation_and_interpolation(torque_test):
+    """Frame k at t = k/fps between samples: the pendulum's animated pose, times the fixed shape
+    correction, must map meshcat's cylinder axis (y) onto the rod axis given by Pinocchio's
+    interpolated configuration (pin.interpolate between the bracketing samples)."""
+    import pinocchio as pin
+    from meshcat.transformations import quaternion_matrix
+
+    import lagrangian_zoo as lz
+    fps = 30.0
+    cmds = _commands(replay_html(torque_test, fps=fps))
+    clips = {c["path"]: c["clip"] for c in cmds[-1]["animations"]}
+    path = next(k for k in clips if "pendulum" in k)
+    tracks = {tr["name"]: {k["time"]: np.array(k["value"]) for k in tr["keys"]} for tr in clips[path]["tracks"]}
+    shape_fix = next(c for c in cmds if c["type"] == "set_transform" and c["path"] == path + "/shape")
+    fix = np.array(shape_fix["matrix"]).reshape(4, 4).T
+    mech = lz.load("rotary_pendulum")
+    model, data = mech.model, mech.model.createData()
+    fid = model.getFrameId("pendulum")
+    for frame in (1, 7, 31):  # t = 1/30 s etc.: between the 1 ms samples' grid points
+        t = frame / fps
+        i = int(np.searchsorted(torque_test.t, t, side="right")) - 1
+        alpha = (t - torque_test.t[i]) / (torque_test.t[i + 1] - torque_test.t[i])
+        q = pin.interpolate(model, torque_test.q[i], torque_test.q[i + 1], alpha)
+        pin.framesForwardKinematics(model, data, q)
+        rod_axis = data.oMf[fid].rotation[:, 2]
+        x, y, z, w = tracks[".quaternion"][frame]
+        R = quaternion_matrix([w, x, y, z])[:3, :3] @ fix[:3, :3]
+        np.testing.assert_allclose(R @ [0, 1, 0], rod_axis, atol=1e-9)
 
 
 def test_replay_rejects_bad_fps(torque_test):

@@ -152,7 +152,7 @@ def acceleration_jacobians(plant, q, v, u, t=0.0):
     if plant.elements:
         tau = tau + plant.element_force(q, v, t)
     pin.computeABADerivatives(model, data, q, v, tau)
-    Minv = np.triu(data.Minv) + np.triu(data.Minv, 1).T  # Pinocchio fills the upper triangle
+    Minv = np.triu(data.Minv) + np.triu(data.Minv, 1).T  # upper triangle is the documented part
     da_dq, da_dv = data.ddq_dq.copy(), data.ddq_dv.copy()
     # ABA's derivatives hold tau fixed; the plant's forces depend on (q, v): chain rule through M^-1
     da_dv += Minv @ _friction_jacobian(plant, v)
