@@ -477,6 +477,9 @@ def _classify(e: dict, has_correction: bool, assumption_of: dict, tol: float):
     return "unexplained", None, "corrected agrees with the paper's energy, but the URDF differs"
 
 
+# all states are evaluated at once in memory: ~2.6 kB each (measured at 2e4 states), so 1e5 is ~0.3 GB, ~30 s
+MAX_STATES = 100_000
+
 def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float = TOLERANCE,
               **overrides) -> CrossCheckReport:
     """Cross-check a mechanism's printed terms (``SPEC.printed_terms``) at ``n_states`` seeded random
@@ -484,8 +487,9 @@ def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float
     from .mechanism import load
     from .mechanisms import get, names
 
-    if isinstance(n_states, bool) or not isinstance(n_states, (int, np.integer)) or n_states < 1:
-        raise ZooError(f"number of random states (--states) must be a positive integer, got {n_states!r}")
+    if isinstance(n_states, bool) or not isinstance(n_states, (int, np.integer)) or not 1 <= n_states <= MAX_STATES:
+        raise ZooError(f"number of random states (--states) must be an integer from 1 to {MAX_STATES:,}, "
+                       f"got {n_states!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ZooError(f"seed (--seed) must be a non-negative integer, got {seed!r}")
     start = time.perf_counter()

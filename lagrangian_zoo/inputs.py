@@ -12,6 +12,10 @@ import numpy as np
 
 from .errors import ZooError
 
+# Breakpoints are materialised as a list: a control rate so high that there would be more of them
+# than this is refused (it would exhaust memory; no mechanism here needs more than ~1e4 per second).
+MAX_BREAKPOINTS = 10_000_000
+
 
 class PiecewiseConstant:
     """u(t) = values[k] for t in [starts[k], ends[k]), zero (nu,) elsewhere.
@@ -46,6 +50,24 @@ class PiecewiseConstant:
         pass
 
 
+class Constant:
+    """u(t) = value for all t."""
+    hold = True
+
+    def __init__(self, value):
+        self.value = np.asarray(value, dtype=float).reshape(-1)
+        self.nu = self.value.size
+
+    def breakpoints(self, t0, t1):
+        return []
+
+    def __call__(self, t, q=None, v=None):
+        return self.value
+
+    def reset(self):
+        pass
+
+
 class Zero(PiecewiseConstant):
     def __init__(self, nu: int):
         super().__init__([], nu=nu)
@@ -67,6 +89,9 @@ class ZeroOrderHold:
     def breakpoints(self, t0, t1):
         k0 = int(np.floor(t0 / self.period + 1e-9)) + 1
         k1 = int(np.ceil(t1 / self.period - 1e-9))
+        if k1 - k0 > MAX_BREAKPOINTS:
+            raise ZooError(f"a control period of {self.period:.3g} s gives {k1 - k0:,} samples in "
+                           f"{t1 - t0:g} s, more than {MAX_BREAKPOINTS:,}; lower the control rate")
         return [k * self.period for k in range(k0, k1)]
 
     def __call__(self, t, q, v):

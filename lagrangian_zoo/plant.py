@@ -46,8 +46,15 @@ class Plant:
         return self.model.nv
 
     def check_state(self, q, v):
+        """Finite vectors of the right sizes, q on the configuration manifold (unit quaternions,
+        unit (cos, sin) pairs of continuous joints) to 1e-6: Pinocchio would otherwise renormalise
+        it silently, or integrate garbage for a zero pair."""
         q = as_vector(q, self.nq, "configuration q")
         v = as_vector(v, self.nv, "velocity v")
+        if not pin.isNormalized(self.model, q, 1e-6):
+            raise StateError(f"configuration q = {np.round(q, 6).tolist()} is not on the model's configuration "
+                             f"manifold (unit quaternions, unit (cos, sin) pairs for continuous joints); build "
+                             f"it with mechanism.to_model(p, pd) or pin.normalize")
         return q, v
 
     def check_input(self, u):
@@ -78,8 +85,10 @@ class Plant:
         return sum(e.generalized_force(self.model, self.data, q, v, t) for e in self.elements)
 
     def acceleration(self, q, v, u, t=0.0) -> np.ndarray:
-        """a for input u (nu,), friction and force elements included; constraints enforced."""
-        return self.evaluate(q, v, u, t)[0]
+        """a for input u (nu,), friction and force elements included; constraints enforced.
+        Arguments are checked (sizes, finite, q normalised); ``evaluate`` is the unchecked hot path."""
+        q, v = self.check_state(q, v)
+        return self.evaluate(q, v, self.check_input(u), t)[0]
 
     def evaluate(self, q, v, u, t=0.0):
         """(a, input power, dissipated power) in one pass: the integrators' right-hand side.

@@ -19,7 +19,7 @@ import pinocchio as pin
 from scipy.integrate import solve_ivp
 
 from .errors import StateError, ZooError
-from .inputs import Zero
+from .inputs import Constant, Continuous, Zero
 
 CHART_RADIUS = 1.0
 _IDENTITY_TANGENT = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelPX", "JointModelPY",
@@ -71,15 +71,51 @@ def _time_grid(t_final, dt, breaks):
     return grid, allt[keep]
 
 
+# Recorded samples and input segments are held in memory: beyond this a run would exhaust it (a
+# sample of a small mechanism is ~200 bytes; 1e7 of them ~2 GB) or run for days.
+MAX_SAMPLES = 10_000_000
+
+
+def _positive_seconds(value, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ZooError(f"{name} = {value!r} is not allowed; it must be a number of seconds > 0")
+    value = float(value)
+    if not (np.isfinite(value) and value > 0):
+        raise ZooError(f"{name} = {value!r} s is not allowed; it must be > 0")
+    return value
+
+
 def _check_args(plant, t_final, dt, integrator):
     if integrator not in INTEGRATORS:
         raise ZooError(f"unknown integrator {integrator!r}; allowed: {', '.join(INTEGRATORS)}")
-    if not (np.isfinite(t_final) and t_final > 0):
-        raise ZooError(f"t_final = {t_final!r} s is not allowed; it must be > 0")
-    if not (np.isfinite(dt) and dt > 0):
-        raise ZooError(f"dt = {dt!r} s is not allowed; it must be > 0")
+    t_final, dt = _positive_seconds(t_final, "t_final"), _positive_seconds(dt, "dt")
     if dt > t_final:
         raise ZooError(f"dt = {dt} s is larger than t_final = {t_final} s")
+    if t_final / dt > MAX_SAMPLES:
+        raise ZooError(f"t_final / dt = {t_final / dt:.3g} samples is more than {MAX_SAMPLES:,}; "
+                       f"use a larger dt or a shorter t_final")
+    return t_final, dt
+
+
+def as_inputs(inputs, nu: int):
+    """Accept what a user is likely to pass: None (zero), an input object of lagrangian_zoo.inputs,
+    a constant vector, or a plain function u(t, q, v) (treated as a continuous-time law)."""
+    if inputs is None:
+        return Zero(nu)
+    if hasattr(inputs, "breakpoints") and hasattr(inputs, "hold"):
+        return inputs
+    if callable(inputs):
+        return Continuous(inputs)
+    try:
+        value = np.asarray(inputs, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise ZooError(f"inputs must be None, a vector of {nu} numbers, a function u(t, q, v) or an "
+                       f"object of lagrangian_zoo.inputs; got {inputs!r}") from None
+    return Constant(value) if value.size == nu else _bad_size(value, nu)
+
+
+def _bad_size(value, nu):
+    raise StateError(f"constant input has {value.size} entries; this plant has {nu} actuated inputs")
 
 
 def _check_constraints(plant, q0, v0, rtol=1e-9):
@@ -100,13 +136,18 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
     dt: the RK4 step, and for both integrators the recording interval [s].
     Returns a dict of arrays: t, q, v, u, tau (= B u), energy, work_input, work_friction.
     """
-    _check_args(plant, t_final, dt, integrator)
+    t_final, dt = _check_args(plant, t_final, dt, integrator)
     q0, v0 = plant.check_state(q0, v0)
     _check_constraints(plant, q0, v0)
-    inputs = Zero(plant.nu) if inputs is None else inputs
+    inputs = as_inputs(inputs, plant.nu)
     if hasattr(inputs, "reset"):
         inputs.reset()
     breaks = [b for b in inputs.breakpoints(0.0, t_final)]
+    with np.errstate(over="ignore", invalid="ignore"):  # divergence is reported below, as one error
+        return _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step, breaks)
+
+
+def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step, breaks):
     grid, steps = _time_grid(t_final, dt, breaks)
     segment_starts = np.array([0.0] + breaks)
 
@@ -117,7 +158,14 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
     u_held = None
 
     def u_of(t, q, v):
-        return plant.check_input(inputs(t, q, v))
+        u = inputs(t, q, v)
+        try:
+            return plant.check_input(u)
+        except StateError:
+            if np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.max(np.abs(v)) < 1e6:
+                raise
+            raise ZooError(f"simulation diverged at t = {t:.6g} s (|v| = {np.max(np.abs(v)):.3g}, inputs "
+                           f"not finite); reduce dt or check the initial state") from None
 
     def seg_index(t):
         return int(np.searchsorted(segment_starts, t + 1e-12, side="right") - 1)

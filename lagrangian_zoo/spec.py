@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from .errors import ParameterError, unknown
+from .errors import ParameterError, ZooError, unknown
 
 # What each kind of parameter may be. "positive": > 0 (masses, lengths, inertias, gravity);
 # "nonnegative": >= 0 (damping, friction); "any": any finite number.
@@ -37,6 +37,8 @@ class Parameter:
     target: str = "xacro"
 
     def check(self, value) -> float:
+        if isinstance(value, bool):
+            raise ParameterError(f"parameter {self.name!r}: {value!r} is not a number (unit {self.unit})")
         try:
             x = float(value)
         except (TypeError, ValueError):
@@ -87,6 +89,8 @@ class MechanismSpec:
     # root joint added by the loader: None (fixed base), "free_flyer" (nq 7, nv 6) or "planar"
     root_joint: str | None = None
     extras: dict = field(default_factory=dict)
+    # relations between parameters: (predicate of the resolved dict, message naming what is allowed)
+    relations: tuple = ()
     # equilibrium name -> paper coordinates (at rest), e.g. {"upright": [0, 0, 0]}; lagrangian_zoo.control
     equilibria: dict = field(default_factory=dict)
 
@@ -113,6 +117,10 @@ class MechanismSpec:
                 values[p.name] = p.check(p.default)
         for p in pending:  # derived defaults are declared after what they derive from
             values[p.name] = p.check(p.default(values))
+        for holds, message in self.relations:
+            if not holds(values):
+                shown = ", ".join(f"{k} = {v:g}" for k, v in values.items() if k in message)
+                raise ParameterError(f"{self.name}: {message} ({shown})")
         return values
 
     def scenario(self, name: str, mech, **options) -> Scenario:
@@ -125,4 +133,11 @@ class MechanismSpec:
         for key in options:
             if key not in allowed:
                 raise unknown(f"option of scenario {name}", key, allowed)
-        return factory(mech, **options)
+        try:
+            return factory(mech, **options)
+        except ZooError:
+            raise
+        except (TypeError, ValueError) as exc:  # a value of the wrong kind reached the factory
+            shown = ", ".join(f"{k}={v!r}" for k, v in options.items())
+            raise ZooError(f"scenario {name} does not accept {shown}: {exc}; see the factory's "
+                           f"docstring (lagrangian-zoo list {self.name})") from None

@@ -31,10 +31,14 @@ def build_urdf(xacro_path: str | Path, args: dict | None = None) -> str:
     except xml.parsers.expat.ExpatError as exc:
         raise ModelError(f"malformed xacro {path}: {exc}") from None
     except xacro.XacroException as exc:
-        raise ModelError(f"xacro could not process {path}: {exc}") from None
+        raise ModelError(f"xacro could not process {path}: {_one_line(exc)}") from None
     except Exception as exc:  # xacro raises bare NameError/SyntaxError for bad ${} expressions
-        raise ModelError(f"xacro could not process {path}: {type(exc).__name__}: {exc}") from None
+        raise ModelError(f"xacro could not process {path}: {type(exc).__name__}: {_one_line(exc)}") from None
     return strip_generated_banner(doc)
+
+
+def _one_line(exc) -> str:
+    return "; ".join(part.strip() for part in str(exc).splitlines() if part.strip())
 
 
 def strip_generated_banner(doc: xml.dom.minidom.Document) -> str:

@@ -98,3 +98,54 @@ def test_bad_trajectory_files(tmp_path):
     np.savez(partial, t=np.arange(3.0))
     with pytest.raises(TrajectoryFileError, match=r"lacks required fields \['q', 'v'"):
         Trajectory.load(partial)
+
+
+def test_parameter_relations_and_booleans():
+    with pytest.raises(ParameterError, match=r"l3 must lie on the rod: 0 < l3 <= L3 \(L3 = 0.49, l3 = 2\)"):
+        lz.load("rotary_pendulum", l3=2.0)
+    with pytest.raises(ParameterError, match="'m3': True is not a number"):
+        lz.load("rotary_pendulum", m3=True)
+
+
+def test_configuration_off_the_manifold(rotary):
+    plant = rotary.plant()
+    with pytest.raises(StateError, match="not on the model's configuration manifold"):
+        simulate(plant, np.zeros(6), [1.0, 0, 0], 0.1)
+    with pytest.raises(StateError, match="velocity v has 2 entries"):
+        plant.acceleration(rotary.to_model([0, 0, 0])[0], [0, 0], [0, 0])
+    with pytest.raises(StateError, match="input u has 3 entries; this plant has 2"):
+        plant.acceleration(*rotary.to_model([0, 0, 0]), [0, 0, 0])
+
+
+def test_plain_inputs_are_accepted_or_refused_clearly(rotary):
+    plant = rotary.plant()
+    q0, v0 = rotary.to_model([0, 0, 0.2])
+    const = simulate(plant, q0, v0, 0.05, inputs=[0.01, 0.0], dt=1e-3)
+    assert np.all(const["u"] == [0.01, 0.0])
+    law = simulate(plant, q0, v0, 0.05, inputs=lambda t, q, v: np.array([0.0, -0.01 * v[1]]), dt=1e-3)
+    np.testing.assert_allclose(law["u"][:, 1], -0.01 * law["v"][:, 1], atol=1e-15)
+    with pytest.raises(ZooError, match="inputs must be None, a vector of 2 numbers, a function"):
+        simulate(plant, q0, v0, 0.05, inputs="push")
+    with pytest.raises(StateError, match="constant input has 3 entries"):
+        simulate(plant, q0, v0, 0.05, inputs=[1, 2, 3])
+
+
+def test_sizes_that_would_exhaust_memory_are_refused(rotary):
+    from lagrangian_zoo.crosscheck import run_check
+    from lagrangian_zoo.inputs import ZeroOrderHold
+
+    plant = rotary.plant()
+    q0, v0 = rotary.to_model([0, 0, 0.2])
+    with pytest.raises(ZooError, match=r"t_final / dt = 1e\+09 samples is more than 10,000,000"):
+        simulate(plant, q0, v0, 1e9, dt=1.0)
+    with pytest.raises(ZooError, match="lower the control rate"):
+        simulate(plant, q0, v0, 10.0, inputs=ZeroOrderHold(lambda t, q, v: np.zeros(2), 1e-9), dt=1e-3)
+    with pytest.raises(ZooError, match="must be an integer from 1 to 100,000"):
+        run_check("rotary_pendulum", n_states=10**9)
+    with pytest.raises(ZooError, match="t_final = '1' is not allowed; it must be a number of seconds"):
+        simulate(plant, q0, v0, "1")
+
+
+def test_scenario_option_of_the_wrong_kind(rotary):
+    with pytest.raises(ZooError, match=r"scenario swing_up_and_balance does not accept rate='fast'"):
+        lz.run_scenario(rotary, "swing_up_and_balance", options={"rate": "fast"})

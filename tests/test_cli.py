@@ -32,7 +32,7 @@ def test_simulate_then_replay(capsys, tmp_path):
     npz, html = tmp_path / "t.npz", tmp_path / "t.html"
     code, out, _ = run(capsys, "simulate", "rotary_pendulum", "--scenario", "paper_torque_test",
                        "--t-final", "0.5", "--dt", "0.002", "--set", "m3=0.05", "-o", str(npz))
-    assert code == 0 and "steps/s" in out
+    assert code == 0 and "0.5 s simulated (rk4, 251 samples every 0.002 s)" in out
     traj = Trajectory.load(npz)
     assert traj.t[-1] == pytest.approx(0.5) and np.diff(traj.t).max() == pytest.approx(0.002)
     assert traj.params["m3"] == 0.05
@@ -69,9 +69,9 @@ def test_output_folder_that_cannot_be_created(capsys, tmp_path):
     blocker = tmp_path / "afile"
     blocker.write_text("")
     code, _, err = run(capsys, "simulate", "rotary_pendulum", "-o", str(blocker / "t.npz"))
-    assert code == 2 and "cannot create the trajectory folder" in err
+    assert code == 2 and "afile is a file, not a folder" in err
     code, _, err = run(capsys, "demo", "--out", str(blocker / "demo"))
-    assert code == 2 and "cannot create output folder" in err
+    assert code == 2 and "cannot use output folder" in err and "afile is a file, not a folder" in err
 
 
 def test_demo_writes_every_output(capsys, tmp_path):
@@ -108,3 +108,29 @@ def test_simulate_scenario_options(capsys, tmp_path):
     code, _, err = run(capsys, "simulate", "rotary_pendulum", "--scenario", "swing_up_and_balance",
                        "--option", "torque_limits=0,0.2", "-o", str(npz))
     assert code == 2 and "limit" in err and "> 0" in err
+
+
+@pytest.mark.parametrize("argv", [
+    ["urdf", "rotary_pendulum", "-o", "/dev/full"],
+    ["check", "rotary_pendulum", "--states", "5", "--json"],   # stdout is /dev/full below
+])
+def test_failed_writes_are_one_line(argv):
+    with open("/dev/full", "w") as full:
+        res = subprocess.run([sys.executable, "-m", "lagrangian_zoo", *argv], stdout=full, stderr=subprocess.PIPE,
+                             text=True)
+    assert res.returncode == 2
+    assert "No space left on device" in res.stderr and "Traceback" not in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_output_below_a_regular_file(capsys, tmp_path):
+    (tmp_path / "regfile").write_text("")
+    code, _, err = run(capsys, "urdf", "rotary_pendulum", "-o", str(tmp_path / "regfile" / "x.urdf"))
+    assert code == 2 and "regfile is a file, not a folder" in err
+
+
+def test_list_describes_a_mechanism(capsys):
+    code, out, _ = run(capsys, "list", "rotary_pendulum")
+    assert code == 0
+    assert "J3" in out and "kg m^2" in out and "paper Table 1" in out
+    assert "torque_limits=(0.15, 0.13)" in out and "equilibria: upright, hanging" in out

@@ -35,9 +35,23 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:  # output piped into `head` and closed early: not an error of ours
-        import os
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error at exit
+        _silence_stdout()
         return 0
+    except OSError as exc:  # a write the folder checks could not foresee (full disk, /proc, ...)
+        where = f" {exc.filename}" if exc.filename else ""
+        print(f"lagrangian-zoo {args.command}: error: cannot write{where}: {exc.strerror or exc}", file=sys.stderr)
+        _silence_stdout()
+        return 2
+
+
+def _silence_stdout():
+    """After a failed write to stdout, Python would fail again flushing it at exit."""
+    import os
+    try:
+        sys.stdout.flush()
+    except OSError:
+        pass
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
 if __name__ == "__main__":

@@ -44,6 +44,9 @@ def writable_output(path: str | os.PathLike, what: str = "output") -> Path:
     """Create the parent folder of ``path`` if needed and check it is writable."""
     path = Path(path)
     parent = path.parent if str(path.parent) else Path(".")
+    blocker = next((p for p in [parent, *parent.parents] if p.exists()), None)
+    if blocker is not None and not blocker.is_dir():
+        raise ZooError(f"cannot write {what} {path}: {blocker} is a file, not a folder")
     try:
         parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -57,6 +60,9 @@ def writable_output(path: str | os.PathLike, what: str = "output") -> Path:
 
 def writable_dir(path) -> Path:
     path = Path(path)
+    blocker = next((p for p in [path, *path.parents] if p.exists()), None)
+    if blocker is not None and not blocker.is_dir():
+        raise ZooError(f"cannot use output folder {path}: {blocker} is a file, not a folder")
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

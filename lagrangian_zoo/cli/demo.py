@@ -2,6 +2,8 @@
 import json
 import time
 
+import numpy as np
+
 from tqdm import tqdm
 
 from ..mechanism import list_mechanisms, load
@@ -36,16 +38,18 @@ def run(args):
         traj.save(folder / f"{scenario}.npz")
         plot_trajectory(traj, folder / f"{scenario}.png")
         write_replay(traj, folder / f"{scenario}.html")
-        balance = abs((traj.energy[-1] - traj.energy[0]) - (traj.work_input[-1] + traj.work_friction[-1]))
+        balance = float(np.abs((traj.energy - traj.energy[0]) - (traj.work_input + traj.work_friction)).max())
         rows.append({"mechanism": name, "scenario": scenario, "t_final": float(traj.t[-1]),
                      "steps": len(traj) - 1, "seconds": elapsed, "final": traj.final(),
                      "energy_balance_error_J": balance})
     (out / "summary.json").write_text(json.dumps(rows, indent=2))
     print(f"{'mechanism':18s} {'scenario':24s} {'t [s]':>6s} {'steps':>7s} {'wall [s]':>8s} "
-          f"{'|dE - W| [J]':>12s}  final state (paper coordinates)")
+          f"{'max|dE-W| [J]':>13s}  final state (paper coordinates)")
     for r in rows:
         final = ", ".join(f"{k}={v:.4g}" for k, v in r["final"].items())
         print(f"{r['mechanism']:18s} {r['scenario']:24s} {r['t_final']:6.2f} {r['steps']:7d} "
-              f"{r['seconds']:8.2f} {r['energy_balance_error_J']:12.2e}  {final}")
+              f"{r['seconds']:8.2f} {r['energy_balance_error_J']:13.2e}  {final}")
+    print("max|dE-W|: largest mismatch over the run between the energy change and the work of the inputs "
+          "and friction (a check of the integration)")
     print(f"outputs in {out}/<mechanism>/ (URDF, .npz, .png, .html); summary in {out / 'summary.json'}")
     return 0

@@ -52,7 +52,7 @@ def _fmt(poles):
 
 def run(args):
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
-    names = [args.at] if args.at else equilibrium_names(mech)
+    names = [args.at] if args.at is not None else equilibrium_names(mech)
     if not names:
         raise ZooError(f"{mech.name} declares no equilibria (SPEC.equilibria)")
     reports = [report(mech, at, friction=not args.no_friction) for at in names]

@@ -30,6 +30,7 @@ def run(args):
     elapsed = time.perf_counter() - start
     traj.save(path)
     final = ", ".join(f"{k} = {v:.6g}" for k, v in traj.final().items())
-    print(f"{mech.name}/{traj.scenario}: {len(traj) - 1} steps of {traj.dt:g} s in {elapsed:.3f} s "
-          f"({(len(traj) - 1) / elapsed:.0f} steps/s); final {final}; wrote {path}")
+    print(f"{mech.name}/{traj.scenario}: {traj.t[-1]:g} s simulated ({traj.integrator}, {len(traj)} samples "
+          f"every {traj.dt:g} s) in {elapsed:.3f} s wall ({traj.t[-1] / elapsed:.1f}x real time); "
+          f"final {final}; wrote {path}")
     return 0

@@ -19,7 +19,7 @@ def run(args):
     if args.output:
         path = writable_output(args.output, "URDF")
         path.write_text(mech.urdf)
-        print(f"wrote {path} ({mech.model.nq} nq, {mech.model.nv} nv)", file=sys.stderr)
+        print(f"wrote {path} (nq = {mech.model.nq}, nv = {mech.model.nv})", file=sys.stderr)
     else:
         sys.stdout.write(mech.urdf)
     return 0

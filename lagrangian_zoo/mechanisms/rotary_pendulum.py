@@ -283,4 +283,6 @@ SPEC = MechanismSpec(
     variants={"consistent": {"variant": "consistent"}, "paper_assumptions": {"variant": "paper_assumptions"}},
     variant_allow={"paper_assumptions": frozenset({"pendulum"})},
     printed_terms=PRINTED_TERMS,
+    relations=tuple((lambda p, i=i: 0 < p[f"l{i}"] <= p[f"L{i}"],
+                     f"the centre of mass l{i} must lie on the rod: 0 < l{i} <= L{i}") for i in (1, 2, 3)),
 )
