@@ -767,11 +767,14 @@ STATUS_COLORS = {"agrees": "tab:green", "paper typo": "tab:orange", "modelling a
 
 def plot_discrepancies(report: CrossCheckReport, ax=None):
     """Bar chart (log scale) of each term's max relative error, printed vs the URDF (consistent),
-    coloured by status; dots: the corrected term against the URDF variant that matches the paper."""
+    coloured by status; dots: the corrected term against the URDF variant that matches the paper.
+
+    Without ``ax`` the figure is made with constrained layout, so that a plain ``savefig`` keeps the
+    legend (placed right of the axes); with a caller's ``ax`` the layout is the caller's."""
     import matplotlib.patches
     if ax is None:
         import matplotlib.pyplot as plt
-        _, ax = plt.subplots(figsize=(max(8, 0.32 * len(report.terms)), 4))
+        _, ax = plt.subplots(figsize=(max(8, 0.32 * len(report.terms)), 4), layout="constrained")
     floor = 1e-17
     names = [t.term for t in report.terms]
     x = np.arange(len(names))
@@ -788,5 +791,6 @@ def plot_discrepancies(report: CrossCheckReport, ax=None):
     handles = [matplotlib.patches.Patch(color=c, label=s) for s, c in STATUS_COLORS.items()]
     ax.legend(handles=handles + ax.get_legend_handles_labels()[0], fontsize=7, loc="upper left",
               bbox_to_anchor=(1.01, 1.0))
-    ax.set_title(f"{report.mechanism}: printed terms against Pinocchio ({report.n_states} states)")
+    ax.set_title(f"{report.mechanism}: printed terms against Pinocchio ({report.n_states + report.n_special} "
+                 f"states: {report.n_states} random, {report.n_special} special)")
     return ax

@@ -5,7 +5,8 @@ built with meshcat's own command classes, packed with msgpack exactly as its ser
 them, and embedded beside meshcat's ``main.min.js``. The page needs no server and no network, and
 there is no process or port to clean up. (The live viewer, which does start meshcat's server, is
 ``lagrangian_zoo.viewer``.) Frames are resampled to ``fps`` so a replay plays at true time and its
-size grows with its duration, not with the simulation step.
+size grows with its duration, not with the simulation step. The camera frames every shape at
+every frame (see ``_camera_commands``).
 """
 from __future__ import annotations
 
@@ -57,7 +58,8 @@ def resample(model, t, Q, fps: float):
     times = np.arange(0.0, t[-1] + 1e-9, 1.0 / fps)
     out = np.empty((len(times), model.nq))
     for k, tk in enumerate(times):
-        i = min(int(np.searchsorted(t, tk, side="right")) - 1, len(t) - 2) if len(t) > 1 else 0
+        # the bracketing samples; before t[0] (a file starting late) the first pose is held
+        i = int(np.clip(np.searchsorted(t, tk, side="right") - 1, 0, len(t) - 2)) if len(t) > 1 else 0
         if len(t) == 1:
             out[k] = Q[0]
             continue
@@ -66,8 +68,25 @@ def resample(model, t, Q, fps: float):
     return times, out
 
 
+def bounding_radius(geom) -> float:
+    """Radius [m] of the smallest sphere about a coal primitive's centre that holds the shape.
+
+    Written out because coal's ``aabb_radius`` is that of the shape's axis-aligned box, looser for a
+    cylinder (sqrt(2 r^2 + h^2) instead of sqrt(r^2 + h^2)); 0 for shapes the replay does not draw."""
+    kind = type(geom).__name__
+    if kind == "Box":
+        return float(np.linalg.norm(geom.halfSide))
+    if kind == "Cylinder":
+        return float(np.hypot(geom.radius, geom.halfLength))
+    if kind == "Sphere":
+        return float(geom.radius)
+    if kind == "Capsule":
+        return float(geom.halfLength + geom.radius)
+    return 0.0
+
+
 def scene_commands(model, gmodel, times, Q, fps: float) -> list[str]:
-    """meshcat commands (base64 msgpack) for the objects and their animation."""
+    """meshcat commands (base64 msgpack) for the objects, their animation and the camera."""
     gdata = gmodel.createData()
     data = model.createData()
     root = ("meshcat", "zoo")
@@ -83,36 +102,63 @@ def scene_commands(model, gmodel, times, Q, fps: float) -> list[str]:
         node = MPath(root + (f"g{i}_{go.name}",))
         cmds.append(_pack(SetObject(shape, material, node.append("shape"))))
         cmds.append(_pack(SetTransform(fix, node.append("shape"))))
-        shapes.append((i, node))
+        shapes.append((i, node, bounding_radius(go.geometry)))
     anim = Animation(default_framerate=fps)
-    centres = []
+    centres, radii = [], []
     for frame, q in enumerate(Q):
         pin.framesForwardKinematics(model, data, q)
         pin.updateGeometryPlacements(model, data, gmodel, gdata, q)
-        for i, node in shapes:
+        for i, node, radius in shapes:
             T = np.array(gdata.oMg[i].homogeneous)
             anim.at_frame(_Node(node), frame).set_transform(T)
             centres.append(T[:3, 3])
+            radii.append(radius)
             if frame == 0:
                 cmds.append(_pack(SetTransform(T, node)))
-    cmds.extend(_camera_commands(np.array(centres)))
+    cmds.extend(_camera_commands(np.array(centres), np.array(radii), root))
     cmds.append(_pack(SetAnimation(anim, play=True, repetitions=1000)))
     return cmds
 
 
-def _camera_commands(points) -> list[str]:
-    """Aim meshcat's default camera at the scene's bounding box (its defaults suit a ~10 m scene)
-    and hide the world axes, which would dwarf a 0.5 m mechanism."""
-    if len(points) == 0:
+# meshcat's default camera (viewer/dist/main.min.js, Viewer.create_camera): THREE.PerspectiveCamera(75,
+# aspect, 0.01, 100), i.e. a 75 deg vertical field of view, at /Cameras/default/rotated/<object> under
+# a fixed Rx(pi/2) (three.js is y-up). Its OrbitControls never set a target, so the camera always
+# looks at the world origin (Object3D.lookAt takes world coordinates): the scene is moved so that the
+# centre of its box sits there, rather than the camera.
+CAMERA_FOV_DEG = 75.0
+CAMERA_ROTATED = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], dtype=float)  # Rx(pi/2)
+VIEW_FROM = np.array([1.0, -0.8, 0.6]) / np.linalg.norm([1.0, -0.8, 0.6])  # origin -> camera, world z up
+FILL = 0.9  # the scene fills 90 % of the half-height (a small margin); wider windows show more sideways
+
+
+def camera_distance(centres, radii, half_angle: float, direction=VIEW_FROM) -> float:
+    """Smallest distance [m] from the origin along ``direction`` at which a camera looking at the
+    origin sees every sphere (centre, radius) whole inside its view cone of ``half_angle`` [rad].
+
+    A sphere at c is inside the cone of apex d u and axis -u iff a sin(alpha) - rho cos(alpha) >= r,
+    with a = d - c.u its depth and rho = |c - (c.u) u| its distance from the axis: linear in d."""
+    c = np.atleast_2d(centres)
+    along = c @ direction
+    rho = np.linalg.norm(c - np.outer(along, direction), axis=1)
+    need = (np.asarray(radii) + rho * np.cos(half_angle)) / np.sin(half_angle) + along
+    return float(need.max())
+
+
+def _camera_commands(centres, radii, root) -> list[str]:
+    """Frame every shape at every frame: move the scene (and the floor grid) so that the centre of
+    the shapes' box is at the origin, put the camera where the whole box fits the default field of
+    view, and hide the world axes (0.5 m long, they would dwarf a small mechanism)."""
+    if len(centres) == 0:
         return []
-    lo, hi = points.min(axis=0), points.max(axis=0)
-    centre = (lo + hi) / 2
-    d = max(float(np.linalg.norm(hi - lo)), 0.2) * 1.2
-    target = np.eye(4)
-    target[:3, 3] = centre
-    # the camera's own position is in meshcat's y-up frame under /Cameras/default/rotated
-    return [_pack(SetTransform(target, MPath(("Cameras", "default")))),
-            _pack(SetProperty("position", [d, 0.6 * d, 0.8 * d], MPath(("Cameras", "default", "rotated", "<object>")))),
+    lo, hi = (centres - radii[:, None]).min(axis=0), (centres + radii[:, None]).max(axis=0)
+    shift = np.eye(4)
+    shift[:3, 3] = -(lo + hi) / 2
+    half = np.arctan(FILL * np.tan(np.radians(CAMERA_FOV_DEG) / 2))
+    d = max(camera_distance(centres + shift[:3, 3], radii, half), 0.05)
+    local = CAMERA_ROTATED.T @ (d * VIEW_FROM)  # the camera's position is in its y-up parent frame
+    return [_pack(SetTransform(shift, MPath(root))), _pack(SetTransform(shift, MPath(("Grid",)))),
+            _pack(SetTransform(np.eye(4), MPath(("Cameras", "default")))),
+            _pack(SetProperty("position", local.tolist(), MPath(("Cameras", "default", "rotated", "<object>")))),
             _pack(SetProperty("visible", False, MPath(("Axes",))))]
 
 
@@ -150,6 +196,8 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
     if mech is None:
         mech = load(traj.mechanism, variant=traj.variant or "consistent", **_overrides_of(traj))
     model = mech.model
+    if traj.t[-1] < 0:
+        raise ZooError(f"the trajectory ends at t = {traj.t[-1]:g} s; a replay runs from t = 0")
     if traj.q.shape[1] != model.nq:
         raise ZooError(f"trajectory q has {traj.q.shape[1]} columns; {mech.name} has nq = {model.nq}")
     gmodel = pin.buildGeomFromUrdfString(model, mech.urdf, pin.GeometryType.VISUAL)
@@ -157,8 +205,11 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
     cmds = scene_commands(model, gmodel, times, Q, fps)
     mainjs = (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text(encoding="utf-8")
     title = f"{traj.mechanism} / {traj.scenario}"
-    caption = html.escape(f"lagrangian-zoo: {title} ({traj.t[-1]:.3g} s, {traj.integrator}); "
-                          "Animations > default > play in the controls")
+    # meshcat's GUI (main.min.js, Animator.load): button "Open Controls", folder "Animations" >
+    # "default" with play, pause, reset and a "time" slider
+    caption = html.escape(f"lagrangian-zoo: {title} ({traj.t[-1]:.3g} s, {traj.integrator}); plays "
+                          "automatically, looping; Open Controls > Animations > default to pause, "
+                          "reset or scrub (time)")
     meta = json.dumps({"mechanism": traj.mechanism, "scenario": traj.scenario, "duration": float(traj.t[-1]),
                        "fps": fps, "frames": len(times)})
     return PAGE.format(title=html.escape(title), caption=caption, mainjs=mainjs.replace("</script>", "<\\/script>"),
@@ -174,8 +225,18 @@ def _overrides_of(traj: Trajectory) -> dict:
     return {k: v for k, v in traj.params.items() if k in defaults and v != defaults[k]}
 
 
+def html_path(path) -> Path:
+    """``path`` as a Path if it names a web page (.html or .htm); a ZooError otherwise."""
+    path = Path(path)
+    if path.suffix.lower() not in (".html", ".htm"):
+        raise ZooError(f"replay file {path} must end in .html (or .htm): a replay is a web page")
+    return path
+
+
 def write_replay(traj: Trajectory, path, fps: float = 30.0, mech=None) -> dict:
+    """Write the replay page of ``traj`` to ``path`` (.html or .htm); frames, fps and size in bytes."""
+    path = html_path(path)
     text = replay_html(traj, fps=fps, mech=mech)
-    Path(path).write_text(text, encoding="utf-8")
+    path.write_text(text, encoding="utf-8")
     frames = int(np.floor(traj.t[-1] * fps + 1e-9)) + 1
     return {"frames": frames, "fps": fps, "bytes": len(text.encode("utf-8"))}

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -69,14 +70,30 @@ class Trajectory:
 
     @classmethod
     def load(cls, path) -> "Trajectory":
+        """Read a file written by ``save``; pickled objects are never loaded (allow_pickle=False)."""
         path = Path(path)
+        if path.is_dir():
+            raise TrajectoryFileError(f"trajectory path {path} is a folder; give a .npz file written by "
+                                      "`simulate` or Trajectory.save")
         if not path.is_file():
             raise TrajectoryFileError(f"trajectory file not found: {path}")
+        not_ours = (f"{path} is not a readable .npz trajectory: not a lagrangian-zoo trajectory, which is a "
+                    ".npz archive of plain arrays written by `simulate` or Trajectory.save (pickled objects "
+                    "are never loaded)")
+        # numpy's own messages for these cases invite loading the file with allow_pickle: not here
         try:
-            with np.load(path, allow_pickle=False) as z:
+            archive = np.load(path, allow_pickle=False)
+        except (zipfile.BadZipFile, ValueError, EOFError):
+            raise TrajectoryFileError(not_ours) from None
+        except OSError as exc:
+            raise TrajectoryFileError(f"cannot read trajectory {path}: {exc.strerror or exc}") from None
+        if not isinstance(archive, np.lib.npyio.NpzFile):  # a bare .npy array renamed .npz
+            raise TrajectoryFileError(not_ours)
+        try:
+            with archive as z:
                 data = {k: z[k] for k in z.files}
-        except (zipfile.BadZipFile, ValueError, OSError, EOFError) as exc:
-            raise TrajectoryFileError(f"{path} is not a readable .npz trajectory ({exc})") from None
+        except (zipfile.BadZipFile, zlib.error, ValueError, OSError, EOFError):  # ValueError: object array
+            raise TrajectoryFileError(not_ours) from None
         missing = [k for k in REQUIRED if k not in data]
         if missing:
             raise TrajectoryFileError(f"{path} lacks required fields {missing}; a lagrangian-zoo "
@@ -84,13 +101,10 @@ class Trajectory:
         try:
             params = json.loads(str(data["params"]))
         except json.JSONDecodeError:
-            raise TrajectoryFileError(f"{path}: field 'params' is not valid JSON") from None
-        n = len(data["t"])
-        for k in ("q", "v", "tau", "energy"):
-            if len(data[k]) != n:
-                raise TrajectoryFileError(f"{path}: field {k!r} has {len(data[k])} samples, t has {n}")
-        if n == 0 or not all(np.all(np.isfinite(data[k])) for k in ("t", "q", "v")):
-            raise TrajectoryFileError(f"{path}: empty or non-finite t, q or v")
+            params = None
+        if not isinstance(params, dict):
+            raise TrajectoryFileError(f"{path}: field 'params' is not a JSON object of parameter values")
+        n = _check_arrays(path, data)
         get = lambda k, default: data[k] if k in data else default  # noqa: E731
         nu = data["u"].shape[1] if "u" in data else 0
         return cls(
@@ -104,3 +118,38 @@ class Trajectory:
             mechanism=str(data["mechanism"]), variant=str(get("variant", "consistent")),
             scenario=str(get("scenario", "")), integrator=str(get("integrator", "")),
             dt=float(get("dt", np.nan)), params=params)
+
+
+# (number of dimensions, fields whose width it must equal) of each array field; one row per sample
+_SHAPES = {"t": (1, None), "q": (2, None), "v": (2, None), "u": (2, None), "tau": (2, "v"), "energy": (1, None),
+           "work_input": (1, None), "work_friction": (1, None), "p": (2, None), "pd": (2, "p")}
+
+
+def _check_arrays(path, data) -> int:
+    """Number of samples, after checking what the rest of the library relies on: numeric arrays with
+    one row per sample of t, t strictly increasing, widths that fit each other, finite t, q and v."""
+    for k, (ndim, same_width) in _SHAPES.items():
+        if k not in data:
+            continue
+        a = data[k]
+        if not np.issubdtype(a.dtype, np.number) or a.ndim != ndim:
+            raise TrajectoryFileError(f"{path}: field {k!r} must be a {ndim}-D numeric array, "
+                                      f"got shape {a.shape} of {a.dtype}")
+        if len(a) != len(data["t"]):
+            raise TrajectoryFileError(f"{path}: field {k!r} has {len(a)} samples, t has {len(data['t'])}")
+        if same_width and same_width in data and a.shape[1] != data[same_width].shape[1]:
+            raise TrajectoryFileError(f"{path}: field {k!r} has {a.shape[1]} columns, {same_width!r} has "
+                                      f"{data[same_width].shape[1]}; they must match")
+    t, q, v = data["t"], data["q"], data["v"]
+    if len(t) == 0:
+        raise TrajectoryFileError(f"{path}: the trajectory has no samples")
+    if not all(np.all(np.isfinite(a)) for a in (t, q, v)):
+        raise TrajectoryFileError(f"{path}: t, q or v has NaN or infinite entries")
+    if np.any(np.diff(t) <= 0):
+        k = int(np.argmax(np.diff(t) <= 0))
+        raise TrajectoryFileError(f"{path}: time must be strictly increasing; t[{k}] = {t[k]:g} s is "
+                                  f"followed by t[{k + 1}] = {t[k + 1]:g} s")
+    if q.shape[1] < v.shape[1]:  # a configuration has at least as many coordinates as velocities
+        raise TrajectoryFileError(f"{path}: q has {q.shape[1]} columns, fewer than v's {v.shape[1]}; "
+                                  "a configuration (nq) has at least as many entries as a velocity (nv)")
+    return len(t)

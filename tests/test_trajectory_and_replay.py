@@ -1,5 +1,6 @@
 """Trajectory files round-trip; replay pages are self-contained and small."""
 import base64
+import html
 import json
 import re
 
@@ -114,3 +115,226 @@ def test_replay_rejects_bad_fps(torque_test):
     from lagrangian_zoo.errors import ZooError
     with pytest.raises(ZooError, match="fps = 0"):
         replay_html(torque_test, fps=0)
+
+
+# ---------------------------------------------------------------- camera framing and caption
+
+def _main_js():
+    from pathlib import Path
+
+    import meshcat
+    return (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text(encoding="utf-8")
+
+
+def _matrix(cmds, path):
+    """The 4x4 of the last set_transform on ``path`` (meshcat sends column-major); identity if none."""
+    found = [c for c in cmds if c["type"] == "set_transform" and c["path"] == path]
+    return np.array(found[-1]["matrix"]).reshape(4, 4).T if found else np.eye(4)
+
+
+def _still(p0, t_final=0.3):
+    """The passive scenario (no input, no friction) released at rest at the equilibrium p0."""
+    import dataclasses
+
+    import lagrangian_zoo as lz
+    mech = lz.load("rotary_pendulum")
+    return lz.run_scenario(mech, dataclasses.replace(mech.spec.scenario("passive", mech), p0=p0, t_final=t_final))
+
+
+@pytest.fixture(scope="module")
+def framed_trajectories(torque_test):
+    import lagrangian_zoo as lz
+    return {"paper_torque_test": torque_test,
+            "swing_up_and_balance": lz.run_scenario("rotary_pendulum", "swing_up_and_balance",
+                                                    options={"t_final": 2.0}),
+            "still upright": _still([0.0, 0.0, 0.0]), "still hanging": _still([0.0, 0.0, np.pi])}
+
+
+@pytest.mark.parametrize("case", ["paper_torque_test", "swing_up_and_balance", "still upright", "still hanging"])
+def test_replay_camera_sees_every_shape_at_every_frame(framed_trajectories, case):
+    """Every shape's bounding sphere, at every frame, lies inside the view cone of meshcat's default
+    camera as placed by the page's commands, and the scene fills most of that cone (not a small
+    mechanism under a big grid). The camera model is read from meshcat's viewer: a PerspectiveCamera
+    whose vertical field of view is parsed from main.min.js, under a fixed Rx(pi/2), looking at the
+    world origin (its OrbitControls target is never moved). Shapes' sizes come from the set_object
+    geometry (meshcat's own box/cylinder/sphere fields), their centres from the animation tracks."""
+    js = _main_js()
+    fov = float(re.search(r"create_camera\(\)\{.*?new THREE\.PerspectiveCamera\(([\d.]+),", js).group(1))
+    assert 'makeRotationX(Math.PI/2),this.set_transform(["Cameras","default","rotated"]' in js
+    assert "controls.target" not in js  # the camera keeps looking at the world origin
+    alpha = np.radians(fov) / 2  # the cone inscribed in the frustum of a window at least as wide as tall
+    cmds = _commands(replay_html(framed_trajectories[case], fps=10))
+    cam_local = next(c["value"] for c in cmds if c["type"] == "set_property" and c["property"] == "position"
+                     and c["path"] == "/Cameras/default/rotated/<object>")
+    rx = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], dtype=float)
+    default = _matrix(cmds, "/Cameras/default")
+    eye = default[:3, :3] @ rx @ np.asarray(cam_local) + default[:3, 3]
+    root = _matrix(cmds, "/meshcat/zoo")
+    np.testing.assert_array_equal(_matrix(cmds, "/Grid"), root)  # the floor moves with the mechanism
+    radii = {}
+    for c in cmds:
+        if c["type"] == "set_object":
+            g = c["object"]["geometries"][0]
+            node = c["path"].rsplit("/", 1)[0]
+            if g["type"] == "BoxGeometry":
+                radii[node] = np.linalg.norm([g["width"], g["height"], g["depth"]]) / 2
+            elif g["type"] == "CylinderGeometry":
+                radii[node] = np.hypot(g["radiusTop"], g["height"] / 2)
+            else:
+                assert g["type"] == "SphereGeometry"
+                radii[node] = g["radius"]
+            assert np.allclose(_matrix(cmds, c["path"])[:3, 3], 0)  # shape centred on its node
+    clips = {c["path"]: c["clip"] for c in cmds[-1]["animations"]}
+    assert set(clips) == set(radii)
+    worst = 0.0
+    for node, clip in clips.items():
+        keys = next(tr for tr in clip["tracks"] if tr["name"] == ".position")["keys"]
+        for k in keys:
+            centre = root[:3, :3] @ np.array(k["value"]) + root[:3, 3]
+            to_shape, to_target = centre - eye, -eye
+            off_axis = np.arccos(np.clip(to_shape @ to_target / np.linalg.norm(to_shape) / np.linalg.norm(to_target),
+                                         -1, 1))
+            worst = max(worst, off_axis + np.arcsin(radii[node] / np.linalg.norm(to_shape)))
+    assert worst <= alpha, (case, np.degrees(worst), np.degrees(alpha))
+    assert worst >= 0.8 * alpha, (case, np.degrees(worst))  # fills the view: 0.9 of the half-height by design
+
+
+def test_caption_tells_how_the_animation_plays(torque_test):
+    """It plays by itself (play=True, looping) and meshcat's GUI names in the caption exist."""
+    page = replay_html(torque_test, fps=10)
+    caption = html.unescape(re.search(r'<div id="zoo-caption">(.*?)</div>', page, re.S).group(1))
+    assert "plays automatically, looping" in caption
+    anim = _commands(page)[-1]
+    assert anim["type"] == "set_animation" and anim["options"]["play"] and anim["options"]["repetitions"] > 1
+    js = _main_js()
+    assert 'TEXT_OPEN="Open Controls"' in js and 'addFolder("Animations")' in js and 'addFolder("default")' in js
+    assert 'n.add(this,"pause")' in js and 'n.add(this,"time"' in js
+    assert "Open Controls > Animations > default" in caption and "pause" in caption and "time" in caption
+
+
+# ---------------------------------------------------------------- bad trajectory files
+
+def _fields(path):
+    with np.load(path, allow_pickle=False) as z:
+        return {k: z[k] for k in z.files}
+
+
+@pytest.fixture()
+def saved(torque_test, tmp_path):
+    return torque_test.save(tmp_path / "good.npz")
+
+
+def _rewrite(saved, tmp_path, **changes):
+    data = _fields(saved)
+    data.update(changes)
+    path = tmp_path / "changed.npz"
+    np.savez(path, **data)
+    return path
+
+
+def test_load_refuses_files_that_are_not_trajectories(tmp_path):
+    from lagrangian_zoo.errors import TrajectoryFileError
+    text = tmp_path / "notes.npz"
+    text.write_text("t, q\n0, 1\n")
+    bare = tmp_path / "bare.npz"
+    with open(bare, "wb") as f:
+        np.save(f, np.arange(3.0))
+    objects = tmp_path / "objects.npz"
+    np.savez(objects, t=np.array([{"a": 1}], dtype=object))
+    for path in (text, bare, objects):
+        with pytest.raises(TrajectoryFileError) as info:
+            Trajectory.load(path)
+        msg = str(info.value)
+        assert "not a lagrangian-zoo trajectory" in msg and "pickled objects are never loaded" in msg
+        assert "allow_pickle" not in msg and "unsafely" not in msg
+    with pytest.raises(TrajectoryFileError, match="is a folder"):
+        Trajectory.load(tmp_path)
+
+
+def test_load_refuses_time_that_does_not_increase(saved, tmp_path):
+    from lagrangian_zoo.errors import TrajectoryFileError
+    t = _fields(saved)["t"]
+    with pytest.raises(TrajectoryFileError, match="strictly increasing"):
+        Trajectory.load(_rewrite(saved, tmp_path, t=t[::-1].copy()))
+    repeated = t.copy()
+    repeated[5] = repeated[4]
+    with pytest.raises(TrajectoryFileError, match=r"strictly increasing; t\[4\]"):
+        Trajectory.load(_rewrite(saved, tmp_path, t=repeated))
+    swapped = t.copy()
+    swapped[[7, 8]] = swapped[[8, 7]]
+    with pytest.raises(TrajectoryFileError, match="strictly increasing"):
+        Trajectory.load(_rewrite(saved, tmp_path, t=swapped))
+    empty = {k: v[:0] for k, v in _fields(saved).items() if k in ARRAY_FIELDS}
+    with pytest.raises(TrajectoryFileError, match="no samples"):
+        Trajectory.load(_rewrite(saved, tmp_path, **empty))
+    one = {k: v[:1] for k, v in _fields(saved).items() if k in ARRAY_FIELDS}
+    assert len(Trajectory.load(_rewrite(saved, tmp_path, **one))) == 1  # a single sample is a trajectory
+
+
+def test_load_refuses_arrays_that_do_not_fit_each_other(saved, tmp_path):
+    from lagrangian_zoo.errors import TrajectoryFileError
+    f = _fields(saved)
+    cases = {"q rows": dict(q=f["q"][:-1]), "v rows": dict(v=f["v"][:-1]), "u rows": dict(u=f["u"][:-1]),
+             "tau width": dict(tau=f["tau"][:, :2]), "pd width": dict(pd=f["pd"][:, :2]),
+             "q narrower than v": dict(q=f["q"][:, :2]), "q 1-D": dict(q=f["q"][:, 0]),
+             "text t": dict(t=f["t"].astype(str))}
+    for case, change in cases.items():
+        with pytest.raises(TrajectoryFileError) as info:
+            Trajectory.load(_rewrite(saved, tmp_path, **change))
+        assert str(tmp_path / "changed.npz") in str(info.value), case
+
+
+# ---------------------------------------------------------------- replay CLI
+
+def test_replay_cli_requires_an_html_output(saved, tmp_path, capsys):
+    from lagrangian_zoo.cli import main
+    for name in ("r.txt", "r", "r.npz"):
+        assert main(["replay", str(saved), "-o", str(tmp_path / name)]) == 2
+        err = capsys.readouterr().err
+        assert ".html" in err and name in err and len(err.strip().splitlines()) == 1
+        assert not (tmp_path / name).exists()
+    assert main(["replay", str(saved), "-o", str(tmp_path / "r.HTM"), "--fps", "2"]) == 0
+    assert (tmp_path / "r.HTM").read_text().startswith("<!DOCTYPE html>")
+    with pytest.raises(Exception, match=r"\.html"):
+        write_replay(Trajectory.load(saved), tmp_path / "r.txt")
+
+
+def test_replay_cli_refuses_q_of_the_wrong_width(saved, tmp_path, capsys):
+    """5 columns pass the file checks (nq >= nv = 3) but not the mechanism's nq = 6."""
+    from lagrangian_zoo.cli import main
+    bad = _rewrite(saved, tmp_path, q=_fields(saved)["q"][:, :5])
+    assert main(["replay", str(bad), "-o", str(tmp_path / "r.html")]) == 2
+    err = capsys.readouterr().err
+    assert "q has 5 columns" in err and "nq = 6" in err
+    assert not (tmp_path / "r.html").exists()
+
+
+# ---------------------------------------------------------------- cross-check figure
+
+def test_discrepancy_figure_keeps_its_legend_and_counts_every_state():
+    """Saved as the notebook does (savefig, dpi=80), the legend lies inside the figure; the title
+    counts the states evaluated: the random ones plus zero and each named special configuration,
+    each at rest and moving (so 2 (1 + named) special states)."""
+    import io
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from lagrangian_zoo import crosscheck as cc
+    from lagrangian_zoo.mechanisms import get
+    report = cc.run_check("rotary_pendulum", n_states=5)
+    ax = cc.plot_discrepancies(report)
+    fig = ax.figure
+    try:
+        fig.savefig(io.BytesIO(), dpi=80)
+        fig.set_dpi(80)
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        for artist in (ax.get_legend(), ax.title):
+            box = artist.get_window_extent(renderer)
+            assert 0 <= box.x0 and box.x1 <= fig.bbox.x1 and 0 <= box.y0 and box.y1 <= fig.bbox.y1, artist
+        evaluated = 5 + 2 * (1 + len(get("rotary_pendulum").printed_terms.special_states))
+        assert f"({evaluated} states" in ax.get_title()
+    finally:
+        plt.close(fig)

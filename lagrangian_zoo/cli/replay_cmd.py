@@ -1,5 +1,5 @@
 """lagrangian-zoo replay FILE.npz -o FILE.html"""
-from ..replay import write_replay
+from ..replay import html_path, write_replay
 from ..trajectory import Trajectory
 from .common import writable_output
 
@@ -9,12 +9,13 @@ def add_parser(sub):
                        description="Write a self-contained HTML replay (meshcat viewer inlined, "
                                    "no server, no network).")
     p.add_argument("trajectory", help="trajectory file (.npz) written by `simulate`")
-    p.add_argument("-o", "--output", required=True, help="HTML file to write")
+    p.add_argument("-o", "--output", required=True, help="HTML file to write (.html or .htm)")
     p.add_argument("--fps", type=float, default=30.0, help="frames per second of the replay (default 30)")
     p.set_defaults(run=run)
 
 
 def run(args):
+    html_path(args.output)  # before the trajectory is read
     traj = Trajectory.load(args.trajectory)
     path = writable_output(args.output, "replay")
     info = write_replay(traj, path, fps=args.fps)
