@@ -8,7 +8,6 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import numpy as np
 
 from .paths import robots_dir
 
@@ -60,6 +59,6 @@ def scenario_results_markdown(name: str) -> str:
         final = ", ".join(f"{k} = {v:.4f}" for k, v in tr.final().items())
         ext = ", ".join(f"{k}: {tr.p[:, i].min():.3f} / {tr.p[:, i].max():.3f}"
                         for i, k in enumerate(tr.coordinate_names))
-        bal = np.abs((tr.energy - tr.energy[0]) - (tr.work_input + tr.work_friction)).max()
+        bal = tr.energy_balance_error()
         lines.append(f"| {sc} | {tr.t[-1]:g} | {final} | {ext} | {bal:.1e} |")
     return "\n".join(lines) + "\n"

@@ -2,8 +2,9 @@
 
     M a + h = B u + tau_friction(v) + sum(element forces) + A^T lambda,   A v = 0 (if constrained)
 
-``Plant.acceleration`` is the single function every integrator, the linearisation and the batch
-engine call. Kinematics needed by force elements are computed once per call.
+``Plant.evaluate`` is the right-hand side the integrators call (unchecked, with the powers of the
+work integrals); ``Plant.acceleration`` is its checked public form, used by the linearisation and the
+controllers. Kinematics needed by force elements are computed once per call.
 """
 from __future__ import annotations
 
@@ -78,11 +79,7 @@ class Plant:
         return tau
 
     def element_force(self, q, v, t=0.0) -> np.ndarray:
-        if not self.elements:
-            return np.zeros(self.nv)
-        pin.computeJointJacobians(self.model, self.data, q)
-        pin.updateFramePlacements(self.model, self.data)
-        return sum(e.generalized_force(self.model, self.data, q, v, t) for e in self.elements)
+        return self._elements(q, v, t)[0] if self.elements else np.zeros(self.nv)
 
     def acceleration(self, q, v, u, t=0.0) -> np.ndarray:
         """a for input u (nu,), friction and force elements included; constraints enforced.
@@ -91,7 +88,8 @@ class Plant:
         return self.evaluate(q, v, self.check_input(u), t)[0]
 
     def evaluate(self, q, v, u, t=0.0):
-        """(a, input power, dissipated power) in one pass: the integrators' right-hand side.
+        """(a, input power, friction power, non-conservative element power) in one pass: the
+        integrators' right-hand side, unchecked (see ``acceleration``).
 
         Friction and element forces are computed once and serve both the dynamics and the powers
         (the work integrals), so the bookkeeping costs no second evaluation.
@@ -99,11 +97,10 @@ class Plant:
         tau_in = self.B @ u
         tau_fr = self.friction_force(v)
         tau = tau_in + tau_fr
-        p_diss = float(tau_fr @ v)
+        p_ext = 0.0
         if self.elements:
-            f_el, p_el = self._elements(q, v, t)
+            f_el, p_ext = self._elements(q, v, t)
             tau = tau + f_el
-            p_diss += p_el
         if not self.constraints:
             a = dynamics.forward_dynamics(self.model, self.data, q, v, tau)
         else:
@@ -112,7 +109,12 @@ class Plant:
             A = np.vstack([c.matrix(self.model, self.data, q) for c in self.constraints])
             drift = np.concatenate([c.drift(self.model, self.data, q, v) for c in self.constraints])
             a, _ = constrained_acceleration(M, tau - h, A, drift)
-        return a, float(tau_in @ v), p_diss
+        return a, float(tau_in @ v), float(tau_fr @ v), p_ext
+
+    def breakpoints(self, t0, t1) -> list:
+        """Times in (t0, t1) where a force element switches (e.g. a timed push): the integrators
+        end a step there, as they do at input switches."""
+        return sorted({b for e in self.elements if hasattr(e, "breakpoints") for b in e.breakpoints(t0, t1)})
 
     def _elements(self, q, v, t):
         """(total element force, power of its non-conservative part)."""
@@ -146,11 +148,8 @@ class Plant:
         return v - MinvAT @ np.linalg.solve(A @ MinvAT, A @ v)
 
     def powers(self, q, v, u, t=0.0):
-        """(input power u.B^T v, friction power, element power excluding stored energy)."""
-        p_in = float((self.B @ u) @ v)
-        p_fr = float(self.friction_force(v) @ v)
-        p_el = self._elements(q, v, t)[1] if self.elements else 0.0
-        return p_in, p_fr, p_el
+        """(input power u.B^T v, friction power, element power excluding stored energy) [W]."""
+        return self.evaluate(q, v, u, t)[1:]
 
     def energy(self, q, v) -> float:
         """Kinetic + gravity potential + energy stored in force elements [J]."""

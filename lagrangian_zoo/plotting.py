@@ -22,7 +22,7 @@ def plot_trajectory(traj, path=None):
     if traj.input_names:
         axes[1].legend(loc="best")
     axes[2].plot(traj.t, traj.energy - traj.energy[0], label="E(t) - E(0)")
-    axes[2].plot(traj.t, traj.work_input + traj.work_friction, "--", label="input + friction work")
+    axes[2].plot(traj.t, traj.work(), "--", label="work of inputs, friction, external forces")
     axes[2].set_ylabel("energy [J]")
     axes[2].set_xlabel("t [s]")
     axes[2].legend(loc="best")

@@ -12,6 +12,7 @@ def trajectory_from_result(mech: Mechanism, result: dict, scenario: str, integra
     return Trajectory(
         t=result["t"], q=result["q"], v=result["v"], u=result["u"], tau=result["tau"],
         energy=result["energy"], work_input=result["work_input"], work_friction=result["work_friction"],
+        work_external=result["work_external"],
         p=p, pd=pd, joint_names=mech.joint_names, coordinate_names=list(mech.coordinates.names),
         input_names=list(mech.spec.actuated), mechanism=mech.name, variant=mech.variant,
         scenario=scenario, integrator=integrator, dt=dt, params=dict(mech.params))

@@ -6,7 +6,8 @@ a local chart around the step's start q_a: q = integrate(q_a, delta), delta in R
 d(delta)/dt = Jint(delta)^-1 v (Jint = pin.dIntegrate w.r.t. delta). For joints whose tangent map is
 the identity (revolute, prismatic, continuous) Jint = I and that solve is skipped. RK4 in this chart
 is a Runge-Kutta-Munthe-Kaas step (4th order on the group); the adaptive integrator restarts its
-chart whenever |delta| exceeds CHART_RADIUS. Never q + v dt: that breaks quaternions and (cos, sin).
+chart whenever max|delta_i| exceeds CHART_RADIUS (1 rad: well inside the radius pi where the
+exponential map of SO(3) stops being one-to-one). Never q + v dt: that breaks quaternions and (cos, sin).
 
 Two work integrals are integrated with the state: W_in = int u.B^T v dt and W_fr = int
 tau_friction.v dt (+ dissipative element work), so that E(t) - E(0) = W_in + W_fr can be checked.
@@ -18,6 +19,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.integrate import solve_ivp
 
+from . import dynamics
 from .errors import StateError, ZooError
 from .inputs import Constant, Continuous, Zero
 
@@ -39,7 +41,7 @@ def is_vector_space(model) -> bool:
 
 
 class _RHS:
-    """Right-hand side in the chart at q_a: y = (delta, v, W_in, W_fr)."""
+    """Right-hand side in the chart at q_a: y = (delta, v, W_in, W_fr, W_ext)."""
 
     def __init__(self, plant):
         self.plant = plant
@@ -52,23 +54,29 @@ class _RHS:
         delta, v = y[:nv], y[nv:2 * nv]
         q = pin.integrate(self.model, q_a, delta)
         u = u_fn(t, q, v)
-        a, p_in, p_diss = self.plant.evaluate(q, v, u, t)
+        a, p_in, p_fr, p_ext = self.plant.evaluate(q, v, u, t)
         if self.chart_jac:
             Jint = pin.dIntegrate(self.model, q_a, delta, pin.ArgumentPosition.ARG1)
             ddelta = np.linalg.solve(Jint, v)
         else:
             ddelta = v
-        return np.concatenate([ddelta, a, (p_in, p_diss)])
+        return np.concatenate([ddelta, a, (p_in, p_fr, p_ext)])
+
+
+TIME_EPS = 1e-12  # [s] times closer than this are the same instant (round-off of k * dt sums)
 
 
 def _time_grid(t_final, dt, breaks):
+    """(recording grid, step ends including every breakpoint, mask of step ends on the grid)."""
     n = int(round(t_final / dt))
     grid = np.arange(n + 1) * dt
-    if abs(grid[-1] - t_final) > 1e-12 * max(1.0, t_final):
-        grid = np.append(grid[grid < t_final - 1e-12], t_final)
+    if abs(grid[-1] - t_final) > TIME_EPS * max(1.0, t_final):
+        grid = np.append(grid[grid < t_final - TIME_EPS], t_final)
     allt = np.union1d(grid, np.asarray(breaks, dtype=float))
-    keep = np.concatenate([[True], np.diff(allt) > 1e-12])
-    return grid, allt[keep]
+    steps = allt[np.concatenate([[True], np.diff(allt) > TIME_EPS])]
+    nearest = np.clip(np.searchsorted(grid, steps), 1, len(grid) - 1)
+    on_grid = np.minimum(np.abs(grid[nearest] - steps), np.abs(grid[nearest - 1] - steps)) <= TIME_EPS
+    return grid, steps, on_grid
 
 
 # Recorded samples and input segments are held in memory: beyond this a run would exhaust it (a
@@ -130,31 +138,52 @@ def _check_constraints(plant, q0, v0, rtol=1e-9):
 
 
 def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rtol=1e-10, atol=1e-12,
-             max_step=np.inf):
+             max_step=np.inf, check_stiffness=True):
     """Integrate from (q0, v0) over [0, t_final].
 
     dt: the RK4 step, and for both integrators the recording interval [s].
-    Returns a dict of arrays: t, q, v, u, tau (= B u), energy, work_input, work_friction.
+    check_stiffness: refuse an RK4 step beyond the stability limit of the joint friction.
+    Returns a dict of arrays: t, q, v, u, tau (= B u), energy, and the work integrals [J]
+    work_input (of B u), work_friction (joint friction), work_external (non-conservative force
+    elements: dampers, external forces, pushes); E(t) - E(0) = their sum.
     """
     t_final, dt = _check_args(plant, t_final, dt, integrator)
     q0, v0 = plant.check_state(q0, v0)
     _check_constraints(plant, q0, v0)
+    if integrator == "rk4" and check_stiffness:
+        _check_rk4_stiffness(plant, q0, dt)
     inputs = as_inputs(inputs, plant.nu)
     if hasattr(inputs, "reset"):
         inputs.reset()
-    breaks = [b for b in inputs.breakpoints(0.0, t_final)]
+    input_breaks = list(inputs.breakpoints(0.0, t_final))
+    # steps also end where a force element switches (a timed push): an adaptive step would jump it
+    step_breaks = sorted(set(input_breaks) | set(plant.breakpoints(0.0, t_final)))
     with np.errstate(over="ignore", invalid="ignore"):  # divergence is reported below, as one error
-        return _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step, breaks)
+        return _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step,
+                          input_breaks, step_breaks)
 
 
-def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step, breaks):
-    grid, steps = _time_grid(t_final, dt, breaks)
-    segment_starts = np.array([0.0] + breaks)
+def _check_rk4_stiffness(plant, q0, dt):
+    """Refuse an RK4 step beyond its stability limit for the joint friction (stiff with Coulomb's
+    regularised law: rate ~ mu / (v_eps M)); it would chatter at ~v_eps instead of resting."""
+    if not plant.friction or not (np.any(plant.model.damping) or np.any(plant.model.friction)):
+        return
+    rate = dynamics.friction_stiffness(plant.model, plant.data, q0, plant.v_eps)
+    if dt * rate > dynamics.RK4_STABILITY:
+        raise ZooError(f"dt = {dt:g} s is beyond RK4's stability limit {dynamics.RK4_STABILITY / rate:.3g} s for "
+                       f"this joint friction (rate {rate:.3g} 1/s); use a smaller dt, the adaptive integrator, "
+                       f"or a larger Coulomb width v_eps")
+
+
+def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step, input_breaks, step_breaks):
+    grid, steps, on_grid = _time_grid(t_final, dt, step_breaks)
+    # index of the input segment (held value) each step starts in
+    segment = np.searchsorted(np.array([0.0] + input_breaks), steps + TIME_EPS, side="right") - 1
 
     rhs = _RHS(plant)
     nv = plant.nv
     record = {"t": [], "q": [], "v": [], "u": [], "work": []}
-    state = {"q": q0.copy(), "v": v0.copy(), "W": np.zeros(2)}
+    state = {"q": q0.copy(), "v": v0.copy(), "W": np.zeros(3)}
     u_held = None
 
     def u_of(t, q, v):
@@ -167,9 +196,6 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
             raise ZooError(f"simulation diverged at t = {t:.6g} s (|v| = {np.max(np.abs(v)):.3g}, inputs "
                            f"not finite); reduce dt or check the initial state") from None
 
-    def seg_index(t):
-        return int(np.searchsorted(segment_starts, t + 1e-12, side="right") - 1)
-
     def push(t, q, v, W, u):
         record["t"].append(t)
         record["q"].append(q.copy())
@@ -178,23 +204,19 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
         record["work"].append(W.copy())
 
     def current_u(t, q, v):
-        nonlocal u_held
         if inputs.hold:
             return u_held
         return u_of(t, q, v)
 
     if integrator == "rk4":
         current_seg = -1
-        grid_set = set(np.round(grid / dt).astype(int).tolist()) if len(grid) else set()
         for k in range(len(steps)):
             t = steps[k]
             q, v, W = state["q"], state["v"], state["W"]
-            s = seg_index(t)
-            if inputs.hold and s != current_seg:
+            if inputs.hold and segment[k] != current_seg:
                 u_held = u_of(t, q, v)
-                current_seg = s
-            on_grid = abs(t / dt - round(t / dt)) < 1e-6 and int(round(t / dt)) in grid_set
-            if on_grid or k == len(steps) - 1:
+                current_seg = segment[k]
+            if on_grid[k] or k == len(steps) - 1:
                 push(t, q, v, W, current_u(t, q, v))
             if k == len(steps) - 1:
                 break
@@ -212,21 +234,23 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
             if not np.all(np.isfinite(y1)):
                 raise ZooError(f"simulation diverged at t = {t:.6g} s (non-finite state); reduce dt")
     else:
-        bounds = np.concatenate([[0.0], breaks, [t_final]])
-        vector_space = is_vector_space(plant.model)
+        bounds = np.concatenate([[0.0], step_breaks, [t_final]])
+        bound_segment = np.searchsorted(np.array([0.0] + input_breaks), bounds + TIME_EPS, side="right") - 1
+        current_seg = -1
         for s in range(len(bounds) - 1):
             ta, tb = bounds[s], bounds[s + 1]
-            if inputs.hold:
+            if inputs.hold and bound_segment[s] != current_seg:
                 u_held = u_of(ta, state["q"], state["v"])
-            rec = grid[(grid >= ta - 1e-12) & (grid < tb - 1e-12)]
+                current_seg = bound_segment[s]
+            rec = grid[(grid >= ta - TIME_EPS) & (grid < tb - TIME_EPS)]
             if s == len(bounds) - 2:
-                rec = grid[(grid >= ta - 1e-12)]
+                rec = grid[(grid >= ta - TIME_EPS)]
             t = ta
             while True:
                 q_a = state["q"]
                 y0 = np.concatenate([np.zeros(nv), state["v"], state["W"]])
                 events = None
-                if not vector_space:
+                if rhs.chart_jac:  # revolute/continuous/prismatic charts are global: no restart needed
                     def leave_chart(tt, yy):
                         return CHART_RADIUS - np.max(np.abs(yy[:nv]))
                     leave_chart.terminal = True
@@ -236,8 +260,8 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                 if sol.status < 0:
                     raise ZooError(f"adaptive integration failed at t = {sol.t[-1]:.6g} s: {sol.message}")
                 t_end = sol.t[-1]
-                for tr in rec[(rec >= t - 1e-12) & (rec <= t_end + 1e-12)]:
-                    if record["t"] and tr <= record["t"][-1] + 1e-12:
+                for tr in rec[(rec >= t - TIME_EPS) & (rec <= t_end + TIME_EPS)]:
+                    if record["t"] and tr <= record["t"][-1] + TIME_EPS:
                         continue
                     yy = sol.sol(tr)
                     qq = pin.integrate(plant.model, q_a, yy[:nv])
@@ -247,12 +271,13 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                 state["v"] = yend[nv:2 * nv]
                 state["W"] = yend[2 * nv:]
                 t = t_end
-                if t >= tb - 1e-12:
+                if t >= tb - TIME_EPS:
                     break
     out = {k: np.array(val) for k, val in record.items()}
     out["tau"] = out["u"] @ plant.B.T
     out["energy"] = np.array([plant.energy(q, v) for q, v in zip(out["q"], out["v"])])
     out["work_input"] = out["work"][:, 0]
     out["work_friction"] = out["work"][:, 1]
+    out["work_external"] = out["work"][:, 2]
     del out["work"]
     return out

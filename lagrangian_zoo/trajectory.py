@@ -1,10 +1,11 @@
 """Trajectories as plain arrays in a .npz file with named fields.
 
 Fields: t (N,) [s]; q (N, nq) Pinocchio configuration; v (N, nv); u (N, nu) actuator inputs;
-tau (N, nv) applied generalised input forces B u; energy (N,) [J]; work_input, work_friction (N,)
-[J] (integrated with the state); p, pd (N, n_p) the paper's coordinates and velocities;
-joint_names, coordinate_names, input_names; mechanism, variant, scenario, integrator; dt; params
-(JSON of the SI parameter values); format_version.
+tau (N, nv) applied generalised input forces B u; energy (N,) [J]; work_input, work_friction,
+work_external (N,) [J] (integrated with the state: inputs, joint friction, non-conservative force
+elements such as dampers and pushes; E(t) - E(0) equals their sum); p, pd (N, n_p) the paper's
+coordinates and velocities; joint_names, coordinate_names, input_names; mechanism, variant,
+scenario, integrator; dt; params (JSON of the SI parameter values); format_version.
 """
 from __future__ import annotations
 
@@ -19,7 +20,7 @@ import numpy as np
 from .errors import TrajectoryFileError
 
 FORMAT_VERSION = 1
-ARRAY_FIELDS = ("t", "q", "v", "u", "tau", "energy", "work_input", "work_friction", "p", "pd")
+ARRAY_FIELDS = ("t", "q", "v", "u", "tau", "energy", "work_input", "work_friction", "work_external", "p", "pd")
 TEXT_FIELDS = ("mechanism", "variant", "scenario", "integrator")
 LIST_FIELDS = ("joint_names", "coordinate_names", "input_names")
 REQUIRED = ("t", "q", "v", "tau", "energy", "joint_names", "mechanism", "params")
@@ -35,6 +36,7 @@ class Trajectory:
     energy: np.ndarray
     work_input: np.ndarray
     work_friction: np.ndarray
+    work_external: np.ndarray
     p: np.ndarray
     pd: np.ndarray
     joint_names: list
@@ -49,6 +51,14 @@ class Trajectory:
 
     def __len__(self):
         return len(self.t)
+
+    def work(self) -> np.ndarray:
+        """Total work of inputs, friction and non-conservative elements since t = 0 [J]."""
+        return self.work_input + self.work_friction + self.work_external
+
+    def energy_balance_error(self) -> float:
+        """max |E(t) - E(0) - W(t)| [J]: a check of the integration (zero up to its error)."""
+        return float(np.abs((self.energy - self.energy[0]) - self.work()).max())
 
     def final(self) -> dict:
         """The last sample in paper coordinates: {name: value}."""
@@ -110,7 +120,8 @@ class Trajectory:
         return cls(
             t=data["t"], q=data["q"], v=data["v"], u=get("u", np.zeros((n, nu))), tau=data["tau"],
             energy=data["energy"], work_input=get("work_input", np.zeros(n)),
-            work_friction=get("work_friction", np.zeros(n)), p=get("p", np.zeros((n, 0))),
+            work_friction=get("work_friction", np.zeros(n)), work_external=get("work_external", np.zeros(n)),
+            p=get("p", np.zeros((n, 0))),
             pd=get("pd", np.zeros((n, 0))),
             joint_names=[str(x) for x in data["joint_names"]],
             coordinate_names=[str(x) for x in get("coordinate_names", [])],
@@ -122,7 +133,8 @@ class Trajectory:
 
 # (number of dimensions, fields whose width it must equal) of each array field; one row per sample
 _SHAPES = {"t": (1, None), "q": (2, None), "v": (2, None), "u": (2, None), "tau": (2, "v"), "energy": (1, None),
-           "work_input": (1, None), "work_friction": (1, None), "p": (2, None), "pd": (2, "p")}
+           "work_input": (1, None), "work_friction": (1, None), "work_external": (1, None), "p": (2, None),
+           "pd": (2, "p")}
 
 
 def _check_arrays(path, data) -> int:

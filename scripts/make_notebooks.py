@@ -50,7 +50,7 @@ ax.set_xlabel("t [s]")
 ax.set_ylabel("angle [rad]")
 ax.legend()
 ax.grid(True)
-balance = np.abs((traj.energy - traj.energy[0]) - (traj.work_input + traj.work_friction)).max()
+balance = traj.energy_balance_error()
 print(f"energy balance |E(t) - E(0) - W(t)| <= {balance:.2e} J")'''),
     new_markdown_cell("## An offline replay page\n"
                       "One HTML file, meshcat's viewer inlined; it opens with no server and no network."),

@@ -328,7 +328,8 @@ def test_swing_up_and_balance_from_hanging(rotary):
     assert np.max(np.abs(angle[traj.t >= 5.0])) > 0.01  # the push did move the pendulum
     # energy bookkeeping holds with the controller and the push (RK4 at 1 ms: ~1e-7 J measured)
     dE = traj.energy - traj.energy[0]
-    assert np.abs(dE - (traj.work_input + traj.work_friction)).max() < 1e-5 * np.abs(dE).max()
+    assert np.abs(dE - traj.work()).max() < 1e-5 * np.abs(dE).max()
+    assert traj.work_external[-1] != 0.0  # the push's work is booked as external work
 
 
 def test_swing_up_and_balance_from_random_starts(rotary):

@@ -188,14 +188,14 @@ def test_power_balance_with_dampers_friction_inputs_and_external_force():
     v0 = np.array([0.0, 0.0, 1.0, 0.5, -1.0, 1.0, 1.0, 0.2])
     out = simulate(plant, q0, v0, 2.0, inputs=PiecewiseConstant([(0.0, 1.0, [0.3])]), dt=1e-3, integrator="adaptive")
     dE = out["energy"] - out["energy"][0]
-    W = out["work_input"] + out["work_friction"]
+    W = out["work_input"] + out["work_friction"] + out["work_external"]
     assert np.abs(dE).max() > 1.0
     np.testing.assert_allclose(dE, W, rtol=0, atol=1e-8 * np.abs(dE).max())
 
 
 def test_external_force_work_is_force_times_displacement():
     """A constant world force f at a frame does work f . (p(t) - p(0)): an independent check of the
-    external power Plant.powers integrates into work_friction. Measured error 3e-11 J (bound 1e-9)."""
+    external power Plant.powers integrates into work_external. Measured error 3e-11 J (bound 1e-9)."""
     model = G.free_flyer()
     f = np.array([1.0, -0.5, 3.0])
     plant = Plant(model, friction=False, elements=[ExternalForce("arm_tip", lambda t, q, v: f)])
@@ -205,7 +205,8 @@ def test_external_force_work_is_force_times_displacement():
     p = _frame_position(model, model.createData(), "arm_tip")
     work = np.array([f @ (p(q) - p(q0)) for q in out["q"]])
     assert np.abs(work).max() > 0.5
-    np.testing.assert_allclose(out["work_friction"], work, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(out["work_external"], work, rtol=0, atol=1e-9)
+    assert np.all(out["work_friction"] == 0.0)  # friction is off: none of it is booked as friction
     # the state itself (E from q, v) agrees to the integrator accuracy: 1e-9 relative (measured 3e-10)
     np.testing.assert_allclose(out["energy"] - out["energy"][0], work, rtol=0, atol=1e-9 * np.abs(work).max())
 
@@ -246,4 +247,4 @@ def test_user_element_protocol_stores_energy():
     out = simulate(plant, q0, v0, 1.0, dt=1e-3, integrator="adaptive")
     assert np.ptp([plant.energy(q, np.zeros(model.nv)) for q in out["q"]]) > 0.5  # the spring stores energy
     assert np.abs(out["energy"] - out["energy"][0]).max() < 1e-8 * abs(out["energy"][0])  # measured 1e-10
-    assert np.abs(out["work_friction"]).max() < 1e-12  # no dissipation reported
+    assert np.abs(out["work_friction"]).max() < 1e-12 and np.abs(out["work_external"]).max() < 1e-12

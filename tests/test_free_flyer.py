@@ -155,7 +155,8 @@ def test_zero_gravity_momentum_conserved_with_internal_forces(integrator):
     # energy changes (motors, friction, damper) and balances with the integrated powers
     dE = out["energy"] - out["energy"][0]
     assert np.abs(dE).max() > 0.1
-    np.testing.assert_allclose(dE, out["work_input"] + out["work_friction"], rtol=0, atol=1e-8 * np.abs(dE).max())
+    W = out["work_input"] + out["work_friction"] + out["work_external"]
+    np.testing.assert_allclose(dE, W, rtol=0, atol=1e-8 * np.abs(dE).max())
 
 
 def test_trajectory_round_trip_nq_ne_nv(tmp_path):
@@ -167,6 +168,7 @@ def test_trajectory_round_trip_nq_ne_nv(tmp_path):
     names = list(model.names[1:])
     tr = Trajectory(t=out["t"], q=out["q"], v=out["v"], u=out["u"], tau=out["tau"], energy=out["energy"],
                     work_input=out["work_input"], work_friction=out["work_friction"],
+                    work_external=out["work_external"],
                     p=out["q"][:, 7:], pd=out["v"][:, 6:], joint_names=names, coordinate_names=["arm", "slider"],
                     input_names=["arm_joint", "slider_joint"], mechanism="free_flyer_arm_slider (test)",
                     variant="consistent", scenario="launch", integrator="rk4", dt=1e-3, params={"m_base": 2.0})

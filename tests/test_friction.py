@@ -15,6 +15,7 @@ import pytest
 
 import _generic_models as G
 from lagrangian_zoo import dynamics
+from lagrangian_zoo.errors import ZooError
 from lagrangian_zoo.coordinates import joint_limit_violations
 from lagrangian_zoo.inputs import PiecewiseConstant
 from lagrangian_zoo.plant import Plant
@@ -110,7 +111,11 @@ def test_rk4_step_bound_for_coulomb_stiffness():
         model = _block(0.0, mu)
         rate = dynamics.friction_stiffness(model, model.createData(), np.zeros(1))
         assert rate == pytest.approx(mu / (V_EPS * M_BLOCK), rel=1e-12)  # hand: 1/tau
-        out = simulate(Plant(model), np.zeros(1), np.array([0.2]), 0.3, dt=1e-3, integrator="rk4")
+        if 1e-3 * rate > dynamics.RK4_STABILITY:  # simulate refuses such a step unless told not to
+            with pytest.raises(ZooError, match="beyond RK4's stability limit"):
+                simulate(Plant(model), np.zeros(1), np.array([0.2]), 0.3, dt=1e-3, integrator="rk4")
+        out = simulate(Plant(model), np.zeros(1), np.array([0.2]), 0.3, dt=1e-3, integrator="rk4",
+                       check_stiffness=False)
         rest.append((1e-3 * rate / dynamics.RK4_STABILITY, np.abs(out["v"][-50:, 0]).max()))
     (ratio_ok, v_ok), (ratio_bad, v_bad) = rest
     assert ratio_ok < 1 and v_ok < 1e-12

@@ -51,3 +51,27 @@ def test_zero_order_hold_off_the_grid():
         i = int(round(ts[k] / 1e-3))
         assert out["t"][i] == pytest.approx(ts[k], abs=1e-12)
         assert out["q"][i, 0] == pytest.approx(xs[k], abs=1e-12)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "adaptive"])
+def test_timed_push_is_not_stepped_over(integrator):
+    """A 0.1 N m push on the hanging pendulum for 17 ms (not a multiple of dt): both integrators
+    must end steps at its edges (Plant.breakpoints). Right after it, the generalised momentum
+    (M v)_3 equals the impulse 1.7e-3 N m s (gravity, Coriolis and damping act on it for only 17 ms
+    from rest: < 0.5 %), and its work is booked as external work."""
+    import lagrangian_zoo as lz
+    from lagrangian_zoo import dynamics
+    from lagrangian_zoo.control import JointTorquePulse
+
+    mech = lz.load("rotary_pendulum")
+    plant = mech.plant(elements=[JointTorquePulse("joint3", 0.1, 0.0103, 0.017)])
+    q0, v0 = mech.to_model([0.0, 0.0, np.pi])
+    out = simulate(plant, q0, v0, 0.04, dt=1e-3, integrator=integrator)
+    i = int(np.searchsorted(out["t"], 0.0273 + 1e-9))  # first sample after the push
+    Mv = dynamics.mass_matrix(mech.model, mech.data, out["q"][i]) @ out["v"][i]
+    assert Mv[2] == pytest.approx(0.1 * 0.017, rel=5e-3)
+    assert out["work_external"][-1] > 0 and out["work_input"][-1] == 0
+    dE = out["energy"] - out["energy"][0]
+    W = out["work_input"] + out["work_friction"] + out["work_external"]
+    # RK4 at 1 ms: 1.6e-8 J measured on a 9e-4 J change (|E| ~ 0.1 J); DOP853 ~1e-11 J
+    assert np.abs(dE - W).max() < 1e-7

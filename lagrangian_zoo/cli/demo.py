@@ -2,7 +2,6 @@
 import json
 import time
 
-import numpy as np
 
 from tqdm import tqdm
 
@@ -38,7 +37,7 @@ def run(args):
         traj.save(folder / f"{scenario}.npz")
         plot_trajectory(traj, folder / f"{scenario}.png")
         write_replay(traj, folder / f"{scenario}.html")
-        balance = float(np.abs((traj.energy - traj.energy[0]) - (traj.work_input + traj.work_friction)).max())
+        balance = traj.energy_balance_error()
         rows.append({"mechanism": name, "scenario": scenario, "t_final": float(traj.t[-1]),
                      "steps": len(traj) - 1, "seconds": elapsed, "final": traj.final(),
                      "energy_balance_error_J": balance})

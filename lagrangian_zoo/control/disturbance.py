@@ -2,7 +2,7 @@
 
 A ``JointTorquePulse`` is a generalised force on one joint for a finite time: a push on the
 pendulum of a rotary pendulum, a kick to a TWIP's body. Its work is external work (not stored),
-so the energy balance E(t) - E(0) = W_in + W_fr books it with the dissipated/external power.
+so the energy balance E(t) - E(0) = W_in + W_fr + W_ext books it in W_ext (work_external).
 """
 from __future__ import annotations
 
@@ -14,9 +14,8 @@ from ..errors import ZooError, unknown
 class JointTorquePulse:
     """tau_joint = torque [N m or N] for start <= t < start + duration [s], else 0.
 
-    The integrators do not split their steps at the pulse's edges: with start and duration
-    multiples of the RK4 step the impulse torque * duration is applied to within the weight of one
-    edge stage (h/6 of a step at each edge, which cancel to first order).
+    Its ``breakpoints`` make both integrators end a step at each edge, so the impulse
+    torque * duration is applied exactly (an adaptive step would otherwise jump over it).
     """
     stores_energy = False
 
@@ -25,6 +24,9 @@ class JointTorquePulse:
             raise ZooError(f"pulse on {joint}: torque, start must be finite and duration > 0 "
                            f"(got {torque}, {start}, {duration})")
         self.joint, self.torque, self.start, self.duration = joint, float(torque), float(start), float(duration)
+
+    def breakpoints(self, t0, t1) -> list:
+        return [t for t in (self.start, self.start + self.duration) if t0 < t < t1]
 
     def bind(self, model):
         if not model.existJointName(self.joint):
