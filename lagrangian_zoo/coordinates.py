@@ -90,7 +90,8 @@ class JointCoordinateMap:
         return q, v
 
     def from_model(self, model: pin.Model, q, v=None):
-        """(p, pd) of a configuration; continuous-joint angles come back in (-pi, pi]."""
+        """(p, pd) of a configuration; continuous-joint angles are read in (-pi, pi] (so p in that
+        range for S = I and c = 0; in general p = S^-1 (theta - c) of those angles)."""
         theta = np.empty(self.size)
         thetad = np.zeros(self.size)
         for k, (iq, iv, is_angle) in enumerate(self._joints(model)):
@@ -99,8 +100,14 @@ class JointCoordinateMap:
                 thetad[k] = v[iv]
         return self.S_inv @ (theta - self.c), self.S_inv @ thetad
 
-    def from_trajectory(self, model: pin.Model, Q, V):
-        """Paper coordinates along a trajectory, continuous angles unwrapped in time."""
+    def from_trajectory(self, model: pin.Model, Q, V, t=None):
+        """Paper coordinates along a trajectory, continuous angles unwrapped in time.
+
+        With the sample times t [s], each step's turn is predicted from the velocities (trapezoid)
+        and only the residual is wrapped, so a joint turning more than pi between samples (a fast
+        wheel, a coarse recording) is still counted right; without t, numpy's unwrap assumes
+        |turn| < pi per sample.
+        """
         P = np.empty((len(Q), self.size))
         PD = np.empty((len(Q), self.size))
         thetas = np.empty((len(Q), self.size))
@@ -108,11 +115,20 @@ class JointCoordinateMap:
         for k, (iq, iv, is_angle) in enumerate(joints):
             thetas[:, k] = np.arctan2(Q[:, iq + 1], Q[:, iq]) if is_angle else Q[:, iq]
             if is_angle:
-                thetas[:, k] = np.unwrap(thetas[:, k])
+                thetas[:, k] = _unwrap(thetas[:, k], V[:, iv], t)
             PD[:, k] = V[:, iv]
         P[:] = (thetas - self.c) @ self.S_inv.T
         PD[:] = PD @ self.S_inv.T
         return P, PD
+
+
+def _unwrap(raw, rate, t):
+    if t is None or len(raw) < 2:
+        return np.unwrap(raw)
+    predicted = 0.5 * (rate[1:] + rate[:-1]) * np.diff(t)
+    residual = np.diff(raw) - predicted
+    residual = (residual + np.pi) % (2 * np.pi) - np.pi
+    return raw[0] + np.concatenate([[0.0], np.cumsum(predicted + residual)])
 
 
 def joint_limit_violations(model: pin.Model, Q, tol: float = 0.0) -> list[dict]:

@@ -710,6 +710,14 @@ def _code(text: str) -> str:
     return f"`{text}`" if text else "(deleted)"
 
 
+def _rows_corrected(rows, tol: float) -> str:
+    """What the corrections achieve on the rows, from the rows' own corrected errors."""
+    bad = [t.term for t in rows if t.errors["corrected~energy"][1] > tol]
+    if not bad:
+        return "with the corrections above every row agrees with the paper's energy."
+    return f"even with the corrections, {', '.join(bad)} still differ from the paper's energy."
+
+
 def _row_verdict(rel_err: float, tol: float) -> str:
     return "agrees" if rel_err <= tol else f"off by up to {rel_err:.2g}"
 
@@ -740,7 +748,7 @@ def errata_markdown(report: CrossCheckReport) -> str:
     if rows:
         lines += ["", "Rows of C(q, q')q' with every entry as printed (not-printed entries as 0): "
                   + ", ".join(f"{t.term} {_row_verdict(t.errors['printed~energy'][1], report.tolerance)}"
-                              for t in rows) + "; with the corrections above every row agrees. "
+                              for t in rows) + "; " + _rows_corrected(rows, report.tolerance) + " "
                   f"Form of the printed C: {report.coriolis['summary']}."]
     if report.assumptions:
         lines += ["", "Modelling assumptions of the paper (not typos: the paper's energy omits them; the named "

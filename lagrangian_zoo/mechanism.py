@@ -43,11 +43,13 @@ class Mechanism:
             B[self.model.joints[self.model.getJointId(joint)].idx_v, k] = 1.0
         return B
 
-    def plant(self, friction: bool = True, **kwargs) -> Plant:
-        build = self.spec.extras.get("plant_extras")
-        extras = build(self) if build else {}
-        extras.update(kwargs)
-        return Plant(self.model, B=self.input_matrix(), friction=friction, **extras)
+    def plant(self, friction: bool = True, elements=(), constraints=(), **kwargs) -> Plant:
+        """The mechanism's Plant: its own force elements and constraints (spec.plant_extras) plus
+        ``elements`` and ``constraints`` given here (e.g. a scenario's push)."""
+        extras = self.spec.plant_extras(self) if self.spec.plant_extras else {}
+        return Plant(self.model, B=self.input_matrix(), friction=friction,
+                     elements=[*extras.get("elements", ()), *elements],
+                     constraints=[*extras.get("constraints", ()), *constraints], **kwargs)
 
     def to_model(self, p, pd=None):
         return self.coordinates.to_model(self.model, p, pd)
@@ -96,6 +98,10 @@ def load(name: "str | MechanismSpec", variant: str = "consistent", **overrides) 
     validate_urdf_text(urdf, spec.name)
     model = build_model(urdf, spec.root_joint, spec.name)
     validate_inertias(model, spec.variant_allow.get(variant, frozenset()))
+    for p in spec.parameters:
+        if p.target == "model" and p.name != "g":
+            raise ModelError(f"{spec.name}: parameter {p.name!r} has target 'model', but the loader only "
+                             f"applies 'g'; pass it to xacro (target 'xacro') or apply it in plant_extras")
     if "g" in params:
         model.gravity.linear = np.array([0.0, 0.0, -params["g"]])
     mech = Mechanism(spec=spec, variant=variant, params=params, urdf=urdf, model=model, data=model.createData())

@@ -238,5 +238,5 @@ def write_replay(traj: Trajectory, path, fps: float = 30.0, mech=None) -> dict:
     path = html_path(path)
     text = replay_html(traj, fps=fps, mech=mech)
     path.write_text(text, encoding="utf-8")
-    frames = int(np.floor(traj.t[-1] * fps + 1e-9)) + 1
+    frames = len(np.arange(0.0, traj.t[-1] + 1e-9, 1.0 / fps))  # as resample() makes them
     return {"frames": frames, "fps": fps, "bytes": len(text.encode("utf-8"))}

@@ -8,7 +8,7 @@ from .trajectory import Trajectory
 
 
 def trajectory_from_result(mech: Mechanism, result: dict, scenario: str, integrator: str, dt: float) -> Trajectory:
-    p, pd = mech.coordinates.from_trajectory(mech.model, result["q"], result["v"])
+    p, pd = mech.coordinates.from_trajectory(mech.model, result["q"], result["v"], result["t"])
     return Trajectory(
         t=result["t"], q=result["q"], v=result["v"], u=result["u"], tau=result["tau"],
         energy=result["energy"], work_input=result["work_input"], work_friction=result["work_friction"],
@@ -36,9 +36,7 @@ def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None
         mech = mech.with_variant(sc.variant)
     dt = sc.dt if dt is None else dt
     t_final = sc.t_final if t_final is None else t_final
-    plant = mech.plant(friction=sc.friction)
-    if sc.elements:  # the scenario's own force elements come on top of the mechanism's
-        plant = mech.plant(friction=sc.friction, elements=[*plant.elements, *sc.elements])
+    plant = mech.plant(friction=sc.friction, elements=sc.elements)  # the scenario's on top of the mechanism's
     q0, v0 = mech.to_model(sc.p0, sc.pd0)
     result = simulate(plant, q0, v0, t_final, inputs=sc.inputs, dt=dt, integrator=integrator, **sim_kwargs)
     return trajectory_from_result(mech, result, sc.name, integrator, dt)

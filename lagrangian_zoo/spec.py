@@ -26,7 +26,8 @@ class Parameter:
 
     default: a number, or a function of the other (resolved) parameters, e.g. ``l1 = L1/2``.
     source: where the default comes from (paper table, reference set, or "chosen: <why>").
-    target: "xacro" (passed as a xacro argument) or "model" (applied in Python, e.g. gravity).
+    target: "xacro" (passed as a xacro argument) or "model" (applied to the Pinocchio model by the
+    loader; the only one it knows is "g", gravity [m/s^2] along -z).
     """
     name: str
     default: float | Callable[[dict], float]
@@ -88,6 +89,9 @@ class MechanismSpec:
     printed_terms: Any = None      # for the cross-check (lagrangian_zoo.crosscheck)
     # root joint added by the loader: None (fixed base), "free_flyer" (nq 7, nv 6) or "planar"
     root_joint: str | None = None
+    # forces and constraints the URDF cannot express (suspension springs, rolling contacts):
+    # fn(mech) -> {"elements": [...], "constraints": [...]} passed to every Plant of the mechanism
+    plant_extras: Callable | None = None
     extras: dict = field(default_factory=dict)
     # relations between parameters: (predicate of the resolved dict, message naming what is allowed)
     relations: tuple = ()

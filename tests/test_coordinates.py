@@ -52,3 +52,16 @@ def test_paper_test_angles_are_continuous(torque_test):
     # 1.7e-4 rad measured; 1e-3 still tells any 2 pi wrap apart
     np.testing.assert_allclose(tr.p - tr.p[0], integral, atol=1e-3)
     assert tr.p[-1, 0] > 30.0
+
+
+def test_unwrap_with_times_counts_fast_turns(model):
+    """A joint turning 4 rad between samples (more than pi): numpy's unwrap would count it as
+    4 - 2 pi; with the sample times the velocity-predicted turn is kept."""
+    cmap = JointCoordinateMap(("q1", "q2"), ("joint1", "joint2"))
+    t = np.arange(6) * 0.1
+    P = np.column_stack([40.0 * t, 0.0 * t])       # 40 rad/s, 4 rad per sample
+    PD = np.column_stack([np.full_like(t, 40.0), 0.0 * t])
+    QV = [cmap.to_model(model, p, pd) for p, pd in zip(P, PD)]
+    Q, V = np.array([x[0] for x in QV]), np.array([x[1] for x in QV])
+    np.testing.assert_allclose(cmap.from_trajectory(model, Q, V, t)[0], P, atol=1e-12)
+    assert not np.allclose(cmap.from_trajectory(model, Q, V)[0], P)  # the time-blind unwrap aliases

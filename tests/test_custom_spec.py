@@ -46,3 +46,20 @@ def test_free_flyer_root_joint_and_custom_spec():
 def test_unknown_root_joint():
     with pytest.raises(UnknownNameError, match="unknown root joint 'floating'; allowed: free_flyer, planar"):
         lz.load(make_spec("floating"))
+
+
+def test_plant_extras_reach_every_plant():
+    """Forces the URDF cannot express come from spec.plant_extras into every Plant, and a
+    scenario's elements add to them: a joint spring k on the arm stores 1/2 k theta^2 (hand)."""
+    from dataclasses import replace
+
+    from lagrangian_zoo.control import JointTorquePulse
+    from lagrangian_zoo.forces import JointSpring
+
+    spec = replace(make_spec(), plant_extras=lambda mech: {"elements": [JointSpring("arm_joint", k=2.0)]})
+    mech = lz.load(spec)
+    plant = mech.plant(elements=[JointTorquePulse("arm_joint", 0.1, 0.0, 0.1)])
+    assert [type(e).__name__ for e in plant.elements] == ["JointSpring", "JointTorquePulse"]
+    q, v = mech.to_model([0.3, 0.0])
+    bare = lz.load(make_spec()).plant()
+    assert plant.energy(q, v) - bare.energy(q, v) == pytest.approx(0.5 * 2.0 * 0.3**2, rel=1e-12)

@@ -148,3 +148,11 @@ def test_plant_friction_is_the_dynamics_law():
     mech.model.friction[:] = [0.01, 0.0, 0.02]  # Coulomb on, to exercise both branches
     v = np.array([0.3, -2e-4, -5.0])
     np.testing.assert_array_equal(mech.plant().friction_force(v), dynamics.joint_friction(mech.model, v))
+
+
+def test_xacro_defaults_equal_the_parameter_table():
+    """The xacro is usable on its own (plain `xacro` with no arguments): its argument defaults must
+    be the mechanism's defaults, or the two descriptions drift apart."""
+    from lagrangian_zoo.urdf_build import build_urdf
+    mech = lz.load("rotary_pendulum")
+    assert build_urdf(mech.spec.xacro) == mech.urdf

@@ -27,10 +27,12 @@ def run(args):
     jobs = [(name, sc) for name in list_mechanisms()
             for sc in (get(name).demo_scenarios or (get(name).default_scenario,))]
     rows = []
+    mechs = {}
     for name, scenario in tqdm(jobs, desc="demo", unit="run", disable=args.no_progress):
-        mech = load(name)
-        folder = writable_dir(out / name)
-        (folder / f"{name}.urdf").write_text(mech.urdf)
+        if name not in mechs:
+            mechs[name] = load(name)
+            (writable_dir(out / name) / f"{name}.urdf").write_text(mechs[name].urdf)
+        mech, folder = mechs[name], out / name
         start = time.perf_counter()
         traj = run_scenario(mech, scenario)
         elapsed = time.perf_counter() - start
