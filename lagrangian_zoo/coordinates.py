@@ -10,11 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .errors import StateError, unknown
-
-_ANGLE_JOINTS = {"JointModelRUBX", "JointModelRUBY", "JointModelRUBZ", "JointModelRevoluteUnboundedUnaligned"}
-_SCALAR_JOINTS = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelPX", "JointModelPY",
-                  "JointModelPZ", "JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned"}
+from .errors import StateError
+from .joints import SCALAR_JOINTS, joint_slot
 
 
 def as_vector(x, size: int, what: str) -> np.ndarray:
@@ -54,16 +51,8 @@ class JointCoordinateMap:
         return len(self.names)
 
     def _joints(self, model: pin.Model):
-        out = []
-        for name in self.joints:
-            if not model.existJointName(name):
-                raise unknown("joint", name, [n for n in model.names[1:]])
-            j = model.joints[model.getJointId(name)]
-            kind = j.shortname()
-            if kind not in _ANGLE_JOINTS | _SCALAR_JOINTS:
-                raise ValueError(f"joint {name} ({kind}) is not a 1-dof joint")
-            out.append((j.idx_q, j.idx_v, kind in _ANGLE_JOINTS))
-        return out
+        slots = (joint_slot(model, name, purpose="a paper coordinate") for name in self.joints)
+        return [(s.idx_q, s.idx_v, s.is_angle) for s in slots]
 
     def jacobian(self, model: pin.Model, p=None) -> np.ndarray:
         """J (nv x n_p) with v = J p_dot; constant for this map."""
@@ -145,7 +134,7 @@ def joint_limit_violations(model: pin.Model, Q, tol: float = 0.0) -> list[dict]:
     out = []
     for jid in range(1, model.njoints):
         joint = model.joints[jid]
-        if joint.shortname() not in _SCALAR_JOINTS:
+        if joint.shortname() not in SCALAR_JOINTS:
             continue  # continuous joints are unlimited; multi-dof joints carry no URDF limits
         x = Q[:, joint.idx_q]
         lo, hi = model.lowerPositionLimit[joint.idx_q], model.upperPositionLimit[joint.idx_q]

@@ -17,6 +17,8 @@ from typing import Callable
 import numpy as np
 import pinocchio as pin
 
+from .joints import joint_slot
+
 WORLD = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
@@ -81,14 +83,8 @@ class JointSpring:
     stores_energy = True
 
     def bind(self, model):
-        from .errors import unknown
-        if not model.existJointName(self.joint):
-            raise unknown("joint", self.joint, list(model.names[1:]))
-        j = model.joints[model.getJointId(self.joint)]
-        if j.nv != 1:
-            from .errors import ModelError
-            raise ModelError(f"JointSpring needs a 1-dof joint; {self.joint} ({j.shortname()}) has {j.nv} dofs")
-        self._iq, self._iv, self._angle = j.idx_q, j.idx_v, j.nq == 2
+        slot = joint_slot(model, self.joint, purpose="JointSpring")
+        self._iq, self._iv, self._angle = slot.idx_q, slot.idx_v, slot.is_angle
         return self
 
     def _deflection(self, q):

@@ -8,6 +8,7 @@ import pinocchio as pin
 
 from . import mechanisms
 from .errors import ModelError, unknown
+from .joints import joint_slot
 from .plant import Plant
 from .spec import MechanismSpec
 from .urdf_build import build_urdf
@@ -40,7 +41,7 @@ class Mechanism:
         """B (nv x nu): actuator input k drives the velocity of joint ``spec.actuated[k]``."""
         B = np.zeros((self.model.nv, len(self.spec.actuated)))
         for k, joint in enumerate(self.spec.actuated):
-            B[self.model.joints[self.model.getJointId(joint)].idx_v, k] = 1.0
+            B[joint_slot(self.model, joint, purpose="an actuator of input_matrix").idx_v, k] = 1.0
         return B
 
     def plant(self, friction: bool = True, elements=(), constraints=(), **kwargs) -> Plant:

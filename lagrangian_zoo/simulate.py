@@ -22,17 +22,14 @@ from scipy.integrate import solve_ivp
 from . import dynamics
 from .errors import StateError, ZooError
 from .inputs import Constant, Continuous, Zero
+from .joints import IDENTITY_TANGENT_JOINTS
 
 CHART_RADIUS = 1.0
-_IDENTITY_TANGENT = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelPX", "JointModelPY",
-                     "JointModelPZ", "JointModelRUBX", "JointModelRUBY", "JointModelRUBZ",
-                     "JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned",
-                     "JointModelRevoluteUnboundedUnaligned", "JointModelTranslation"}
 INTEGRATORS = ("rk4", "adaptive")
 
 
 def needs_chart_jacobian(model) -> bool:
-    return any(j.shortname() not in _IDENTITY_TANGENT for j in model.joints[1:])
+    return any(j.shortname() not in IDENTITY_TANGENT_JOINTS for j in model.joints[1:])
 
 
 def is_vector_space(model) -> bool:

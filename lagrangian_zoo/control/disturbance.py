@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ZooError, unknown
+from ..errors import ZooError
+from ..joints import joint_slot
 
 
 class JointTorquePulse:
@@ -29,12 +30,7 @@ class JointTorquePulse:
         return [t for t in (self.start, self.start + self.duration) if t0 < t < t1]
 
     def bind(self, model):
-        if not model.existJointName(self.joint):
-            raise unknown("joint", self.joint, list(model.names[1:]))
-        j = model.joints[model.getJointId(self.joint)]
-        if j.nv != 1:
-            raise ZooError(f"joint {self.joint} has {j.nv} velocities; a torque pulse needs a 1-dof joint")
-        self._iv = j.idx_v
+        self._iv = joint_slot(model, self.joint, purpose="a torque pulse").idx_v
         return self
 
     def generalized_force(self, model, data, q, v, t) -> np.ndarray:

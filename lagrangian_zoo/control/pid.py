@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ZooError, unknown
+from ..joints import joint_slot
 from .saturation import check_limits
 
 ANTI_WINDUP = ("back_calculation", "clamping", "none")
@@ -111,14 +112,10 @@ class JointError:
     """
 
     def __init__(self, model, joint: str, setpoint=0.0, quantity: str = "position"):
-        if not model.existJointName(joint):
-            raise unknown("joint", joint, list(model.names[1:]))
+        slot = joint_slot(model, joint, purpose="a PID loop")
         if quantity not in ("position", "velocity"):
             raise unknown("PID quantity", quantity, ("position", "velocity"))
-        j = model.joints[model.getJointId(joint)]
-        if j.nv != 1:
-            raise ZooError(f"joint {joint} has {j.nv} velocities; a PID loop needs a 1-dof joint")
-        self.model, self.iv, self.quantity, self.wrap = model, j.idx_v, quantity, j.nq == 2
+        self.model, self.iv, self.quantity, self.wrap = model, slot.idx_v, quantity, slot.is_angle
         self.setpoint = setpoint if callable(setpoint) else (lambda t, r=float(setpoint): r)
         self._q_ref = pin.neutral(model)
 

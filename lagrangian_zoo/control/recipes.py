@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ZooError
+from ..joints import joint_slot
 from .linearize import equilibrium_configuration, linearize
 from .lqr import StateFeedback, lqr
 from .saturation import check_limits
@@ -31,11 +32,8 @@ def control_data(mech) -> dict:
     return data
 
 
-def _velocity_index(model, joint):
-    if not model.existJointName(joint):
-        from ..errors import unknown
-        raise unknown("joint", joint, list(model.names[1:]))
-    return model.joints[model.getJointId(joint)].idx_v
+def _velocity_index(model, joint, purpose):
+    return joint_slot(model, joint, purpose=purpose).idx_v
 
 
 def bryson_weights(model, scales: dict, input_limits):
@@ -45,7 +43,7 @@ def bryson_weights(model, scales: dict, input_limits):
     for joint, (pos, rate) in scales.items():
         if not (pos > 0 and rate > 0):
             raise ZooError(f"LQR scales of {joint} must be > 0, got {(pos, rate)}")
-        i = _velocity_index(model, joint)
+        i = _velocity_index(model, joint, "an LQR scale")
         diag[i], diag[nv + i] = 1.0 / pos ** 2, 1.0 / rate ** 2
     lim = np.asarray(input_limits, dtype=float)
     return np.diag(diag), np.diag(1.0 / lim ** 2)
@@ -97,12 +95,12 @@ def swing_up_and_balance(mech, input_limits=None, period=None, swing_up=None, ca
     pump = EnergySwingUp(plant, data["passive_joint"], lin.q_eq, limits=limits, **options)
     region = dict(data["catch"])
     region.update(catch or {})
-    idx = [_velocity_index(mech.model, j) for j in region]
+    idx = [_velocity_index(mech.model, j, "the catch region") for j in region]
     engage = NearEquilibrium(mech.model, lin.q_eq, idx, [r[0] for r in region.values()],
                              [r[1] for r in region.values()])
     release_angle = data.get("release_angle") if release_angle is None else release_angle
     release = None
     if release_angle is not None:
-        release = Outside(NearEquilibrium(mech.model, lin.q_eq, [_velocity_index(mech.model, data["passive_joint"])],
-                                          release_angle))
+        passive = _velocity_index(mech.model, data["passive_joint"], "the release angle")
+        release = Outside(NearEquilibrium(mech.model, lin.q_eq, [passive], release_angle))
     return Switching(pump, balance, engage, release)

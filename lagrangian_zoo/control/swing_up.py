@@ -26,6 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ZooError, unknown
+from ..joints import joint_slot
 from .pfl import CollocatedPFL
 from .saturation import check_limits, saturate
 
@@ -36,12 +37,8 @@ class PassiveEnergy:
     """E(q, v) of one passive 1-dof joint: 1/2 M_pp v_p^2 + V(q) - V(q_target) [J]."""
 
     def __init__(self, model, joint: str, q_target):
-        if not model.existJointName(joint):
-            raise unknown("joint", joint, list(model.names[1:]))
-        j = model.joints[model.getJointId(joint)]
-        if j.nv != 1:
-            raise ZooError(f"joint {joint} has {j.nv} velocities; the swing-up needs a 1-dof joint")
-        self.model, self.data, self.index = model, model.createData(), j.idx_v
+        index = joint_slot(model, joint, purpose="the swing-up").idx_v
+        self.model, self.data, self.index = model, model.createData(), index
         self.q_target = np.asarray(q_target, dtype=float).copy()
         self.V_target = float(pin.computePotentialEnergy(model, self.data, self.q_target))
 
