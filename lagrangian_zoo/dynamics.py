@@ -45,24 +45,43 @@ def coriolis_matrix(model, data, q, v) -> np.ndarray:
     return pin.computeCoriolisMatrix(model, data, q, v).copy()
 
 
+def friction_law(v, b, mu=None, v_eps: float = COULOMB_V_EPS) -> np.ndarray:
+    """THE friction law, -b v - mu tanh(v / v_eps) [N m or N], for coefficient arrays b [N m s/rad
+    or N s/m] and mu [N m or N] (None: no Coulomb term, which skips the tanh); v_eps [rad/s or m/s].
+    ``joint_friction`` and ``Plant.friction_force`` (the integrators' inner loop) both call it."""
+    tau = -b * v
+    if mu is not None:
+        tau -= mu * np.tanh(v / v_eps)
+    return tau
+
+
+def friction_law_jacobian(v, b, mu=None, v_eps: float = COULOMB_V_EPS) -> np.ndarray:
+    """d(friction_law)/dv (nv x nv, diagonal): -diag(b + mu / v_eps sech^2(v / v_eps)).
+
+    sech^2 x = 4 e^(-2|x|) / (1 + e^(-2|x|))^2: no cosh to overflow for |v| >> v_eps, and no
+    cancellation as in 1 - tanh^2 x (accurate to round-off relative to sech^2 itself)."""
+    d = np.broadcast_to(np.asarray(b, dtype=float), np.shape(v)).copy()
+    if mu is not None:
+        e = np.exp(-2.0 * np.abs(np.asarray(v, dtype=float) / v_eps))
+        d += np.asarray(mu) / v_eps * (4.0 * e / (1.0 + e) ** 2)
+    return -np.diag(d)
+
+
 def joint_friction(model, v, damping=None, coulomb=None, v_eps: float = COULOMB_V_EPS) -> np.ndarray:
-    """Generalised friction force (opposes v): -b v - mu tanh(v/v_eps).
+    """Generalised friction force (opposes v): ``friction_law`` with the URDF's coefficients.
 
     damping, coulomb: per-velocity coefficient vectors, default the URDF's (model.damping,
     model.friction).
     """
-    b = model.damping if damping is None else damping
-    mu = model.friction if coulomb is None else coulomb
-    tau = -np.asarray(b) * v
-    if np.any(mu):
-        tau -= np.asarray(mu) * np.tanh(v / v_eps)
-    return tau
+    b = np.asarray(model.damping if damping is None else damping)
+    mu = np.asarray(model.friction if coulomb is None else coulomb)
+    return friction_law(v, b, mu if np.any(mu) else None, v_eps)
 
 
 def friction_stiffness(model, data, q, v_eps: float = COULOMB_V_EPS) -> float:
     """Fastest rate [1/s] of joint friction linearised at v = 0: the largest eigenvalue of
     M^-1 diag(b + mu / v_eps) (b = model.damping, mu = model.friction)."""
-    D = np.diag(np.asarray(model.damping) + np.asarray(model.friction) / v_eps)
+    D = -friction_law_jacobian(np.zeros(model.nv), np.asarray(model.damping), np.asarray(model.friction), v_eps)
     return float(scipy.linalg.eigh(D, mass_matrix(model, data, q), eigvals_only=True).max())
 
 

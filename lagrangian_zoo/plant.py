@@ -70,13 +70,16 @@ class Plant:
         return u
 
     def friction_force(self, v) -> np.ndarray:
+        """Joint friction [N m or N] at v: ``dynamics.friction_law`` with the URDF's coefficients."""
         if not self.friction:
             return np.zeros(self.nv)
-        # the law of dynamics.joint_friction, inlined: this is the integrators' inner loop
-        tau = -self._damping * v
-        if self._coulomb is not None:
-            tau -= self._coulomb * np.tanh(v / self.v_eps)
-        return tau
+        return dynamics.friction_law(v, self._damping, self._coulomb, self.v_eps)
+
+    def friction_jacobian(self, v) -> np.ndarray:
+        """d(friction_force)/dv (nv x nv, diagonal): -diag(b + mu / v_eps sech^2(v / v_eps)) [N m s/rad or N s/m]."""
+        if not self.friction:
+            return np.zeros((self.nv, self.nv))
+        return dynamics.friction_law_jacobian(v, self._damping, self._coulomb, self.v_eps)
 
     def element_force(self, q, v, t=0.0) -> np.ndarray:
         return self._elements(q, v, t)[0] if self.elements else np.zeros(self.nv)

@@ -136,3 +136,23 @@ def test_prismatic_limits_are_reported_not_enforced():
     assert joint_limit_violations(model, out["q"], tol=0.7) == []
     assert joint_limit_violations(model, np.array([-0.6])) == [
         {"joint": "rail", "side": "lower", "limit": -0.5, "worst": -0.6, "first": 0}]
+
+
+def test_plant_friction_jacobian_is_the_derivative_and_never_overflows():
+    """Plant.friction_jacobian = d friction_force / dv, against (1) central differences inside the
+    tanh transition (h = 1e-8 << v_eps: truncation ~h^2 mu/v_eps^3 ~ 1e-7 of mu/v_eps = 1e3, hence
+    rtol 1e-6), (2) the closed form -(b + mu/v_eps / cosh^2(v/v_eps)) where cosh is finite (round-off,
+    1e-12), (3) |v|/v_eps up to 1e6, where cosh overflows (beyond ~710): -b, with no warning."""
+    plant = Plant(_block(0.5, 1.0), friction=True)
+    h = 1e-8
+    for v in (-2.0 * V_EPS, -0.3 * V_EPS, 0.0, 0.7 * V_EPS, 3.0 * V_EPS):
+        fd = (plant.friction_force(np.array([v + h])) - plant.friction_force(np.array([v - h]))) / (2 * h)
+        J = plant.friction_jacobian(np.array([v]))
+        assert J.shape == (1, 1)
+        assert J[0, 0] == pytest.approx(fd[0], rel=1e-6)
+        assert J[0, 0] == pytest.approx(-(0.5 + 1.0 / V_EPS / np.cosh(v / V_EPS) ** 2), rel=1e-12)
+    for v in (-1e3, -1.0, 1.0, 1e3):  # e^(-2|v|/v_eps) may underflow to 0: that is sech^2's value
+        with np.errstate(over="raise", invalid="raise", divide="raise"):
+            J = plant.friction_jacobian(np.array([v]))
+        assert J[0, 0] == -0.5
+    assert np.array_equal(Plant(_block(0.5, 1.0), friction=False).friction_jacobian(np.array([0.0])), [[0.0]])

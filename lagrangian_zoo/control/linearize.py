@@ -6,7 +6,8 @@ at rest (v = 0); u_eq is the actuator input that holds it (zero for the pendulum
 
 The dynamics part comes from Pinocchio's analytical ABA derivatives (``computeABADerivatives``:
 d a / d q in the tangent space, d a / d v, M^-1). The plant's extra forces enter through M^-1:
-  friction  -b v - mu tanh(v / v_eps): analytic, d/dv = -diag(b + mu / v_eps sech^2(v / v_eps));
+  friction  -b v - mu tanh(v / v_eps): analytic, ``Plant.friction_jacobian``
+            = -diag(b + mu / v_eps sech^2(v / v_eps));
   force elements: central finite differences of their generalised force (step FD_STEP), because
             they are arbitrary user callables (springs, pushes) without derivatives of their own;
   velocity constraints: the KKT acceleration has no Pinocchio derivative for our constraint
@@ -114,18 +115,6 @@ def holding_input(plant, q_eq) -> np.ndarray:
     return u_eq
 
 
-def _friction_jacobian(plant, v) -> np.ndarray:
-    """d(tau_friction)/dv: -diag(b + mu / v_eps sech^2(v / v_eps)) (see dynamics.joint_friction)."""
-    if not plant.friction:
-        return np.zeros((plant.nv, plant.nv))
-    # the plant's own coefficients (it snapshots the URDF's at construction)
-    b = np.asarray(getattr(plant, "_damping", plant.model.damping))
-    mu = getattr(plant, "_coulomb", None)
-    mu = np.zeros(plant.nv) if mu is None else np.asarray(mu)
-    sech2 = 1.0 - np.tanh(v / plant.v_eps) ** 2  # not 1/cosh^2, which overflows for |v| >> v_eps
-    return -np.diag(b + mu / plant.v_eps * sech2)
-
-
 def _fd_jacobians(fun, model, q, v, h=FD_STEP):
     """Central differences of fun(q, v) in the tangent space: (d/dq, d/dv)."""
     nv = model.nv
@@ -155,7 +144,7 @@ def acceleration_jacobians(plant, q, v, u, t=0.0):
     Minv = np.triu(data.Minv) + np.triu(data.Minv, 1).T  # upper triangle is the documented part
     da_dq, da_dv = data.ddq_dq.copy(), data.ddq_dv.copy()
     # ABA's derivatives hold tau fixed; the plant's forces depend on (q, v): chain rule through M^-1
-    da_dv += Minv @ _friction_jacobian(plant, v)
+    da_dv += Minv @ plant.friction_jacobian(v)
     if plant.elements:
         Fq, Fv = _fd_jacobians(lambda qq, vv: plant.element_force(qq, vv, t), model, q, v)
         da_dq += Minv @ Fq
