@@ -4,10 +4,19 @@ Each element maps to a generalised force by the Jacobian transpose (virtual work
 at a point with linear Jacobian J contributes J^T f. Kinematics (joint Jacobians, frame placements)
 must be current: ``Plant`` computes them once per evaluation for all elements.
 
-Element protocol: ``bind(model) -> self``; ``generalized_force(model, data, q, v, t) -> (nv,)``;
-``potential_energy(model, data, q) -> float``; ``stores_energy``: True when the force at v = 0 is
--dV/dq of that potential (springs), so that ``Plant.energy`` holds V and ``Plant.powers`` counts only
-the rest (dampers) as dissipated power; False when all its work is external (then V = 0).
+Element protocol (what ``Plant`` calls; forces in N m or N per velocity coordinate, V in J):
+  ``bind(model) -> self``            resolve frame/joint names once (raise ZooError if unknown);
+  ``generalized_force(model, data, q, v, t) -> (nv,)``   the element's total generalised force;
+  ``potential_energy(model, data, q) -> float``          its stored energy V (0 if none);
+  ``stores_energy``                  True when the force at v = 0 is -dV/dq of that potential
+                                     (springs), so that ``Plant.energy`` holds V and ``Plant.powers``
+                                     counts only the rest (dampers) as dissipated power; False when
+                                     all its work is external (then V = 0);
+  optional ``generalized_forces(model, data, q, v, t) -> (total, conservative)``  for elements that
+                                     store energy: both in one pass, conservative = the force at
+                                     v = 0; without it the Plant evaluates ``generalized_force``
+                                     a second time at v = 0;
+  optional ``breakpoints(t0, t1) -> list``  times in (t0, t1) where the force switches (pushes).
 """
 from __future__ import annotations
 
@@ -62,11 +71,15 @@ class SpringDamper:
         J = _point_jacobian(model, data, self._b) - _point_jacobian(model, data, self._a)
         return length, u, J
 
-    def generalized_force(self, model, data, q, v, t) -> np.ndarray:
+    def generalized_forces(self, model, data, q, v, t):
+        """(total, conservative: the spring's alone) [N m or N]; both pull b towards a when stretched."""
         length, u, J = self._geometry(model, data, v)
-        rate = float(u @ (J @ v))
-        tension = self.k * (length - self.l0) + self.c * rate
-        return -J.T @ (tension * u)  # pulls b towards a when stretched
+        spring = self.k * (length - self.l0)
+        tension = spring + self.c * float(u @ (J @ v))
+        return -J.T @ (tension * u), -J.T @ (spring * u)
+
+    def generalized_force(self, model, data, q, v, t) -> np.ndarray:
+        return self.generalized_forces(model, data, q, v, t)[0]
 
     def potential_energy(self, model, data, q) -> float:
         length = float(np.linalg.norm(data.oMf[self._b].translation - data.oMf[self._a].translation))
@@ -96,10 +109,16 @@ class JointSpring:
             return np.arctan2(s * c0 - c * s0, c * c0 + s * s0)
         return q[self._iq] - self.theta0
 
+    def generalized_forces(self, model, data, q, v, t):
+        """(total, conservative: the spring's alone) [N m or N]."""
+        spring = -self.k * self._deflection(q)
+        total, conservative = np.zeros(model.nv), np.zeros(model.nv)
+        total[self._iv] = spring - self.c * v[self._iv]
+        conservative[self._iv] = spring
+        return total, conservative
+
     def generalized_force(self, model, data, q, v, t) -> np.ndarray:
-        tau = np.zeros(model.nv)
-        tau[self._iv] = -self.k * self._deflection(q) - self.c * v[self._iv]
-        return tau
+        return self.generalized_forces(model, data, q, v, t)[0]
 
     def potential_energy(self, model, data, q) -> float:
         return 0.5 * self.k * self._deflection(q) ** 2

@@ -126,12 +126,20 @@ class Plant:
         total = np.zeros(self.nv)
         power = 0.0
         for e in self.elements:
-            f = e.generalized_force(self.model, self.data, q, v, t)
+            if not getattr(e, "stores_energy", False):
+                f = e.generalized_force(self.model, self.data, q, v, t)
+                total += f
+                power += float(f @ v)
+                continue
+            # the conservative part is in the energy; only dissipative work is power
+            split = getattr(e, "generalized_forces", None)
+            if split is not None:
+                f, f_cons = split(self.model, self.data, q, v, t)
+            else:
+                f = e.generalized_force(self.model, self.data, q, v, t)
+                f_cons = _conservative_part(e, self.model, self.data, q, t)
             total += f
-            if getattr(e, "stores_energy", False):
-                # conservative part is in the energy; only dissipative/external work is power
-                f = f - _conservative_part(e, self.model, self.data, q, t)
-            power += float(f @ v)
+            power += float((f - f_cons) @ v)
         return total, power
 
     def constraint_matrix(self, q) -> np.ndarray:

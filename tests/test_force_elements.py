@@ -248,3 +248,68 @@ def test_user_element_protocol_stores_energy():
     assert np.ptp([plant.energy(q, np.zeros(model.nv)) for q in out["q"]]) > 0.5  # the spring stores energy
     assert np.abs(out["energy"] - out["energy"][0]).max() < 1e-8 * abs(out["energy"][0])  # measured 1e-10
     assert np.abs(out["work_friction"]).max() < 1e-12 and np.abs(out["work_external"]).max() < 1e-12
+
+
+class _TwoCallOnly:
+    """An energy-storing element without ``generalized_forces``: the Plant must fall back to
+    evaluating generalized_force a second time at v = 0 for the conservative part."""
+    stores_energy = True
+
+    def __init__(self, inner):
+        self.inner = inner
+
+    def bind(self, model):
+        self.inner.bind(model)
+        return self
+
+    def generalized_force(self, model, data, q, v, t):
+        return self.inner.generalized_force(model, data, q, v, t)
+
+    def potential_energy(self, model, data, q):
+        return self.inner.potential_energy(model, data, q)
+
+
+def _sprung_dampers():
+    return [SpringDamper("base_anchor", "arm_tip", k=40.0, c=0.3, l0=0.3),
+            JointSpring("arm_joint", k=3.0, c=0.2, theta0=0.4)]
+
+
+@pytest.mark.parametrize("index", range(2))
+def test_one_pass_split_conservative_part_is_minus_gradient(index):
+    """generalized_forces' conservative part is -dV/dq (finite differences, FD_TOL) although the
+    element damps; the total is generalized_force; total - conservative is the damper alone
+    (linear in v, so it flips sign with v: round-off 1e-12)."""
+    model = G.free_flyer()
+    data = model.createData()
+    element = _sprung_dampers()[index]
+    Plant(model, friction=False, elements=[element])  # binds it
+    V = _potential(model, model.createData(), element)
+    rng = np.random.default_rng(10 + index)
+    for _ in range(5):
+        q = G.random_configuration(model, rng)
+        v = rng.normal(size=model.nv)
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        total, cons = element.generalized_forces(model, data, q, v, 0.0)
+        back, cons_back = element.generalized_forces(model, data, q, -v, 0.0)
+        scale = max(1.0, np.abs(total).max())
+        np.testing.assert_allclose(cons, -_fd_gradient(model, q, V), rtol=0, atol=FD_TOL * scale)
+        np.testing.assert_array_equal(total, element.generalized_force(model, data, q, v, 0.0))
+        np.testing.assert_allclose(total - cons, -(back - cons_back), rtol=0, atol=1e-12 * scale)
+        np.testing.assert_array_equal(cons, cons_back)
+
+
+def test_plant_falls_back_to_two_calls_without_generalized_forces():
+    """Same forces and powers (round-off, 1e-12) whether the elements split in one pass or not."""
+    model = G.free_flyer()
+    one_pass = Plant(model, friction=False, elements=_sprung_dampers())
+    two_call = Plant(model, friction=False, elements=[_TwoCallOnly(e) for e in _sprung_dampers()])
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        q, v = G.random_configuration(model, rng), rng.normal(size=model.nv)
+        u = np.zeros(one_pass.nu)
+        f1, p1 = one_pass.element_force(q, v), one_pass.powers(q, v, u)[2]
+        f2, p2 = two_call.element_force(q, v), two_call.powers(q, v, u)[2]
+        np.testing.assert_allclose(f1, f2, rtol=0, atol=1e-12 * max(1.0, np.abs(f1).max()))
+        assert p1 == pytest.approx(p2, rel=1e-12, abs=1e-12)
+        assert p1 <= 0.0  # dampers only dissipate
