@@ -85,11 +85,10 @@ def friction_stiffness(model, data, q, v_eps: float = COULOMB_V_EPS) -> float:
     return float(scipy.linalg.eigh(D, mass_matrix(model, data, q), eigvals_only=True).max())
 
 
-def forward_dynamics(model, data, q, v, tau, fext=None) -> np.ndarray:
-    """a = M^-1 (tau - h) by ABA; tau must already contain friction and force elements."""
-    if fext is None:
-        return pin.aba(model, data, q, v, tau).copy()
-    return pin.aba(model, data, q, v, tau, fext).copy()
+def forward_dynamics(model, data, q, v, tau) -> np.ndarray:
+    """a = M^-1 (tau - h) by ABA; tau must already contain friction and force elements (forces at
+    frames enter as generalised forces J^T f: ``forces.ExternalForce``)."""
+    return pin.aba(model, data, q, v, tau).copy()
 
 
 def kinetic_energy(model, data, q, v) -> float:

@@ -244,6 +244,29 @@ def test_lqr_balances_continuously_and_under_hold(rotary):
         assert np.all(np.abs(res["u"]) <= np.array(TORQUES) + 1e-15)
 
 
+def test_lqr_controller_balances_from_a_tilt_under_tight_limits(rotary):
+    """lqr_controller: pendulum tilted 0.05 rad from upright, limits (0.06, 0.02) N m tighter than
+    the paper's so that both inputs start saturated (-K x0 = (-0.10, -0.029) N m); sampled design at
+    500 Hz under a hold. The pendulum never falls (|dq3| <= 0.05 + 0.05) and after 6 s everything
+    is at rest upright: the slowest closed-loop pole, -1.08 1/s (arm 1), leaves ~1.5e-3 of the
+    initial 0.14 rad arm excursion, hence 2e-3 rad (and 5e-3 rad/s)."""
+    limits, period = np.array([0.06, 0.02]), 0.002
+    lin = control.linearize_mechanism(rotary, "upright")
+    Q, R = control.default_weights(rotary)
+    ctrl, design = control.lqr_controller(rotary.model, lin, Q, R, limits=limits, period=period)
+    np.testing.assert_array_equal(design.K, control.lqr(lin, Q, R, period).K)
+    q0, v0 = rotary.to_model([0.0, 0.0, 0.05])
+    x0 = np.array([0.0, 0.0, 0.05, 0.0, 0.0, 0.0])  # (dq, v) by hand: only joint 3 deviates
+    unsat = lin.u_eq - design.K @ x0
+    assert np.all(np.abs(unsat) > limits)  # the limits bind at the start
+    np.testing.assert_allclose(ctrl(0.0, q0, v0), np.sign(unsat) * limits, rtol=0, atol=1e-15)
+    res = simulate(rotary.plant(), q0, v0, 6.0, ZeroOrderHold(ctrl, period), dt=period)
+    dev = np.array([pin.difference(rotary.model, lin.q_eq, q) for q in res["q"]])
+    assert np.all(np.abs(res["u"]) <= limits + 1e-15)
+    assert np.max(np.abs(dev[:, 2])) <= 0.1
+    assert np.max(np.abs(dev[-1])) < 2e-3 and np.max(np.abs(res["v"][-1])) < 5e-3
+
+
 # ------------------------------------------------------------- swing-up pieces ------------------
 
 def test_passive_energy_by_hand(rotary):

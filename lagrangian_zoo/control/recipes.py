@@ -19,7 +19,7 @@ import numpy as np
 from ..errors import ZooError
 from ..joints import joint_slot
 from .linearize import equilibrium_configuration, linearize
-from .lqr import StateFeedback, lqr
+from .lqr import lqr_controller
 from .saturation import check_limits
 from .swing_up import EnergySwingUp
 from .switching import NearEquilibrium, Outside, Switching
@@ -75,8 +75,8 @@ def balance_controller(mech, at=None, input_limits=None, period=None, Q=None, R=
     if Q is None or R is None:
         Q0, R0 = default_weights(mech, limits)
         Q, R = (Q0 if Q is None else Q), (R0 if R is None else R)
-    design = lqr(lin, Q, R, period)
-    return StateFeedback(mech.model, lin, design.K, limits), lin, design
+    controller, design = lqr_controller(mech.model, lin, Q, R, limits, period)
+    return controller, lin, design
 
 
 def swing_up_and_balance(mech, input_limits=None, period=None, swing_up=None, catch=None, release_angle=None):
