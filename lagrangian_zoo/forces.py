@@ -51,7 +51,11 @@ def _point_jacobian(model, data, fid) -> np.ndarray:
 
 @dataclass
 class SpringDamper:
-    """Linear spring (stiffness k, rest length l0) and damper c between two frames' origins."""
+    """Linear spring and damper between two frames' origins, along the line joining them.
+
+    k: stiffness [N/m]; c: damping [N s/m] on the rate of length; l0: rest length [m]. Tension
+    k (l - l0) + c l_dot [N], positive when stretched (it then pulls frame_b towards frame_a).
+    V = k (l - l0)^2 / 2 [J]."""
     frame_a: str
     frame_b: str
     k: float
@@ -88,7 +92,10 @@ class SpringDamper:
 
 @dataclass
 class JointSpring:
-    """Torsional/linear spring and damper on one 1-dof joint: -k (theta - theta0) - c theta_dot."""
+    """Spring and damper on one 1-dof joint: tau = -k (theta - theta0) - c theta_dot.
+
+    Revolute or continuous joint: k [N m/rad], c [N m s/rad], theta0 [rad], tau [N m];
+    prismatic joint: k [N/m], c [N s/m], theta0 [m], tau [N]. V = k (theta - theta0)^2 / 2 [J]."""
     joint: str
     k: float
     c: float = 0.0
@@ -126,7 +133,8 @@ class JointSpring:
 
 @dataclass
 class ExternalForce:
-    """A force (3,) or wrench (6,: force, torque) in world axes at a frame, from fn(t, q, v)."""
+    """A force or wrench applied at a frame's origin, in world axes: fn(t [s], q, v) returns a
+    force (3,) [N] or a wrench (6,: force [N], torque [N m]). Its work is external (not stored)."""
     frame: str
     fn: Callable
     stores_energy = False

@@ -25,6 +25,8 @@ def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None
 
     scenario: a name (default: the mechanism's default), with ``options`` for its factory (e.g.
     ``{"torque_limits": [0.1, 0.1]}``), or a ``Scenario`` built by the caller.
+    t_final: duration [s] (default: the scenario's); dt: RK4 step and recording interval [s]
+    (default: the scenario's); integrator: "rk4" or "adaptive"; sim_kwargs go to ``simulate``.
     """
     if isinstance(mech, str):
         mech = load(mech)
