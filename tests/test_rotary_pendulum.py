@@ -143,7 +143,7 @@ def test_torque_test_matches_paper_magnitude(torque_test):
 
 
 def test_plant_friction_is_the_dynamics_law():
-    """Plant inlines dynamics.joint_friction for speed: both must give the same force."""
+    """Plant.friction_force and dynamics.joint_friction are one law: both must give the same force."""
     mech = lz.load("rotary_pendulum")
     mech.model.friction[:] = [0.01, 0.0, 0.02]  # Coulomb on, to exercise both branches
     v = np.array([0.3, -2e-4, -5.0])
