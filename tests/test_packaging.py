@@ -1,4 +1,5 @@
 """A wheel carries the model sources, and the library finds them without a source tree."""
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -10,8 +11,12 @@ REPO = Path(__file__).resolve().parent.parent
 
 
 def test_wheel_ships_every_model(tmp_path):
+    # build from a copy: setuptools builds in-tree and would leave build/ in the checkout
+    src = tmp_path / "src"
+    shutil.copytree(REPO, src, ignore=shutil.ignore_patterns(".git", "build", "*.egg-info", "__pycache__", "demo_out",
+                                                              "notebook_out", ".*_cache"))
     res = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q",
-                          "-w", str(tmp_path), str(REPO)], capture_output=True, text=True)
+                          "-w", str(tmp_path), str(src)], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr[-2000:]
     (wheel,) = tmp_path.glob("lagrangian_zoo-*.whl")
     names = zipfile.ZipFile(wheel).namelist()
