@@ -87,8 +87,10 @@ a1.axhline(0.05, ls=":", c="k")
 a1.axhline(-0.05, ls=":", c="k")
 a1.set_ylabel("pendulum [rad]")
 a1.legend()
-a2.plot(swing.t, swing.u)
+for k, name in enumerate(swing.input_names):
+    a2.plot(swing.t, swing.u[:, k], label=f"torque on {name}")
 a2.set_ylabel("torques [N m]")
+a2.legend()
 a2.set_xlabel("t [s]")
 write_replay(swing, OUT / "swing_up_and_balance.html")
 print("peak torques:", np.abs(swing.u).max(axis=0))'''),
