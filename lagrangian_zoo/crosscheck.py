@@ -229,6 +229,33 @@ class _Symbolic:
         return self._symbolic.parse(a.neglected, self.ns, f"neglected quantity of {a.name!r}")
 
 
+def paper_equations(mech):
+    """The paper's equations of motion, from its typo-corrected energies (source 2), as a function
+    pdd = f(p, pd, u) in the paper's coordinates [rad, m, per s, per s^2]: M pdd + C pd + G + Fv = Q.
+
+    Independent of Pinocchio (sympy derivation, lambdified): integrating it reproduces the paper's
+    own model, to compare with the URDF's variant that makes the paper's assumptions.
+    """
+    import sympy as sp
+
+    pt = mech.spec.printed_terms
+    if pt is None:
+        raise ZooError(f"{mech.name} has no printed terms, so no paper equations")
+    sym = _Symbolic(pt, mech.coordinates.names, mech.params)
+    el = sym.el
+    u = [sym.ns[i] for i in pt.inputs]
+    params = [sym.ns[k] for k in sym.params]
+    rest = sp.Matrix(el.Q) - el.C * sp.Matrix(el.qd) - el.G - el.Fv
+    M_f = sp.lambdify([el.q, params], el.M, modules="numpy", cse=True)
+    r_f = sp.lambdify([el.q, el.qd, u, params], rest, modules="numpy", cse=True)
+    values = list(sym.params.values())
+
+    def acceleration(p, pd, uu):
+        M = np.asarray(M_f(list(p), values), dtype=float)
+        return np.linalg.solve(M, np.asarray(r_f(list(p), list(pd), list(uu), values), dtype=float).ravel())
+    return acceleration
+
+
 # ----------------------------------------------------------------------------------------------
 # Source 3: Pinocchio, mapped to the paper's coordinates
 # ----------------------------------------------------------------------------------------------
