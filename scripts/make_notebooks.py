@@ -70,6 +70,29 @@ report = crosscheck.run_check("rotary_pendulum", n_states=200, seed=0)
 print(report.to_table())'''),
     new_code_cell('''ax = crosscheck.plot_discrepancies(report)
 ax.figure.savefig(OUT / "crosscheck.png", dpi=80)'''),
+    new_markdown_cell("The same comparison over a whole motion: the paper's corrected equations, derived by sympy "
+                      "without Pinocchio, integrated here by a plain RK4, against the simulator running the URDF "
+                      "variant that makes the paper's assumptions, and the physically consistent model."),
+    new_code_cell('''paper_mech = lz.load("rotary_pendulum", variant="paper_assumptions")
+f = crosscheck.paper_equations(paper_mech)
+
+
+def g(y):  # the first second of the torque test: tau1 = 0.15 N m
+    return np.concatenate([y[3:], f(y[:3], y[3:], [0.15, 0.0])])
+
+
+x, dt = np.zeros(6), 1e-3
+for _ in range(1000):
+    k1 = g(x)
+    k2 = g(x + dt / 2 * k1)
+    k3 = g(x + dt / 2 * k2)
+    k4 = g(x + dt * k3)
+    x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+paper_variant = lz.run_scenario(paper_mech, "paper_torque_test", t_final=1.0)
+consistent = lz.run_scenario(mech, "paper_torque_test", t_final=1.0)
+print("paper equations      :", np.round(x[:3], 6))
+print("URDF paper variant   :", np.round(paper_variant.p[-1], 6))
+print("URDF consistent model:", np.round(consistent.p[-1], 6))'''),
     new_markdown_cell("""## Swinging up and balancing
 The paper's title promises both; here they are. Linearisation about the upright equilibrium (from
 Pinocchio's analytical ABA derivatives, damping included), then Åström and Furuta's energy swing-up
