@@ -1,6 +1,6 @@
 """lagrangian-zoo check NAME [--json] [--states N] [--seed S]"""
 from ..crosscheck import run_check
-from .common import parse_overrides
+from .common import add_set_option, parse_overrides
 
 
 def add_parser(sub):
@@ -14,8 +14,7 @@ def add_parser(sub):
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.add_argument("--states", type=int, default=200, help="number of random states (default 200, >= 1)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random states (default 0, >= 0)")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a parameter (SI units); repeatable")
+    add_set_option(p, variant=False)
     p.set_defaults(run=run)
 
 

@@ -7,9 +7,12 @@ from pathlib import Path
 from ..errors import ParameterError, ZooError
 
 
-def add_set_option(parser):
+def add_set_option(parser, variant: bool = True):
+    """--set KEY=VALUE (repeatable) and, unless variant=False, --variant."""
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                         help="override a parameter (SI units); repeatable, e.g. --set m3=0.05")
+    if not variant:  # the cross-check compares the variants itself
+        return
     parser.add_argument("--variant", default="consistent",
                         help="model variant (default: consistent; e.g. paper_assumptions)")
 
