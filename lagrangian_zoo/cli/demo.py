@@ -50,7 +50,7 @@ def run(args):
         final = ", ".join(f"{k}={v:.4g}" for k, v in r["final"].items())
         print(f"{r['mechanism']:18s} {r['scenario']:24s} {r['t_final']:6.2f} {r['steps']:7d} "
               f"{r['seconds']:8.2f} {r['energy_balance_error_J']:13.2e}  {final}")
-    print("max|dE-W|: largest mismatch over the run between the energy change and the work of the inputs "
-          "and friction (a check of the integration)")
+    print("max|dE-W|: largest mismatch over the run between the energy change and the work of the inputs, "
+          "friction and external forces (a check of the integration)")
     print(f"outputs in {out}/<mechanism>/ (URDF, .npz, .png, .html); summary in {out / 'summary.json'}")
     return 0
