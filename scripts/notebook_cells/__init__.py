@@ -1,0 +1,1 @@
+"""One module per mechanism, each defining CELLS (nbformat cells of notebooks/<name>.ipynb)."""
