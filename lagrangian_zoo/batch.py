@@ -6,9 +6,11 @@ Each stage of the integrator is one batched evaluation of the right-hand side of
 trajectories (rows). What runs where:
 
 - **Forward dynamics**: ``pin.abaInParallel(threads, pool, Q.T, V.T, TAU.T, A.T)``: Pinocchio's
-  OpenMP loop over the rows, no Python per row. A ``pin.ModelPool`` holds one model per thread,
-  so trajectories are grouped by *dynamic signature* (inertias, joint placements, gravity,
-  armature, joint kinds): one pool and one call per distinct group. Plants that differ only in
+  OpenMP loop over the rows, no Python per row (a group of fewer than 32 rows per thread uses
+  fewer threads: each call synchronises the thread team, which costs more than it saves there).
+  A ``pin.ModelPool`` holds one model per thread, so trajectories are grouped by *dynamic
+  signature* (inertias, joint placements, gravity, armature, joint kinds): one pool and one call
+  per distinct group. Plants that differ only in
   damping, Coulomb friction, v_eps, input map or force elements share a group.
 - **Friction** (the Plant's viscous + regularised Coulomb law, ``dynamics.friction_law``): numpy
   over (B, nv) with per-row coefficients.
@@ -57,6 +59,9 @@ from .inputs import Constant, PiecewiseConstant
 from .plant import Plant
 from .simulate import (INTEGRATORS, TIME_EPS, _check_args, _check_constraints, _check_rk4_stiffness, _time_grid,
                        as_inputs, needs_chart_jacobian)
+
+
+MIN_ROWS_PER_THREAD = 32
 
 
 def available_cores() -> int:
@@ -262,6 +267,7 @@ class _Group:
     rows: np.ndarray
     plants: list
     pool: object = None
+    threads: int = 1
     per_row: bool = False          # constraints or a Plant subclass: Plant.evaluate per row
     elements: str = "none"         # "none" | "batched" | "rows"
     element_fns: list = field(default_factory=list)
@@ -299,8 +305,11 @@ class BatchRHS:
         for rows in by_sig.values():
             g = _Group(rows=np.array(rows), plants=[plants[i] for i in rows])
             g.per_row = any(type(p) is not Plant or p.constraints for p in g.plants)
+            # a thread team costs a synchronisation per call: below MIN_ROWS_PER_THREAD rows per
+            # thread it costs more than it saves (and far more on a loaded machine)
+            g.threads = max(1, min(self.threads, len(rows) // MIN_ROWS_PER_THREAD))
             if not g.per_row:
-                g.pool = pin.ModelPool(g.plants[0].model, self.threads)
+                g.pool = pin.ModelPool(g.plants[0].model, g.threads)
                 n_el = {len(p.elements) for p in g.plants}
                 if n_el != {0}:
                     if len(n_el) == 1:
@@ -377,7 +386,7 @@ class BatchRHS:
                     p_ext[g.rows[j]] = pe
                 taug = taug + f_tot
             Ag = np.empty(Vg.shape)
-            pin.abaInParallel(self.threads, g.pool, Qg.T, np.ascontiguousarray(Vg).T, np.ascontiguousarray(taug).T,
+            pin.abaInParallel(g.threads, g.pool, Qg.T, np.ascontiguousarray(Vg).T, np.ascontiguousarray(taug).T,
                               Ag.T)
             if rows is None:
                 A = Ag

@@ -255,7 +255,7 @@ def test_rows_with_their_own_switch_times(rotary):
 
 def test_threads_and_decimation_change_nothing(rotary):
     plant = rotary.plant()
-    Q, V = _rotary_states(rotary, 6)
+    Q, V = _rotary_states(rotary, 64)          # 2 x MIN_ROWS_PER_THREAD: two threads really run
     sc = rotary.spec.scenario("paper_torque_test", rotary)
     full = simulate_batch(plant, Q, V, 0.3, inputs=sc.inputs, threads=1)
     two = simulate_batch(plant, Q, V, 0.3, inputs=sc.inputs, threads=2, record_every=10)
@@ -263,7 +263,7 @@ def test_threads_and_decimation_change_nothing(rotary):
     np.testing.assert_array_equal(two.q, full.q[::10])           # the same columns computed, bit for bit
     np.testing.assert_array_equal(two.t, full.t[::10])
     np.testing.assert_array_equal(final_only.q_final, full.q_final)
-    assert final_only.q.shape == (1, 6, plant.nq) and final_only.energy is None
+    assert final_only.q.shape == (1, 64, plant.nq) and final_only.energy is None
 
 
 @pytest.mark.parametrize("bad", [0, -1, 1.5, True, "2"])
