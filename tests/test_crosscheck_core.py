@@ -21,6 +21,7 @@ from lagrangian_zoo import crosscheck as cc
 from lagrangian_zoo import symbolic
 from lagrangian_zoo.coordinates import JointCoordinateMap
 from lagrangian_zoo.crosscheck import Assumption, Correction, PrintedTerms, Term
+from lagrangian_zoo.crosscheck.classify import scale
 from lagrangian_zoo.errors import ModelError
 
 PARAMS = dict(m1=1.3, m2=0.7, l1=0.9, lc1=0.4, lc2=0.35, I1=0.05, I2=0.03, g=9.81, b1=0.02, b2=0.01)
@@ -109,18 +110,18 @@ def test_toy_classification(report):
     assert report.result("M22").assumption == "link 2's inertia about its COM"
     assert report.totals["unexplained"] == 1
     (a,) = report.assumptions
-    assert a["explained_max_rel_err"] <= 1e-9
+    assert a.explained_max_rel_err <= 1e-9
 
 
 def test_christoffel_form_is_detected(report):
-    assert report.coriolis["form"] == "christoffel"
-    assert report.coriolis["energy_vs_urdf_christoffel_max_rel_err"]["consistent"] <= 1e-9
+    assert report.coriolis.form == "christoffel"
+    assert report.coriolis.energy_vs_urdf_christoffel["consistent"] <= 1e-9
 
 
 def test_other_factorization_is_judged_by_rows():
     r = cc.run_check(Toy(printed_terms(C=OTHER)), n_states=30, seed=2)
-    assert r.coriolis["form"] == "other factorization"
-    assert r.coriolis["entries"]["C11"]["christoffel"] is False
+    assert r.coriolis.form == "other factorization"
+    assert r.coriolis.entries["C11"].christoffel is False
     assert all(r.result(k).status == "agrees" for k in ("C11", "C12", "C21", "C22", "Cqdot1", "Cqdot2"))
     # a wrong entry without a correction spoils its row (and only its row)
     bad = dict(OTHER, **{"22": f"{H}*da1"})
@@ -156,12 +157,12 @@ def test_urdf_terms_in_paper_coordinates_by_hand():
         C = [[0, h * np.sin(a1 - a2) * d2], [-h * np.sin(a1 - a2) * d1, 0]]
         G = [-(p["m1"] * p["lc1"] + p["m2"] * p["l1"]) * p["g"] * np.sin(a1), -p["m2"] * p["g"] * p["lc2"] * np.sin(a2)]
         Fv = [p["b1"] * d1 - p["b2"] * (d2 - d1), p["b2"] * (d2 - d1)]
-        assert out["M"][k] == pytest.approx(np.array(M), abs=1e-12)
-        assert out["Chr"][k] == pytest.approx(np.array(C), abs=1e-12)
-        assert out["Cqd"][k] == pytest.approx(np.array(C) @ [d1, d2], abs=1e-12)
-        assert out["G"][k] == pytest.approx(G, abs=1e-12)
-        assert out["Fv"][k] == pytest.approx(Fv, abs=1e-14)
-        assert out["Q"][k] == pytest.approx([-tau, tau], abs=1e-15)
+        assert out.M[k] == pytest.approx(np.array(M), abs=1e-12)
+        assert out.Chr[k] == pytest.approx(np.array(C), abs=1e-12)
+        assert out.Cqd[k] == pytest.approx(np.array(C) @ [d1, d2], abs=1e-12)
+        assert out.G[k] == pytest.approx(G, abs=1e-12)
+        assert out.Fv[k] == pytest.approx(Fv, abs=1e-14)
+        assert out.Q[k] == pytest.approx([-tau, tau], abs=1e-15)
 
 
 def test_symbolic_euler_lagrange_properties():
@@ -206,9 +207,9 @@ def test_nonlinear_map_needs_jacobian_derivatives():
     class Opaque:
         names, size = ("a1", "a2"), 2
     toy = Toy(printed_terms())
-    assert not cc._jacobian_derivatives(Polar(("a1",), ("j1",)), toy.model, [0.0]).any()
+    assert not cc.jacobian_derivatives(Polar(("a1",), ("j1",)), toy.model, [0.0]).any()
     with pytest.raises(ModelError, match="jacobian_derivatives"):
-        cc._jacobian_derivatives(Opaque(), toy.model, [0.0, 0.0])
+        cc.jacobian_derivatives(Opaque(), toy.model, [0.0, 0.0])
 
 
 def test_undeclared_c_entries_are_refused():
@@ -219,9 +220,9 @@ def test_undeclared_c_entries_are_refused():
 
 
 def test_scale_floor_is_the_median():
-    s = cc._scale([np.array([0.0, 1.0, 2.0, 3.0, 100.0])])
+    s = scale([np.array([0.0, 1.0, 2.0, 3.0, 100.0])])
     assert s.tolist() == [2.0, 2.0, 2.0, 3.0, 100.0]
-    assert cc._scale([np.zeros(3)]).tolist() == [1.0, 1.0, 1.0]
+    assert scale([np.zeros(3)]).tolist() == [1.0, 1.0, 1.0]
 
 
 def test_errata_markdown_lists_typos_and_assumptions(report):

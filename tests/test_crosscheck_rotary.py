@@ -51,7 +51,13 @@ def mechs():
 
 
 def rel(report, term, key):
-    return report.result(term).errors[key][1]
+    """Max relative error of one comparison, "a~b" with a in printed/corrected/energy and b in
+    energy, urdf (consistent) or urdf:<variant> (read from the typed Comparisons)."""
+    c = report.result(term).comparisons
+    a, b = key.split("~")
+    if b.startswith("urdf:"):
+        return getattr(c.variant(b[5:]), a).max_rel
+    return getattr(c, f"{a}_{b}").max_rel
 
 
 def test_every_term_is_reported_and_none_is_unexplained(report):
@@ -95,18 +101,18 @@ def test_modelling_assumption(report, term):
 
 def test_neglected_energy_is_exactly_the_difference_between_the_variants(report):
     (a,) = report.assumptions
-    assert a["explained_max_rel_err"] <= TOL
-    assert 1e-3 < a["median_fraction_of_T"] < a["max_fraction_of_T"] < 1
+    assert a.explained_max_rel_err <= TOL
+    assert 1e-3 < a.median_fraction_of_T < a.max_fraction_of_T < 1
 
 
 def test_paper_c_is_not_the_christoffel_form(report):
     c = report.coriolis
-    assert c["form"] == "other factorization"
-    assert c["entries"]["C11"] == {"christoffel": False, "dM/dt": True, "printed_christoffel": False}
-    assert c["entries"]["C22"]["dM/dt"] and c["entries"]["C23"]["dM/dt"]
+    assert c.form == "other factorization"
+    assert c.entries["C11"] == cc.EntryForm(christoffel=False, dM_dt=True, printed_christoffel=False)
+    assert c.entries["C22"].dM_dt and c.entries["C23"].dM_dt
     # Christoffel symbols from the URDF (RNEA derivatives) = those of the paper's energy, paper variant
-    assert c["energy_vs_urdf_christoffel_max_rel_err"][PAPER] <= TOL
-    assert c["energy_vs_urdf_christoffel_max_rel_err"]["consistent"] > CLEARLY_OFF
+    assert c.energy_vs_urdf_christoffel[PAPER] <= TOL
+    assert c.energy_vs_urdf_christoffel["consistent"] > CLEARLY_OFF
 
 
 def test_without_a_correction_the_term_is_unexplained(mechs):

@@ -1,0 +1,85 @@
+"""The model card's errata section, generated from a report."""
+from __future__ import annotations
+
+from .report import CrossCheckReport
+
+
+def _code(text: str) -> str:
+    return f"`{text}`" if text else "(deleted)"
+
+
+def _rows_corrected(rows, tol: float) -> str:
+    """What the corrections achieve on the rows, from the rows' own corrected errors."""
+    bad = [t.term for t in rows if t.comparisons.corrected_energy.max_rel > tol]
+    if not bad:
+        return "with the corrections above every row agrees with the paper's energy."
+    return f"even with the corrections, {', '.join(bad)} still differ from the paper's energy."
+
+
+def _row_verdict(rel_err: float, tol: float) -> str:
+    return "agrees" if rel_err <= tol else f"off by up to {rel_err:.2g}"
+
+
+def _against(t) -> str:
+    return f"the URDF variant `{t.variant}`" if t.variant else "the URDF"
+
+
+def _printed_off(t) -> float:
+    c = t.comparisons
+    return (c.variant(t.variant).printed if t.variant else c.printed_urdf).max_rel
+
+
+def errata_markdown(report: CrossCheckReport) -> str:
+    """The model card's errata section: typos (term, as printed, corrected, evidence), unreadable
+    terms and their reconstructions, the modelling assumptions and the form of C. Only rounded,
+    seed-determined numbers appear, so the text is reproducible."""
+    lines = [f"Generated from `lagrangian-zoo check {report.mechanism}` ({report.n_states} random and "
+             f"{report.n_special} special states, seed {report.seed}; \"agrees\" = within "
+             f"{report.tolerance:g} relative to the magnitude of the term's group). Source: {report.source}.", ""]
+    typos = [t for t in report.terms if t.status == "paper typo" and t.kind != "Cqdot"]
+    lines += ["| term | as printed | corrected | evidence |", "|---|---|---|---|"]
+    for t in typos:
+        if t.fragments:
+            printed = "; ".join(_code(old) for old, _ in t.fragments)
+            corrected = "; ".join(_code(new) for _, new in t.fragments)
+        else:
+            printed = "(not printed)" if t.printed == "(not printed)" else _code(t.printed)
+            corrected = _code(t.corrected)
+        reference = "the paper's energy and " if t.comparisons.corrected_energy is not None else ""
+        evidence = (f"{t.reason} As printed it differs from Pinocchio on {_against(t)} by up to "
+                    f"{_printed_off(t):.2g} (relative); corrected it agrees with {reference}{_against(t)}.")
+        where = f" ({t.equation})" if t.equation else ""
+        lines.append(f"| {t.term}{where} | {printed} | {corrected} | {evidence} |")
+    unreadable = [t for t in report.terms if t.status == "unreadable" and t.kind != "Cqdot"]
+    if unreadable:
+        lines += ["", "Terms the paper prints illegibly, reconstructed from its definitions:", "",
+                  "| term | what can be read | reconstruction | evidence |", "|---|---|---|---|"]
+        for t in unreadable:
+            where = f" ({t.equation})" if t.equation else ""
+            lines.append(f"| {t.term}{where} | {t.unreadable} | {_code(t.corrected)} | {t.reason} "
+                         f"The reconstruction agrees with {_against(t)}. |")
+    rows = [t for t in report.terms if t.kind == "Cqdot"]
+    if rows:
+        lines += ["", "Rows of C(q, q')q' with every entry as printed (not-printed entries as 0): "
+                  + ", ".join(f"{t.term} {_row_verdict(t.comparisons.printed_energy.max_rel, report.tolerance)}"
+                              for t in rows) + "; " + _rows_corrected(rows, report.tolerance) + " "
+                  f"Form of the printed C: {report.coriolis.summary}."]
+    if report.assumptions:
+        lines += ["", "Modelling assumptions of the paper (not typos: the paper's energy omits them; the named "
+                  "variant reproduces them):", "",
+                  "| assumption | neglected kinetic energy | size at the random states | variant | terms affected |",
+                  "|---|---|---|---|---|"]
+        for a in report.assumptions:
+            affected = [t.term for t in report.terms if t.assumption == a.name]
+            size = (f"median {a.median_fraction_of_T:.2g}, max {a.max_fraction_of_T:.2g} of the kinetic energy"
+                    if a.median_fraction_of_T is not None else "(not an energy)")
+            neglected = f"`{a.neglected}`" if a.neglected else a.description
+            lines.append(f"| {a.name} | {neglected} | {size} | `{a.variant}` | {', '.join(affected)} |")
+    return "\n".join(lines) + "\n"
+
+
+def update_model_card(name: str, **kwargs) -> bool:
+    """Rewrite the errata section of ``robots/<name>/README.md`` from a fresh check; True if changed."""
+    from ..model_card import update_section
+    from .check import run_check
+    return update_section(name, "errata", errata_markdown(run_check(name, **kwargs)))
