@@ -230,3 +230,103 @@ def test_errata_markdown_lists_typos_and_assumptions(report):
     assert "| M12 | `a1 + a2` | `a1 - a2` |" in md
     assert "| link 2's inertia about its COM | `1/2*I2*da2**2` |" in md
     assert "G2" not in md.split("Modelling")[0]          # unexplained terms are not errata
+
+
+# ---- a coordinate map that is not affine: the dJ/dp branch ------------------------------------------
+
+class SineMap(JointCoordinateMap):
+    """Paper coordinates x_i = sin(a_i) of the absolute angles (|a_i| < pi/2): joint angles
+    theta1 = asin(x1), theta2 = asin(x2) - asin(x1). J = dtheta/dx = [[1/c1, 0], [-1/c1, 1/c2]] with
+    c_i = sqrt(1 - x_i^2) = cos a_i; dJ/dx1 = [[x1/c1^3, 0], [-x1/c1^3, 0]], dJ/dx2 = [[0, 0], [0, x2/c2^3]]."""
+
+    def __init__(self):
+        super().__init__(("x1", "x2"), ("j1", "j2"), units=("m", "m"))
+
+    def to_model(self, model, p, pd=None, q_rest=None):
+        a = np.arcsin(np.asarray(p, dtype=float))
+        th = np.array([a[0], a[1] - a[0]])
+        q = np.array([np.cos(th[0]), np.sin(th[0]), np.cos(th[1]), np.sin(th[1])])
+        v = np.zeros(2) if pd is None else self.jacobian(model, p) @ np.asarray(pd, dtype=float)
+        return q, v
+
+    def jacobian(self, model, p=None):
+        c1, c2 = np.sqrt(1 - np.asarray(p, dtype=float) ** 2)
+        return np.array([[1 / c1, 0.0], [-1 / c1, 1 / c2]])
+
+    def jacobian_derivatives(self, model, p):
+        x1, x2 = p
+        c1, c2 = np.sqrt(1 - np.asarray(p, dtype=float) ** 2)
+        out = np.zeros((2, 2, 2))
+        out[:, 0, 0] = [x1 / c1 ** 3, -x1 / c1 ** 3]
+        out[1, 1, 1] = x2 / c2 ** 3
+        return out
+
+
+def test_nonlinear_map_terms_by_hand():
+    """Pinocchio's M, C (Christoffel and C x'), G, Fv, Q in x_i = sin(a_i), against the hand
+    derivation. With A = m1 lc1^2 + I1 + m2 l1^2, B = m2 lc2^2 + I2, h = m2 l1 lc2:
+      M = [[A/c1^2, h(c1 c2 + x1 x2)/(c1 c2)], [., B/c2^2]] (cos(a1 - a2) = c1 c2 + x1 x2);
+      dM11/dx1 = 2 A x1/c1^4, dM22/dx2 = 2 B x2/c2^4, dM12/dx1 = h x2/(c2 c1^3), dM12/dx2 = h x1/(c1 c2^3)
+      (d(x/c)/dx = 1/c^3), C_ij = sum_k 1/2 (dM_ij/dx_k + dM_ik/dx_j - dM_jk/dx_i) x'_k;
+      V = g((m1 lc1 + m2 l1) c1 + m2 lc2 c2): G = -g ((m1 lc1 + m2 l1) x1/c1, m2 lc2 x2/c2);
+      theta2' = x2'/c2 - x1'/c1: Q = tau (-1/c1, 1/c2), Fv = (b1 x1'/c1^2 - b2 theta2'/c1, b2 theta2'/c2).
+    Deleting the dJ/dp terms of pinocchio_terms breaks C (the c^-3 terms come only from them)."""
+    toy = Toy(printed_terms())
+    toy.coordinates = SineMap()
+    p = PARAMS
+    A = p["m1"] * p["lc1"] ** 2 + p["I1"] + p["m2"] * p["l1"] ** 2
+    B = p["m2"] * p["lc2"] ** 2 + p["I2"]
+    h = p["m2"] * p["l1"] * p["lc2"]
+    rng = np.random.default_rng(11)
+    X, XD, U = rng.uniform(-0.9, 0.9, (8, 2)), rng.uniform(-3, 3, (8, 2)), rng.uniform(-1, 1, (8, 1))
+    out = cc.urdf_terms(toy, (X, XD, U))
+    for k, ((x1, x2), xd, (tau,)) in enumerate(zip(X, XD, U)):
+        c1, c2 = np.sqrt(1 - x1 ** 2), np.sqrt(1 - x2 ** 2)
+        M = np.array([[A / c1 ** 2, h * (c1 * c2 + x1 * x2) / (c1 * c2)],
+                      [h * (c1 * c2 + x1 * x2) / (c1 * c2), B / c2 ** 2]])
+        dM = np.zeros((2, 2, 2))            # [i, j, k] = dM_ij/dx_k
+        dM[0, 0, 0] = 2 * A * x1 / c1 ** 4
+        dM[1, 1, 1] = 2 * B * x2 / c2 ** 4
+        dM[0, 1, 0] = dM[1, 0, 0] = h * x2 / (c2 * c1 ** 3)
+        dM[0, 1, 1] = dM[1, 0, 1] = h * x1 / (c1 * c2 ** 3)
+        C = np.array([[sum(0.5 * (dM[i, j, m] + dM[i, m, j] - dM[j, m, i]) * xd[m] for m in range(2))
+                       for j in range(2)] for i in range(2)])
+        G = -p["g"] * np.array([(p["m1"] * p["lc1"] + p["m2"] * p["l1"]) * x1 / c1, p["m2"] * p["lc2"] * x2 / c2])
+        th2d = xd[1] / c2 - xd[0] / c1
+        Fv = [p["b1"] * xd[0] / c1 ** 2 - p["b2"] * th2d / c1, p["b2"] * th2d / c2]
+        # entries reach ~10 (1/c^4 at |x| = 0.9); 1e-10 absolute is round-off with room
+        assert out.M[k] == pytest.approx(M, abs=1e-12)
+        assert out.Chr[k] == pytest.approx(C, abs=1e-10)
+        assert out.Cqd[k] == pytest.approx(C @ xd, abs=1e-10)
+        assert out.G[k] == pytest.approx(G, abs=1e-10)
+        assert out.Fv[k] == pytest.approx(Fv, abs=1e-12)
+        assert out.Q[k] == pytest.approx([-tau / c1, tau / c2], abs=1e-14)
+
+
+def test_euler_lagrange_linear_and_velocity_free_kinetic_terms():
+    """T = 1/2 (q1'^2 + q2'^2) + a q1 q2' (the issue's example) has gyroscopic forces: the
+    equations by hand are q1'' - a q2' = 0, q2'' + a q1' = 0, so C = [[0, -a], [a, 0]], G = 0.
+    With T0 = 1/2 w^2 q1^2 (a centrifugal term) and V = k q2^2 the result is checked against
+    d/dt dL/dq' - dL/dq computed by sympy on functions of time (an independent derivation)."""
+    a, w, k = sp.symbols("a w k", real=True)
+    ns = symbolic.symbols(["q1", "q2", "dq1", "dq2"])
+    q, qd = [ns["q1"], ns["q2"]], [ns["dq1"], ns["dq2"]]
+    T = sp.Rational(1, 2) * (qd[0] ** 2 + qd[1] ** 2) + a * q[0] * qd[1]
+    el = symbolic.euler_lagrange(T, 0, q, qd)
+    assert el.C == sp.Matrix([[0, -a], [a, 0]]) and el.G == sp.zeros(2, 1)
+    assert el.gyroscopic == sp.Matrix([[0, -a], [a, 0]])
+    T2 = T + q[0] ** 2 * qd[0] ** 2 / 2 + sp.cos(q[1]) * q[0] * qd[0] \
+        + w ** 2 * q[0] ** 2 / 2
+    V = k * q[1] ** 2
+    el = symbolic.euler_lagrange(T2, V, q, qd)
+    t = sp.Symbol("t")
+    f = [sp.Function("f1")(t), sp.Function("f2")(t)]
+    sub = {q[0]: f[0], q[1]: f[1], qd[0]: f[0].diff(t), qd[1]: f[1].diff(t)}
+    L = (T2 - V).subs(sub, simultaneous=True)
+    direct = [sp.diff(L, f[i].diff(t)).diff(t) - sp.diff(L, f[i]) for i in range(2)]
+    qdd = [f[0].diff(t, 2), f[1].diff(t, 2)]
+    ours = (el.M.subs(sub, simultaneous=True) * sp.Matrix(qdd)
+            + (el.C * sp.Matrix(qd) + el.G).subs(sub, simultaneous=True))
+    assert all(sp.simplify(ours[i] - direct[i]) == 0 for i in range(2))
+    N = el.Mdot - 2 * el.C              # still skew-symmetric with the gyroscopic part
+    assert sp.simplify(N + N.T) == sp.zeros(2, 2)

@@ -322,3 +322,38 @@ def test_plot_discrepancies(report):
     assert ax.get_yscale() == "log"
     import matplotlib.pyplot as plt
     plt.close(ax.figure)
+
+
+# ---- run_check on a loaded mechanism (issue 7) -----------------------------------------------------
+
+def _statuses(r):
+    return {t.term: (t.status, t.variant) for t in r.terms}
+
+
+def test_loaded_paper_variant_is_checked_against_the_consistent_model(report):
+    """Loaded as the paper variant, the mechanism is still compared with the consistent model (the
+    7 modelling assumptions stay 7, not 0), and the report equals the check by name."""
+    r = cc.run_check(load("rotary_pendulum", variant=PAPER), n_states=20)
+    by_name = cc.run_check("rotary_pendulum", n_states=20)
+    assert r.totals["modelling assumption"] == 7 == report.totals["modelling assumption"]
+    assert _statuses(r) == _statuses(by_name)
+
+
+def test_loaded_mechanism_keeps_its_overrides_and_takes_more():
+    """Overrides of the loaded mechanism are kept (and further ones applied), for the consistent
+    model and the variant alike; the pendulum's mass enters M33 = J3 + m3 l3^2, so the Pinocchio
+    values of M33 move by exactly (0.05 - 0.041) l3^2 at L3 = 0.4 (l3 = 0.2)."""
+    from lagrangian_zoo.crosscheck.check import reference_mechanisms
+    mech = load("rotary_pendulum", variant=PAPER, m3=0.05)
+    refs = reference_mechanisms(mech, mech.spec.printed_terms, {"L3": 0.4})
+    assert list(refs) == ["consistent", PAPER]
+    for v, m in refs.items():
+        assert m.variant == v and m.params["m3"] == 0.05 and m.params["L3"] == 0.4 and m.params["l3"] == 0.2
+    r = cc.run_check(mech, n_states=10, L3=0.4)
+    assert r.parameters["m3"] == 0.05 and r.parameters["l3"] == 0.2
+    assert r.to_dict()["terms"] == cc.run_check("rotary_pendulum", n_states=10, m3=0.05, L3=0.4).to_dict()["terms"]
+    assert r.totals["unexplained"] == 0
+    X = cc.sample_states(mech.spec.printed_terms, mech.coordinates, 2, 3, 0)
+    m_new = cc.urdf_terms(refs["consistent"], X).M[:, 2, 2]
+    m_old = cc.urdf_terms(load("rotary_pendulum", L3=0.4), X).M[:, 2, 2]
+    np.testing.assert_allclose(m_new - m_old, (0.05 - 0.041) * 0.2 ** 2, rtol=1e-12)
