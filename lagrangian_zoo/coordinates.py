@@ -143,3 +143,83 @@ def joint_limit_violations(model: pin.Model, Q, tol: float = 0.0) -> list[dict]:
                 out.append({"joint": model.names[jid], "side": side, "limit": float(limit),
                             "worst": float(worst), "first": int(np.argmax(bad))})
     return out
+
+
+class PlanarBaseCoordinateMap:
+    """Paper coordinates of a mechanism on a ``planar`` root joint: (x, y, theta) of the base in
+    the world (theta the heading about +z from the world x axis, counter-clockwise seen from above)
+    followed by the coordinates of a ``JointCoordinateMap`` of the 1-dof joints.
+
+    Pinocchio's planar joint stores q = (x, y, cos theta, sin theta) and a body-frame velocity
+    (v_forward, v_left, theta'); the paper velocities are world rates (x', y', theta'), so the
+    velocity Jacobian J = dv/dp' has the block R(theta)^T and depends on theta.
+    """
+
+    def __init__(self, joints: JointCoordinateMap, base=("x", "y", "theta"), root_joint: str = "root_joint"):
+        self.base = tuple(base)
+        self.inner = joints
+        self.root_joint = root_joint
+        self.names = self.base + joints.names
+        self.units = ("m", "m", "rad") + joints.units
+
+    @property
+    def size(self) -> int:
+        return len(self.names)
+
+    def _root(self, model):
+        slot = joint_slot(model, self.root_joint, one_dof=False, purpose="a planar base")
+        if slot.kind != "JointModelPlanar":
+            from .errors import ModelError
+            raise ModelError(f"joint {self.root_joint!r} is {slot.kind}; PlanarBaseCoordinateMap needs a planar root")
+        return slot
+
+    def jacobian(self, model: pin.Model, p) -> np.ndarray:
+        """J (nv x n_p) with v = J(p) p'."""
+        p = as_vector(p, self.size, "paper coordinates " + ",".join(self.names))
+        s = self._root(model)
+        J = np.zeros((model.nv, self.size))
+        c, sn = np.cos(p[2]), np.sin(p[2])
+        J[s.idx_v:s.idx_v + 2, 0:2] = [[c, sn], [-sn, c]]
+        J[s.idx_v + 2, 2] = 1.0
+        J[:, 3:] = self.inner.jacobian(model)[:, :]
+        return J
+
+    def jacobian_derivatives(self, model: pin.Model, p) -> np.ndarray:
+        """dJ/dp_k stacked as (nv, n, n): only theta (k = 2) enters, through R(theta)^T."""
+        s = self._root(model)
+        out = np.zeros((model.nv, self.size, self.size))
+        c, sn = np.cos(p[2]), np.sin(p[2])
+        out[s.idx_v:s.idx_v + 2, 0:2, 2] = [[-sn, c], [-c, -sn]]
+        return out
+
+    def to_model(self, model: pin.Model, p, pd=None, q_rest=None):
+        p = as_vector(p, self.size, "paper coordinates " + ",".join(self.names))
+        pd = np.zeros(self.size) if pd is None else as_vector(pd, self.size, "paper velocities")
+        q, v = self.inner.to_model(model, p[3:], pd[3:], q_rest)
+        s = self._root(model)
+        c, sn = np.cos(p[2]), np.sin(p[2])
+        q[s.idx_q:s.idx_q + 4] = [p[0], p[1], c, sn]
+        v[s.idx_v:s.idx_v + 3] = [c * pd[0] + sn * pd[1], -sn * pd[0] + c * pd[1], pd[2]]
+        return q, v
+
+    def from_model(self, model: pin.Model, q, v=None):
+        s = self._root(model)
+        x, y, c, sn = q[s.idx_q:s.idx_q + 4]
+        pi, pdi = self.inner.from_model(model, q, v)
+        p = np.concatenate([[x, y, np.arctan2(sn, c)], pi])
+        pd = np.zeros(self.size)
+        pd[3:] = pdi
+        if v is not None:
+            vx, vy, w = v[s.idx_v:s.idx_v + 3]
+            pd[:3] = [c * vx - sn * vy, sn * vx + c * vy, w]
+        return p, pd
+
+    def from_trajectory(self, model: pin.Model, Q, V, t=None):
+        s = self._root(model)
+        Pi, PDi = self.inner.from_trajectory(model, Q, V, t)
+        c, sn = Q[:, s.idx_q + 2], Q[:, s.idx_q + 3]
+        vx, vy, w = V[:, s.idx_v], V[:, s.idx_v + 1], V[:, s.idx_v + 2]
+        theta = _unwrap(np.arctan2(sn, c), w, t)
+        P = np.column_stack([Q[:, s.idx_q], Q[:, s.idx_q + 1], theta, Pi])
+        PD = np.column_stack([c * vx - sn * vy, sn * vx + c * vy, w, PDi])
+        return P, PD

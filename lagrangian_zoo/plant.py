@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 
 from . import dynamics
-from .constraints import constrained_acceleration
+from .constraints import constrained_acceleration, independent_rows
 from .coordinates import as_vector
 from .errors import StateError
 
@@ -154,6 +154,7 @@ class Plant:
         A = self.constraint_matrix(q)
         if A.shape[0] == 0:
             return np.array(v, dtype=float)
+        A = independent_rows(A, np.zeros(A.shape[0]))[0]  # redundant rows (one axle, two wheels)
         M = dynamics.mass_matrix(self.model, self.data, q)
         MinvAT = np.linalg.solve(M, A.T)
         return v - MinvAT @ np.linalg.solve(A @ MinvAT, A @ v)
