@@ -20,8 +20,10 @@ trajectories (rows). What runs where:
   with a ``batch_forces`` staticmethod, see ``_BATCH_ELEMENTS``); other elements (frame springs,
   external forces: they need per-row kinematics) run per row through ``Plant._elements``, the
   single-trajectory code (documented fallback).
-- **Velocity constraints** and plants that are not a plain ``Plant``: per row through
-  ``Plant.evaluate`` (documented fallback: correct, Python per trajectory).
+- **Velocity constraints**, prescribed coordinates and plants that are not a plain ``Plant``:
+  per row through ``Plant.evaluate`` (documented fallback: correct, Python per trajectory;
+  ``vectorisable``). Plants that need an event-driven integrator (exact stick-slip Coulomb
+  friction) run ``simulate`` row by row (``single_path_reason``).
 - **Chart Jacobian** (free-flyer, planar, spherical joints: d(delta)/dt = Jint(delta)^-1 v, see
   ``simulate``): per row through ``pin.dIntegrate`` (fallback); identity for 1-dof joints.
 - **Inputs**: an object of the ``lagrangian_zoo.inputs`` protocol with ``batched = True`` is called
@@ -251,6 +253,24 @@ def _batch_fn(elements):
 # ------------------------------------------------------------------------------------------------
 # grouping and the batched right-hand side
 # ------------------------------------------------------------------------------------------------
+def vectorisable(plant) -> bool:
+    """True when the batch engine computes this plant's right-hand side itself (friction, elements,
+    ABA); else it calls ``plant.evaluate`` per row: velocity constraints, prescribed coordinates,
+    Plant subclasses, any Coulomb model other than the regularised law."""
+    return (type(plant) is Plant and not plant.constraints and getattr(plant, "prescribed", None) is None
+            and getattr(plant, "coulomb", "regularised") == "regularised")
+
+
+def single_path_reason(plant) -> str | None:
+    """Why a plant needs ``simulate`` itself (not a batched integrator), or None: exact stick-slip
+    Coulomb friction is integrated with events per trajectory."""
+    if getattr(plant, "exact_coulomb", False):
+        return "exact stick-slip Coulomb friction (event-driven, one trajectory at a time)"
+    return None
+
+
+# ------------------------------------------------------------------------------------------------
+# ------------------------------------------------------------------------------------------------
 def dynamic_signature(model) -> bytes:
     """What ABA depends on: joint kinds and placements, inertias, gravity, armature. Two models
     with equal signatures give the same accelerations, so one ModelPool serves both."""
@@ -304,7 +324,7 @@ class BatchRHS:
         self.groups = []
         for rows in by_sig.values():
             g = _Group(rows=np.array(rows), plants=[plants[i] for i in rows])
-            g.per_row = any(type(p) is not Plant or p.constraints for p in g.plants)
+            g.per_row = not all(vectorisable(p) for p in g.plants)
             # a thread team costs a synchronisation per call: below MIN_ROWS_PER_THREAD rows per
             # thread it costs more than it saves (and far more on a loaded machine)
             g.threads = max(1, min(self.threads, len(rows) // MIN_ROWS_PER_THREAD))
@@ -517,6 +537,10 @@ def simulate_batch(plants, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk
                 if key not in seen:
                     seen.add(key)
                     _check_rk4_stiffness(p, Q0[i], dt)
+    reasons = {r for r in map(single_path_reason, plants) if r}
+    if reasons:
+        return _per_row_simulate(plants, Q0, V0, t_final, inputs, dt, integrator, rtol, atol, max_step,
+                                 check_stiffness, record_every, energy, progress, "; ".join(sorted(reasons)))
     rhs = BatchRHS(plants, threads)
     u_obj = as_batch_inputs(inputs, B, p0.nu)
     if hasattr(u_obj, "reset"):
@@ -527,6 +551,35 @@ def simulate_batch(plants, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk
     with np.errstate(over="ignore", invalid="ignore"):
         return _integrate(rhs, plants, Q0, V0, t_final, u_obj, dt, integrator, rtol, atol, max_step,
                           input_breaks, step_breaks, record_every, energy, progress)
+
+
+def _per_row_simulate(plants, Q0, V0, t_final, inputs, dt, integrator, rtol, atol, max_step, check_stiffness,
+                      record_every, energy, progress, reason):
+    """The documented fallback for plants the batch integrators cannot take: ``simulate`` row by
+    row, packed as a BatchResult (the same samples, decimated as asked)."""
+    from .simulate import simulate
+    B = len(plants)
+    if isinstance(inputs, (list, tuple)):
+        items = list(inputs)
+    elif getattr(inputs, "batched", False):
+        raise ZooError(f"a batched input cannot drive these plants ({reason}); give one input object per "
+                       f"trajectory")
+    else:
+        items = [copy.deepcopy(inputs) for _ in range(B)]
+    runs = []
+    for i in range(B):
+        runs.append(simulate(plants[i], Q0[i], V0[i], t_final, inputs=items[i], dt=dt, integrator=integrator,
+                             rtol=rtol, atol=atol, max_step=max_step, check_stiffness=check_stiffness))
+        if progress is not None:
+            progress((i + 1) / B)
+    n = len(runs[0]["t"])
+    keep = np.array([n - 1]) if record_every is None else np.unique(np.append(np.arange(0, n, record_every), n - 1))
+    stack = lambda key: np.stack([r[key][keep] for r in runs], axis=1)  # noqa: E731
+    work = np.stack([stack("work_input"), stack("work_friction"), stack("work_external")], axis=2)
+    return BatchResult(t=runs[0]["t"][keep], q=stack("q"), v=stack("v"), u=stack("u"), work=work,
+                       energy=stack("energy") if energy else None, tau=stack("tau"),
+                       q_final=np.array([r["q"][-1] for r in runs]), v_final=np.array([r["v"][-1] for r in runs]),
+                       info={"paths": f"per-row simulate ({reason})", "threads": 1, "integrator": integrator})
 
 
 class _Recorder:

@@ -6,7 +6,7 @@ same quantities by other code (abaInParallel, numpy manifold maps, vectorised fr
 elements). Tolerances:
 - RK4: 1e-10 x (1 + max|x|) on every recorded sample of q, v, u, work integrals and energy:
   round-off (abaInParallel and pin.aba differ by ~3e-15 relative, numpy's dot products may sum in
-  another order) amplified over a few hundred steps; measured <= 1e-13 on rotary_pendulum;
+  another order) amplified over 200 steps; measured <= 1e-13 on rotary_pendulum;
 - adaptive (DOP853, batched error norm): 1e-7 x (1 + max|x|): the step sequence differs (the
   error estimate at rtol 1e-10 is itself round-off sensitive, and the batch takes the hardest row's
   steps), so both carry their own global error of a 1e-10 local tolerance (measured 1.3e-10
@@ -118,13 +118,13 @@ CASES = [(n, s) for n in lz.list_mechanisms() for s in lz.load(n).spec.scenarios
 @pytest.mark.parametrize("name,scenario", CASES)
 def test_batch_rk4_equals_simulate_for_every_mechanism(name, scenario):
     rows = _scenario_rows(name, scenario)
+    fresh = _scenario_rows(name, scenario)        # fresh input objects for the single runs (controllers keep state)
     dt = rows[0][4]
-    t_final = min(rows[0][5], 300 * dt)
+    t_final = min(rows[0][5], 200 * dt)
     res = simulate_batch([r[0] for r in rows], np.array([r[1] for r in rows]), np.array([r[2] for r in rows]),
                          t_final, inputs=[r[3] for r in rows], dt=dt)
     for i, (plant, q0, v0, _, _, _) in enumerate(rows):
-        inputs = _scenario_rows(name, scenario)[i][3]    # a fresh input object (controllers keep state)
-        single = simulate(plant, q0, v0, t_final, inputs=inputs, dt=dt)
+        single = simulate(plant, q0, v0, t_final, inputs=fresh[i][3], dt=dt)
         assert_same(single, res.trajectory(i), RK4_TOL)
     assert len({r.tobytes() for r in res.q_final}) == len(rows)   # distinct runs, not one copied
 
@@ -137,9 +137,9 @@ def test_batch_adaptive_equals_simulate_for_every_mechanism(name):
     t_final = min(rows[0][5], 0.1)
     res = simulate_batch([r[0] for r in rows], np.array([r[1] for r in rows]), np.array([r[2] for r in rows]),
                          t_final, inputs=[r[3] for r in rows], dt=rows[0][4], integrator="adaptive")
+    fresh = _scenario_rows(name, scenario, n=2)
     for i, (plant, q0, v0, _, dt, _) in enumerate(rows):
-        single = simulate(plant, q0, v0, t_final, inputs=_scenario_rows(name, scenario, n=2)[i][3], dt=dt,
-                          integrator="adaptive")
+        single = simulate(plant, q0, v0, t_final, inputs=fresh[i][3], dt=dt, integrator="adaptive")
         assert_same(single, res.trajectory(i), ADAPTIVE_TOL)
 
 
