@@ -18,6 +18,17 @@ def trajectory_from_result(mech: Mechanism, result: dict, scenario: str, integra
         scenario=scenario, integrator=integrator, dt=dt, params=dict(mech.params))
 
 
+def scenario_setup(mech: Mechanism, sc: Scenario):
+    """(mechanism, plant, q0, v0) of a built scenario: its variant, the plant with the scenario's
+    elements on top of the mechanism's, the initial state. run_scenario and the batch sweeps both
+    use it, so a scenario means the same on every path."""
+    if sc.variant and sc.variant != mech.variant:
+        mech = mech.with_variant(sc.variant)
+    plant = mech.plant(friction=sc.friction, elements=sc.elements)  # the scenario's on top of the mechanism's
+    q0, v0 = mech.to_model(sc.p0, sc.pd0)
+    return mech, plant, q0, v0
+
+
 def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None, t_final: float | None = None,
                  dt: float | None = None, integrator: str = "rk4", options: dict | None = None,
                  **sim_kwargs) -> Trajectory:
@@ -34,11 +45,8 @@ def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None
         sc = scenario
     else:
         sc = mech.spec.scenario(scenario or mech.spec.default_scenario, mech, **(options or {}))
-    if sc.variant and sc.variant != mech.variant:
-        mech = mech.with_variant(sc.variant)
+    mech, plant, q0, v0 = scenario_setup(mech, sc)
     dt = sc.dt if dt is None else dt
     t_final = sc.t_final if t_final is None else t_final
-    plant = mech.plant(friction=sc.friction, elements=sc.elements)  # the scenario's on top of the mechanism's
-    q0, v0 = mech.to_model(sc.p0, sc.pd0)
     result = simulate(plant, q0, v0, t_final, inputs=sc.inputs, dt=dt, integrator=integrator, **sim_kwargs)
     return trajectory_from_result(mech, result, sc.name, integrator, dt)

@@ -218,6 +218,12 @@ def check_metrics(metrics) -> list[str]:
     return metrics
 
 
+def scenario_setup(mech, sc):
+    """(mechanism, plant, q0, v0) of a scenario, as ``run_scenario`` builds them."""
+    from .run import scenario_setup as setup
+    return setup(mech, sc)
+
+
 def _build_rows(job):
     """(plants, Q0, V0, inputs, mechs) of a chunk's points."""
     from .mechanism import load
@@ -236,10 +242,7 @@ def _build_rows(job):
         key = tuple(sorted(params.items()))
         if key not in cache:
             cache[key] = load(name, variant=job.get("variant", "consistent"), **params)
-        mech = cache[key]
-        sc = mech.spec.scenario(scenario, mech, **options)
-        if sc.variant and sc.variant != mech.variant:
-            mech = mech.with_variant(sc.variant)
+        sc = cache[key].spec.scenario(scenario, cache[key], **options)
         p0 = np.array(sc.p0, dtype=float)
         pd0 = np.array(sc.pd0, dtype=float)
         for v in varies:
@@ -247,10 +250,10 @@ def _build_rows(job):
                 p0[v.index] = point[v.key]
             elif v.kind == "pd0":
                 pd0[v.index] = point[v.key]
-        plant = mech.plant(friction=sc.friction, elements=sc.elements)
-        q0, v0 = mech.to_model(p0, pd0)
-        if plant.constraints:
-            v0 = plant.project_velocity(q0, v0)
+        sc.p0, sc.pd0 = p0, pd0
+        mech, plant, q0, v0 = scenario_setup(cache[key], sc)
+        if plant.constraints and any(v.kind in ("p0", "pd0") for v in varies):
+            v0 = plant.project_velocity(q0, v0)   # a varied start must satisfy A(q) v = 0
         plants.append(plant)
         Q0.append(q0)
         V0.append(v0)

@@ -28,6 +28,7 @@ from lagrangian_zoo.errors import StateError, ZooError
 from lagrangian_zoo.forces import JointSpring, SpringDamper
 from lagrangian_zoo.inputs import Continuous, PiecewiseConstant, ZeroOrderHold
 from lagrangian_zoo.plant import Plant
+from lagrangian_zoo.run import scenario_setup
 from lagrangian_zoo.simulate import simulate
 
 RK4_TOL = 1e-10
@@ -101,11 +102,8 @@ def _scenario_rows(name, scenario, n=3):
         if k == 1 and par is not None:
             mech = lz.load(name, **{par.name: 1.05 * base.params[par.name]})
         sc = mech.spec.scenario(scenario, mech)
-        if sc.variant and sc.variant != mech.variant:
-            mech = mech.with_variant(sc.variant)
-        plant = mech.plant(friction=sc.friction, elements=sc.elements)
-        p0 = np.asarray(sc.p0, dtype=float) + (0.02 if k == 2 else 0.0)
-        q0, v0 = mech.to_model(p0, sc.pd0)
+        sc.p0 = np.asarray(sc.p0, dtype=float) + (0.02 if k == 2 else 0.0)
+        mech, plant, q0, v0 = scenario_setup(mech, sc)          # as run_scenario builds it
         if plant.constraints:
             v0 = plant.project_velocity(q0, v0)
         rows.append((plant, q0, v0, sc.inputs, sc.dt, sc.t_final))
