@@ -9,7 +9,7 @@ import re
 from pathlib import Path
 
 
-from .paths import robots_dir
+from .paths import readme_path, robots_dir
 
 
 def card_path(name: str) -> Path:
@@ -30,6 +30,67 @@ def replace_section(text: str, key: str, content: str) -> str:
     head, rest = text.split(begin, 1)
     _, tail = rest.split(end, 1)
     return head + begin + content.rstrip("\n") + "\n" + end + tail
+
+
+def ensure_section(text: str, key: str) -> str:
+    """``text`` with an empty section ``key`` inserted after its first line (the title) if absent, so
+    that regenerating adds a section a card does not have yet."""
+    if f"<!-- {key}:begin -->" in text:
+        return text
+    title, _, rest = text.partition("\n")
+    return f"{title}\n<!-- {key}:begin -->\n<!-- {key}:end -->\n{rest}"
+
+
+def citation_markdown(name: str) -> str:
+    """The card's source-paper line, from the spec's citation (or its ``paper`` text)."""
+    from .mechanisms import get
+    return f"**Source paper:** {get(name).reference_markdown()}\n"
+
+
+def generated_card(name: str, report=None) -> str:
+    """The model card of ``name`` with every generated section rewritten from the code: citation,
+    scenario results, and errata when the mechanism has printed terms (``report``: a cross-check
+    report to reuse, else a fresh ``run_check(name)``)."""
+    from .mechanisms import get
+    card = ensure_section(card_path(name).read_text(), "citation")
+    card = replace_section(card, "citation", citation_markdown(name))
+    card = replace_section(card, "results", scenario_results_markdown(name))
+    if get(name).printed_terms is not None:
+        from . import crosscheck
+        card = replace_section(card, "errata", crosscheck.errata_markdown(report or crosscheck.run_check(name)))
+    return card
+
+
+def mechanism_row(name: str) -> str:
+    """One row of the README's mechanism table: name, title, paper, DOF, nq/nv, status."""
+    import numpy as np
+
+    from .mechanism import load
+    from .mechanisms import get
+    spec = get(name)
+    mech = load(name)
+    nq, nv = mech.model.nq, mech.model.nv
+    dof = nv
+    plant = mech.plant()
+    if plant.constraints:          # velocity constraints (rolling) remove directions of motion
+        q0, _ = mech.to_model(np.zeros(mech.coordinates.size))
+        dof = nv - int(np.linalg.matrix_rank(plant.constraint_matrix(q0)))
+    paper = spec.citation.short() if spec.citation is not None else spec.paper
+    return f"| `{name}` | {spec.title} | {paper} | {dof} | {nq} / {nv} | {spec.status_text()} |"
+
+
+def mechanism_table_markdown() -> str:
+    """The README's mechanism table, generated from the registry (``scripts/regenerate.py``)."""
+    from .mechanism import list_mechanisms
+    lines = ["| name | mechanism | paper | DOF | nq / nv | status |", "|---|---|---|---|---|---|"]
+    lines += [mechanism_row(n) for n in list_mechanisms()]
+    lines += ["", "Each paper's full reference is in its model card, `robots/<name>/README.md`, and in "
+              "`lagrangian-zoo list NAME`."]
+    return "\n".join(lines) + "\n"
+
+
+def generated_readme() -> str:
+    return replace_section(readme_path().read_text(), "mechanisms", mechanism_table_markdown())
 
 
 def update_section(name: str, key: str, content: str) -> bool:

@@ -71,11 +71,67 @@ class Scenario:
     elements: tuple = ()          # extra force elements for this scenario only (e.g. a disturbance push)
 
 
+@dataclass(frozen=True)
+class Citation:
+    """A bibliographic reference: every mention of a mechanism's paper (model card, README table,
+    ``lagrangian-zoo list NAME``, notebook) is generated from it.
+
+    authors: ("Family, G.", ...) in the paper's order, () if the source does not name them;
+    kind: "journal article", "conference paper", "slides", "report", ...; venue: journal or
+    conference with volume/pages if known; year: None if unknown; doi, url: only when known (never
+    guessed); note: what is not known or where the text was taken from."""
+    title: str
+    authors: tuple = ()
+    kind: str = "article"
+    venue: str = ""
+    year: int | None = None
+    doi: str = ""
+    url: str = ""
+    note: str = ""
+
+    def _authors(self) -> str:
+        a = list(self.authors)
+        if len(a) <= 2:
+            return " and ".join(a)
+        return ", ".join(a[:-1]) + " and " + a[-1]
+
+    def text(self, link=None) -> str:
+        """One line: Authors (year). "Title". Venue. Kind. DOI or URL (note)."""
+        head = self._authors()
+        if head and self.year is not None:
+            head += f" ({self.year})"
+        parts = [head] if head else []
+        parts.append(f'"{self.title}"')
+        parts += [self.venue] if self.venue else []
+        kind = self.kind + (f", {self.year}" if self.year is not None and not self.authors else "")
+        parts.append(kind[0].upper() + kind[1:])
+        if self.doi:
+            parts.append(link(f"https://doi.org/{self.doi}", f"doi:{self.doi}") if link else f"doi:{self.doi}")
+        elif self.url:
+            parts.append(link(self.url, self.url) if link else self.url)
+        out = ". ".join(p.rstrip(".") for p in parts)
+        return out + (f" ({self.note})" if self.note else "") + "."
+
+    def markdown(self) -> str:
+        return self.text(link=lambda url, shown: f"[{shown}]({url})")
+
+    def short(self) -> str:
+        """For tables: first author (et al.), year, title."""
+        who = ""
+        if self.authors:
+            who = self.authors[0].split(",")[0] + (" et al." if len(self.authors) > 2 else
+                                                   f" and {self.authors[1].split(',')[0]}" if len(self.authors) == 2
+                                                   else "")
+        year = f" {self.year}" if self.year is not None else ""
+        prefix = f"{who}{year}: " if who or year else ""
+        return f'{prefix}"{self.title}"'
+
+
 @dataclass
 class MechanismSpec:
     name: str
     title: str
-    paper: str                     # shared/seeds file and citation
+    paper: str                     # bibliographic reference (text); see also ``citation``
     xacro: Path
     parameters: tuple[Parameter, ...]
     coordinates: Any               # a CoordinateMap
@@ -97,6 +153,29 @@ class MechanismSpec:
     relations: tuple = ()
     # equilibrium name -> paper coordinates (at rest), e.g. {"upright": [0, 0, 0]}; lagrangian_zoo.control
     equilibria: dict = field(default_factory=dict)
+    # the paper as a structured reference (generates every mention); None: only the text ``paper``
+    citation: Citation | None = None
+    # what the mechanism offers, for the README table; "" = derived from the spec (see ``status_text``)
+    status: str = ""
+
+    def reference(self) -> str:
+        """The paper's bibliographic reference as one line of text."""
+        return self.citation.text() if self.citation is not None else self.paper
+
+    def reference_markdown(self) -> str:
+        return self.citation.markdown() if self.citation is not None else self.paper
+
+    def status_text(self) -> str:
+        """``status``, or what the spec declares: model, simulation and replay always; cross-check
+        with printed terms; control with equilibria."""
+        if self.status:
+            return self.status
+        out = ["model", "simulation", "replay"]
+        if self.printed_terms is not None:
+            out.append("cross-check")
+        if self.equilibria:
+            out.append("control")
+        return ", ".join(out)
 
     def parameter(self, name: str) -> Parameter:
         for p in self.parameters:

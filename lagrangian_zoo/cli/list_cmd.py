@@ -16,7 +16,7 @@ def add_parser(sub):
 def describe(name: str) -> str:
     spec = get(name)
     defaults = spec.resolve({})
-    lines = [f"{spec.name}: {spec.title}", f"paper: {spec.paper}", "",
+    lines = [f"{spec.name}: {spec.title}", f"paper: {spec.reference()}", "",
              f"coordinates: {', '.join(spec.coordinates.names)}; actuated joints: {', '.join(spec.actuated)}",
              f"variants: {', '.join(spec.variants)}"]
     if spec.equilibria:

@@ -1,7 +1,8 @@
 """Rotary inverted pendulum: two horizontal arms (q1, q2) and a pendulum (q3).
 
-Paper: "Design of rotary inverted pendulum swinging-up and stabilizing", shared/seeds/
-003_ca2ebd83a38c0c12.txt. Coordinates (model card robots/rotary_pendulum/README.md):
+Paper: ``CITATION`` below ("Design of rotary inverted pendulum swinging-up and stabilizing"; for
+maintainers: transcribed in shared/seeds/003_ca2ebd83a38c0c12.txt).
+Coordinates (model card robots/rotary_pendulum/README.md):
   q1  arm 1 about the vertical, from the world x axis, counter-clockwise seen from above;
   q2  arm 2 about the vertical, relative to arm 1;
   q3  pendulum about arm 2's axis, 0 upright; q3 > 0 tilts it to arm 2's right (-y of arm 2).
@@ -15,7 +16,12 @@ from ..coordinates import JointCoordinateMap
 from ..crosscheck import Assumption, Correction, PrintedTerms, Term
 from ..inputs import PiecewiseConstant
 from ..paths import robots_dir
-from ..spec import MechanismSpec, Parameter, Scenario
+from ..spec import Citation, MechanismSpec, Parameter, Scenario
+
+# The transcription names only the title: no authors, venue, year or DOI, so none is given here.
+CITATION = Citation(
+    title="Design of rotary inverted pendulum swinging-up and stabilizing", kind="article",
+    note="authors, venue and year are not given in the transcription the model was built from; no DOI is known")
 
 T1 = "paper Table 1"
 PARAMETERS = (
@@ -46,7 +52,7 @@ COORDINATES = JointCoordinateMap(names=("q1", "q2", "q3"), joints=("joint1", "jo
 # ==============================================================================================
 # Printed terms of the paper, for the cross-check (lagrangian_zoo.crosscheck; issue 3)
 #
-# Transcribed from section 3 of shared/seeds/003_ca2ebd83a38c0c12.txt as printed, typos and all,
+# Transcribed from section 3 of the paper (CITATION) as printed, typos and all,
 # in sympy syntax: q1..q3 the coordinates, dq1..dq3 their rates (the paper's q1' ...), tau1, tau2
 # the torques, the other names the parameters above. Each correction below is a transcription
 # typo shown by the paper's own equations (eq. 15 against eq. 13, dimensions) and checked by
@@ -172,7 +178,7 @@ PENDULUM_ROTATION = Assumption(
                 "1/2 (m3 r3^2/2) cos^2(q3) (q1'+q2')^2 (axial inertia).")
 
 PRINTED_TERMS = PrintedTerms(
-    source="shared/seeds/003_ca2ebd83a38c0c12.txt, section 3, eqs. 5-7, 11-13, 15, 16",
+    source=f"{CITATION.short()}, section 3, eqs. 5-7, 11-13, 15, 16",
     terms=_TERMS,
     kinetic=("Ek1", "Ek2", "Ek3"),
     potential=("Ep",),
@@ -269,7 +275,7 @@ def swing_up_and_balance_scenario(mech, torque_limits=PAPER_TORQUES, rate: float
 SPEC = MechanismSpec(
     name="rotary_pendulum",
     title="Rotary inverted pendulum (two arms and a pendulum, 3 DOF)",
-    paper="shared/seeds/003_ca2ebd83a38c0c12.txt: 'Design of rotary inverted pendulum swinging-up and stabilizing'",
+    paper=CITATION.text(),
     xacro=robots_dir() / "rotary_pendulum" / "rotary_pendulum.urdf.xacro",
     parameters=PARAMETERS,
     coordinates=COORDINATES,
@@ -285,4 +291,6 @@ SPEC = MechanismSpec(
     printed_terms=PRINTED_TERMS,
     relations=tuple((lambda p, i=i: 0 < p[f"l{i}"] <= p[f"L{i}"],
                      f"the centre of mass l{i} must lie on the rod: 0 < l{i} <= L{i}") for i in (1, 2, 3)),
+    citation=CITATION,
+    status="model, simulation, replay, cross-check, swing-up and LQR",
 )

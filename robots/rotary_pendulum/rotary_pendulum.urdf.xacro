@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   Rotary (two-arm) inverted pendulum of "Design of rotary inverted pendulum swinging-up and
-  stabilizing" (shared/seeds/003_ca2ebd83a38c0c12.txt). Defaults are the paper's Table 1 (SI units).
+  stabilizing" (see the model card for the reference). Defaults are the paper's Table 1 (SI units).
   Coordinates (see README.md): q1 arm 1 about the vertical, q2 arm 2 relative to arm 1 about the
   vertical, q3 pendulum about arm 2's axis, 0 = upright.
   Generated URDF: rotary_pendulum.urdf (lagrangian-zoo urdf rotary_pendulum -o ...).

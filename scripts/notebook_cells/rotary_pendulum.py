@@ -1,13 +1,16 @@
 """The rotary pendulum's notebook: its cells (scripts/make_notebooks.py writes notebooks/rotary_pendulum.ipynb)."""
 from nbformat.v4 import new_code_cell, new_markdown_cell
 
+from lagrangian_zoo.mechanisms import get
+
 from ._common import SETUP
 
-CELLS = [
-    new_markdown_cell("""# Rotary inverted pendulum
+PAPER = get("rotary_pendulum").reference_markdown()   # the spec's citation, so the notebook cannot drift from it
 
-Two horizontal arms and a pendulum, 3 DOF, from *Design of rotary inverted pendulum swinging-up and
-stabilizing* (`shared/seeds/003_ca2ebd83a38c0c12.txt`). Model card: `robots/rotary_pendulum/README.md`.
+CELLS = [
+    new_markdown_cell(f"""# Rotary inverted pendulum
+
+Two horizontal arms and a pendulum, 3 DOF, from {PAPER} Model card: `robots/rotary_pendulum/README.md`.
 
 This notebook generates a URDF with custom parameters, simulates the paper's torque test, plots q(t),
 exports an offline replay page, and cross-checks the paper's printed equations against Pinocchio."""),
