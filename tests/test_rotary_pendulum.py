@@ -1,21 +1,16 @@
-"""Foundation checks on the rotary pendulum: model, dynamics identities, conservation, balance."""
+"""Foundation checks on the rotary pendulum: model, dynamics identities, conservation, balance.
+(The committed URDF, xacro defaults and model card are checked by tests/test_zoo_conformance.py.)"""
 import numpy as np
 import pinocchio as pin
 import pytest
 
 import lagrangian_zoo as lz
 from lagrangian_zoo import dynamics
-from lagrangian_zoo.paths import robots_dir
 from lagrangian_zoo.simulate import simulate
 
 # Table 1 of the paper (shared/seeds/003_ca2ebd83a38c0c12.txt), typed from the paper, not the code.
 TABLE1 = dict(g=9.81, b1=0.0002, b2=0.00017, b3=0.00027, L1=0.1318, L2=0.09312, L3=0.49,
               m1=0.059, m2=0.03946, m3=0.041, J1=1.076e-4, J2=3.0381e-5, J3=9.9561e-4)
-
-
-def test_committed_urdf_matches_xacro(rotary):
-    committed = (robots_dir() / "rotary_pendulum" / "rotary_pendulum.urdf").read_text()
-    assert committed == rotary.urdf, "robots/rotary_pendulum/rotary_pendulum.urdf drifted: run scripts/regenerate.py"
 
 
 def test_defaults_are_table1(rotary):
@@ -126,13 +121,6 @@ def test_simulate_accepts_controller_callback(rotary):
     np.testing.assert_allclose(out["u"], -0.01 * out["v"][:, :2], atol=1e-15)
 
 
-def test_model_card_results_are_current():
-    """The card's generated results table equals what the code produces now (scripts/regenerate.py)."""
-    from lagrangian_zoo.model_card import card_path, read_section, scenario_results_markdown
-    committed = read_section(card_path("rotary_pendulum").read_text(), "results")
-    assert committed == scenario_results_markdown("rotary_pendulum")
-
-
 def test_torque_test_matches_paper_magnitude(torque_test):
     """Paper, section 4: the pendulum reaches 'a radian angle of about 1.57'. Here it is held out near
     the horizontal by the spinning arms: over 1-2 s |q3| stays within 0.27 rad of pi/2 (measured
@@ -149,10 +137,3 @@ def test_plant_friction_is_the_dynamics_law():
     v = np.array([0.3, -2e-4, -5.0])
     np.testing.assert_array_equal(mech.plant().friction_force(v), dynamics.joint_friction(mech.model, v))
 
-
-def test_xacro_defaults_equal_the_parameter_table():
-    """The xacro is usable on its own (plain `xacro` with no arguments): its argument defaults must
-    be the mechanism's defaults, or the two descriptions drift apart."""
-    from lagrangian_zoo.urdf_build import build_urdf
-    mech = lz.load("rotary_pendulum")
-    assert build_urdf(mech.spec.xacro) == mech.urdf
