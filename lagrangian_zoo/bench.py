@@ -50,6 +50,33 @@ FULL = dict(single_t=10.0, batch_B=1000, batch_steps=2000, wp_B=100, wp_T=2.0, r
 QUICK = dict(single_t=0.2, batch_B=16, batch_steps=100, wp_B=4, wp_T=0.2, repeats=1)
 
 
+def _mujoco():
+    try:
+        import mujoco
+        from mujoco import rollout
+    except ImportError:
+        raise ZooError("bench needs MuJoCo: pip install 'lagrangian-zoo[bench]'") from None
+    return mujoco, rollout
+
+
+class _Rollout:
+    """mujoco.rollout.Rollout (a persistent thread pool), or the rollout function on older MuJoCo."""
+
+    def __init__(self, nthread):
+        _, self._mod = _mujoco()
+        self._ro = self._mod.Rollout(nthread=nthread) if hasattr(self._mod, "Rollout") else None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if self._ro is not None:
+            self._ro.close()
+
+    def rollout(self, *args, **kwargs):
+        return (self._ro or self._mod).rollout(*args, **kwargs)
+
+
 def _median_time(fn, repeats):
     times = []
     for _ in range(repeats):
@@ -68,7 +95,7 @@ class Pair:
     """The same URDF in both engines, with the maps between their states."""
 
     def __init__(self, mech):
-        import mujoco
+        mujoco, _ = _mujoco()
         self.mujoco = mujoco
         self.mech = mech
         model = mech.model.copy()
@@ -170,8 +197,7 @@ def _random_states(pair, B, seed=0):
 
 
 def bench_mechanism(mech, cfg, threads=(1, 2), log=print) -> dict:
-    from mujoco import rollout
-    mujoco = __import__("mujoco")
+    mujoco, _ = _mujoco()
     pair = Pair(mech)
     plant, m = pair.plant, pair.m
     dt = 1e-3
@@ -227,7 +253,7 @@ def bench_mechanism(mech, cfg, threads=(1, 2), log=print) -> dict:
     floor = {}
     for th_n in threads:
         datas = [mujoco.MjData(m) for _ in range(th_n)]
-        with rollout.Rollout(nthread=th_n if th_n > 1 else 0) as ro:
+        with _Rollout(th_n if th_n > 1 else 0) as ro:
             def run_mj():
                 return ro.rollout(m, datas, init, control, control_spec=cspec, nstep=nstep)
             run_mj()   # warm-up (thread pool start)
@@ -289,8 +315,7 @@ def _final_error(pair, th, om, th_ref, om_ref):
 
 def _work_precision(pair, inputs, cfg, log):
     """Loosest setting of each engine with final-state error <= TARGET_ERROR, and its wall time."""
-    import mujoco
-    from mujoco import rollout
+    mujoco, _ = _mujoco()
     plant, m = pair.plant, pair.m
     B, T, reps = cfg["wp_B"], cfg["wp_T"], cfg["repeats"]
     Q, V = _random_states(pair, B, seed=3)
@@ -327,7 +352,7 @@ def _work_precision(pair, inputs, cfg, log):
     init = pair.initial_states(Q, V)
     datas = [mujoco.MjData(m)]
     mj = None
-    with rollout.Rollout(nthread=0) as ro:
+    with _Rollout(0) as ro:
         def mj_run(n):
             m.opt.timestep = T / n
             control = np.ascontiguousarray(np.broadcast_to(pair.qfrc(_schedule(inputs, np.arange(n) * (T / n))),
