@@ -263,7 +263,7 @@ def _build_rows(job):
     return plants, np.array(Q0), np.array(V0), inputs, mechs, scs
 
 
-def run_chunk(job: dict) -> list[dict]:
+def run_chunk(job: dict, progress=None) -> list[dict]:
     """Run one chunk of a sweep with the batch engine; one dict of metrics per point, in order.
     ``job`` is plain data (picklable): name, scenario, varies, points, metrics, t_final, dt,
     integrator, threads, record_every, settle_tol, overrides, options, variant."""
@@ -278,7 +278,8 @@ def run_chunk(job: dict) -> list[dict]:
     t_final = job.get("t_final") or sc0.t_final
     dt = job.get("dt") or sc0.dt
     res = simulate_batch(plants, Q0, V0, t_final, inputs=inputs, dt=dt, integrator=job.get("integrator", "rk4"),
-                         threads=job.get("threads", 1), record_every=job.get("record_every", 1), energy=need_energy)
+                         threads=job.get("threads", 1), record_every=job.get("record_every", 1), energy=need_energy,
+                         progress=progress)
     out = []
     for i, mech in enumerate(mechs):
         row = {}
@@ -462,8 +463,16 @@ def sweep(name: str, scenario: str | None = None, vary=(), samples: int | None =
         bar.update(len(chunks[i]["points"]))
 
     try:
-        if backend == "batch":
-            results = run_many(run_chunk, chunks, workers=1, progress=done)
+        if backend == "batch":   # in this process: the bar follows the integration inside each chunk
+            results, finished = [], 0
+            for chunk in chunks:
+                size = len(chunk["points"])
+
+                def inside(fraction, finished=finished, size=size):
+                    bar.n = min(n, finished + int(fraction * size))
+                    bar.refresh()
+                results.append(run_chunk(chunk, progress=inside if progress else None))
+                finished += size
         elif backend == "processes":
             results = run_many(run_chunk, chunks, workers=threads, progress=done)
         else:
