@@ -42,7 +42,10 @@ Integrators (the same time grid, breakpoints, input holds and work integrals as 
   joints restart the chart every step (``simulate`` restarts it at |delta| = 1 rad).
 
 Memory: outputs are recorded every ``record_every`` grid samples (and at t_final), so
-B x samples is what is held; ``record_every=None`` keeps only the final state.
+B x samples is what is held; ``record_every=None`` keeps only the final state. Measured on
+rotary_pendulum, B = 10,000 trajectories x 2,000 RK4 steps (peak RSS of the whole process, 172 MB
+of it Python, Pinocchio, numpy and the initial states): final state only 189 MB; every 100th
+sample (21 samples) 215 MB; recording every sample would hold 10,000 x 2,001 x 14 floats = 2.2 GB.
 """
 from __future__ import annotations
 
