@@ -22,6 +22,12 @@ def _get(d, path):
     return d
 
 
+@pytest.fixture(autouse=True)
+def _in_process(monkeypatch):
+    """With OMP_WAIT_POLICY set, bench runs in this process (else it re-runs itself with it set)."""
+    monkeypatch.setenv("OMP_WAIT_POLICY", "PASSIVE")
+
+
 @pytest.mark.slow
 def test_bench_quick_json_structure_and_agreement(capsys):
     assert main(["bench", "--quick", "--json"]) == 0
@@ -53,6 +59,22 @@ def test_bench_fails_when_the_engines_disagree(monkeypatch, capsys):
     assert main(["bench", "--quick"]) == 2
     err = capsys.readouterr().err
     assert "the two engines disagree" in err and "the timings are void" in err
+
+
+def test_bench_reruns_itself_with_a_passive_omp_policy(monkeypatch, capfd):
+    """Without OMP_WAIT_POLICY the command runs itself in a subprocess with PASSIVE and returns its
+    exit status (subprocess.call replaced here: its command line and policy are checked)."""
+    import subprocess
+    import sys
+    calls = []
+
+    def fake_call(cmd, env):
+        calls.append((cmd, env["OMP_WAIT_POLICY"]))
+        return 0
+    monkeypatch.delenv("OMP_WAIT_POLICY")
+    monkeypatch.setattr(subprocess, "call", fake_call)
+    assert main(["bench", "--quick", "--json"]) == 0
+    assert calls == [([sys.executable, "-m", "lagrangian_zoo", "bench", "--json", "--quick"], "PASSIVE")]
 
 
 def test_bench_table_prints_every_section(monkeypatch, capsys):
