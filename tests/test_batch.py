@@ -113,6 +113,7 @@ def _scenario_rows(name, scenario, n=3):
 CASES = [(n, s) for n in lz.list_mechanisms() for s in lz.load(n).spec.scenarios]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name,scenario", CASES)
 def test_batch_rk4_equals_simulate_for_every_mechanism(name, scenario):
     rows = _scenario_rows(name, scenario)
@@ -127,6 +128,7 @@ def test_batch_rk4_equals_simulate_for_every_mechanism(name, scenario):
     assert len({r.tobytes() for r in res.q_final}) == len(rows)   # distinct runs, not one copied
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", lz.list_mechanisms())
 def test_batch_adaptive_equals_simulate_for_every_mechanism(name):
     mech = lz.load(name)

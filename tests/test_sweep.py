@@ -77,6 +77,7 @@ def test_processes_backend_equals_batch(local_sweep):
     assert res.info["chunks"] == 4 and res.rows == local_sweep.rows
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_equals_batch(local_sweep):
     import distributed
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
@@ -85,6 +86,7 @@ def test_dask_local_cluster_equals_batch(local_sweep):
     assert res.info["chunks"] == 2 and res.rows == local_sweep.rows
 
 
+@pytest.mark.slow
 def test_unreachable_scheduler_fails_fast():
     with socket.socket() as s:            # a port nobody listens on
         s.bind(("127.0.0.1", 0))
