@@ -6,7 +6,10 @@ them, and embedded beside meshcat's ``main.min.js``. The page needs no server an
 there is no process or port to clean up. (The live viewer, which does start meshcat's server, is
 ``lagrangian_zoo.viewer``.) Frames are resampled to ``fps`` so a replay plays at true time and its
 size grows with its duration, not with the simulation step. The camera frames every shape at
-every frame (see ``_camera_commands``).
+every frame (see ``_camera_commands``). Mesh geometries (STL, OBJ, DAE) are inlined into the page;
+a geometry the page cannot draw is refused with an error naming its link. The floor is a grid at
+z = 0 of the world, sized to the mechanism (meshcat's own 20 m grid of 0.5 m squares is hidden: at
+the scale of a small mechanism its lines only show near the horizon).
 """
 from __future__ import annotations
 
@@ -30,9 +33,24 @@ from .trajectory import Trajectory
 _Y_TO_Z = np.array([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]], dtype=float)  # Rx(pi/2)
 
 
-def _meshcat_shape(geom):
-    """(meshcat geometry, fixed 4x4 correction) for a coal primitive; None for unsupported shapes."""
+MESH_FORMATS = {".stl": mg.StlMeshGeometry, ".obj": mg.ObjMeshGeometry, ".dae": mg.DaeMeshGeometry}
+
+
+def _mesh_shape(go):
+    """(meshcat mesh geometry with the file inlined, scale as a 4x4) of a mesh geometry object; None
+    if it is not a mesh file the page can draw."""
+    path = Path(go.meshPath) if go.meshPath else None
+    if path is None or path.suffix.lower() not in MESH_FORMATS or not path.is_file():
+        return None
+    return MESH_FORMATS[path.suffix.lower()].from_file(str(path)), np.diag([*np.asarray(go.meshScale, float), 1.0])
+
+
+def _meshcat_shape(geom, go=None):
+    """(meshcat geometry, fixed 4x4 correction) for a coal primitive or (with its geometry object
+    ``go``) a mesh file; None for shapes the page cannot draw."""
     kind = type(geom).__name__
+    if kind.startswith("BVHModel") or kind == "Convex":
+        return _mesh_shape(go) if go is not None else None
     if kind == "Box":
         return mg.Box((2 * np.asarray(geom.halfSide)).tolist()), np.eye(4)
     if kind == "Cylinder":  # coal: axis z; meshcat: axis y
@@ -82,7 +100,15 @@ def bounding_radius(geom) -> float:
         return float(geom.radius)
     if kind == "Capsule":
         return float(geom.halfLength + geom.radius)
+    if kind.startswith("BVHModel") or kind == "Convex":   # a mesh, scaled as loaded: the corners of its box
+        geom.computeLocalAABB()
+        lo, hi = np.asarray(geom.aabb_local.min_), np.asarray(geom.aabb_local.max_)
+        return float(np.linalg.norm(np.maximum(np.abs(lo), np.abs(hi))))
     return 0.0
+
+
+def _link_of(model, go) -> str:
+    return model.frames[go.parentFrame].name if go.parentFrame < len(model.frames) else model.names[go.parentJoint]
 
 
 def scene_commands(model, gmodel, times, Q, fps: float) -> list[str]:
@@ -93,9 +119,11 @@ def scene_commands(model, gmodel, times, Q, fps: float) -> list[str]:
     cmds = []
     shapes = []
     for i, go in enumerate(gmodel.geometryObjects):
-        made = _meshcat_shape(go.geometry)
+        made = _meshcat_shape(go.geometry, go)
         if made is None:
-            continue
+            what = f"mesh {go.meshPath!r}" if go.meshPath else type(go.geometry).__name__
+            raise ZooError(f"link {_link_of(model, go)!r}: its visual {what} cannot be drawn in a replay; "
+                           f"allowed: box, cylinder, sphere, capsule and mesh files {', '.join(MESH_FORMATS)}")
         shape, fix = made
         color, opacity = _color(go.meshColor)
         material = mg.MeshLambertMaterial(color=color, opacity=opacity, transparent=opacity < 1)
@@ -116,8 +144,45 @@ def scene_commands(model, gmodel, times, Q, fps: float) -> list[str]:
             if frame == 0:
                 cmds.append(_pack(SetTransform(T, node)))
     cmds.extend(_camera_commands(np.array(centres), np.array(radii), root))
+    cmds.extend(_floor_commands(np.array(centres), np.array(radii), root))
     cmds.append(_pack(SetAnimation(anim, play=True, repetitions=1000)))
     return cmds
+
+
+FLOOR = ("meshcat", "zoo_floor")
+FLOOR_COLOR = 0x8a8a8a
+
+
+def _nice(x: float) -> float:
+    """The 1-2-5 number nearest above x > 0 (grid spacings of 1 cm, 2 cm, 5 cm, 10 cm, ...)."""
+    e = 10.0 ** np.floor(np.log10(x))
+    return float(next(m * e for m in (1, 2, 5, 10) if m * e >= x * (1 - 1e-12)))
+
+
+def floor_grid(centres, radii) -> tuple[np.ndarray, float]:
+    """Segments (2N x 3, z = 0) of a square grid about the world origin under the shapes, and its
+    spacing [m]: half-width 1.5 times the shapes' largest horizontal reach, about 10 squares across."""
+    reach = float(np.max(np.linalg.norm(centres[:, :2], axis=1) + radii)) if len(centres) else 1.0
+    spacing = _nice(max(3.0 * reach / 10, 1e-3))
+    n = int(np.ceil(1.5 * reach / spacing))
+    ends = n * spacing
+    ticks = np.arange(-n, n + 1) * spacing
+    seg = [((t, -ends, 0.0), (t, ends, 0.0)) for t in ticks] + [((-ends, t, 0.0), (ends, t, 0.0)) for t in ticks]
+    return np.array(seg, dtype=float).reshape(-1, 3), spacing
+
+
+def _floor_commands(centres, radii, root) -> list[str]:
+    """The floor grid at world z = 0, moved with the scene (same transform as ``root``); meshcat's
+    own grid hidden."""
+    if len(centres) == 0:
+        return []
+    pts, _ = floor_grid(centres, radii)
+    lo, hi = (centres - radii[:, None]).min(axis=0), (centres + radii[:, None]).max(axis=0)
+    shift = np.eye(4)
+    shift[:3, 3] = -(lo + hi) / 2       # as in _camera_commands: the scene box centred at the origin
+    lines = mg.LineSegments(mg.PointsGeometry(pts.T), mg.LineBasicMaterial(color=FLOOR_COLOR))
+    return [_pack(SetObject(lines, path=MPath(FLOOR))), _pack(SetTransform(shift, MPath(FLOOR))),
+            _pack(SetProperty("visible", False, MPath(("Grid",))))]
 
 
 # meshcat's default camera (viewer/dist/main.min.js, Viewer.create_camera): THREE.PerspectiveCamera(75,
@@ -145,7 +210,7 @@ def camera_distance(centres, radii, half_angle: float, direction=VIEW_FROM) -> f
 
 
 def _camera_commands(centres, radii, root) -> list[str]:
-    """Frame every shape at every frame: move the scene (and the floor grid) so that the centre of
+    """Frame every shape at every frame: move the scene (and the floor, ``_floor_commands``) so that the centre of
     the shapes' box is at the origin, put the camera where the whole box fits the default field of
     view, and hide the world axes (0.5 m long, they would dwarf a small mechanism)."""
     if len(centres) == 0:
@@ -156,7 +221,7 @@ def _camera_commands(centres, radii, root) -> list[str]:
     half = np.arctan(FILL * np.tan(np.radians(CAMERA_FOV_DEG) / 2))
     d = max(camera_distance(centres + shift[:3, 3], radii, half), 0.05)
     local = CAMERA_ROTATED.T @ (d * VIEW_FROM)  # the camera's position is in its y-up parent frame
-    return [_pack(SetTransform(shift, MPath(root))), _pack(SetTransform(shift, MPath(("Grid",)))),
+    return [_pack(SetTransform(shift, MPath(root))),
             _pack(SetTransform(np.eye(4), MPath(("Cameras", "default")))),
             _pack(SetProperty("position", local.tolist(), MPath(("Cameras", "default", "rotated", "<object>")))),
             _pack(SetProperty("visible", False, MPath(("Axes",))))]
@@ -200,7 +265,7 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
         raise ZooError(f"the trajectory ends at t = {traj.t[-1]:g} s; a replay runs from t = 0")
     if traj.q.shape[1] != model.nq:
         raise ZooError(f"trajectory q has {traj.q.shape[1]} columns; {mech.name} has nq = {model.nq}")
-    gmodel = pin.buildGeomFromUrdfString(model, mech.urdf, pin.GeometryType.VISUAL)
+    gmodel = visual_model(mech)
     times, Q = resample(model, traj.t, traj.q, fps)
     cmds = scene_commands(model, gmodel, times, Q, fps)
     mainjs = (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text(encoding="utf-8")
@@ -214,6 +279,28 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
                        "fps": fps, "frames": len(times)})
     return PAGE.format(title=html.escape(title), caption=caption, mainjs=mainjs.replace("</script>", "<\\/script>"),
                        meta=meta, commands=json.dumps(cmds))
+
+
+def visual_model(mech) -> pin.GeometryModel:
+    """The URDF's visual geometries; mesh files resolved as Pinocchio does (``package://<name>/...``
+    under the robots folder). A mesh that cannot be read is a ZooError naming its link."""
+    from .paths import robots_dir
+    try:
+        return pin.buildGeomFromUrdfString(mech.model, mech.urdf, pin.GeometryType.VISUAL,
+                                           package_dirs=[str(robots_dir())])
+    except (ValueError, RuntimeError) as exc:
+        import xml.dom.minidom
+        doc = xml.dom.minidom.parseString(mech.urdf)
+        for link in doc.getElementsByTagName("link"):
+            for visual in link.getElementsByTagName("visual"):
+                for mesh in visual.getElementsByTagName("mesh"):
+                    name = mesh.getAttribute("filename")
+                    if name and name in str(exc):
+                        raise ZooError(f"link {link.getAttribute('name')!r}: its visual mesh {name!r} cannot be "
+                                       "read for the replay (missing, or not a mesh file); give an existing "
+                                       "STL, OBJ or DAE file") from None
+        raise ZooError(f"{mech.name}: the URDF's visual geometry cannot be loaded for the replay: "
+                       f"{'; '.join(str(exc).split(chr(10)))}") from None
 
 
 def _overrides_of(traj: Trajectory) -> dict:

@@ -58,8 +58,8 @@ def test_replay_is_self_contained_and_small(torque_test, tmp_path):
         assert clip["clip"]["fps"] == 30
         keys = clip["clip"]["tracks"][0]["keys"]
         assert [k["time"] for k in keys] == list(range(61))
-    objects = [c for c in cmds if c["type"] == "set_object"]
-    assert len(objects) == 4  # base, two arms, pendulum
+    objects = [c for c in cmds if c["type"] == "set_object" and c["path"] != "/meshcat/zoo_floor"]
+    assert len(objects) == 4  # base, two arms, pendulum (and the floor)
 
 
 def test_replay_pendulum_tip_follows_the_state(torque_test):
@@ -170,10 +170,10 @@ def test_replay_camera_sees_every_shape_at_every_frame(framed_trajectories, case
     default = _matrix(cmds, "/Cameras/default")
     eye = default[:3, :3] @ rx @ np.asarray(cam_local) + default[:3, 3]
     root = _matrix(cmds, "/meshcat/zoo")
-    np.testing.assert_array_equal(_matrix(cmds, "/Grid"), root)  # the floor moves with the mechanism
+    np.testing.assert_array_equal(_matrix(cmds, "/meshcat/zoo_floor"), root)  # the floor moves with the mechanism
     radii = {}
     for c in cmds:
-        if c["type"] == "set_object":
+        if c["type"] == "set_object" and c["path"] != "/meshcat/zoo_floor":
             g = c["object"]["geometries"][0]
             node = c["path"].rsplit("/", 1)[0]
             if g["type"] == "BoxGeometry":
@@ -338,3 +338,88 @@ def test_discrepancy_figure_keeps_its_legend_and_counts_every_state():
         assert f"({evaluated} states" in ax.get_title()
     finally:
         plt.close(fig)
+
+
+# ---------------------------------------------------------------- meshes and the floor (issue 7)
+
+STL = """solid t
+facet normal 0 0 1
+outer loop
+vertex 0 0 0
+vertex 0.1 0 0
+vertex 0 0.1 0
+endloop
+endfacet
+endsolid t
+"""
+OBJ = "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0.3\nf 1 2 3\n"
+
+
+def _raw(x) -> bytes:
+    """Bytes of a packed payload: text (OBJ), a msgpack extension (typed arrays, STL) or bytes."""
+    if isinstance(x, str):
+        return x.encode()
+    return bytes(x.data) if hasattr(x, "data") else bytes(x)
+
+
+def _mesh_mech(tmp_path, filename, scale="1 1 1"):
+    """A one-joint mechanism whose link is drawn by a mesh file (written beside its xacro)."""
+    import lagrangian_zoo as lz
+    from lagrangian_zoo.coordinates import JointCoordinateMap
+    from lagrangian_zoo.spec import MechanismSpec, Scenario
+    xacro = tmp_path / "meshy.urdf.xacro"
+    xacro.write_text(f"""<robot name="meshy"><link name="base"/>
+  <joint name="j" type="continuous"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/></joint>
+  <link name="arm"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/>
+  </inertial><visual><origin xyz="0.2 0 0"/><geometry><mesh filename="{filename}" scale="{scale}"/></geometry>
+  </visual></link></robot>""")
+    spec = MechanismSpec(name="meshy", title="mesh test", paper="none", xacro=xacro, parameters=(),
+                         coordinates=JointCoordinateMap(("a",), ("j",)), actuated=(),
+                         scenarios={"spin": lambda m: Scenario("spin", "", p0=[0.0], pd0=[3.0], t_final=0.5)},
+                         default_scenario="spin")
+    mech = lz.load(spec)
+    return mech, lz.run_scenario(mech)
+
+
+@pytest.mark.parametrize("ext, text, fmt", [(".stl", STL, "stl"), (".obj", OBJ, "obj")])
+def test_replay_inlines_mesh_files(tmp_path, ext, text, fmt):
+    path = tmp_path / f"part{ext}"
+    path.write_text(text)
+    mech, traj = _mesh_mech(tmp_path, str(path), scale="2 2 2")
+    cmds = _commands(replay_html(traj, fps=10, mech=mech))
+    meshes = [c for c in cmds if c["type"] == "set_object" and c["path"].startswith("/meshcat/zoo/")]
+    assert len(meshes) == 1
+    g = meshes[0]["object"]["geometries"][0]
+    assert g["type"] == "_meshfile" and g["format"] == fmt
+    assert _raw(g["data"]) == text.encode()   # the file, inlined
+    # the URDF's scale is applied by the shape's fixed transform
+    np.testing.assert_allclose(np.diag(_matrix(cmds, meshes[0]["path"]))[:3], [2, 2, 2])
+
+
+def test_replay_refuses_what_it_cannot_draw(tmp_path):
+    from lagrangian_zoo.errors import ZooError
+    with pytest.raises(ZooError, match=r"link 'arm': its visual mesh '.*missing\.stl' cannot be read"):
+        mech, traj = _mesh_mech(tmp_path, str(tmp_path / "missing.stl"))
+        replay_html(traj, fps=10, mech=mech)
+    ply = tmp_path / "part.ply"
+    ply.write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                   "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    mech, traj = _mesh_mech(tmp_path, str(ply))
+    with pytest.raises(ZooError, match=r"link 'arm': its visual mesh '.*part\.ply' cannot be drawn.*\.stl, \.obj"):
+        replay_html(traj, fps=10, mech=mech)
+
+
+def test_floor_grid_lies_at_world_z0_under_the_mechanism(torque_test):
+    """The floor's segments are at z = 0 in the mechanism's frame and carry the mechanism's own
+    transform, so in the page's world they lie in the plane of the base's joint (z = 0 of the URDF
+    world), under the pendulum, spanning beyond its reach; meshcat's grid is hidden."""
+    cmds = _commands(replay_html(torque_test, fps=10))
+    floor = next(c for c in cmds if c["type"] == "set_object" and c["path"] == "/meshcat/zoo_floor")
+    array = floor["object"]["geometries"][0]["data"]["attributes"]["position"]["array"]
+    pos = np.frombuffer(_raw(array), dtype=np.float32).reshape(-1, 3)
+    assert np.all(pos[:, 2] == 0)
+    np.testing.assert_array_equal(_matrix(cmds, "/meshcat/zoo_floor"), _matrix(cmds, "/meshcat/zoo"))
+    reach = 0.1318 + 0.09312 + 0.49          # arm 1 + arm 2 + pendulum (Table 1): the farthest a part gets
+    assert np.abs(pos[:, :2]).max() >= reach
+    assert any(c["type"] == "set_property" and c["path"] == "/Grid" and c["property"] == "visible"
+               and c["value"] is False for c in cmds)
