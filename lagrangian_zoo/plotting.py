@@ -16,13 +16,20 @@ def plot_trajectory(traj, path=None):
         axes[0].plot(traj.t, traj.p[:, k], label=name)
     axes[0].set_ylabel("paper coordinates [rad, m]")
     axes[0].legend(loc="best")
-    for k, name in enumerate(traj.input_names):
-        axes[1].plot(traj.t, traj.u[:, k], label=f"u ({name})")
+    absent = set(getattr(traj, "absent", ()))
+    if "u" in absent:
+        axes[1].set_title("inputs u: not in the trajectory file", fontsize=9)
+    else:
+        for k, name in enumerate(traj.input_names):
+            axes[1].plot(traj.t, traj.u[:, k], label=f"u ({name})")
     axes[1].set_ylabel("inputs [N m, N]")
-    if traj.input_names:
+    if traj.input_names and "u" not in absent:
         axes[1].legend(loc="best")
     axes[2].plot(traj.t, traj.energy - traj.energy[0], label="E(t) - E(0)")
-    axes[2].plot(traj.t, traj.work(), "--", label="work of inputs, friction, external forces")
+    if absent & {"work_input", "work_friction", "work_external"}:
+        axes[2].set_title("work: not in the trajectory file, so the energy balance is unknown", fontsize=9)
+    else:
+        axes[2].plot(traj.t, traj.work(), "--", label="work of inputs, friction, external forces")
     axes[2].set_ylabel("energy [J]")
     axes[2].set_xlabel("t [s]")
     axes[2].legend(loc="best")

@@ -6,6 +6,10 @@ work_external (N,) [J] (integrated with the state: inputs, joint friction, non-c
 elements such as dampers and pushes; E(t) - E(0) equals their sum); p, pd (N, n_p) the paper's
 coordinates and velocities; joint_names, coordinate_names, input_names; mechanism, variant,
 scenario, integrator; dt; params (JSON of the SI parameter values); format_version.
+
+A file may lack the optional fields (everything but ``REQUIRED``). Those are loaded as absent, never
+as zeros: ``Trajectory.absent`` names them, the arrays are NaN (u, work_*) or empty (p, pd), and what
+needs them (``work``, ``energy_balance_error``) refuses with a TrajectoryFileError saying so.
 """
 from __future__ import annotations
 
@@ -24,6 +28,7 @@ ARRAY_FIELDS = ("t", "q", "v", "u", "tau", "energy", "work_input", "work_frictio
 TEXT_FIELDS = ("mechanism", "variant", "scenario", "integrator")
 LIST_FIELDS = ("joint_names", "coordinate_names", "input_names")
 REQUIRED = ("t", "q", "v", "tau", "energy", "joint_names", "mechanism", "params")
+WORK_FIELDS = ("work_input", "work_friction", "work_external")
 
 
 @dataclass
@@ -48,16 +53,23 @@ class Trajectory:
     integrator: str
     dt: float
     params: dict = field(default_factory=dict)
+    absent: tuple = ()      # optional fields the file did not have (their arrays are NaN or empty)
 
     def __len__(self):
         return len(self.t)
 
     def work(self) -> np.ndarray:
         """Total work of inputs, friction and non-conservative elements since t = 0 [J]."""
+        missing = [k for k in WORK_FIELDS if k in self.absent]
+        if missing:
+            raise TrajectoryFileError(f"this trajectory has no {', '.join(missing)} (absent from its file), so its "
+                                      "work and energy balance are unknown; files written by `simulate` or "
+                                      "Trajectory.save have them")
         return self.work_input + self.work_friction + self.work_external
 
     def energy_balance_error(self) -> float:
-        """max |E(t) - E(0) - W(t)| [J]: a check of the integration (zero up to its error)."""
+        """max |E(t) - E(0) - W(t)| [J]: a check of the integration (zero up to its error). A
+        TrajectoryFileError if the work fields are absent (the balance is then unknown, not zero)."""
         return float(np.abs((self.energy - self.energy[0]) - self.work()).max())
 
     def final(self) -> dict:
@@ -70,8 +82,9 @@ class Trajectory:
             raise TrajectoryFileError(f"trajectory file {path} must end in .npz")
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
-            fields = {k: np.asarray(getattr(self, k), dtype=float) for k in ARRAY_FIELDS}
-            fields.update({k: np.array(getattr(self, k), dtype=str) for k in TEXT_FIELDS + LIST_FIELDS})
+            fields = {k: np.asarray(getattr(self, k), dtype=float) for k in ARRAY_FIELDS if k not in self.absent}
+            fields.update({k: np.array(getattr(self, k), dtype=str) for k in TEXT_FIELDS + LIST_FIELDS
+                           if k not in self.absent})
             np.savez_compressed(path, dt=np.float64(self.dt), params=np.array(json.dumps(self.params)),
                                 format_version=np.int64(FORMAT_VERSION), **fields)
         except OSError as exc:
@@ -116,11 +129,13 @@ class Trajectory:
             raise TrajectoryFileError(f"{path}: field 'params' is not a JSON object of parameter values")
         n = _check_arrays(path, data)
         get = lambda k, default: data[k] if k in data else default  # noqa: E731
-        nu = data["u"].shape[1] if "u" in data else 0
+        absent = tuple(k for k in ARRAY_FIELDS + TEXT_FIELDS + LIST_FIELDS + ("dt",) if k not in data)
+        nu = data["u"].shape[1] if "u" in data else len(data.get("input_names", ()))
+        nan = np.full(n, np.nan)
         return cls(
-            t=data["t"], q=data["q"], v=data["v"], u=get("u", np.zeros((n, nu))), tau=data["tau"],
-            energy=data["energy"], work_input=get("work_input", np.zeros(n)),
-            work_friction=get("work_friction", np.zeros(n)), work_external=get("work_external", np.zeros(n)),
+            t=data["t"], q=data["q"], v=data["v"], u=get("u", np.full((n, nu), np.nan)), tau=data["tau"],
+            energy=data["energy"], work_input=get("work_input", nan),
+            work_friction=get("work_friction", nan.copy()), work_external=get("work_external", nan.copy()),
             p=get("p", np.zeros((n, 0))),
             pd=get("pd", np.zeros((n, 0))),
             joint_names=[str(x) for x in data["joint_names"]],
@@ -128,7 +143,7 @@ class Trajectory:
             input_names=[str(x) for x in get("input_names", [])],
             mechanism=str(data["mechanism"]), variant=str(get("variant", "consistent")),
             scenario=str(get("scenario", "")), integrator=str(get("integrator", "")),
-            dt=float(get("dt", np.nan)), params=params)
+            dt=float(get("dt", np.nan)), params=params, absent=absent)
 
 
 # (number of dimensions, fields whose width it must equal) of each array field; one row per sample

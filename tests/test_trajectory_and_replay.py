@@ -423,3 +423,28 @@ def test_floor_grid_lies_at_world_z0_under_the_mechanism(torque_test):
     assert np.abs(pos[:, :2]).max() >= reach
     assert any(c["type"] == "set_property" and c["path"] == "/Grid" and c["property"] == "visible"
                and c["value"] is False for c in cmds)
+
+
+def test_missing_inputs_and_work_are_absent_not_zero(saved, tmp_path):
+    """A file without u or work_* loads with those fields marked absent (NaN, not 0): the energy
+    balance refuses instead of reporting the whole energy change as its error; saved again, they
+    stay absent; the replay and the plot still work."""
+    from lagrangian_zoo.errors import TrajectoryFileError
+    from lagrangian_zoo.plotting import plot_trajectory
+    full = Trajectory.load(saved)
+    assert full.absent == () and full.energy_balance_error() < 1e-6
+    data = {k: v for k, v in _fields(saved).items() if k not in ("u", "work_input")}
+    path = tmp_path / "partial.npz"
+    np.savez(path, **data)
+    tr = Trajectory.load(path)
+    assert set(tr.absent) == {"u", "work_input"}
+    assert np.isnan(tr.u).all() and tr.u.shape == full.u.shape and np.isnan(tr.work_input).all()
+    with pytest.raises(TrajectoryFileError, match="no work_input .*absent from its file.*energy balance"):
+        tr.energy_balance_error()
+    again = Trajectory.load(tr.save(tmp_path / "again.npz"))
+    assert set(again.absent) == {"u", "work_input"}
+    assert "<html>" in replay_html(tr, fps=5)
+    import matplotlib.pyplot as plt
+    fig = plot_trajectory(tr)
+    assert "not in the trajectory file" in fig.axes[2].get_title()
+    plt.close(fig)
