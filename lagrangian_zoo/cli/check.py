@@ -8,7 +8,7 @@ def add_parser(sub):
         "check", help="cross-check the paper's printed terms against its energies and the URDF",
         description="Evaluate every printed term of the mechanism's paper, the Euler-Lagrange terms of the "
                     "paper's (typo-corrected) energies and Pinocchio on the URDF at seeded random and special "
-                    "states; classify each term (agrees, paper typo, modelling assumption, unexplained). "
+                    "states; classify each term (agrees, paper typo, modelling assumption, unreadable, unexplained). "
                     "Exit status 0 only if no term is unexplained.")
     p.add_argument("name", help="mechanism name")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
