@@ -10,6 +10,8 @@ Checks (the functions ``check_*``):
   xacro_defaults   every xacro argument's default equals the parameter table;
   model_card       the card's generated sections (citation, results, errata) are current;
   readme_table     the README's mechanism table has the generated row;
+  citation         the paper's reference (spec.citation, else spec.paper) is what the card and
+                   `lagrangian-zoo list NAME` show, and none of them points to shared/seeds/;
   inertias         every link of the URDF (yourdfpy) and every Pinocchio body is physical;
   loaders          yourdfpy, MuJoCo (same joints, types, damping; same M(q) on fixed bases) and
                    Pinocchio with the spec's root joint;
@@ -170,6 +172,23 @@ def check_model_card(name):
 def check_readme_table(name):
     table = read_section(readme_path().read_text(), "mechanisms")
     assert mechanism_row(name) in table.splitlines(), f"README table lacks the current row of {name}: regenerate"
+
+
+def check_citation(name):
+    import contextlib
+
+    from lagrangian_zoo.cli import main
+    s = mechanisms.get(name)
+    reference = s.reference()
+    card = card_path(name).read_text()
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(["list", name]) == 0
+    assert f"paper: {reference}" in out.getvalue().splitlines(), f"{name}: `list {name}` does not show the reference"
+    assert s.reference_markdown() in read_section(card, "citation"), f"{name}: the card's citation is stale"
+    row = mechanism_row(name)
+    for where, text in (("model card", card), (f"list {name}", out.getvalue()), ("README row", row)):
+        assert "shared/seeds" not in text, f"{name}: the {where} cites a seed file, which users do not have"
 
 
 def check_inertias(name):
@@ -334,7 +353,8 @@ def check_notebook(name, tmp_path):
 
 
 CHECKS = {"committed_urdf": check_committed_urdf, "xacro_defaults": check_xacro_defaults,
-          "model_card": check_model_card, "readme_table": check_readme_table, "inertias": check_inertias,
+          "model_card": check_model_card, "readme_table": check_readme_table, "citation": check_citation,
+          "inertias": check_inertias,
           "loaders": check_loaders, "scenarios": check_scenarios, "passive": check_passive,
           "printed_terms": check_printed_terms}
 
@@ -359,6 +379,11 @@ def test_model_card(name):
 @by_name
 def test_readme_table(name):
     check_readme_table(name)
+
+
+@by_name
+def test_citation(name):
+    check_citation(name)
 
 
 @by_name
