@@ -445,3 +445,16 @@ def test_broken_toys_fail_the_right_check(name):
 def test_checks_are_the_documented_ones():
     listed = re.findall(r"^  (\w+) {2,}", __doc__, re.M)
     assert listed == [*CHECKS, "notebook"]
+
+
+def test_citation_formats():
+    """The one-line reference, typed by hand for a full and for a title-only citation."""
+    from lagrangian_zoo.spec import Citation
+    full = Citation(title="A New Configuration", authors=("Goher, K.", "Tokhi, M. O.", "Third, A."),
+                    kind="journal article", venue="J. Example 3(2), 1-9", year=2010, doi="10.1000/xyz")
+    assert full.text() == ('Goher, K., Tokhi, M. O. and Third, A. (2010). "A New Configuration". '
+                           'J. Example 3(2), 1-9. Journal article. doi:10.1000/xyz.')
+    assert full.markdown().endswith("[doi:10.1000/xyz](https://doi.org/10.1000/xyz).")
+    assert full.short() == 'Goher et al. 2010: "A New Configuration"'
+    bare = Citation(title="Design of X", kind="article", note="no authors known")
+    assert bare.text() == '"Design of X". Article (no authors known).' and bare.short() == '"Design of X"'
