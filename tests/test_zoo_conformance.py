@@ -205,6 +205,16 @@ def check_inertias(name):
         check_inertia(mech.model.names[jid], inertia.mass, inertia.inertia)
 
 
+def _without_geometry(urdf: str) -> str:
+    """The URDF without <visual> and <collision>: MuJoCo cannot resolve package:// meshes, and the
+    joints and inertias compared here do not depend on geometry (every link gives its <inertial>)."""
+    doc = xml.dom.minidom.parseString(urdf)
+    for tag in ("visual", "collision"):
+        for node in list(doc.getElementsByTagName(tag)):
+            node.parentNode.removeChild(node)
+    return doc.toxml()
+
+
 MJ_TYPES = {"revolute": 3, "continuous": 3, "prismatic": 2}    # mjJNT_HINGE, mjJNT_SLIDE
 
 
@@ -215,7 +225,7 @@ def check_loaders(name):
     robot = _urdf_robot(mech.urdf)
     assert robot.validate(), f"{name}: yourdfpy rejects the URDF"
     movable = _movable(robot)
-    mj = mujoco.MjModel.from_xml_string(mech.urdf)
+    mj = mujoco.MjModel.from_xml_string(_without_geometry(mech.urdf))
     mj_joints = {mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_JOINT, i): i for i in range(mj.njnt)}
     assert set(mj_joints) == set(movable), f"{name}: MuJoCo joints {sorted(mj_joints)} vs URDF {sorted(movable)}"
     for jn, j in movable.items():
