@@ -17,9 +17,12 @@ def test_only_notebooks_of_no_mechanism_are_left_here():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_notebook_executes(path, tmp_path, monkeypatch):
-    monkeypatch.setenv("ZOO_NOTEBOOK_OUT", str(tmp_path))
+def test_other_notebooks_execute(tmp_path, monkeypatch):
+    """One test for all of them (there may be none: a parametrised test would then be skipped)."""
     monkeypatch.setenv("MPLBACKEND", "Agg")
-    nb = nbformat.read(path, as_version=4)
-    NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    for path in NOTEBOOKS:
+        out = tmp_path / path.stem
+        out.mkdir()
+        monkeypatch.setenv("ZOO_NOTEBOOK_OUT", str(out))
+        nb = nbformat.read(path, as_version=4)
+        NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(out)}}).execute()
