@@ -47,14 +47,16 @@ def citation_markdown(name: str) -> str:
     return f"**Source paper:** {get(name).reference_markdown()}\n"
 
 
-def generated_card(name: str, report=None) -> str:
+def generated_card(name: str, report=None, results: bool = True) -> str:
     """The model card of ``name`` with every generated section rewritten from the code: citation,
-    scenario results, and errata when the mechanism has printed terms (``report``: a cross-check
-    report to reuse, else a fresh ``run_check(name)``)."""
+    scenario results (unless ``results`` is False: the demo scenarios run in full, the costly part),
+    and errata when the mechanism has printed terms (``report``: a cross-check report to reuse, else
+    a fresh ``run_check(name)``)."""
     from .mechanisms import get
     card = ensure_section(card_path(name).read_text(), "citation")
     card = replace_section(card, "citation", citation_markdown(name))
-    card = replace_section(card, "results", scenario_results_markdown(name))
+    if results:
+        card = replace_section(card, "results", scenario_results_markdown(name))
     if get(name).printed_terms is not None:
         from . import crosscheck
         card = replace_section(card, "errata", crosscheck.errata_markdown(report or crosscheck.run_check(name)))

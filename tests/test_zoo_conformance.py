@@ -8,7 +8,8 @@ their defect (``test_broken_toys_fail_the_right_check``).
 Checks (the functions ``check_*``):
   committed_urdf   robots/<name>/<name>.urdf equals the xacro built by ``load`` (defaults);
   xacro_defaults   every xacro argument's default equals the parameter table;
-  model_card       the card's generated sections (citation, results, errata) are current;
+  model_card       the card's generated sections citation and errata are current;
+  model_card_results  and its results section (the demo scenarios run in full: marked slow);
   readme_table     the README's mechanism table has the generated row;
   citation         the paper's reference (spec.citation, else spec.paper) is what the card and
                    `lagrangian-zoo list NAME` show, and none of them points to shared/seeds/;
@@ -165,8 +166,15 @@ def check_xacro_defaults(name):
 
 
 def check_model_card(name):
-    assert card_path(name).read_text() == generated_card(name, _report(name) if _has_terms(name) else None), \
-        f"{card_path(name)}: generated sections are stale: run scripts/regenerate.py"
+    generated = generated_card(name, _report(name) if _has_terms(name) else None, results=False)
+    assert card_path(name).read_text() == generated, f"{card_path(name)}: generated sections are stale: " \
+                                                     "run scripts/regenerate.py"
+
+
+def check_model_card_results(name):
+    from lagrangian_zoo.model_card import scenario_results_markdown
+    assert read_section(card_path(name).read_text(), "results") == scenario_results_markdown(name), \
+        f"{card_path(name)}: the results section is stale: run scripts/regenerate.py"
 
 
 def check_readme_table(name):
@@ -363,7 +371,8 @@ def check_notebook(name, tmp_path):
 
 
 CHECKS = {"committed_urdf": check_committed_urdf, "xacro_defaults": check_xacro_defaults,
-          "model_card": check_model_card, "readme_table": check_readme_table, "citation": check_citation,
+          "model_card": check_model_card, "model_card_results": check_model_card_results,
+          "readme_table": check_readme_table, "citation": check_citation,
           "inertias": check_inertias,
           "loaders": check_loaders, "scenarios": check_scenarios, "passive": check_passive,
           "printed_terms": check_printed_terms}
@@ -384,6 +393,12 @@ def test_xacro_defaults(name):
 @by_name
 def test_model_card(name):
     check_model_card(name)
+
+
+@pytest.mark.slow
+@by_name
+def test_model_card_results(name):
+    check_model_card_results(name)
 
 
 @by_name
@@ -455,6 +470,7 @@ def test_broken_toys_fail_the_right_check(name):
 def test_checks_are_the_documented_ones():
     listed = re.findall(r"^  (\w+) {2,}", __doc__, re.M)
     assert listed == [*CHECKS, "notebook"]
+    assert {f"test_{k}" for k in listed} <= set(globals())
 
 
 def test_citation_formats():
