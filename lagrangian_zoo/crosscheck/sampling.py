@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -31,7 +32,11 @@ class States:
         return iter((self.p, self.pd, self.u, self.labels))
 
     def columns(self) -> dict:
-        """symbol name -> N values, for every sampled symbol."""
+        """symbol name -> N values, for every sampled symbol (computed once; do not modify)."""
+        return self._columns
+
+    @cached_property
+    def _columns(self) -> dict:
         out = {c: self.p[:, i] for i, c in enumerate(self.names)}
         out.update({"d" + c: self.pd[:, i] for i, c in enumerate(self.names)})
         out.update({"dd" + c: self.pdd[:, i] for i, c in enumerate(self.names)})
@@ -39,9 +44,15 @@ class States:
         out.update(self.extra)
         return out
 
+    @cached_property
+    def _rows(self) -> list:
+        cols = self._columns
+        keys, table = list(cols), np.column_stack([np.asarray(a, dtype=float) for a in cols.values()]).tolist()
+        return [dict(zip(keys, row)) for row in table]
+
     def values(self, k: int) -> dict:
-        """symbol name -> float at state k (what a reference function receives)."""
-        return {s: float(a[k]) for s, a in self.columns().items()}
+        """symbol name -> float at state k (what a reference function receives; a fresh dict)."""
+        return dict(self._rows[k])
 
     def with_reference(self, p_ref) -> "States":
         """These states plus the reference state (at rest, no input, extra symbols at their first
