@@ -271,7 +271,7 @@ def check_loaders(name):
         assert np.abs(Mmj[np.ix_(perm, perm)] - Mpin).max() <= SAME * np.abs(Mpin).max()
 
 
-def _independent_work(mech, tr, inputs_hold: bool, friction: bool):
+def _independent_work(mech, tr, inputs_hold: bool, friction: bool, scenario=None):
     """(W_in, W_friction) [J] at the samples, from the URDF (yourdfpy: damping, friction) and the
     actuated joint names, not from the plant. Only even samples are used (Simpson's rule)."""
     model = mech.model
@@ -287,8 +287,14 @@ def _independent_work(mech, tr, inputs_hold: bool, friction: bool):
         for jn, j in _movable(robot).items():
             iv = model.joints[model.getJointId(jn)].idx_v
             b[iv], mu[iv] = _dynamics(j, "damping"), _dynamics(j, "friction")
-    v_eps = mech.plant().v_eps
-    power = -(tr.v ** 2) @ b - (np.tanh(tr.v / v_eps) * tr.v) @ mu
+    plant = mech.plant()
+    # the library's Coulomb law: regularised -mu tanh(v / v_eps) (default), or exact stick-slip
+    # (-mu sign(v) sliding, no work stuck) where a plant or scenario selects it
+    if getattr(scenario, "coulomb", None) == "exact" or getattr(plant, "coulomb", "regularised") == "exact":
+        coulomb = np.abs(tr.v)
+    else:
+        coulomb = np.tanh(tr.v / plant.v_eps) * tr.v
+    power = -(tr.v ** 2) @ b - coulomb @ mu
     h = np.diff(tr.t)
     w_fr = np.zeros(len(tr.t))
     for k in range(2, len(tr.t), 2):
@@ -307,7 +313,8 @@ def check_scenarios(name):
             for field in ("q", "v", "u", "energy", "work_input", "work_friction", "work_external"):
                 assert np.all(np.isfinite(getattr(tr, field))), f"{what}: {field} has NaN/inf"
             mech = mech0 if tr.variant == mech0.variant else mech0.with_variant(tr.variant)
-            w_in, w_fr = _independent_work(mech, tr, as_inputs(sc.inputs, len(mech.spec.actuated)).hold, sc.friction)
+            w_in, w_fr = _independent_work(mech, tr, as_inputs(sc.inputs, len(mech.spec.actuated)).hold, sc.friction,
+                                           sc)
             data = mech.model.createData()
             T = max(pin.computeKineticEnergy(mech.model, data, q, v) for q, v in zip(tr.q, tr.v))
             dE = tr.energy - tr.energy[0]
