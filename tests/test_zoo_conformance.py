@@ -12,7 +12,8 @@ Checks (the functions ``check_*``):
   model_card_results  and its results section (the demo scenarios run in full: marked slow);
   readme_table     the README's mechanism table has the generated row;
   citation         the paper's reference (spec.citation, else spec.paper) is what the card and
-                   `lagrangian-zoo list NAME` show, and none of them points to shared/seeds/;
+                   `lagrangian-zoo list NAME` show, and neither they nor the notebook point to
+                   shared/seeds/ (a folder users do not have);
   inertias         every link of the URDF (yourdfpy) and every Pinocchio body is physical;
   loaders          yourdfpy, MuJoCo (same joints, types, damping; same M(q) on fixed bases) and
                    Pinocchio with the spec's root joint;
@@ -195,7 +196,10 @@ def check_citation(name):
     assert f"paper: {reference}" in out.getvalue().splitlines(), f"{name}: `list {name}` does not show the reference"
     assert s.reference_markdown() in read_section(card, "citation"), f"{name}: the card's citation is stale"
     row = mechanism_row(name)
-    for where, text in (("model card", card), (f"list {name}", out.getvalue()), ("README row", row)):
+    nb = notebooks_dir() / f"{name}.ipynb"
+    notebook = nb.read_text() if nb.is_file() else ""
+    for where, text in (("model card", card), (f"list {name}", out.getvalue()), ("README row", row),
+                        ("notebook", notebook)):
         assert "shared/seeds" not in text, f"{name}: the {where} cites a seed file, which users do not have"
 
 
