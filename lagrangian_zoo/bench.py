@@ -109,6 +109,7 @@ class Pair:
         self.d = mujoco.MjData(self.m)
         # joint by joint: (pinocchio idx_q, idx_v, continuous?, mujoco qposadr, dofadr)
         self.slots = []
+        self.prismatic = [j.shortname().startswith("JointModelP") for j in model.joints[1:]]
         for j, name in zip(model.joints[1:], model.names[1:]):
             mj = self.m.joint(name)
             self.slots.append((j.idx_q, j.idx_v, j.shortname() in ANGLE_JOINTS, int(mj.qposadr[0]), int(mj.dofadr[0])))
@@ -166,12 +167,40 @@ class Pair:
         return out
 
 
+INPUT_SCALE = 0.1
+
+
 def _open_loop_inputs(mech):
-    """The default scenario's schedule if it is open loop, else zero input."""
+    """A tenth of the default scenario's schedule if it is open loop, else zero input: enough to
+    drive every actuated joint, gentle enough that the motion stays regular (see _center)."""
     sc = mech.spec.scenario(mech.spec.default_scenario, mech)
-    if isinstance(sc.inputs, (Constant, PiecewiseConstant)):
-        return sc.inputs
-    return Constant(np.zeros(len(mech.spec.actuated)))
+    nu = len(mech.spec.actuated)
+    if isinstance(sc.inputs, PiecewiseConstant):
+        return PiecewiseConstant([(a, b, INPUT_SCALE * v) for a, b, v in sc.inputs.segments], nu=nu)
+    if isinstance(sc.inputs, Constant):
+        return Constant(INPUT_SCALE * sc.inputs.value)
+    return Constant(np.zeros(nu))
+
+
+def _center(pair):
+    """The configuration the benchmark's states are sampled around: the mechanism's most stable
+    named equilibrium (smallest largest real part of the linearisation's poles; the URDF plant),
+    else Pinocchio's neutral configuration. In chaotic motion (a rotary pendulum tumbling about
+    upright) round-off differences between two engines grow like e^(lambda t) and no tolerance
+    could tell a modelling error from chaos; about a stable equilibrium they stay at round-off."""
+    import pinocchio as pin
+    from .control.linearize import linearize
+    mech = pair.mech
+    best = None
+    for p in mech.spec.equilibria.values():
+        try:
+            q, _ = mech.to_model(p)
+            growth = float(np.linalg.eigvals(linearize(pair.plant, q).A).real.max())
+        except (ZooError, np.linalg.LinAlgError, ValueError):
+            continue
+        if best is None or growth < best[0]:
+            best = (growth, q)
+    return best[1] if best else pin.neutral(pair.plant.model)
 
 
 def _schedule(inputs, t):
@@ -179,20 +208,19 @@ def _schedule(inputs, t):
 
 
 def _random_states(pair, B, seed=0):
+    """B states about _center: angles +-0.3 rad, displacements +-5 mm, rates +-0.5 rad/s or m/s."""
     rng = np.random.default_rng(seed)
     model = pair.plant.model
-    Q = np.empty((B, model.nq))
-    V = rng.uniform(-1.0, 1.0, (B, model.nv))
-    import pinocchio as pin
-    for i in range(B):
-        q = pin.neutral(model)
-        for iq, _, angle, _, _ in pair.slots:
-            th = rng.uniform(-0.5, 0.5)
-            if angle:
-                q[iq], q[iq + 1] = np.cos(th), np.sin(th)
-            else:
-                q[iq] = th * 0.1
-        Q[i] = q
+    center = _center(pair)
+    Q = np.tile(center, (B, 1))
+    V = np.zeros((B, model.nv))
+    for (iq, iv, angle, _, _), prismatic in zip(pair.slots, pair.prismatic):
+        if angle:
+            th = np.arctan2(center[iq + 1], center[iq]) + rng.uniform(-0.3, 0.3, B)
+            Q[:, iq], Q[:, iq + 1] = np.cos(th), np.sin(th)
+        else:
+            Q[:, iq] += rng.uniform(-1, 1, B) * (0.005 if prismatic else 0.3)
+        V[:, iv] = rng.uniform(-0.5, 0.5, B)
     return Q, V
 
 
