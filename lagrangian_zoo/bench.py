@@ -409,7 +409,7 @@ def _largest_step(error_of, T, n_max=200_000):
     """(n, error) with the fewest steps n over [0, T] found such that error_of(n) <= TARGET_ERROR.
 
     Two runs (1 ms and 0.5 ms) give the observed order p and constant of error ~ C dt^p; the
-    predicted n is then verified, and increased by 25 % until the target is met (or decreased while
+    predicted n is then verified, and increased by 10 % until the target is met (or halved while
     it still is, when 1 ms is already good enough)."""
     n0 = max(1, int(round(T / 1e-3)))
     e0 = error_of(n0)
@@ -424,12 +424,14 @@ def _largest_step(error_of, T, n_max=200_000):
         return n, e
     e1 = error_of(2 * n0)
     p = float(np.clip(np.log2(e0 / e1) if e1 > 0 else 4.0, 1.0, 10.0))
-    n = max(2 * n0, int(np.ceil(2 * n0 * (e1 / TARGET_ERROR) ** (1 / p) * 1.02)))
+    n = max(n0 + 1, int(np.ceil(n0 * (e0 / TARGET_ERROR) ** (1 / p) * 1.02)))
     while n <= n_max:
+        if e1 <= TARGET_ERROR and n >= 2 * n0:
+            return 2 * n0, e1                  # the 0.5 ms run already met it
         e = error_of(n)
         if e <= TARGET_ERROR:
             return n, e
-        n = int(np.ceil(n * 1.25))
+        n = int(np.ceil(n * 1.1))
     return None, None
 
 
