@@ -9,6 +9,9 @@ constraint, not the regularised law). MuJoCo runs RK4 (mjINT_RK4) at the same st
 constraints disabled (mjDSBL_CONSTRAINT: no contacts, joint limits or frictionloss, which
 Pinocchio does not model either), inputs as qfrc_applied = B u held over each step. Only fixed-base
 mechanisms whose joints are all 1-dof are compared (MuJoCo's importer gives a URDF a fixed base).
+Initial states are sampled about the mechanism's most stable equilibrium and the inputs are a tenth
+of the default scenario's open-loop schedule (``_center``, ``_open_loop_inputs``): the same for both
+engines, and regular motion, so that the agreement check can be tight.
 
 Sections (each timing the median of ``repeats`` runs, measured in the same process):
   single          one trajectory, RK4 at 1 ms for 10 s: ``simulate`` vs a Python loop of mj_step;
