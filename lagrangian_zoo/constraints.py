@@ -108,11 +108,13 @@ def _tangent_basis(n):
     e = np.eye(3)[int(np.argmin(np.abs(n)))]
     t1 = e - (e @ n) * n
     t1 /= np.linalg.norm(t1)
-    return np.vstack([t1, np.cross(n, t1)])
+    return np.vstack([t1, _cross(n, t1)])
 
 
-def _skew(w):
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+def _cross(a, b):
+    """a x b of two 3-vectors (np.cross is ~20 times slower on single vectors: the integrators'
+    inner loop calls this several times per evaluation)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 class RollingWheel:
@@ -232,10 +234,10 @@ class RollingWheel:
         vel, acc = data.v[self.joint_id], data.a[self.joint_id]    # spatial, joint frame; acc at a = 0
         w = R @ vel.angular
         wdot = R @ acc.angular
-        pddot = R @ (acc.linear + np.cross(vel.angular, vel.linear))  # classical acceleration of o
+        pddot = R @ (acc.linear + _cross(vel.angular, vel.linear))  # classical acceleration of o
         # the contact point slides over the rim: u' from a' = w x a
-        adot = np.cross(w, a)
+        adot = _cross(w, a)
         wv_dot = -(self.n @ adot) * a - (self.n @ a) * adot
         udot = (wv_dot - u * (u @ wv_dot)) / nw
         rdot = -self.radius * udot
-        return self.T @ (pddot + np.cross(wdot, r) + np.cross(w, rdot))
+        return self.T @ (pddot + _cross(wdot, r) + _cross(w, rdot))

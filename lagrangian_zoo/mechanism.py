@@ -38,7 +38,14 @@ class Mechanism:
         return self.spec.coordinates
 
     def input_matrix(self) -> np.ndarray:
-        """B (nv x nu): actuator input k drives the velocity of joint ``spec.actuated[k]``."""
+        """B (nv x nu): actuator input k drives the velocity of joint ``spec.actuated[k]`` (unless the
+        spec gives its own ``input_map``, e.g. motors whose torque reacts on a moving body)."""
+        if self.spec.input_map is not None:
+            B = np.asarray(self.spec.input_map(self), dtype=float)
+            if B.shape != (self.model.nv, len(self.spec.actuated)):
+                raise ModelError(f"{self.name}: input_map gives B of shape {B.shape}; expected "
+                                 f"{(self.model.nv, len(self.spec.actuated))}")
+            return B
         B = np.zeros((self.model.nv, len(self.spec.actuated)))
         for k, joint in enumerate(self.spec.actuated):
             B[joint_slot(self.model, joint, purpose="an actuator of input_matrix").idx_v, k] = 1.0
@@ -51,6 +58,15 @@ class Mechanism:
         return Plant(self.model, B=self.input_matrix(), friction=friction,
                      elements=[*extras.get("elements", ()), *elements],
                      constraints=[*extras.get("constraints", ()), *constraints], **kwargs)
+
+    def reduced_basis(self):
+        """The null-space basis of the mechanism's velocity constraints whose coordinates are its
+        declared reduced velocities (``spec.reduced_velocities``): v = S(q) nu."""
+        from .reduced import PartitionBasis
+        if not self.spec.reduced_velocities:
+            raise ModelError(f"{self.name} declares no reduced velocities (it has no velocity constraints)")
+        rv = self.spec.reduced_velocities
+        return PartitionBasis.from_joints(self.model, [(j, c) for j, c, _ in rv], names=[n for _, _, n in rv])
 
     def to_model(self, p, pd=None):
         return self.coordinates.to_model(self.model, p, pd)

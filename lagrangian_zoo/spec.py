@@ -97,6 +97,12 @@ class MechanismSpec:
     relations: tuple = ()
     # equilibrium name -> paper coordinates (at rest), e.g. {"upright": [0, 0, 0]}; lagrangian_zoo.control
     equilibria: dict = field(default_factory=dict)
+    # input map other than unit columns on the actuated joints (e.g. a motor in a moving body whose
+    # torque reacts on that body): fn(mech) -> B (nv x nu); None: ``Mechanism.input_matrix``'s default
+    input_map: Callable | None = None
+    # reduced velocities nu of a constrained mechanism, as (joint, velocity component, name) of the
+    # entries of v that are independent under its constraints (lagrangian_zoo.reduced.PartitionBasis)
+    reduced_velocities: tuple = ()
 
     def parameter(self, name: str) -> Parameter:
         for p in self.parameters:

@@ -1,0 +1,185 @@
+"""twip: the two-wheeled self-balancing robot (lagrangian_zoo/mechanisms/twip.py).
+
+Hand values (NXTway-GS defaults; r = 0.04, d = 0.14, Mw = 0.03, Iw = 2.4e-5, M = 0.05, m = 0.6,
+l = 0.072, IM = m l^2/3, Jyaw = 1.06e-3, wheel diametral inertia Mw (3 r^2 + w^2)/12, w = 0.02):
+the upright, linearised sagittal dynamics are the cart-pendulum
+    m_t v' + m l alpha'' = F,      m l v' + J alpha'' - m g l alpha = Q_alpha,
+with m_t = M + 2 Mw + m + 2 Iw/r^2, J = m l^2 + IM, F = (tau_r + tau_l)/r and Q_alpha = 0 (slides:
+torques between wheel and platform) or -(tau_r + tau_l) (body_motors: the motors react on the body);
+open-loop poles +-sqrt(m_t m g l / (m_t J - (m l)^2)). The yaw is decoupled at upright:
+I_z omega' = d/2 (tau_r - tau_l)/r, I_z = Ip + 2 (Mw + Iw/r^2)(d/2)^2 + 2 Mw (3 r^2 + w^2)/12 + Jyaw.
+"""
+import math
+
+import numpy as np
+import pytest
+
+import lagrangian_zoo as lz
+from lagrangian_zoo.control.reduced import linearize_reduced
+from lagrangian_zoo.errors import ParameterError, StateError, UnknownNameError
+from lagrangian_zoo.mechanisms import twip
+from lagrangian_zoo.reduced import max_contact_slip, reduced_acceleration, simulate_reduced
+from lagrangian_zoo.simulate import simulate
+
+P = dict(r=0.04, d=0.14, w=0.02, Mw=0.03, Iw=2.4e-5, M=0.05, m=0.6, l=0.072, IM=0.6 * 0.072**2 / 3, Jyaw=1.06e-3,
+         g=9.81)
+P["Ip"] = P["M"] * P["d"] ** 2 / 12
+M_T = P["M"] + 2 * P["Mw"] + P["m"] + 2 * P["Iw"] / P["r"] ** 2
+J_P = P["m"] * P["l"] ** 2 + P["IM"]
+DET = M_T * J_P - (P["m"] * P["l"]) ** 2
+I_Z = (P["Ip"] + 2 * (P["Mw"] + P["Iw"] / P["r"] ** 2) * (P["d"] / 2) ** 2
+       + 2 * P["Mw"] * (3 * P["r"] ** 2 + P["w"] ** 2) / 12 + P["Jyaw"])
+
+
+@pytest.fixture(scope="module")
+def mechs():
+    return {v: lz.load("twip", variant=v) for v in ("slides", "body_motors")}
+
+
+def _random_state(mech, rng):
+    p, pd = twip.paper_state(mech, *rng.uniform(-1, 1, 2), rng.uniform(-3, 3), rng.uniform(-1, 1),
+                             *rng.normal(size=3), *rng.uniform(-3, 3, 2))
+    return mech.to_model(p, pd)
+
+
+def test_bad_input():
+    for key in ("r", "d"):
+        for bad in (0.0, -0.1):
+            with pytest.raises(ParameterError, match=rf"'{key}' = {bad} m is not physical; allowed: > 0"):
+                lz.load("twip", **{key: bad})
+    with pytest.raises(ParameterError, match="w < d"):
+        lz.load("twip", d=0.015)
+    with pytest.raises(UnknownNameError, match=r"unknown variant .* 'paper'.*allowed: body_motors, consistent, slides"):
+        lz.load("twip", variant="paper")
+    mech = lz.load("twip")
+    p, pd = twip.paper_state(mech, v=0.3)
+    pd[1] = 0.2  # sideways at heading 0: the wheels would slip
+    with pytest.raises(StateError, match="violates rolling without slipping"):
+        mech.spec.scenario("passive", mech, p0=p, pd0=pd)
+    q, v = mech.to_model(p, pd)
+    with pytest.raises(StateError, match="violates the plant's velocity constraints"):
+        simulate(mech.plant(), q, v, 0.1)
+
+
+def test_null_space_basis_is_the_slides_S_and_kkt_equals_null_space(mechs):
+    """A S = 0, S of full column rank 3, S nu = the slides' rolling relations with d the full track
+    (r theta_r' = v + d/2 omega); the KKT and null-space accelerations agree at 30 random states with
+    random torques (1e-10 relative: round-off of 6 x 6 solves)."""
+    rng = np.random.default_rng(0)
+    for mech in mechs.values():
+        plant, basis = mech.plant(), mech.reduced_basis()
+        for _ in range(30):
+            q, v = _random_state(mech, rng)
+            S = basis.matrix(plant, q)
+            assert np.abs(plant.constraint_matrix(q) @ S).max() < 1e-15
+            assert np.linalg.matrix_rank(S) == 3
+            nu = basis.reduce(v)
+            p, pd = mech.from_model(q, S @ nu)
+            vv, om = nu[0], nu[1]
+            np.testing.assert_allclose(pd[3:5], [(vv + P["d"] / 2 * om) / P["r"], (vv - P["d"] / 2 * om) / P["r"]],
+                                       atol=1e-13)
+            np.testing.assert_allclose(pd[:2], [vv * math.cos(p[2]), vv * math.sin(p[2])], atol=1e-14)
+            u = rng.normal(size=2) * 0.3
+            a_kkt = plant.acceleration(q, v, u)
+            _, a_null = reduced_acceleration(plant, basis, q, nu, u)
+            np.testing.assert_allclose(a_kkt, a_null, rtol=0, atol=1e-10 * max(1.0, np.abs(a_kkt).max()))
+
+
+def test_upright_linearisation_matches_the_hand_cart_pendulum(mechs):
+    """Open-loop poles +-16.148 1/s for both variants (A is the same; only B differs) and the input
+    columns of both variants against the hand model (central differences: 1e-7 relative)."""
+    pole = math.sqrt(M_T * P["m"] * P["g"] * P["l"] / DET)
+    assert pole == pytest.approx(16.1479, abs=1e-4)
+    r = P["r"]
+    ml = P["m"] * P["l"]
+    hand_B = {"slides": (J_P / (r * DET), -ml / (r * DET)),
+              "body_motors": ((J_P / r + ml) / DET, -(ml / r + M_T) / DET)}
+    coords = twip.lqr_coordinates(mechs["slides"])
+    for name, mech in mechs.items():
+        lin = linearize_reduced(mech, "upright", coordinates=coords)
+        assert lin.state_names == ("s", "theta", "alpha", "v", "omega", "alpha_dot")
+        poles = lin.poles()
+        np.testing.assert_allclose([poles[0].real, poles[-1].real], [-pole, pole], rtol=1e-7)
+        assert np.abs(poles[1:-1]).max() < 1e-6   # four zero poles: s, theta, v, omega free
+        bv, ba = hand_B[name]
+        np.testing.assert_allclose(lin.B[3], [bv, bv], rtol=1e-7)
+        np.testing.assert_allclose(lin.B[5], [ba, ba], rtol=1e-7)
+        np.testing.assert_allclose(lin.B[4], np.array([1, -1]) * P["d"] / 2 / (r * I_Z), rtol=1e-7)
+        assert lin.controllability_rank() == 6
+
+
+def test_linear_controllability_loses_lateral_motion_and_the_wheel_invariants(mechs):
+    """With all six paper coordinates and nu (9 states) the linearisation at upright has rank 6; the
+    three functionals no input moves are y (lateral: the nonholonomic direction), x - r (theta_r +
+    theta_l)/2 and theta - r (theta_r - theta_l)/d (hand: the rolling relations integrated at
+    heading 0)."""
+    r, d = P["r"], P["d"]
+    for mech in mechs.values():
+        lin = linearize_reduced(mech, "upright")
+        assert lin.nx == 9 and lin.controllability_rank() == 6
+        lost = lin.uncontrollable_directions()
+        expected = [{"x": 1.0, "theta_r": -r / 2, "theta_l": -r / 2}, {"y": 1.0},
+                    {"theta": 1.0, "theta_r": -r / d, "theta_l": r / d}]
+        assert [set(w) for w in lost] == [set(w) for w in expected]
+        for w, e in zip(lost, expected):
+            for k in e:
+                assert w[k] == pytest.approx(e[k], abs=1e-7)
+
+
+def test_passive_conserves_energy_and_rolls(mechs):
+    """passive, adaptive: |E(t) - E(0)| / E(0) < 1e-8 (no friction, no input; rolling forces do no
+    work); contact points do not slip (< 1e-9 m/s)."""
+    mech = mechs["slides"]
+    tr = lz.run_scenario(mech, "passive", integrator="adaptive")
+    E = tr.energy
+    assert np.abs(E - E[0]).max() < 1e-8 * abs(E[0])
+    plant = mech.plant(friction=False)
+    assert max_contact_slip(plant, tr.q, tr.v) < 1e-9
+    assert abs(tr.p[-1, 5]) > 1.0   # it fell
+
+
+def test_kkt_and_null_space_trajectories_agree(mechs):
+    """0.5 s of the passive fall, RK4 at 2 ms, both routes: S is constant in the planar root's
+    body-frame velocities, so the two RK4 runs combine the same derivatives: 1e-11."""
+    mech = mechs["body_motors"]
+    sc = mech.spec.scenario("passive", mech, t_final=0.5)
+    q0, v0 = mech.to_model(sc.p0, sc.pd0)
+    plant, basis = mech.plant(friction=False), mech.reduced_basis()
+    kkt = simulate(plant, q0, v0, 0.5, dt=2e-3)
+    red = simulate_reduced(plant, basis, q0, basis.reduce(v0), 0.5, dt=2e-3)
+    np.testing.assert_allclose(kkt["q"], red["q"], rtol=0, atol=1e-11)
+    np.testing.assert_allclose(kkt["v"], red["v"], rtol=0, atol=1e-11)
+
+
+def test_balance_recovers_from_a_tilt(mechs):
+    """LQR (4 ms, torque limit 0.379 N m) from 0.15 rad at rest, 3 s (RK4 at the control period):
+    upright within 1e-3 rad and back near its start (|s| < 5 mm)."""
+    for mech in mechs.values():
+        tr = lz.run_scenario(mech, "balance", t_final=3.0, dt=0.004)
+        assert abs(tr.p[-1, 5]) < 1e-3 and abs(tr.pd[-1, 5]) < 1e-2
+        s = mech.params["r"] * (tr.p[-1, 3] + tr.p[-1, 4]) / 2
+        assert abs(s) < 5e-3
+
+
+@pytest.mark.slow
+def test_balance_pass_rate_from_seeded_tilts(mechs):
+    """20 seeded tilts uniform in +-BALANCE_LIMIT (0.5 rad), both variants: all recover (the
+    scenario's criterion: |alpha| < 1e-3 rad after 3 s)."""
+    from scripts.twip_balance_pass_rate import pass_rate
+    for mech in mechs.values():
+        rate, results = pass_rate(mech, n=20, limit=twip.BALANCE_LIMIT, seed=0, t_final=3.0)
+        assert rate == 1.0, results
+
+
+@pytest.mark.slow
+def test_drive_figure_eight_tracks_and_does_not_slip(mechs):
+    """drive, the whole eight (20 s): position error to the reference < 0.03 m, contact-point slip <
+    1e-9 m/s (measured ~1e-15: S is constant, so RK4 keeps v in its range), upright within 0.05 rad."""
+    for mech in mechs.values():
+        sc = mech.spec.scenario("drive", mech)
+        tr = lz.run_scenario(mech, "drive", dt=0.004)
+        x, y, _ = sc.reference.pose(tr.t)
+        err = np.hypot(tr.p[:, 0] - x, tr.p[:, 1] - y)
+        assert err.max() < 0.03
+        assert max_contact_slip(mech.plant(), tr.q, tr.v) < 1e-9
+        assert np.abs(tr.p[:, 5]).max() < 0.05
