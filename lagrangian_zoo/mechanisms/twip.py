@@ -145,6 +145,7 @@ def lqr_coordinates(mech) -> dict:
 
 CONTROL = {
     "target": "upright",
+    "accessibility": lambda mech: accessibility_model(mech),
     "input_limits": (TAU_MAX, TAU_MAX),
     # Bryson's rule, chosen: pitch within 0.05 rad, 0.02 m of travel, 0.2 rad of heading; rates
     # 0.5 m/s, 1 rad/s, 1 rad/s; torques within TAU_MAX
@@ -240,6 +241,106 @@ def drive(mech, size: float = 0.5, period: float = 20.0, t_final: float | None =
                   inputs=ZeroOrderHold(controller, CONTROL_PERIOD), dt=0.002)
     sc.reference = ref
     return sc
+
+
+# ================================ hand-derived model (sympy) ==================================
+# An independent derivation of the reduced dynamics, used (1) by the tests, to check Pinocchio's
+# null-space dynamics term by term, and (2) for fast, accurate Lie brackets (controllability).
+# Bodies: platform (mass M at the axle, yaw inertia Ip), two wheels (Mw; Iw about the axle, Id =
+# Mw (3 r^2 + w^2)/12 about a diameter) at +-d/2, body (m at l above the axle, inertias Jroll, IM,
+# Jyaw about its COM along its roll, pitch and yaw axes). T is written in q = (x, y, theta, theta_r,
+# theta_l, alpha), restricted by q' = S(q) nu, and projected: M_r = S^T M S,
+# b_r = S^T (M S' nu + M' q' - dT/dq + dV/dq), f_r = S^T B u.
+
+def symbolic_reduced_model(variant: str = "consistent"):
+    """(M_r, b_r, B_r, symbols) as sympy matrices over theta, alpha, v, omega, alpha_dot and the
+    parameter symbols (r d M Ip Mw Iw Id m l IM Jyaw Jroll g); B_r = S^T B (3 x 2) for u = (tau_r, tau_l)."""
+    import sympy as sp
+    x, y, th, thr, thl, al = sp.symbols("x y theta theta_r theta_l alpha")
+    qd = sp.symbols("dx dy dtheta dtheta_r dtheta_l dalpha")
+    dx, dy, dth, dthr, dthl, dal = qd
+    r, d, M, Ip, Mw, Iw, Id, m, l, IM, Jyaw, Jroll, g = sp.symbols("r d M Ip Mw Iw Id m l IM Jyaw Jroll g")
+    q, qd = sp.Matrix([x, y, th, thr, thl, al]), sp.Matrix(qd)
+    c, s = sp.cos(th), sp.sin(th)
+    T = M * (dx ** 2 + dy ** 2) / 2 + Ip * dth ** 2 / 2
+    for side, rate in ((1, dthl), (-1, dthr)):        # left wheel at +d/2, right at -d/2
+        cx, cy = dx - side * d / 2 * c * dth, dy - side * d / 2 * s * dth
+        T += Mw * (cx ** 2 + cy ** 2) / 2 + (Iw * rate ** 2 + Id * dth ** 2) / 2
+    com = (x + l * sp.sin(al) * c, y + l * sp.sin(al) * s, l * sp.cos(al))
+    vel = [sum(sp.diff(e, qq) * dq for qq, dq in zip(q, qd)) for e in com]
+    # body angular velocity in its own axes: yaw rate theta' about world z, pitch rate about its y
+    T += m * sum(vv ** 2 for vv in vel) / 2 + (Jroll * (dth * sp.sin(al)) ** 2 + IM * dal ** 2
+                                               + Jyaw * (dth * sp.cos(al)) ** 2) / 2
+    V = m * g * l * sp.cos(al)
+    Mq = sp.hessian(T, qd)
+    Mdot = sum((sp.diff(Mq, qq) * dq for qq, dq in zip(q, qd)), sp.zeros(6))
+    h = Mdot * qd - sp.Matrix([sp.diff(T, qq) for qq in q]) + sp.Matrix([sp.diff(V, qq) for qq in q])
+    v, w, ad = sp.symbols("v omega alpha_dot")
+    S = sp.Matrix([[c, 0, 0], [s, 0, 0], [0, 1, 0], [1 / r, d / (2 * r), 0], [1 / r, -d / (2 * r), 0], [0, 0, 1]])
+    nu = sp.Matrix([v, w, ad])
+    on = {dx: v * c, dy: v * s, dth: w, dthr: (v + d / 2 * w) / r, dthl: (v - d / 2 * w) / r, dal: ad}
+    Sdot = sum((sp.diff(S, qq) * dq for qq, dq in zip(q, qd)), sp.zeros(6, 3)).subs(on)
+    Mon = Mq.subs(on)
+    Mr = sp.simplify(S.T * Mon * S)
+    br = sp.simplify(S.T * (Mon * Sdot * nu + h.subs(on)))
+    B = sp.zeros(6, 2)
+    B[3, 0] = B[4, 1] = 1
+    if MOTORS_IN_BODY[variant]:
+        B[5, 0] = B[5, 1] = -1
+    return Mr, br, S.T * B, {"theta": th, "alpha": al, "v": v, "omega": w, "alpha_dot": ad}
+
+
+def symbolic_parameters(mech) -> dict:
+    """Values of the symbols of ``symbolic_reduced_model`` for a loaded mechanism."""
+    p = mech.params
+    return {"r": p["r"], "d": p["d"], "M": p["M"], "Ip": p["Ip"], "Mw": p["Mw"], "Iw": p["Iw"],
+            "Id": p["Mw"] * (3 * p["r"] ** 2 + p["w"] ** 2) / 12, "m": p["m"], "l": p["l"], "IM": p["IM"],
+            "Jyaw": p["Jyaw"], "Jroll": p["Jroll"], "g": p["g"]}
+
+
+_SYMBOLIC = {}
+
+
+def accessibility_model(mech) -> dict:
+    """The controllability CLI's fast model: the hand-derived flow (checked against Pinocchio in
+    tests/test_twip.py) in the state (x, y, theta, s, alpha, v, omega, alpha_dot), s = r (theta_r +
+    theta_l)/2 the distance rolled. theta - r (theta_r - theta_l)/d is conserved by every motion (an
+    integral of the rolling constraints), so it is not a state. Scales (for the central
+    differences): lengths l, time 1/sqrt(g/l), inputs the torque limit."""
+    import sympy as sp
+    key = (mech.variant, tuple(sorted(mech.params.items())))
+    if key not in _SYMBOLIC:
+        Mr, br, Br, sy = symbolic_reduced_model(mech.variant)
+        vals = {sp.Symbol(k): v for k, v in symbolic_parameters(mech).items()}
+        Minv = Mr.subs(vals).inv()
+        drift = -(Minv * br.subs(vals))
+        inp = Minv * Br.subs(vals)
+        args = [sy["theta"], sy["alpha"], sy["v"], sy["omega"], sy["alpha_dot"]]
+        _SYMBOLIC[key] = (sp.lambdify(args, drift, "numpy"), sp.lambdify(args, inp, "numpy"))
+    fdrift, finp = _SYMBOLIC[key]
+
+    def drift(x):
+        th, al, v, w, ad = x[2], x[4], x[5], x[6], x[7]
+        return np.concatenate([[v * np.cos(th), v * np.sin(th), w, v, ad],
+                               np.asarray(fdrift(th, al, v, w, ad), dtype=float).ravel()])
+
+    def input_field(k):
+        def gk(x):
+            col = np.asarray(finp(x[2], x[4], x[5], x[6], x[7]), dtype=float)[:, k]
+            return np.concatenate([np.zeros(5), col])
+        return gk
+    p = mech.params
+    tscale = math.sqrt(p["l"] / p["g"])
+    L = p["l"]
+    r = p["r"]
+
+    def to_state(pp, nu):
+        return np.array([pp[0], pp[1], pp[2], r * (pp[3] + pp[4]) / 2, pp[5], *nu], dtype=float)
+    return {"fields": {"f": drift, "g1": input_field(0), "g2": input_field(1)},
+            "names": ("x", "y", "theta", "s", "alpha", "v", "omega", "alpha_dot"), "to_state": to_state,
+            "scales": np.array([L, L, 1.0, L, 1.0, L / tscale, 1 / tscale, 1 / tscale]), "time_scale": tscale,
+            "input_scales": np.array([TAU_MAX, TAU_MAX]),
+            "source": "hand-derived flow (sympy), checked against Pinocchio's reduced dynamics"}
 
 
 SPEC = MechanismSpec(
