@@ -22,7 +22,8 @@ Inputs u = (tau_r, tau_l) [N m], the motor torques on the wheels. Variants:
                pitch equation has no input (the slides' EOM_alpha = 0)
   body_motors  the motors sit in the pitching body (the real NXTway-GS): each torque reacts on the
                body, B column = e_wheel - e_pitch (power tau (theta_w' - alpha'))
-  consistent   = body_motors (the physically complete model; the default of every tool)
+  consistent   = slides (the default of every tool). Both structures are physically consistent
+               rigid-body models; they differ in where the motor stators sit.
 The URDF is the same for all three; only the input map differs.
 """
 from __future__ import annotations
@@ -69,8 +70,15 @@ COORDINATES = PlanarBaseCoordinateMap(
                        joints=("wheel_right_joint", "wheel_left_joint", "pitch")))
 REDUCED_VELOCITIES = (("root_joint", 0, "v"), ("root_joint", 2, "omega"), ("pitch", 0, "alpha_dot"))
 ACTUATED = ("wheel_right_joint", "wheel_left_joint")
-VARIANTS = {"consistent": {}, "body_motors": {}, "slides": {}}
-MOTORS_IN_BODY = {"consistent": True, "body_motors": True, "slides": False}
+VARIANTS = {"consistent": {"variant": "consistent"}, "body_motors": {"variant": "consistent"},
+            "slides": {"variant": "consistent"},
+            # cross-check variants (see the model card): the slides' energies (no yaw inertia of the body,
+            # no diametral inertia of the wheels), with the motors of `slides`; slides_planar also forms
+            # its reference quantities as the slides do (planar decoupling: see PLANAR)
+            "slides_yaw": {"variant": "slides_yaw"}, "slides_planar": {"variant": "slides_yaw"}}
+VARIANT_ALLOW = {v: frozenset({"wheel_left", "wheel_right", "body"}) for v in ("slides_yaw", "slides_planar")}
+MOTORS_IN_BODY = {"consistent": False, "body_motors": True, "slides": False, "slides_yaw": False,
+                  "slides_planar": False}
 
 
 def input_map(mech) -> np.ndarray:
@@ -343,6 +351,317 @@ def accessibility_model(mech) -> dict:
             "source": "hand-derived flow (sympy), checked against Pinocchio's reduced dynamics"}
 
 
+# ==============================================================================================
+# Printed terms of the slides, for the cross-check (lagrangian_zoo.crosscheck, kind "quantity")
+#
+# Transcribed from E. Lew's slides as printed (ASCII names as in the issue), in sympy syntax over the
+# paper coordinates (x, y, theta, theta_r, theta_l, alpha), their rates d<name> and accelerations
+# dd<name>, the inputs tau_r, tau_l and these extra symbols (declared in ``ranges``):
+#   v, dv       forward speed of the axle midpoint and its rate (the slides' v, v'; their "x" is the
+#               distance rolled, whose rate is v: it is not the world x of the paper coordinates)
+#   d_l, d_r    the slides' "external forces on the wheels": taken as forces along the heading on the
+#               wheel axles [N] (a force at the contact point does no work on a rolling wheel)
+#   y1 .. y6    the slides' first-order state (alpha, alpha', theta, omega, x, v)
+# The slides' omega is theta' (dtheta here) and omega' is ddtheta. Symbols: I_M -> IM (pitch inertia),
+# I_p -> Ip (yaw inertia), M_w -> Mw, I_w -> Iw (the slides' labels "about y" / "about z" of I_p and
+# I_M are swapped relative to where the equations use them; the equations are followed).
+# Every reference comes from Pinocchio on the model (``_reference``), through the null-space
+# dynamics of the rolling constraints: M_r nu' + b_r = S^T (B u + J^T F) with nu = (v, omega, alpha').
+# ==============================================================================================
+
+from ..crosscheck import Assumption, Correction, PrintedTerms, Term  # noqa: E402
+
+# Variants whose reference quantities are formed as the slides form them: Lagrange's equations
+# applied directly to L(alpha, v, omega, alpha') with (x, theta) treated as coordinates, on the slides'
+# planar split of the motion: every quantity of the sagittal motion is evaluated at omega = 0 and every
+# quantity of the yaw motion at alpha = 0 (see the model card: this drops the Hamel terms).
+PLANAR = frozenset({"slides_planar"})
+
+_SL = "slides 'Approach'"
+_EN = "slides 'Energy Expressions'"
+_LM = "slides 'Lagrangian Method'"
+_DE = "slides 'DE System Conversion for TWIP'"
+
+_DEN = "((l**2*m + IM)*(M + 2*Mw + m + 2*Iw/r**2) - cos(y1)**2*l**2*m**2)"
+_TERMS = (
+    # the constraint equations A(q) q' = 0, each row's left-hand side (printed = 0)
+    Term("C_lateral", "quantity", printed="dy*cos(theta) - dx*sin(theta)", equation=_SL, reference="C_lateral",
+         note="no lateral velocity of the axle midpoint (body-frame y velocity)"),
+    Term("C_right", "quantity", printed="dx*cos(theta) + dy*sin(theta) + d/2*dtheta - r*dtheta_r", equation=_SL,
+         reference="C_right", note="forward slip velocity of the right wheel's contact point"),
+    Term("C_left", "quantity", printed="dx*cos(theta) + dy*sin(theta) - d/2*dtheta - r*dtheta_l", equation=_SL,
+         reference="C_left", note="forward slip velocity of the left wheel's contact point"),
+    # the null-space basis S (q' = S (theta_r', theta_l')), entry by entry
+    Term("S11", "quantity", printed="r/2*cos(theta)", equation=_SL, reference="S11"),
+    Term("S12", "quantity", printed="r/2*cos(theta)", equation=_SL, reference="S12"),
+    Term("S21", "quantity", printed="r/2*sin(theta)", equation=_SL, reference="S21"),
+    Term("S22", "quantity", printed="r/2*sin(theta)", equation=_SL, reference="S22"),
+    Term("S31", "quantity", printed="r/d", equation=_SL, reference="S31"),
+    Term("S32", "quantity", printed="-r/d", equation=_SL, reference="S32"),
+    Term("S41", "quantity", printed=None, equation=_SL, reference="S41",
+         unreadable="row 4 reads '\\frac{1}{0} & 0': a fraction 1/0 where the entry should be"),
+    Term("S42", "quantity", printed="0", equation=_SL, reference="S42"),
+    Term("S51", "quantity", printed=None, equation=_SL, reference="S51",
+         unreadable="row 5 reads '1' alone: one entry is missing"),
+    Term("S52", "quantity", printed="1", equation=_SL, reference="S52"),
+    # energies
+    Term("K_w", "quantity", printed="Mw*v**2 + Iw*(v/r)**2 + 2*(Mw + Iw/r**2)*d**2*dtheta**2", equation=_EN,
+         reference="K_w", note="both wheels"),
+    Term("K_p", "quantity", printed="1/2*M*v**2 + 1/2*IM*dalpha**2 + 1/2*Ip*dtheta**2", equation=_EN,
+         reference="K_p", note="platform; the slides book the pitching body's rotation 1/2 IM alpha'^2 here"),
+    Term("K_l", "quantity", printed="1/2*m*(v + l*cos(alpha)*dalpha)**2 + 1/2*m*(-sin(alpha)*dalpha)**2",
+         equation=_EN, reference="K_l", note="pendulum (body) translation"),
+    Term("U", "quantity", printed="m*g*l*(1 - cos(alpha))", equation=_EN, reference="U",
+         note="compared with V(alpha) - V(0)"),
+    # generalised forces (right-hand sides of the Lagrange equations)
+    Term("Q_v", "quantity", printed="tau_l/r + tau_r/r + d_l + d_r", equation=_LM, reference="Q_v"),
+    Term("Q_omega", "quantity", printed="2*d*(tau_l/r - tau_r/r + d_l - d_r)", equation=_LM, reference="Q_omega"),
+    Term("Q_alpha", "quantity", printed="0", equation=_LM, reference="Q_alpha"),
+    # the reduced equations of motion, as residuals left-hand side - right-hand side
+    Term("EOM_v", "quantity", printed="(M + 2*Mw + m + 2*Iw/r**2)*dv + m*l*ddalpha*cos(alpha)"
+         " - m*l*dalpha**2*sin(alpha) - (tau_l/r + tau_r/r + d_l + d_r)", equation=_LM, reference="EOM_v"),
+    Term("EOM_omega", "quantity", printed="(Ip + 2*(Mw + Iw/r**2)*d**2)*ddtheta - 2*d*(tau_l/r - tau_r/r + d_l - d_r)",
+         equation=_LM, reference="EOM_omega"),
+    Term("EOM_alpha", "quantity", printed="m*l*dv*cos(alpha) + (m*l**2 + IM)*ddalpha - m*g*l*sin(alpha)",
+         equation=_LM, reference="EOM_alpha"),
+    # first-order form
+    Term("y1dot", "quantity", printed="y2", equation=_DE, reference="y1dot"),
+    Term("y2dot", "quantity", printed="(cos(y1)*IM*(-m*l*y2**2*sin(y1) - tau_l/r - tau_l/r - d_l - d_r)"
+         " + m*g*l*sin(y1)*(M + 2*Mw + m + 2*Iw/r))/" + _DEN, equation=_DE, reference="y2dot",
+         note="printed I_m: taken as IM"),
+    Term("y3dot", "quantity", printed="y4", equation=_DE, reference="y3dot"),
+    Term("y4dot", "quantity", printed="2*d*(tau_l/r - tau_r/r + d_l - d_r)/(Ip + 2*(Mw + Iw/r**2)*d**2)",
+         equation=_DE, reference="y4dot"),
+    Term("y5dot", "quantity", printed="y6", equation=_DE, reference="y5dot",
+         note="the slides define y6 = v' but use it as v (y5' = y6 = x' = v): read as v"),
+    Term("y6dot", "quantity", printed="((l**2*m + IM)*(-m*l*y2**2*sin(y1) - tau_l/r - tau_l/r - d_l - d_r)"
+         " + m**2*g*l**2*sin(y1)*cos(y1))/" + _DEN, equation=_DE, reference="y6dot"),
+)
+
+_FULL_TRACK = ("The slides' own constraint rows put the wheels at +-d/2 from the axle midpoint "
+               "(C_right, C_left agree with d the full track)")
+_CORRECTIONS = (
+    Correction("S41", "Rolling of the right wheel: theta_r' is the first reduced velocity itself.", expr="1"),
+    Correction("S51", "theta_l' does not depend on theta_r'.", expr="0"),
+    Correction("K_w", _FULL_TRACK + "; each wheel moves at v +- d/2 omega and spins at (v +- d/2 omega)/r, so the "
+               "yaw terms sum to (Mw + Iw/r^2) d^2/4 omega^2 (2 (...) d^2 is 8 times that; with d the half "
+               "track it would still be 2 times too big).",
+               replace=(("2*(Mw + Iw/r**2)*d**2*dtheta**2", "(Mw + Iw/r**2)*d**2/4*dtheta**2"),)),
+    Correction("K_l", "The vertical velocity of the pendulum mass is -l sin(alpha) alpha' (a length is missing: "
+               "as printed the term is not an energy).", replace=(("(-sin(alpha)*dalpha)", "(-l*sin(alpha)*dalpha)"),)),
+    Correction("U", "Sign: alpha = 0 is upright (K_l's l cos(alpha) alpha' puts the mass at height l cos(alpha)), so "
+               "U = m g l cos(alpha) + const; EOM_alpha's -m g l sin(alpha) needs it.",
+               expr="m*g*l*(cos(alpha) - 1)"),
+    Correction("Q_omega", _FULL_TRACK + "; the power of the wheel torques is tau_r (v + d/2 omega)/r + tau_l "
+               "(v - d/2 omega)/r, so Q_omega = d/2 (tau_r - tau_l)/r (sign: the slides' S3* = r/d "
+               "(theta_r' - theta_l') turns left for a faster right wheel; factor 1/4).",
+               expr="d/2*(tau_r/r - tau_l/r + d_r - d_l)"),
+    Correction("EOM_omega", "As Q_omega and K_w: d/dt dK/domega = (Ip + (Mw + Iw/r^2) d^2/2) omega'.",
+               expr="(Ip + (Mw + Iw/r**2)*d**2/2)*ddtheta - d/2*(tau_r/r - tau_l/r + d_r - d_l)"),
+    Correction("y2dot", "Solving EOM_v, EOM_alpha for alpha'': the coupling is m l (printed I_m), the torques "
+               "tau_r/r + tau_l/r (printed tau_l twice) and the wheel term 2 Iw/r^2 (printed 2 Iw/r).",
+               replace=(("cos(y1)*IM*", "cos(y1)*m*l*"), ("- tau_l/r - tau_l/r", "- tau_r/r - tau_l/r"),
+                        ("2*Iw/r))/", "2*Iw/r**2))/"))),
+    Correction("y4dot", "As EOM_omega.", expr="d/2*(tau_r/r - tau_l/r + d_r - d_l)/(Ip + (Mw + Iw/r**2)*d**2/2)"),
+    Correction("y6dot", "Solving EOM_v, EOM_alpha for v': the numerator's sign is reversed and tau_l is printed "
+               "twice.", expr="((l**2*m + IM)*(m*l*y2**2*sin(y1) + tau_r/r + tau_l/r + d_l + d_r)"
+                              " - m**2*g*l**2*sin(y1)*cos(y1))/" + _DEN),
+)
+
+YAW_INERTIA = Assumption(
+    name="the yaw inertia of the body and the diametral inertia of the wheels",
+    variant="slides_yaw",
+    neglected="Mw*(3*r**2 + w**2)/12*dtheta**2 + 1/2*(Jyaw*cos(alpha)**2 + Jroll*sin(alpha)**2)*dtheta**2",
+    description="The slides' energies give the robot's yaw inertia as Ip plus the wheels' translation and "
+                "spin (K_w, K_p); the body's own rotational inertia about the vertical (Jyaw cos^2 alpha + "
+                "Jroll sin^2 alpha) and each wheel's inertia about its diameter Mw (3 r^2 + w^2)/12 are "
+                "absent. Variant slides_yaw: those inertias are zero.")
+PLANAR_SPLIT = Assumption(
+    name="the planar split: Lagrange's equations in the quasi-velocities v, omega",
+    variant="slides_planar",
+    description="The slides write K(alpha, v, omega, alpha') without any product of the yaw with the pitch "
+                "(K_l has no m l^2 sin^2(alpha) omega^2/2: the pendulum mass is l sin(alpha) ahead of the "
+                "yaw axis) and apply Lagrange's equations as if x and theta were coordinates with rates v, "
+                "omega. That is valid only when the momentum conjugate to the constrained lateral velocity, "
+                "m l sin(alpha) omega, vanishes (omega = 0 or alpha = 0). It drops the Hamel terms "
+                "-m l sin(alpha) omega^2 (EOM_v) and +m l sin(alpha) v omega (EOM_omega), and with them the "
+                "centrifugal pitch term -m l^2 sin(alpha) cos(alpha) omega^2 (EOM_alpha) and the "
+                "alpha-dependence of the yaw inertia. Variant slides_planar: the slides_yaw model, with every "
+                "reference formed on that split (sagittal quantities at omega = 0, yaw quantities at alpha = 0).")
+
+
+def _reference(name):
+    """fn(mech, values) for the term ``name``: Pinocchio on ``mech`` (see the block comment)."""
+    def fn(mech, values):
+        return float(_reference_value(mech, name, values))
+    return fn
+
+
+def _state(mech, values, alpha=None, nu=None):
+    """(plant, basis, q, nu) at the sampled pose; nu = (v, omega, alpha') from the symbols."""
+    al = values["alpha"] if alpha is None else alpha
+    p = [values["x"], values["y"], values["theta"], values["theta_r"], values["theta_l"], al]
+    q, _ = mech.to_model(p)
+    if nu is None:
+        nu = np.array([values["v"], values["dtheta"], values["dalpha"]])
+    plant = mech.plant(friction=False)
+    return plant, mech.reduced_basis(), q, np.asarray(nu, dtype=float)
+
+
+def _wheel_forces(mech, plant, basis, q, d_r, d_l):
+    """S^T J^T F of forces d_r, d_l along the heading on the right and left wheel axles."""
+    import pinocchio as pin
+    model, data = plant.model, plant.data
+    pin.computeJointJacobians(model, data, q)
+    out = np.zeros(plant.nv)
+    heading = data.oMi[model.getJointId("root_joint")].rotation[:, 0]
+    for joint, f in (("wheel_right_joint", d_r), ("wheel_left_joint", d_l)):
+        J = pin.getJointJacobian(model, data, model.getJointId(joint), pin.LOCAL_WORLD_ALIGNED)[:3]
+        out += J.T @ (f * heading)
+    return basis.matrix(plant, q).T @ out
+
+
+def _generalised_forces(mech, values, q=None):
+    from ..reduced import reduced_terms
+    plant, basis, q0, nu = _state(mech, values)
+    q = q0 if q is None else q
+    u = np.array([values["tau_r"], values["tau_l"]])
+    r = reduced_terms(plant, basis, q, nu, u)
+    return r["f_r"] + _wheel_forces(mech, plant, basis, q, values["d_r"], values["d_l"])
+
+
+def _residual(mech, values):
+    """M_r nu' + b_r - (f_r + forces): the three reduced equations' residuals (v, omega, alpha rows)."""
+    from ..reduced import reduced_terms
+    nudot = np.array([values["dv"], values["ddtheta"], values["ddalpha"]])
+
+    def rows(alpha=None, nu=None):
+        plant, basis, q, n = _state(mech, values, alpha, nu)
+        u = np.array([values["tau_r"], values["tau_l"]])
+        r = reduced_terms(plant, basis, q, n, u)
+        return r["M_r"] @ nudot + r["b_r"] - r["f_r"] - _wheel_forces(mech, plant, basis, q, values["d_r"],
+                                                                     values["d_l"])
+    if mech.variant not in PLANAR:
+        return rows()
+    sag = rows(nu=[values["v"], 0.0, values["dalpha"]])
+    yaw = rows(alpha=0.0)
+    return np.array([sag[0], yaw[1], sag[2]])
+
+
+def _first_order(mech, values):
+    """(v', omega', alpha'') at the slides' state y (y1 alpha, y2 alpha', y3 theta, y4 omega, y6 v)."""
+    from ..reduced import reduced_terms
+    vals = dict(values, alpha=values["y1"], theta=values["y3"], v=values["y6"], dtheta=values["y4"],
+                dalpha=values["y2"])
+    u = np.array([values["tau_r"], values["tau_l"]])
+
+    def solve(alpha=None, nu=None):
+        plant, basis, q, n = _state(mech, vals, alpha, nu)
+        r = reduced_terms(plant, basis, q, n, u)
+        rhs = r["f_r"] + _wheel_forces(mech, plant, basis, q, values["d_r"], values["d_l"]) - r["b_r"]
+        return np.linalg.solve(r["M_r"], rhs)
+    if mech.variant not in PLANAR:
+        return solve()
+    sag = solve(nu=[vals["v"], 0.0, vals["dalpha"]])
+    yaw = solve(alpha=0.0)
+    return np.array([sag[0], yaw[1], sag[2]])
+
+
+def _body_energies(mech, values, alpha, nu):
+    """(platform, wheels, body rotation about its COM, body COM translation) kinetic energies [J]."""
+    import pinocchio as pin
+    plant, basis, q, n = _state(mech, values, alpha, nu)
+    model, data = plant.model, plant.data
+    v = basis.matrix(plant, q) @ n
+    pin.forwardKinematics(model, data, q, v)
+    ke = {}
+    for joint in ("root_joint", "wheel_right_joint", "wheel_left_joint", "pitch"):
+        i = model.getJointId(joint)
+        ke[joint] = 0.5 * float(model.inertias[i].vtiv(data.v[i]))
+    i = model.getJointId("pitch")
+    I = model.inertias[i]
+    w = data.v[i].angular
+    rot = 0.5 * float(w @ I.inertia @ w)
+    return ke["root_joint"], ke["wheel_right_joint"] + ke["wheel_left_joint"], rot, ke["pitch"] - rot
+
+
+def _energies(mech, values):
+    if mech.variant not in PLANAR:
+        return np.array(_body_energies(mech, values, None, None))
+    sag = np.array(_body_energies(mech, values, None, [values["v"], 0.0, values["dalpha"]]))
+    yaw = np.array(_body_energies(mech, values, 0.0, [0.0, values["dtheta"], 0.0]))
+    return sag + yaw
+
+
+def _S_entry(mech, values, i, j):
+    """Paper rate i for theta_r' = 1, theta_l' = 0 (j = 1) or the reverse (j = 2), from the null space
+    of the contact Jacobians: nu = (r (wr + wl)/2, r (wr - wl)/d, 0)."""
+    r, d = mech.params["r"], mech.params["d"]
+    wr, wl = (1.0, 0.0) if j == 1 else (0.0, 1.0)
+    plant, basis, q, _ = _state(mech, values)
+    nu = np.array([r * (wr + wl) / 2, r * (wr - wl) / d, 0.0])
+    _, pd = mech.from_model(q, basis.matrix(plant, q) @ nu)
+    value = pd[{1: 0, 2: 1, 3: 2, 4: 3, 5: 4}[i]]
+    return 0.0 if abs(value) < 1e-14 else value   # entries that vanish exactly come out as ~1e-16
+
+
+def _contact_rows(mech, values):
+    """(lateral velocity of the axle midpoint, forward contact-point velocity of the right and left
+    wheels) for the sampled paper rates (any rates, rolling or not)."""
+    import pinocchio as pin
+    p = [values[k] for k in ("x", "y", "theta", "theta_r", "theta_l", "alpha")]
+    pd = [values["d" + k] for k in ("x", "y", "theta", "theta_r", "theta_l", "alpha")]
+    q, v = mech.to_model(p, pd)
+    plant = mech.plant(friction=False)
+    model, data = plant.model, plant.data
+    pin.forwardKinematics(model, data, q, v)
+    lateral = float(data.v[model.getJointId("root_joint")].linear[1])
+    heading = np.array([np.cos(p[2]), np.sin(p[2]), 0.0])
+    right, left = (float(heading @ c.contact_velocity(model, data, q, v)) for c in plant.constraints)
+    return lateral, right, left
+
+
+def _reference_value(mech, name, values):
+    if name.startswith("C_"):
+        lat, right, left = _contact_rows(mech, values)
+        return {"C_lateral": lat, "C_right": right, "C_left": left}[name]
+    if name.startswith("S") and len(name) == 3:
+        return _S_entry(mech, values, int(name[1]), int(name[2]))
+    if name in ("K_w", "K_p", "K_l"):
+        plat, wheels, rot, trans = _energies(mech, values)
+        return {"K_w": wheels, "K_p": plat + rot, "K_l": trans}[name]
+    if name == "U":
+        import pinocchio as pin
+        plant, _, q, _ = _state(mech, values)
+        q0, _ = _state(mech, values, alpha=0.0)[2], None
+        return (pin.computePotentialEnergy(plant.model, plant.data, q)
+                - pin.computePotentialEnergy(plant.model, plant.data, q0))
+    if name.startswith("Q_"):
+        return _generalised_forces(mech, values)[{"Q_v": 0, "Q_omega": 1, "Q_alpha": 2}[name]]
+    if name.startswith("EOM_"):
+        return _residual(mech, values)[{"EOM_v": 0, "EOM_omega": 1, "EOM_alpha": 2}[name]]
+    if name in ("y1dot", "y3dot", "y5dot"):
+        return values[{"y1dot": "y2", "y3dot": "y4", "y5dot": "y6"}[name]]
+    if name in ("y2dot", "y4dot", "y6dot"):
+        return _first_order(mech, values)[{"y6dot": 0, "y4dot": 1, "y2dot": 2}[name]]
+    raise KeyError(name)
+
+
+PRINTED_TERMS = PrintedTerms(
+    source="E. Lew, 'Modeling the Two-Wheeled Self-Balancing Robot' (slides, 2019): 'Approach' (constraints, S), "
+           "'Energy Expressions', 'Lagrangian Method', 'DE System Conversion for TWIP'",
+    terms=_TERMS,
+    inputs=("tau_r", "tau_l"),
+    corrections=_CORRECTIONS,
+    assumptions=(YAW_INERTIA, PLANAR_SPLIT),
+    references={t.reference: _reference(t.reference) for t in _TERMS},
+    ranges={"alpha": (-1.0, 1.0), "v": (-1.0, 1.0), "dv": (-3.0, 3.0), "d_l": (-1.0, 1.0), "d_r": (-1.0, 1.0),
+            "tau_r": (-0.4, 0.4), "tau_l": (-0.4, 0.4), "y1": (-1.0, 1.0), "y2": (-3.0, 3.0),
+            "y3": (-3.0, 3.0), "y4": (-3.0, 3.0), "y5": (-1.0, 1.0), "y6": (-1.0, 1.0)},
+)
+# ================================ end of the printed terms ====================================
+
+
 SPEC = MechanismSpec(
     name="twip",
     title="Two-wheeled self-balancing robot (planar base, two rolling wheels, pitching body; 4 DOF, nonholonomic)",
@@ -356,10 +675,12 @@ SPEC = MechanismSpec(
     demo_scenarios=("balance", "drive"),
     extras={"control": CONTROL},
     variants=VARIANTS,
+    variant_allow=VARIANT_ALLOW,
     root_joint="planar",
     plant_extras=plant_extras,
     equilibria={"upright": [0.0] * 6},
     relations=((lambda p: p["w"] < p["d"], "the wheels (width w) must not overlap: w < d"),),
     input_map=input_map,
     reduced_velocities=REDUCED_VELOCITIES,
+    printed_terms=PRINTED_TERMS,
 )

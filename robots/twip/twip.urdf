@@ -1,6 +1,5 @@
 <?xml version="1.0" ?>
 <robot name="twip">
-  <!-- body depth [m], NXTway-GS D (display) -->
   <material name="grey">
     <color rgba="0.6 0.6 0.65 1"/>
   </material>

@@ -27,6 +27,13 @@
   <xacro:arg name="Jroll" default="0.0020168"/>  <!-- body roll inertia about its COM [kg m^2], chosen: box M (W^2 + H^2)/12 -->
   <xacro:arg name="H" default="0.144"/>       <!-- body height [m], NXTway-GS H (display) -->
   <xacro:arg name="D" default="0.04"/>        <!-- body depth [m], NXTway-GS D (display) -->
+  <!--
+    variant: "consistent" (every body with its full inertia), or "slides_yaw" (the slides' energies:
+    no yaw inertia of the body and no diametral inertia of the wheels; violates the triangle
+    inequality on purpose and is named so the loader accepts it; see README.md)
+  -->
+  <xacro:arg name="variant" default="consistent"/>
+  <xacro:property name="variant" value="$(arg variant)"/>
 
   <xacro:property name="r" value="$(arg r)"/>
   <xacro:property name="d" value="$(arg d)"/>
@@ -58,7 +65,10 @@
     <origin xyz="0 ${d/2} 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
   </joint>
-  <xacro:wheel_link name="wheel_left" m="$(arg Mw)" r="${r}" w="${w}" J="$(arg Iw)"/>
+  <xacro:if value="${variant == 'consistent'}"><xacro:wheel_link name="wheel_left" m="$(arg Mw)" r="${r}" w="${w}" J="$(arg Iw)"/></xacro:if>
+  <xacro:if value="${variant == 'slides_yaw'}">
+    <link name="wheel_left"><xacro:inertial_diag m="$(arg Mw)" ixx="0" iyy="$(arg Iw)" izz="0"/><xacro:visual_cylinder r="${r}" h="${w}" axis="y" material="dark"/></link>
+  </xacro:if>
 
   <joint name="wheel_right_joint" type="continuous">
     <parent link="base_link"/>
@@ -66,7 +76,10 @@
     <origin xyz="0 ${-d/2} 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
   </joint>
-  <xacro:wheel_link name="wheel_right" m="$(arg Mw)" r="${r}" w="${w}" J="$(arg Iw)"/>
+  <xacro:if value="${variant == 'consistent'}"><xacro:wheel_link name="wheel_right" m="$(arg Mw)" r="${r}" w="${w}" J="$(arg Iw)"/></xacro:if>
+  <xacro:if value="${variant == 'slides_yaw'}">
+    <link name="wheel_right"><xacro:inertial_diag m="$(arg Mw)" ixx="0" iyy="$(arg Iw)" izz="0"/><xacro:visual_cylinder r="${r}" h="${w}" axis="y" material="dark"/></link>
+  </xacro:if>
 
   <!-- body: pitches about the axle; COM l above it when upright -->
   <joint name="pitch" type="continuous">
@@ -76,7 +89,8 @@
     <axis xyz="0 1 0"/>
   </joint>
   <link name="body">
-    <xacro:inertial_diag m="$(arg m)" ixx="$(arg Jroll)" iyy="$(arg IM)" izz="$(arg Jyaw)" z="$(arg l)"/>
+    <xacro:if value="${variant == 'consistent'}"><xacro:inertial_diag m="$(arg m)" ixx="$(arg Jroll)" iyy="$(arg IM)" izz="$(arg Jyaw)" z="$(arg l)"/></xacro:if>
+    <xacro:if value="${variant == 'slides_yaw'}"><xacro:inertial_diag m="$(arg m)" ixx="0" iyy="$(arg IM)" izz="0" z="$(arg l)"/></xacro:if>
     <xacro:visual_box a="${D}" b="${d - w - 0.004}" c="${H}" z="${H/2}" material="orange"/>
   </link>
 </robot>
