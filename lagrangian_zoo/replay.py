@@ -85,8 +85,29 @@ def bounding_radius(geom) -> float:
     return 0.0
 
 
-def scene_commands(model, gmodel, times, Q, fps: float) -> list[str]:
-    """meshcat commands (base64 msgpack) for the objects, their animation and the camera."""
+def trace_points(model, Q, frames) -> dict:
+    """{frame name: (N x 3) world positions along the configurations Q} of Pinocchio frames."""
+    from .errors import unknown
+    data = model.createData()
+    ids = {}
+    for name in frames:
+        if not model.existFrame(name):
+            raise unknown("frame to trace", name, [f.name for f in model.frames])
+        ids[name] = model.getFrameId(name)
+    out = {name: np.zeros((len(Q), 3)) for name in frames}
+    for k, q in enumerate(Q):
+        pin.framesForwardKinematics(model, data, q)
+        for name, fid in ids.items():
+            out[name][k] = data.oMf[fid].translation
+    return out
+
+
+TRACE_COLOR = 0xD62728  # the traced paths: one red line per frame (``MechanismSpec.replay_traces``)
+
+
+def scene_commands(model, gmodel, times, Q, fps: float, traces=()) -> list[str]:
+    """meshcat commands (base64 msgpack) for the objects, their animation and the camera; ``traces``:
+    names of frames whose whole path is drawn as a line (e.g. a wheeled robot's footprint on the floor)."""
     gdata = gmodel.createData()
     data = model.createData()
     root = ("meshcat", "zoo")
@@ -115,6 +136,11 @@ def scene_commands(model, gmodel, times, Q, fps: float) -> list[str]:
             radii.append(radius)
             if frame == 0:
                 cmds.append(_pack(SetTransform(T, node)))
+    for name, pts in trace_points(model, Q, traces).items():
+        line = mg.Line(mg.PointsGeometry(pts.T.astype(np.float32)), mg.LineBasicMaterial(color=TRACE_COLOR))
+        cmds.append(_pack(SetObject(line, path=MPath(root + (f"trace_{name}",)))))
+        centres.extend(pts)
+        radii.extend([0.0] * len(pts))
     cmds.extend(_camera_commands(np.array(centres), np.array(radii), root))
     cmds.append(_pack(SetAnimation(anim, play=True, repetitions=1000)))
     return cmds
@@ -202,7 +228,7 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
         raise ZooError(f"trajectory q has {traj.q.shape[1]} columns; {mech.name} has nq = {model.nq}")
     gmodel = pin.buildGeomFromUrdfString(model, mech.urdf, pin.GeometryType.VISUAL)
     times, Q = resample(model, traj.t, traj.q, fps)
-    cmds = scene_commands(model, gmodel, times, Q, fps)
+    cmds = scene_commands(model, gmodel, times, Q, fps, traces=getattr(mech.spec, "replay_traces", ()))
     mainjs = (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text(encoding="utf-8")
     title = f"{traj.mechanism} / {traj.scenario}"
     # meshcat's GUI (main.min.js, Animator.load): button "Open Controls", folder "Animations" >

@@ -163,6 +163,8 @@ class MechanismSpec:
     # reduced velocities nu of a constrained mechanism, as (joint, velocity component, name) of the
     # entries of v that are independent under its constraints (lagrangian_zoo.reduced.PartitionBasis)
     reduced_velocities: tuple = ()
+    # Pinocchio frames whose path the replay draws as a line (e.g. a wheeled robot's footprint)
+    replay_traces: tuple = ()
 
     def reference(self) -> str:
         """The paper's bibliographic reference as one line of text."""

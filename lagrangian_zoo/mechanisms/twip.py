@@ -36,7 +36,11 @@ from ..constraints import RollingWheel
 from ..coordinates import JointCoordinateMap, PlanarBaseCoordinateMap
 from ..errors import StateError
 from ..paths import robots_dir
-from ..spec import MechanismSpec, Parameter, Scenario
+from ..spec import Citation, MechanismSpec, Parameter, Scenario
+
+CITATION = Citation(
+    title="Modeling the Two-Wheeled Self-Balancing Robot", authors=("Lew, E.",), kind="lecture slides", year=2019,
+    note="slides dated 1/25/19; no venue, DOI or URL is known")
 
 NXT = "NXTway-GS (Yamamoto 2008)"
 PARAMETERS = (
@@ -175,7 +179,7 @@ def balance(mech, alpha0: float = 0.15, t_final: float = 4.0, torque_limits=(TAU
     controller, _, _ = _controller(mech, torque_limits=torque_limits)
     p, pd = paper_state(mech, alpha=alpha0)
     return Scenario("balance", balance.__doc__, p0=p, pd0=pd, t_final=t_final,
-                    inputs=ZeroOrderHold(controller, CONTROL_PERIOD), dt=0.002)
+                    inputs=ZeroOrderHold(controller, CONTROL_PERIOD), dt=CONTROL_PERIOD)
 
 
 class FigureEight:
@@ -246,7 +250,7 @@ def drive(mech, size: float = 0.5, period: float = 20.0, t_final: float | None =
     controller, _, _ = _controller(mech, reference=ref, torque_limits=torque_limits)
     p, pd = ref.start()
     sc = Scenario("drive", drive.__doc__, p0=p, pd0=pd, t_final=t_final,
-                  inputs=ZeroOrderHold(controller, CONTROL_PERIOD), dt=0.002)
+                  inputs=ZeroOrderHold(controller, CONTROL_PERIOD), dt=CONTROL_PERIOD)
     sc.reference = ref
     return sc
 
@@ -504,8 +508,22 @@ def _state(mech, values, alpha=None, nu=None):
     q, _ = mech.to_model(p)
     if nu is None:
         nu = np.array([values["v"], values["dtheta"], values["dalpha"]])
-    plant = mech.plant(friction=False)
-    return plant, mech.reduced_basis(), q, np.asarray(nu, dtype=float)
+    plant, basis = _plant_of(mech)
+    return plant, basis, q, np.asarray(nu, dtype=float)
+
+
+_PLANTS: dict = {}
+
+
+def _plant_of(mech):
+    """(plant without friction, reduced basis) of a mechanism, built once per loaded mechanism (the
+    reference functions are called at every state of the cross-check)."""
+    key = id(mech)
+    if key not in _PLANTS or _PLANTS[key][0] is not mech:
+        if len(_PLANTS) > 32:
+            _PLANTS.clear()
+        _PLANTS[key] = (mech, mech.plant(friction=False), mech.reduced_basis())
+    return _PLANTS[key][1:]
 
 
 def _wheel_forces(mech, plant, basis, q, d_r, d_l):
@@ -612,7 +630,7 @@ def _contact_rows(mech, values):
     p = [values[k] for k in ("x", "y", "theta", "theta_r", "theta_l", "alpha")]
     pd = [values["d" + k] for k in ("x", "y", "theta", "theta_r", "theta_l", "alpha")]
     q, v = mech.to_model(p, pd)
-    plant = mech.plant(friction=False)
+    plant, _ = _plant_of(mech)
     model, data = plant.model, plant.data
     pin.forwardKinematics(model, data, q, v)
     lateral = float(data.v[model.getJointId("root_joint")].linear[1])
@@ -666,13 +684,14 @@ SPEC = MechanismSpec(
     name="twip",
     title="Two-wheeled self-balancing robot (planar base, two rolling wheels, pitching body; 4 DOF, nonholonomic)",
     paper='E. Lew, "Modeling the Two-Wheeled Self-Balancing Robot", lecture slides, 2019',
+    citation=CITATION,
     xacro=robots_dir() / "twip" / "twip.urdf.xacro",
     parameters=PARAMETERS,
     coordinates=COORDINATES,
     actuated=ACTUATED,
     scenarios={"passive": passive, "balance": balance, "drive": drive},
     default_scenario="balance",
-    demo_scenarios=("balance", "drive"),
+    demo_scenarios=("balance",),
     extras={"control": CONTROL},
     variants=VARIANTS,
     variant_allow=VARIANT_ALLOW,
@@ -683,4 +702,5 @@ SPEC = MechanismSpec(
     input_map=input_map,
     reduced_velocities=REDUCED_VELOCITIES,
     printed_terms=PRINTED_TERMS,
+    replay_traces=("base_footprint",),
 )

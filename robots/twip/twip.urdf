@@ -59,6 +59,13 @@
       </geometry>
       <material name="dark"/>
     </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="0 0.011 0"/>
+      <geometry>
+        <box size="0.064 0.002 0.008"/>
+      </geometry>
+      <material name="red"/>
+    </visual>
   </link>
   <joint name="wheel_right_joint" type="continuous">
     <parent link="base_link"/>
@@ -78,6 +85,13 @@
         <cylinder length="0.02" radius="0.04"/>
       </geometry>
       <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="0 -0.011 0"/>
+      <geometry>
+        <box size="0.064 0.002 0.008"/>
+      </geometry>
+      <material name="red"/>
     </visual>
   </link>
   <!-- body: pitches about the axle; COM l above it when upright -->

@@ -42,6 +42,8 @@
   <xacro:property name="Ip" value="$(arg Ip)"/>
   <xacro:property name="H" value="$(arg H)"/>
   <xacro:property name="D" value="$(arg D)"/>
+  <!-- wheel inertia about a diameter: a solid disc of radius r and width w -->
+  <xacro:property name="Id" value="${$(arg Mw)*(3*r*r + w*w)/12}"/>
 
   <xacro:zoo_materials/>
 
@@ -65,10 +67,13 @@
     <origin xyz="0 ${d/2} 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
   </joint>
-  <xacro:if value="${variant == 'consistent'}"><xacro:wheel_link name="wheel_left" m="$(arg Mw)" r="${r}" w="${w}" J="$(arg Iw)"/></xacro:if>
-  <xacro:if value="${variant == 'slides_yaw'}">
-    <link name="wheel_left"><xacro:inertial_diag m="$(arg Mw)" ixx="0" iyy="$(arg Iw)" izz="0"/><xacro:visual_cylinder r="${r}" h="${w}" axis="y" material="dark"/></link>
-  </xacro:if>
+  <link name="wheel_left">
+    <xacro:if value="${variant == 'consistent'}"><xacro:inertial_diag m="$(arg Mw)" ixx="${Id}" iyy="$(arg Iw)" izz="${Id}"/></xacro:if>
+    <xacro:if value="${variant == 'slides_yaw'}"><xacro:inertial_diag m="$(arg Mw)" ixx="0" iyy="$(arg Iw)" izz="0"/></xacro:if>
+    <xacro:visual_cylinder r="${r}" h="${w}" axis="y" material="dark"/>
+    <!-- a spoke on the outer face, so that the replay shows the wheel turning (display only) -->
+    <xacro:visual_box a="${1.6*r}" b="0.002" c="${r/5}" y="${(w/2 + 0.001)}" material="red"/>
+  </link>
 
   <joint name="wheel_right_joint" type="continuous">
     <parent link="base_link"/>
@@ -76,10 +81,13 @@
     <origin xyz="0 ${-d/2} 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
   </joint>
-  <xacro:if value="${variant == 'consistent'}"><xacro:wheel_link name="wheel_right" m="$(arg Mw)" r="${r}" w="${w}" J="$(arg Iw)"/></xacro:if>
-  <xacro:if value="${variant == 'slides_yaw'}">
-    <link name="wheel_right"><xacro:inertial_diag m="$(arg Mw)" ixx="0" iyy="$(arg Iw)" izz="0"/><xacro:visual_cylinder r="${r}" h="${w}" axis="y" material="dark"/></link>
-  </xacro:if>
+  <link name="wheel_right">
+    <xacro:if value="${variant == 'consistent'}"><xacro:inertial_diag m="$(arg Mw)" ixx="${Id}" iyy="$(arg Iw)" izz="${Id}"/></xacro:if>
+    <xacro:if value="${variant == 'slides_yaw'}"><xacro:inertial_diag m="$(arg Mw)" ixx="0" iyy="$(arg Iw)" izz="0"/></xacro:if>
+    <xacro:visual_cylinder r="${r}" h="${w}" axis="y" material="dark"/>
+    <!-- a spoke on the outer face, so that the replay shows the wheel turning (display only) -->
+    <xacro:visual_box a="${1.6*r}" b="0.002" c="${r/5}" y="${-(w/2 + 0.001)}" material="red"/>
+  </link>
 
   <!-- body: pitches about the axle; COM l above it when upright -->
   <joint name="pitch" type="continuous">
