@@ -183,3 +183,51 @@ def test_drive_figure_eight_tracks_and_does_not_slip(mechs):
         assert err.max() < 0.03
         assert max_contact_slip(mech.plant(), tr.q, tr.v) < 1e-9
         assert np.abs(tr.p[:, 5]).max() < 0.05
+
+
+EXPECTED_STATUS = {
+    "agrees": {"C_lateral", "C_right", "C_left", "S11", "S12", "S21", "S22", "S31", "S32", "S42", "S52", "Q_v",
+               "Q_alpha", "y1dot", "y3dot", "y5dot"},
+    "unreadable": {"S41", "S51"},
+    "paper typo": {"K_w", "K_l", "U", "Q_omega", "EOM_omega", "y2dot", "y4dot", "y6dot"},
+    "modelling assumption": {"K_p", "EOM_v", "EOM_alpha"},
+}
+
+
+def test_slides_terms_against_pinocchio():
+    """40 random states: every printed term classified as in the model card's errata, none
+    unexplained. The d terms: the constraint rows agree with d the full track (wheels at +-d/2);
+    the corrected reduced equations and first-order form equal Pinocchio's reduced dynamics in
+    the variant slides_planar to round-off (1e-9 relative: double precision through 6 x 6 solves)."""
+    from lagrangian_zoo import crosscheck
+    rep = crosscheck.run_check("twip", n_states=40, seed=1)
+    status = {t.term: t.status for t in rep.terms}
+    assert {s: {k for k, v in status.items() if v == s} for s in EXPECTED_STATUS} == EXPECTED_STATUS
+    for t in rep.terms:
+        if t.term in ("EOM_v", "EOM_omega", "EOM_alpha", "y2dot", "y4dot", "y6dot"):
+            assert t.comparisons.variant("slides_planar").corrected.max_rel < 1e-9, t.term
+            assert t.comparisons.corrected_urdf.max_rel > 1e-3, t.term   # the consistent model differs
+        if t.term in ("C_right", "C_left"):
+            assert t.comparisons.printed_urdf.max_rel < 1e-12
+
+
+def test_replay_traces_the_footprint_on_the_floor():
+    """The replay draws the spec's replay_traces: base_footprint's path lies on the floor z = 0 and
+    equals the trajectory's (x, y) (independent: the paper coordinates of the run)."""
+    import base64
+
+    import umsgpack
+
+    from lagrangian_zoo.replay import replay_html, trace_points
+    mech = lz.load("twip")
+    tr = lz.run_scenario(mech, "passive", t_final=0.5)
+    pts = trace_points(mech.model, tr.q, ("base_footprint",))["base_footprint"]
+    np.testing.assert_allclose(pts[:, :2], tr.p[:, :2], atol=1e-14)
+    assert np.abs(pts[:, 2]).max() == 0.0
+    text = replay_html(tr, fps=20)
+    cmds = text.split("var ZOO_COMMANDS = ", 1)[1].split(";\n", 1)[0]
+    import json
+    paths = [umsgpack.unpackb(base64.b64decode(c)).get("path", "") for c in json.loads(cmds)]
+    assert any(p.endswith("trace_base_footprint") for p in paths)
+    with pytest.raises(UnknownNameError, match="frame to trace"):
+        trace_points(mech.model, tr.q, ("nowhere",))

@@ -179,7 +179,7 @@ def balance(mech, alpha0: float = 0.15, t_final: float = 4.0, torque_limits=(TAU
     controller, _, _ = _controller(mech, torque_limits=torque_limits)
     p, pd = paper_state(mech, alpha=alpha0)
     return Scenario("balance", balance.__doc__, p0=p, pd0=pd, t_final=t_final,
-                    inputs=ZeroOrderHold(controller, CONTROL_PERIOD), dt=CONTROL_PERIOD)
+                    inputs=ZeroOrderHold(controller, CONTROL_PERIOD), dt=CONTROL_PERIOD / 2)
 
 
 class FigureEight:
@@ -250,7 +250,7 @@ def drive(mech, size: float = 0.5, period: float = 20.0, t_final: float | None =
     controller, _, _ = _controller(mech, reference=ref, torque_limits=torque_limits)
     p, pd = ref.start()
     sc = Scenario("drive", drive.__doc__, p0=p, pd0=pd, t_final=t_final,
-                  inputs=ZeroOrderHold(controller, CONTROL_PERIOD), dt=CONTROL_PERIOD)
+                  inputs=ZeroOrderHold(controller, CONTROL_PERIOD), dt=CONTROL_PERIOD / 2)
     sc.reference = ref
     return sc
 
