@@ -9,6 +9,11 @@ i.e. M a = tau - h + A^T lambda, A a + Adot v = 0. A constraint supplies ``matri
 (m x nv) and ``drift(model, data, q, v)`` (Adot v). The constraint holds at acceleration level only
 (no Baumgarte stabilisation): along a simulation A v keeps its initial value up to the integrator's
 error, so the initial velocity must satisfy A v = 0 (``simulate`` checks it).
+
+``RollingWheel`` is the rolling-without-slipping contact of a wheel on flat ground (A from
+Pinocchio's frame Jacobian at the moving contact point, analytic drift); stacked constraints may be
+redundant (``independent_rows``). The null-space route (v = S(q) nu, reduced dynamics) is
+``lagrangian_zoo.reduced``.
 """
 from __future__ import annotations
 

@@ -54,28 +54,25 @@ def _name(parts):
     return s
 
 
-def _brackets(fields, x, max_depth, steps, stop_rank=None, rtol=RANK_RTOL):
+def _levels(fields, x, max_depth, steps):
+    """Yield (depth, {key: value at x}) for depth 1, 2, ..., max_depth (left-nested brackets)."""
     names = list(fields)
-    funcs, values = {}, {}
-    for k in names:
-        funcs[(k,)] = fields[k]
-        values[(k,)] = np.asarray(fields[k](x), dtype=float)
+    funcs = {(k,): fields[k] for k in names}
+    values = {(k,): np.asarray(fields[k](x), dtype=float) for k in names}
+    yield 1, dict(values)
     level = [(k,) for k in names]
     for depth in range(2, max_depth + 1):
-        if stop_rank is not None and _rank(list(values.values()), rtol)[0] >= stop_rank:
-            break
         if depth not in steps:
             raise ZooError(f"bracket depth {depth} is beyond what central differences resolve (max {max(steps)})")
-        new_level = []
+        new_level = {}
         for head, tail in itertools.product(names, level):
             if len(tail) == 1 and head == tail[0]:
                 continue  # [X, X] = 0
             key = (head,) + tail
             funcs[key] = bracket(fields[head], funcs[tail], steps[depth])
-            values[key] = np.asarray(funcs[key](x), dtype=float)
-            new_level.append(key)
-        level = new_level
-    return values
+            new_level[key] = np.asarray(funcs[key](x), dtype=float)
+        level = list(new_level)
+        yield depth, new_level
 
 
 def accessibility(fields: dict, x, max_depth: int = 4, rtol: float = RANK_RTOL, stop_at_full: bool = True):
@@ -86,25 +83,29 @@ def accessibility(fields: dict, x, max_depth: int = 4, rtol: float = RANK_RTOL, 
     analytically zero ones, such as [g1, g2] for inputs that do not depend on the velocities) are
     left out; the others are scaled to unit length and each state row to unit largest entry
     (neither changes the rank) before the singular values are taken; those above ``rtol``
-    (relative to the largest) count.
+    (relative to the largest) count. With ``stop_at_full`` no deeper level is computed once the
+    rank is n.
     Returns a dict: rank, n, depth (the depth at which that rank was first reached),
     singular_values (relative to the largest) and brackets (name -> value at x, those kept).
     """
     x = np.asarray(x, dtype=float)
     n = x.size
-    vals = _brackets(fields, x, max_depth, STEPS, n if stop_at_full else None, rtol)
-    depth_max = max(len(k) for k in vals)
-    biggest = {d: max(np.linalg.norm(v) for k, v in vals.items() if len(k) == d) for d in range(1, depth_max + 1)}
-    kept = [k for k, v in vals.items() if np.linalg.norm(v) > ZERO_RTOL * biggest[len(k)] and np.linalg.norm(v) > 0]
-    rank, sv, depth = 0, np.zeros(0), 1
-    for d in range(1, depth_max + 1):
-        cols = [vals[k] for k in kept if len(k) <= d]
-        if cols:
-            r, sv = _rank(cols, rtol)
+    kept = {}
+    rank, sv, depth_reached = 0, np.zeros(0), 1
+    for depth, level in _levels(fields, x, max_depth, STEPS):
+        biggest = max((np.linalg.norm(v) for v in level.values()), default=0.0)
+        for k, v in level.items():
+            nv_ = np.linalg.norm(v)
+            if nv_ > 0 and nv_ > ZERO_RTOL * biggest:
+                kept[k] = v
+        if kept:
+            r, sv = _rank(list(kept.values()), rtol)
             if r > rank:
-                rank, depth = r, d
-    return {"rank": rank, "n": n, "depth": depth, "singular_values": sv.tolist(),
-            "brackets": {_name(k): vals[k] for k in kept}}
+                rank, depth_reached = r, depth
+        if stop_at_full and rank == n:
+            break
+    return {"rank": rank, "n": n, "depth": depth_reached, "singular_values": sv.tolist(),
+            "brackets": {_name(k): v for k, v in kept.items()}}
 
 
 def _rank(vectors, rtol):
@@ -241,8 +242,17 @@ def controllability_report(mech, at: str | None = None, n_states: int = 3, seed:
         model = make(mech)
     else:
         fields, names, to_state, _ = mechanism_fields(mech, None, friction)
-        model = {"fields": fields, "names": names, "to_state": to_state, "scales": np.ones(len(names)),
-                 "time_scale": 1.0, "input_scales": None, "source": "central differences of the Pinocchio flow"}
+        # scales from the linearisation (ranks do not depend on them; the differences' accuracy does):
+        # time 1 / (fastest open-loop pole), coordinates 1, velocities 1/time, inputs giving unit
+        # accelerations in the scaled time
+        poles = np.abs(red.poles())
+        T = 1.0 / poles.max() if poles.max() > 1e-9 else 1.0
+        n_z = len(names) - _nu_size(mech)
+        col = np.linalg.norm(red.B[n_z:], axis=0)
+        model = {"fields": fields, "names": names, "to_state": to_state,
+                 "scales": np.concatenate([np.ones(n_z), np.full(len(names) - n_z, 1.0 / T)]), "time_scale": T,
+                 "input_scales": np.where(col > 0, 1.0 / (T * T * np.maximum(col, 1e-300)), 1.0),
+                 "source": "central differences of the Pinocchio flow"}
     sf = scaled_fields(model["fields"], model["scales"], model["time_scale"], model.get("input_scales"))
     rng = np.random.default_rng(seed)
     n_p = len(mech.coordinates.names)
