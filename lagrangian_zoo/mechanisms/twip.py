@@ -682,7 +682,7 @@ PRINTED_TERMS = PrintedTerms(
 
 SPEC = MechanismSpec(
     name="twip",
-    title="Two-wheeled self-balancing robot (planar base, two rolling wheels, pitching body; 4 DOF, nonholonomic)",
+    title="Two-wheeled self-balancing robot (planar base, two rolling wheels, pitching body; nonholonomic)",
     paper='E. Lew, "Modeling the Two-Wheeled Self-Balancing Robot", lecture slides, 2019',
     citation=CITATION,
     xacro=robots_dir() / "twip" / "twip.urdf.xacro",
