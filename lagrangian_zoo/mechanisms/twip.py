@@ -29,6 +29,7 @@ The URDF is the same for all three; only the input map differs.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -264,9 +265,11 @@ def drive(mech, size: float = 0.5, period: float = 20.0, t_final: float | None =
 # theta_l, alpha), restricted by q' = S(q) nu, and projected: M_r = S^T M S,
 # b_r = S^T (M S' nu + M' q' - dT/dq + dV/dq), f_r = S^T B u.
 
+@lru_cache(maxsize=None)
 def symbolic_reduced_model(variant: str = "consistent"):
     """(M_r, b_r, B_r, symbols) as sympy matrices over theta, alpha, v, omega, alpha_dot and the
-    parameter symbols (r d M Ip Mw Iw Id m l IM Jyaw Jroll g); B_r = S^T B (3 x 2) for u = (tau_r, tau_l)."""
+    parameter symbols (r d M Ip Mw Iw Id m l IM Jyaw Jroll g); B_r = S^T B (3 x 2) for u = (tau_r, tau_l).
+    Cached per variant (the derivation takes seconds); sympy matrices are immutable in use here."""
     import sympy as sp
     x, y, th, thr, thl, al = sp.symbols("x y theta theta_r theta_l alpha")
     qd = sp.symbols("dx dy dtheta dtheta_r dtheta_l dalpha")
