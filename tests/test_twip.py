@@ -194,6 +194,7 @@ EXPECTED_STATUS = {
 }
 
 
+@pytest.mark.slow
 def test_slides_terms_against_pinocchio():
     """40 random states: every printed term classified as in the model card's errata, none
     unexplained. The d terms: the constraint rows agree with d the full track (wheels at +-d/2);
