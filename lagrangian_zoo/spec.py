@@ -157,6 +157,14 @@ class MechanismSpec:
     citation: Citation | None = None
     # what the mechanism offers, for the README table; "" = derived from the spec (see ``status_text``)
     status: str = ""
+    # input map other than unit columns on the actuated joints (e.g. a motor in a moving body whose
+    # torque reacts on that body): fn(mech) -> B (nv x nu); None: ``Mechanism.input_matrix``'s default
+    input_map: Callable | None = None
+    # reduced velocities nu of a constrained mechanism, as (joint, velocity component, name) of the
+    # entries of v that are independent under its constraints (lagrangian_zoo.reduced.PartitionBasis)
+    reduced_velocities: tuple = ()
+    # Pinocchio frames whose path the replay draws as a line (e.g. a wheeled robot's footprint)
+    replay_traces: tuple = ()
 
     def reference(self) -> str:
         """The paper's bibliographic reference as one line of text."""
