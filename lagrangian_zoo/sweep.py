@@ -16,7 +16,9 @@ Backends (all run ``run_chunk``: the batch engine on a chunk of runs; results in
   dask       ``run_many`` on a Dask distributed cluster: the scheduler at ``scheduler`` (an address
              such as tcp://host:8786), or a LocalCluster of ``threads`` single-threaded workers
              started and closed here.
-A progress bar (tqdm, stderr) follows the runs in every backend.
+A progress bar (tqdm, stderr) follows the runs in every backend. A script that runs the processes
+or dask backend must guard its top level with ``if __name__ == "__main__":`` (worker processes are
+spawned and import the script again; without the guard Dask reports "Nanny failed to start").
 
 ``run_many(fn, items, workers, executor)`` is the generic fan-out these backends use: serial, a
 process pool (Pinocchio's Python calls hold the GIL, so processes, not threads), or any
