@@ -14,7 +14,14 @@ import pinocchio as pin
 from . import dynamics
 from .constraints import constrained_acceleration
 from .coordinates import as_vector
-from .errors import StateError
+from .errors import StateError, unknown
+
+# Coulomb friction models: "regularised" -mu tanh(v / v_eps) (default, any integrator) or "exact"
+# stick-slip (adaptive integrator only; see ``Plant.stick_slip_mode`` and simulate.py).
+COULOMB_MODELS = ("regularised", "exact")
+# a holding force may exceed the friction limit by this relative margin before the joint slips:
+# round-off of the KKT solve (~1e-15 relative) must not make a joint held at exactly mu chatter
+STICK_RTOL = 1e-9
 
 
 class Plant:
@@ -23,9 +30,16 @@ class Plant:
     B: (nv x nu) input map from actuator inputs u to generalised forces.
     friction: apply the URDF's damping/friction (see ``dynamics.joint_friction``).
     elements: force elements (``lagrangian_zoo.forces``); constraints: velocity constraints.
+    coulomb: "regularised" (default): Coulomb friction -mu tanh(v / v_eps), smooth, for both
+    integrators; "exact": set-valued Coulomb friction with stick-slip, integrated only by the
+    adaptive integrator, which tracks a mode per Coulomb velocity (mu > 0): sliding (+1 / -1,
+    friction -mu * mode) or stuck (0: the velocity is held at exactly zero by a constraint whose
+    holding force must stay within [-mu, mu]). Static and kinetic limits are the same mu (the
+    URDF's ``friction``, as in the paper's eqs. 30-33).
     """
 
-    def __init__(self, model, B=None, friction=True, elements=(), constraints=(), v_eps=dynamics.COULOMB_V_EPS):
+    def __init__(self, model, B=None, friction=True, elements=(), constraints=(), v_eps=dynamics.COULOMB_V_EPS,
+                 coulomb: str = "regularised"):
         self.model = model
         self.data = model.createData()
         self.B = np.eye(model.nv) if B is None else np.asarray(B, dtype=float)
@@ -37,6 +51,17 @@ class Plant:
         # snapshot of the URDF's coefficients: reading model.damping converts from Eigen each time
         self._damping = np.array(model.damping)
         self._coulomb = np.array(model.friction) if np.any(model.friction) else None
+        if coulomb not in COULOMB_MODELS:
+            raise unknown("Coulomb friction model", coulomb, COULOMB_MODELS)
+        self.coulomb = coulomb
+        # velocity indices with Coulomb friction: the ones an exact model tracks a mode for
+        self.coulomb_index = (np.flatnonzero(self._coulomb > 0) if (friction and self._coulomb is not None)
+                              else np.zeros(0, dtype=int))
+
+    @property
+    def exact_coulomb(self) -> bool:
+        """True when Coulomb friction is the exact stick-slip law and some joint has mu > 0."""
+        return self.coulomb == "exact" and self.coulomb_index.size > 0
 
     @property
     def nq(self):
@@ -69,16 +94,26 @@ class Plant:
             raise StateError(f"input u has non-finite entries: {u.tolist()}")
         return u
 
-    def friction_force(self, v) -> np.ndarray:
-        """Joint friction [N m or N] at v: ``dynamics.friction_law`` with the URDF's coefficients."""
+    def friction_force(self, v, mode=None) -> np.ndarray:
+        """Joint friction [N m or N] at v: ``dynamics.friction_law`` with the URDF's coefficients.
+
+        Exact Coulomb model: -b v - mu * mode, mode (nv,) the sliding direction of each velocity
+        (+1 / -1) or 0 (stuck: its friction is the holding force of the stick constraint, not
+        included here); mode None: mode = sign(v) (a joint at exactly v = 0 gets no Coulomb force)."""
         if not self.friction:
             return np.zeros(self.nv)
+        if self.coulomb == "exact" and self._coulomb is not None:
+            s = np.sign(v) if mode is None else mode
+            return -self._damping * v - self._coulomb * s
         return dynamics.friction_law(v, self._damping, self._coulomb, self.v_eps)
 
     def friction_jacobian(self, v) -> np.ndarray:
-        """d(friction_force)/dv (nv x nv, diagonal): -diag(b + mu / v_eps sech^2(v / v_eps)) [N m s/rad or N s/m]."""
+        """d(friction_force)/dv (nv x nv, diagonal): -diag(b + mu / v_eps sech^2(v / v_eps)) [N m s/rad or N s/m].
+        Exact Coulomb model: -diag(b) (the Coulomb force is piecewise constant in v)."""
         if not self.friction:
             return np.zeros((self.nv, self.nv))
+        if self.coulomb == "exact":
+            return -np.diag(self._damping)
         return dynamics.friction_law_jacobian(v, self._damping, self._coulomb, self.v_eps)
 
     def element_force(self, q, v, t=0.0) -> np.ndarray:
@@ -90,29 +125,70 @@ class Plant:
         q, v = self.check_state(q, v)
         return self.evaluate(q, v, self.check_input(u), t)[0]
 
-    def evaluate(self, q, v, u, t=0.0):
+    def evaluate(self, q, v, u, t=0.0, mode=None):
         """(a, input power, friction power, non-conservative element power) in one pass: the
         integrators' right-hand side, unchecked (see ``acceleration``).
 
         Friction and element forces are computed once and serve both the dynamics and the powers
         (the work integrals), so the bookkeeping costs no second evaluation.
+        mode: exact Coulomb model only, the stick-slip mode (see ``friction_force``).
         """
+        return self.evaluate_stick(q, v, u, t, mode)[:4]
+
+    def evaluate_stick(self, q, v, u, t=0.0, mode=None):
+        """``evaluate`` plus the holding forces [N m or N] of the stuck velocities (those with
+        mode 0 among ``coulomb_index``, in that order; empty when none is stuck).
+
+        A stuck velocity i is held by the constraint v_i = 0 (row e_i added to the KKT system of
+        ``constraints``): its acceleration is exactly 0 and its multiplier is the friction force
+        that holds it, which does no work (v_i = 0)."""
         tau_in = self.B @ u
-        tau_fr = self.friction_force(v)
+        tau_fr = self.friction_force(v, mode)
         tau = tau_in + tau_fr
         p_ext = 0.0
         if self.elements:
             f_el, p_ext = self._elements(q, v, t)
             tau = tau + f_el
-        if not self.constraints:
+        stuck = self.coulomb_index[mode[self.coulomb_index] == 0] if mode is not None else self.coulomb_index[:0]
+        hold = np.zeros(0)
+        if not self.constraints and stuck.size == 0:
             a = dynamics.forward_dynamics(self.model, self.data, q, v, tau)
         else:
             M = dynamics.mass_matrix(self.model, self.data, q)
             h = dynamics.nonlinear_effects(self.model, self.data, q, v)
-            A = np.vstack([c.matrix(self.model, self.data, q) for c in self.constraints])
-            drift = np.concatenate([c.drift(self.model, self.data, q, v) for c in self.constraints])
-            a, _ = constrained_acceleration(M, tau - h, A, drift)
-        return a, float(tau_in @ v), float(tau_fr @ v), p_ext
+            rows = [c.matrix(self.model, self.data, q) for c in self.constraints]
+            drift = [c.drift(self.model, self.data, q, v) for c in self.constraints]
+            if stuck.size:
+                rows.append(np.eye(self.nv)[stuck])
+                drift.append(np.zeros(stuck.size))
+            a, lam = constrained_acceleration(M, tau - h, np.vstack(rows), np.concatenate(drift))
+            hold = lam[lam.size - stuck.size:]
+        return a, float(tau_in @ v), float(tau_fr @ v), p_ext, hold
+
+    def stick_slip_mode(self, q, v, u, t=0.0, mode=None, candidates=()):
+        """The exact Coulomb model's mode after an event: each velocity index in ``candidates``
+        (Coulomb velocities at v_i = 0: a sliding joint that just stopped, or a stuck one) sticks
+        if the holding force that keeps it at rest is within its limit mu_i, else slides in the
+        direction the other forces push it (mode -sign(holding force)).
+
+        Several candidates: all are stuck first; while some holding force exceeds its limit, the
+        one exceeding it most (relative to mu) is released and the rest re-solved. For one joint
+        this is exact; for several it is the usual release-one-at-a-time heuristic for the
+        Coulomb contact problem (the exact answer is a complementarity problem), stated here.
+        Returns the new mode (nv,), 0 outside ``coulomb_index``."""
+        mode = np.zeros(self.nv) if mode is None else np.array(mode, dtype=float)
+        mode[np.asarray(list(candidates), dtype=int)] = 0.0
+        mu = self._coulomb if self._coulomb is not None else np.zeros(self.nv)
+        while True:
+            stuck = self.coulomb_index[mode[self.coulomb_index] == 0]
+            if stuck.size == 0:
+                return mode
+            hold = self.evaluate_stick(q, v, u, t, mode)[4]
+            excess = np.abs(hold) / mu[stuck] - 1.0
+            k = int(np.argmax(excess))
+            if excess[k] <= STICK_RTOL:
+                return mode
+            mode[stuck[k]] = -np.sign(hold[k])
 
     def breakpoints(self, t0, t1) -> list:
         """Times in (t0, t1) where a force element switches (e.g. a timed push): the integrators

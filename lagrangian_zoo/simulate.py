@@ -12,6 +12,21 @@ exponential map of SO(3) stops being one-to-one). Never q + v dt: that breaks qu
 Two work integrals are integrated with the state: W_in = int u.B^T v dt and W_fr = int
 tau_friction.v dt (+ dissipative element work), so that E(t) - E(0) = W_in + W_fr can be checked.
 Input schedules switch only at segment boundaries (their breakpoints), never inside a step.
+
+Exact stick-slip Coulomb friction (``Plant(coulomb="exact")``, adaptive integrator only). Each
+velocity with Coulomb friction mu_i > 0 has a mode: sliding (+1 / -1: friction -mu_i * mode, a
+constant force, so the right-hand side is smooth while the mode holds) or stuck (0: v_i held at
+exactly 0 by a constraint row in the KKT system; its multiplier is the holding force). DOP853 is
+stopped by terminal events and the mode switched there:
+  sliding -> 0:   event mode_i * v_i = 0 (falling): the joint stopped. v_i is set to exactly 0 and
+                  ``Plant.stick_slip_mode`` decides: it sticks if the holding force is within
+                  [-mu_i, mu_i], else slides on in the direction the other forces push it;
+  stuck -> slide: event mu_i - |holding force_i| = 0 (falling): the load exceeds the static limit;
+                  the joint slides in the direction of the load (mode -sign(holding force)).
+At every restart (start, input breakpoints, events) the stuck joints are re-checked, so a held
+input that steps past the limit releases them at the step. A stuck joint keeps v_i = 0 and q_i
+exactly (its rate is identically zero in the ODE). Friction work is -b v^2 - mu |v| while sliding
+and zero while stuck, so the energy balance holds exactly as with the regularised law.
 """
 from __future__ import annotations
 
@@ -46,12 +61,13 @@ class _RHS:
         self.nv = plant.nv
         self.chart_jac = needs_chart_jacobian(plant.model)
 
-    def __call__(self, t, y, q_a, u_fn):
+    def __call__(self, t, y, q_a, u_fn, mode=None):
         nv = self.nv
         delta, v = y[:nv], y[nv:2 * nv]
         q = pin.integrate(self.model, q_a, delta)
         u = u_fn(t, q, v)
-        a, p_in, p_fr, p_ext = self.plant.evaluate(q, v, u, t)
+        a, p_in, p_fr, p_ext = self.plant.evaluate(q, v, u, t, mode) if mode is not None else \
+            self.plant.evaluate(q, v, u, t)
         if self.chart_jac:
             Jint = pin.dIntegrate(self.model, q_a, delta, pin.ArgumentPosition.ARG1)
             ddelta = np.linalg.solve(Jint, v)
@@ -147,6 +163,9 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
     t_final, dt = _check_args(plant, t_final, dt, integrator)
     q0, v0 = plant.check_state(q0, v0)
     _check_constraints(plant, q0, v0)
+    if integrator == "rk4" and getattr(plant, "exact_coulomb", False):
+        raise ZooError("exact stick-slip Coulomb friction (coulomb='exact') needs the adaptive integrator "
+                       "(event detection); use integrator='adaptive' or the regularised law")
     if integrator == "rk4" and check_stiffness:
         _check_rk4_stiffness(plant, q0, dt)
     inputs = as_inputs(inputs, plant.nu)
@@ -158,6 +177,58 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
     with np.errstate(over="ignore", invalid="ignore"):  # divergence is reported below, as one error
         return _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step,
                           input_breaks, step_breaks)
+
+
+# a mode switching this many times at one instant without time advancing is a Zeno point
+MAX_EVENTS_AT_ONE_TIME = 50
+
+
+def _stick_slip_events(plant, rhs, q_a, mode, u_fn):
+    """Terminal events of the exact Coulomb model, one per Coulomb velocity (``plant.coulomb_index``
+    order): mode_i * v_i for a sliding one (falls through 0 when it stops); mu_i - |holding force|
+    for a stuck one (falls through 0 when the load exceeds the static limit)."""
+    nv = plant.nv
+    stuck = list(plant.coulomb_index[mode[plant.coulomb_index] == 0])
+    mu = plant.model.friction
+    events = []
+    for i in plant.coulomb_index:
+        if mode[i] != 0:
+            def ev(tt, yy, i=i, s=mode[i]):
+                return s * yy[nv + i]
+        else:
+            k = stuck.index(i)
+
+            def ev(tt, yy, i=i, k=k):
+                q = pin.integrate(plant.model, q_a, yy[:nv])
+                v = yy[nv:2 * nv]
+                hold = plant.evaluate_stick(q, v, u_fn(tt, q, v), tt, mode)[4]
+                return mu[i] - abs(hold[k])
+        ev.terminal, ev.direction = True, -1
+        events.append(ev)
+    return events
+
+
+def _switch_mode(plant, mode, fired, y_end, q_a, t, u_fn, nv):
+    """The mode after the events ``fired`` (positions in ``plant.coulomb_index``): a stuck joint
+    whose load reached its limit slides in the load's direction (and is not re-stuck at the
+    restart: returned as ``released``); a sliding joint that stopped is left for the restart's
+    stick test (mode 0)."""
+    mode = mode.copy()
+    released = []
+    q = pin.integrate(plant.model, q_a, y_end[:nv])
+    v = y_end[nv:2 * nv]
+    hold = None
+    stuck = list(plant.coulomb_index[mode[plant.coulomb_index] == 0])
+    for k in fired:
+        i = int(plant.coulomb_index[k])
+        if mode[i] != 0:
+            mode[i] = 0.0           # stopped: the restart decides stick or reverse
+        else:
+            if hold is None:
+                hold = plant.evaluate_stick(q, v, u_fn(t, q, v), t, mode)[4]
+            mode[i] = -np.sign(hold[stuck.index(i)]) or 1.0
+            released.append(i)
+    return mode, tuple(released)
 
 
 def _check_rk4_stiffness(plant, q0, dt):
@@ -231,6 +302,11 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
             if not np.all(np.isfinite(y1)):
                 raise ZooError(f"simulation diverged at t = {t:.6g} s (non-finite state); reduce dt")
     else:
+        exact = getattr(plant, "exact_coulomb", False)
+        mode = np.sign(v0) if exact else None  # stuck (0) where v0 = 0: decided at the first restart
+        if exact:
+            mode[np.setdiff1d(np.arange(nv), plant.coulomb_index)] = 0.0
+        n_events, n_same = 0, 0
         bounds = np.concatenate([[0.0], step_breaks, [t_final]])
         bound_segment = np.searchsorted(np.array([0.0] + input_breaks), bounds + TIME_EPS, side="right") - 1
         current_seg = -1
@@ -243,20 +319,43 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
             if s == len(bounds) - 2:
                 rec = grid[(grid >= ta - TIME_EPS)]
             t = ta
+            released = ()
             while True:
+                if exact:  # (re)decide the stick-slip mode: stuck joints re-checked at every restart
+                    stuck = [i for i in plant.coulomb_index if mode[i] == 0 and i not in released]
+                    state["v"][stuck] = 0.0
+                    mode = plant.stick_slip_mode(state["q"], state["v"], current_u(t, state["q"], state["v"]),
+                                                 t, mode, candidates=stuck)
+                    released = ()
                 q_a = state["q"]
                 y0 = np.concatenate([np.zeros(nv), state["v"], state["W"]])
-                events = None
+                events = []
                 if rhs.chart_jac:  # revolute/continuous/prismatic charts are global: no restart needed
                     def leave_chart(tt, yy):
                         return CHART_RADIUS - np.max(np.abs(yy[:nv]))
                     leave_chart.terminal = True
-                    events = leave_chart
-                sol = solve_ivp(lambda tt, yy: rhs(tt, yy, q_a, current_u), (t, tb), y0, method="DOP853",
-                                rtol=rtol, atol=atol, dense_output=True, events=events, max_step=max_step)
+                    events.append(leave_chart)
+                n_chart = len(events)
+                if exact:
+                    events += _stick_slip_events(plant, rhs, q_a, mode, current_u)
+                m = mode if exact else None
+                sol = solve_ivp(lambda tt, yy: rhs(tt, yy, q_a, current_u, m), (t, tb), y0, method="DOP853",
+                                rtol=rtol, atol=atol, dense_output=True, events=events or None,
+                                max_step=max_step)
                 if sol.status < 0:
                     raise ZooError(f"adaptive integration failed at t = {sol.t[-1]:.6g} s: {sol.message}")
                 t_end = sol.t[-1]
+                if exact and sol.status == 1:
+                    fired = [k - n_chart for k in range(n_chart, len(events)) if len(sol.t_events[k])]
+                    mode, released = _switch_mode(plant, mode, fired, sol.y[:, -1], q_a, t_end, current_u, nv)
+                    n_events += 1
+                    if t_end - t <= TIME_EPS:
+                        n_same += 1
+                        if n_same > MAX_EVENTS_AT_ONE_TIME:
+                            raise ZooError(f"stick-slip friction switches mode {n_same} times at t = {t_end:.9g} s "
+                                           f"without advancing (a Zeno point); use the regularised law")
+                    else:
+                        n_same = 0
                 for tr in rec[(rec >= t - TIME_EPS) & (rec <= t_end + TIME_EPS)]:
                     if record["t"] and tr <= record["t"][-1] + TIME_EPS:
                         continue
@@ -271,6 +370,8 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                 if t >= tb - TIME_EPS:
                     break
     out = {k: np.array(val) for k, val in record.items()}
+    if integrator != "rk4" and getattr(plant, "exact_coulomb", False):
+        out["stick_slip_events"] = n_events
     out["tau"] = out["u"] @ plant.B.T
     out["energy"] = np.array([plant.energy(q, v) for q, v in zip(out["q"], out["v"])])
     out["work_input"] = out["work"][:, 0]
