@@ -1,0 +1,817 @@
+"""Two-wheeled inverted pendulum with a two-link body and a prismatic extender (5 DOF).
+
+Paper: K. M. Goher and M. O. Tokhi, "A New Configuration of Two-Wheeled Inverted Pendulum: A
+Lagrangian-Based Mathematical Approach" (conference paper; its reference [1] is the same authors'
+IEEE SysCon 2010 paper). It prints no numbers; defaults come from K. M. Goher, "A two-wheeled
+machine with a handling mechanism in two different directions", Robotics and Biomimetics 3:17
+(2016), Table 2, where they transfer, else stated choices (model card robots/twip_extender/README.md).
+
+Paper coordinates (p): deltaL, deltaR the wheel angles (relative to the level chassis, positive
+rolling forward), theta1, theta2 the absolute pitch angles of link 1 and link 2 from the vertical
+(positive tilting forward, +x), Q the payload displacement along link 2 [m]. The URDF has relative
+joints; the map and its Jacobian are ``COORDINATES`` (``RollingCoordinateMap``):
+
+    wheel_left_joint = deltaL, wheel_right_joint = deltaR, link1_joint = theta1,
+    link2_joint = theta2 - theta1, payload_joint = Q;
+    planar root (body-frame velocity): vx = RW (deltaL' + deltaR') / 2, vy = 0,
+    yaw rate phi' = RW (deltaR' - deltaL') / H   (rolling without slipping).
+
+so v = J p', J constant (8 x 5), and M_p = J^T M J. The base pose (x, y, phi) is not a paper
+coordinate: it follows from integrating the wheel rates.
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+import pinocchio as pin
+
+from ..coordinates import JointCoordinateMap, as_vector
+from ..errors import ZooError
+from ..paths import robots_dir
+from ..spec import MechanismSpec, Parameter, Scenario
+
+G16 = ("Goher 2016 (K. M. Goher, 'A two-wheeled machine with a handling mechanism in two different "
+       "directions', Robotics and Biomimetics 3:17, 2016), Table 2")
+
+
+def _chosen(why):
+    return "chosen: " + why
+
+
+PARAMETERS = (
+    # Table I of the paper (symbols as printed; L_2u(t), L_M(t) are eqs. 19-20 of these)
+    Parameter("L1", 0.14, "m", "positive", G16 + ": chassis COM from the axle l", "half length of link 1"),
+    Parameter("L2l", 0.1, "m", "positive", _chosen("a 0.2 m lower part, the length scale of Goher 2016's body"),
+              "half length of the lower part of link 2"),
+    Parameter("L2u", 0.2, "m", "positive", _chosen("0.4 m upper part: J2u = 0.0093 of Goher 2016 is a 0.43 m "
+                                                   "rod of 0.6 kg"), "half length of the upper part of link 2"),
+    Parameter("La", lambda p: 2 * p["L2l"], "m", "positive", "paper eq. 10: the actuator is at 2 L2l",
+              "position of the linear actuator on link 2"),
+    Parameter("H", 0.4, "m", "positive", _chosen("track of a wheelchair-sized vehicle (Goher 2016 gives none)"),
+              "distance between the wheels"),
+    Parameter("M1", 3.1, "kg", "positive", G16 + ": chassis m1", "mass of link 1"),
+    Parameter("Mm", 0.3, "kg", "positive", _chosen("a small geared DC motor"), "mass of the motor driving link 2"),
+    Parameter("M2l", 0.5, "kg", "positive", _chosen("aluminium tube of 0.2 m"), "mass of the lower part of link 2"),
+    Parameter("Ma", 0.4, "kg", "positive", _chosen("the body of a small linear actuator"),
+              "mass of the linear actuator"),
+    Parameter("M2u", 0.6, "kg", "positive", G16 + ": linear actuator moving mass m2",
+              "mass of the upper part of link 2"),
+    Parameter("M", 0.5, "kg", "positive", _chosen("a payload of the order of the moving mass"), "payload mass"),
+    # the paper's energies (eqs. 5-20) use these too
+    Parameter("MW", 0.14, "kg", "positive", G16 + ": mw", "mass of each wheel"),
+    Parameter("RW", 0.05, "m", "positive", G16 + ": R", "wheel radius"),
+    Parameter("JW", 0.000175, "kg m^2", "positive", G16 + ": Jw = mw R^2 / 2", "wheel inertia about its axle"),
+    Parameter("J1", 0.068, "kg m^2", "positive", G16 + ": chassis J1 (taken about the COM)",
+              "inertia of link 1 about its COM (pitch)"),
+    Parameter("Jm", 1e-4, "kg m^2", "positive", _chosen("0.3 kg cylinder, r 2 cm, 5 cm long: 9e-5"),
+              "inertia of the motor about its COM (pitch)"),
+    Parameter("J2l", lambda p: p["M2l"] * (2 * p["L2l"]) ** 2 / 12, "kg m^2", "positive",
+              "chosen: uniform rod, M2l (2 L2l)^2 / 12", "inertia of the lower part of link 2 about its COM"),
+    Parameter("Ja", 1e-4, "kg m^2", "positive", _chosen("0.4 kg block of 5 cm"),
+              "inertia of the linear actuator about its COM"),
+    Parameter("J2u", 0.0093, "kg m^2", "positive", G16 + ": moving-mass inertia J2",
+              "inertia of the upper part of link 2 about its COM"),
+    Parameter("JM", 5e-4, "kg m^2", "positive", _chosen("solid sphere of 5 cm radius, 2/5 M r^2"),
+              "payload inertia about its COM"),
+    Parameter("wW", 0.02, "m", "positive", _chosen("wheel width; diametral inertia MW (3 RW^2 + wW^2) / 12"),
+              "wheel width"),
+    Parameter("Maxle", 0.5, "kg", "positive", _chosen("axle, drive motors and gearboxes (the paper's M_c - 2 M_W; "
+                                                      "M_c never enters its energy)"), "chassis (axle) mass"),
+    Parameter("cv", 0.1, "N m s/rad", "nonnegative", G16 + ": chassis-wheel friction muc (the paper: the same "
+              "coefficient at every joint, eqs. 30-33; N s/m at the actuator)", "viscous friction coefficient"),
+    Parameter("cc", 0.02, "N m", "nonnegative", _chosen("Coulomb friction of a small gearbox (N at the actuator); "
+                                                        "Goher 2016 has none"), "Coulomb friction coefficient"),
+    Parameter("Qmin", 0.0, "m", "any", _chosen("stroke starts where the upper part meets the actuator (eq. 19)"),
+              "lower end of the actuator's stroke"),
+    Parameter("Qmax", 0.2, "m", "any", _chosen("a 0.2 m stroke"), "upper end of the actuator's stroke"),
+    Parameter("r_link", 0.02, "m", "positive", _chosen("display radius; axial inertias m r^2 / 2"), "link radius"),
+    Parameter("Ld", 0.3, "m", "positive", _chosen("F_d acts 0.3 m up link 2"), "height of the disturbance F_d on link 2"),
+    Parameter("g", 9.81, "m/s^2", "positive", "standard gravity", "gravity", target="model"),
+)
+
+NAMES = ("deltaL", "deltaR", "theta1", "theta2", "Q")
+JOINTS = ("wheel_left_joint", "wheel_right_joint", "link1_joint", "link2_joint", "payload_joint")
+# URDF joint values theta_urdf = S p (link2_joint is the relative angle theta2 - theta1)
+S_MAP = np.array([[1, 0, 0, 0, 0], [0, 1, 0, 0, 0], [0, 0, 1, 0, 0], [0, 0, -1, 1, 0], [0, 0, 0, 0, 1]], float)
+
+
+class RollingCoordinateMap(JointCoordinateMap):
+    """``JointCoordinateMap`` of the joints plus the planar root's velocity from the wheel rates.
+
+    The root's velocity (vx, vy, yaw rate) in its own frame is base_rows @ p', constant for rolling
+    without slipping: vx = RW (dL' + dR') / 2, vy = 0, phi' = RW (dR' - dL') / H, with the wheel
+    radius RW and track H read from the model itself (the wheel joints' placements on the chassis,
+    whose frame is on the ground), so the map needs no parameters.
+    """
+
+    def __init__(self, *args, base_joint: str = "root_joint", wheels=("wheel_left_joint", "wheel_right_joint"),
+                 **kwargs):
+        super().__init__(*args, **kwargs)
+        self.base_joint, self.wheels = base_joint, tuple(wheels)
+
+    def base_rows(self, model) -> np.ndarray:
+        """(3 x n_p): (vx, vy, phi') of the root = base_rows @ p'."""
+        left, right = (model.jointPlacements[model.getJointId(w)].translation for w in self.wheels)
+        rw, track = float(left[2]), float(left[1] - right[1])
+        kl, kr = self.joints.index(self.wheels[0]), self.joints.index(self.wheels[1])
+        rows = np.zeros((3, self.size))
+        rows[0, kl] = rows[0, kr] = rw / 2
+        rows[2, kl], rows[2, kr] = -rw / track, rw / track
+        return rows
+
+    def _base_iv(self, model):
+        if not model.existJointName(self.base_joint):
+            return None
+        return model.joints[model.getJointId(self.base_joint)].idx_v
+
+    def jacobian(self, model, p=None) -> np.ndarray:
+        """J (nv x n_p), v = J p', constant."""
+        J = super().jacobian(model, p)
+        iv = self._base_iv(model)
+        if iv is not None:
+            J[iv:iv + 3, :] = self.base_rows(model)
+        return J
+
+    def to_model(self, model, p, pd=None, q_rest=None):
+        """(q, v); the root's pose is q_rest's (default: at the origin, heading +x)."""
+        q, v = super().to_model(model, p, pd, q_rest)
+        iv = self._base_iv(model)
+        if iv is not None:
+            pd = np.zeros(self.size) if pd is None else as_vector(pd, self.size, "paper velocities")
+            v[iv:iv + 3] = self.base_rows(model) @ pd
+        return q, v
+
+
+COORDINATES = RollingCoordinateMap(NAMES, JOINTS, S=S_MAP, units=("rad", "rad", "rad", "rad", "m"))
+
+
+def base_pose(model, q) -> tuple:
+    """(x, y, phi) of the chassis on the ground [m, m, rad] from the planar root's q."""
+    j = model.joints[model.getJointId("root_joint")]
+    x, y, c, s = q[j.idx_q:j.idx_q + 4]
+    return float(x), float(y), float(math.atan2(s, c))
+
+
+# ==============================================================================================
+# Symbolic derivation (sympy), independent of Pinocchio: the physically consistent kinetic and
+# potential energy of every part in paper coordinates, in three dimensions (yaw included).
+# Each part's velocity is written in the chassis frame, which moves forward at s = RW (dL'+dR')/2
+# and turns at phi' = RW (dR' - dL') / H: v = s e_x + phi' e_z x r + r', omega = phi' e_z + pitch'
+# e_y; inertias about each part's COM, rotated by its pitch. Used by the tests (M_p against J^T M J
+# from Pinocchio), by the cross-check as the corrected component energies, and by the LQR design.
+# ==============================================================================================
+
+PARTS = ("T_c", "T_axle", "T_1", "T_m", "T_2l", "T_a", "T_2u", "T_M")
+
+
+@lru_cache(maxsize=None)
+def symbolic_model():
+    """dict of sympy objects: symbols (p, pd, params), per-part kinetic energies (PARTS), per-part
+    potential energies V_1 ... V_M (gravity potential from the axle height), T, V, M (5 x 5)."""
+    import sympy as sp
+    names = [p.name for p in PARAMETERS]
+    P = {n: sp.Symbol(n, real=True) for n in names}
+    q = sp.symbols("deltaL deltaR theta1 theta2 Q", real=True)
+    qd = sp.symbols("ddeltaL ddeltaR dtheta1 dtheta2 dQ", real=True)
+    dL, dR, th1, th2, Q = q
+    ddL, ddR, dth1, dth2, dQ = qd
+    RW, H, r = P["RW"], P["H"], P["r_link"]
+    s = RW * (ddL + ddR) / 2
+    w = RW * (ddR - ddL) / H
+    ez = sp.Matrix([0, 0, 1])
+
+    def Ry(a):
+        return sp.Matrix([[sp.cos(a), 0, sp.sin(a)], [0, 1, 0], [-sp.sin(a), 0, sp.cos(a)]])
+
+    def part(m, inertia_local, pitch, pitch_rate, r_pos):
+        # r' by the chain rule over the coordinates it depends on
+        r_dot = sp.zeros(3, 1)
+        for c_, rate in zip(q, qd):
+            r_dot += r_pos.diff(c_) * rate
+        v = sp.Matrix([s, 0, 0]) + ez.cross(r_pos) * w + r_dot
+        om = sp.Matrix([0, pitch_rate, w])
+        R = Ry(pitch)
+        Iw = R * inertia_local * R.T
+        return sp.Rational(1, 2) * m * (v.T * v)[0] + sp.Rational(1, 2) * (om.T * Iw * om)[0], m * r_pos[2]
+
+    axle = sp.Matrix([0, 0, RW])
+    u1 = sp.Matrix([sp.sin(th1), 0, sp.cos(th1)])
+    u2 = sp.Matrix([sp.sin(th2), 0, sp.cos(th2)])
+    O2 = axle + 2 * P["L1"] * u1
+    diag = sp.diag
+    ra = r ** 2 / 2
+    wheel_t = P["MW"] * (3 * RW ** 2 + P["wW"] ** 2) / 12
+    ax_r, ax_h = sp.Rational(1, 100), H
+    T, V = {}, {}
+    tl, _ = part(P["MW"], diag(wheel_t, P["JW"], wheel_t), 0, ddL, axle + sp.Matrix([0, H / 2, 0]))
+    tr, _ = part(P["MW"], diag(wheel_t, P["JW"], wheel_t), 0, ddR, axle - sp.Matrix([0, H / 2, 0]))
+    T["T_c"] = tl + tr
+    axle_t = P["Maxle"] * (3 * ax_r ** 2 + ax_h ** 2) / 12
+    T["T_axle"], _ = part(P["Maxle"], diag(axle_t, P["Maxle"] * ax_r ** 2 / 2, axle_t), 0, 0, axle)
+    specs = {
+        "1": (P["M1"], P["J1"], th1, dth1, axle + P["L1"] * u1),
+        "m": (P["Mm"], P["Jm"], th1, dth1, O2),
+        "2l": (P["M2l"], P["J2l"], th2, dth2, O2 + P["L2l"] * u2),
+        "a": (P["Ma"], P["Ja"], th2, dth2, O2 + P["La"] * u2),
+        "2u": (P["M2u"], P["J2u"], th2, dth2, O2 + (2 * P["L2l"] + P["L2u"] + Q) * u2),
+        "M": (P["M"], P["JM"], th2, dth2, O2 + (2 * P["L2l"] + 2 * P["L2u"] + Q) * u2),
+    }
+    for key, (m, J, pitch, rate, pos) in specs.items():
+        axial = P["JM"] if key == "M" else m * ra
+        T["T_" + key], z = part(m, diag(J, J, axial), pitch, rate, pos)
+        V["V_" + key] = P["g"] * (z - m * RW)   # height above the axle: the paper's zero (eqs. 13-18)
+    Ttot = sum(T.values())
+    Vtot = sum(V.values())
+    Mp = sp.hessian(Ttot, qd)
+    return {"P": P, "q": q, "qd": qd, "T": T, "V": V, "Ttot": Ttot, "Vtot": Vtot, "M": Mp}
+
+
+@lru_cache(maxsize=None)
+def _lambdified(key):
+    import sympy as sp
+    sm = symbolic_model()
+    args = list(sm["q"]) + list(sm["qd"]) + [sm["P"][p.name] for p in PARAMETERS]
+    expr = {"M": sm["M"], "Ttot": sm["Ttot"], "Vtot": sm["Vtot"]}.get(key)
+    if expr is None:
+        expr = sm["T"].get(key, sm["V"].get(key))
+    return sp.lambdify(args, expr, "numpy")
+
+
+def symbolic_mass_matrix(params, p) -> np.ndarray:
+    """M in paper coordinates from the sympy derivation (no Pinocchio) at p (5,), parameters params."""
+    f = _lambdified("M")
+    return np.array(f(*p, *np.zeros(5), *[params[x.name] for x in PARAMETERS]), dtype=float)
+
+
+def symbolic_energy(params, key, p, pd) -> float:
+    """A part's energy (PARTS, "V_1" ... "V_M") or "Ttot" / "Vtot" from the sympy derivation [J]."""
+    f = _lambdified(key)
+    return float(f(*p, *pd, *[params[x.name] for x in PARAMETERS]))
+
+
+# ==============================================================================================
+# Force elements and constraints the URDF cannot express
+# ==============================================================================================
+
+# End stops of the actuator stroke (forces.EndStop): k chosen so a payload at 200 N (the actuator
+# limit) sits 2 mm past its stop, damping ratio ~0.7 for the moving mass M2u + M = 1.1 kg; RK4 at
+# 1 ms: dt sqrt(k / m) = 0.3, well inside its stability limit 2.8.
+STOP_K = 1e5       # N/m
+STOP_C = 460.0     # N s/m: 2 * 0.7 * sqrt(1e5 * 1.1)
+
+
+def plant_extras(mech) -> dict:
+    from ..forces import EndStop
+    p = mech.params
+    elements = [EndStop("payload_joint", k=STOP_K, c=STOP_C, lower=p["Qmin"], upper=p["Qmax"])]
+    return {"elements": elements, "constraints": rolling_constraints(mech)}
+
+
+def rolling_constraints(mech) -> list:
+    """Rolling without slipping of both wheels, from the generic core when it has it."""
+    return []
+
+
+# ==============================================================================================
+# Scenarios
+# ==============================================================================================
+
+def _check_payload(mech, Q, what="payload start"):
+    lo, hi = mech.params["Qmin"], mech.params["Qmax"]
+    if not (lo <= Q <= hi):
+        raise ZooError(f"{what} Q = {Q!r} m is outside the actuator's stroke [{lo:g}, {hi:g}] m")
+
+
+def passive(mech) -> Scenario:
+    """No input, no friction, 0.25 s: the body released slightly tilted (theta1 = 0.05, theta2 =
+    -0.03 rad), the payload thrown up the stroke at 1 m/s from mid-stroke so that it stays inside the
+    stroke (the end stops, which dissipate, are not touched); energy is conserved."""
+    lo, hi = mech.params["Qmin"], mech.params["Qmax"]
+    Q0 = 0.5 * (lo + hi)
+    return Scenario("passive", passive.__doc__, p0=[0.0, 0.0, 0.05, -0.03, Q0], pd0=[0, 0, 0, 0, 1.0],
+                    t_final=0.25, inputs=None, friction=False)
+
+
+EQUILIBRIA = {"upright": [0.0, 0.0, 0.0, 0.0, 0.1]}
+
+
+def _relations():
+    return ((lambda p: p["Qmin"] < p["Qmax"], "the stroke needs Qmin < Qmax"),
+            (lambda p: 0 < p["La"] <= 2 * p["L2l"], "the actuator must sit on the lower part: 0 < La <= 2 L2l"))
+
+
+SPEC = MechanismSpec(
+    name="twip_extender",
+    title="Two-wheeled inverted pendulum with a two-link body and a prismatic extender (5 DOF)",
+    paper="K. M. Goher and M. O. Tokhi, 'A New Configuration of Two-Wheeled Inverted Pendulum: A "
+          "Lagrangian-Based Mathematical Approach' (conference paper)",
+    xacro=robots_dir() / "twip_extender" / "twip_extender.urdf.xacro",
+    parameters=PARAMETERS,
+    coordinates=COORDINATES,
+    actuated=("wheel_left_joint", "wheel_right_joint", "link2_joint", "payload_joint"),
+    scenarios={"passive": passive},
+    default_scenario="passive",
+    demo_scenarios=("passive",),
+    root_joint="planar",
+    plant_extras=plant_extras,
+    equilibria=EQUILIBRIA,
+    relations=_relations(),
+)
+
+
+# ==============================================================================================
+# Printed terms of the paper (Goher and Tokhi), for the cross-check, in the shape of the generic
+# "quantity" kind (see lagrangian_zoo.crosscheck): Term(name, "quantity", printed=..., equation=...),
+# a reference function fn(mech, values) -> float per term computed from Pinocchio, and ranges of
+# every free symbol. Transcribed as printed in sympy syntax, with these readings (not errata):
+#   the paper's L_21 (eq. 10) is L_2l; "cos_2" (eqs. 15-18) is cos(theta2); J_2L is J_2l;
+#   L_2u(t), L_M(t) are written out by eqs. 19-20; the yaw rate phi' "follows from the wheels":
+#   dphi = RW (ddeltaR - ddeltaL) / H; J_IB (eq. 6), which the paper never defines, is JIB, taken
+#   as the intermediate body's inertia about the vertical through the axle at upright.
+# Symbols: coordinates deltaL deltaR theta1 theta2 Q, rates d+name, accelerations dd+name, inputs
+# TL TR Tm Fa Fd, parameters by their names (PARAMETERS), JIB, and the constants C3 ... C22.
+# ==============================================================================================
+
+L2UT = "(2*L2l + L2u + Q)"      # eq. 19
+LMT = "(2*L2l + 2*L2u + Q)"     # eq. 20
+S_CART = "RW/2*(ddeltaL + ddeltaR)"
+DPHI = "(RW*(ddeltaR - ddeltaL)/H)"
+
+
+def _planar_ke(m, a1, b2, J, rate, q_dot=False):
+    """The paper's planar kinetic energy of a point mass m at a1 along link 1 and b2 along link 2."""
+    x = f"{S_CART} + {a1}*dtheta1*cos(theta1)" + (f" + {b2}*dtheta2*cos(theta2)" if b2 else "")
+    z = f"{a1}*dtheta1*sin(theta1)" + (f" + {b2}*dtheta2*sin(theta2)" if b2 else "")
+    qd = "dQ**2 + " if q_dot else ""
+    return f"1/2*{m}*({qd}({x})**2 + ({z})**2) + 1/2*{J}*{rate}**2"
+
+
+ENERGY_PRINTED = {
+    "T_c": ("eq. 5", "(MW*RW**2 + JW)*(ddeltaL**2 + ddeltaR**2)"),
+    "T_vphi": ("eq. 6", "1/2*(2*JW + JIB)*dphi**2"),
+    "T_1": ("eq. 7", _planar_ke("M1", "L1", None, "J1", "dtheta1")),
+    "T_m": ("eq. 8", _planar_ke("Mm", "2*L1", None, "Jm", "dtheta1")),
+    # eq. 9 prints 1/2 J_2L theta2'^2 inside M_2l's bracket
+    "T_2l": ("eq. 9", f"1/2*M2l*(({S_CART} + 2*L1*dtheta1*cos(theta1) + L2l*dtheta2*cos(theta2))**2"
+                      f" + (2*L1*dtheta1*sin(theta1) + L2l*dtheta2*sin(theta2))**2 + 1/2*J2l*dtheta2**2)"),
+    "T_a": ("eq. 10", _planar_ke("Ma", "2*L1", "2*L2l", "Ja", "dtheta2")),
+    "T_2u": ("eq. 11", _planar_ke("M2u", "2*L1", L2UT, "J2u", "dtheta2", q_dot=True)),
+    "T_M": ("eq. 12", _planar_ke("M", "2*L1", LMT, "JM", "dtheta2", q_dot=True)),
+    "V_1": ("eq. 13", "M1*g*L1*cos(theta1)"),
+    "V_m": ("eq. 14", "Mm*g*(2*L1)*cos(theta1)"),
+    "V_2l": ("eq. 15", "M2l*g*(2*L1*cos(theta1) + L2l*cos(theta2))"),
+    "V_a": ("eq. 16", "Ma*g*(2*L1*cos(theta1) + 2*L2l*cos(theta2))"),
+    "V_2u": ("eq. 17", f"M2u*g*(2*L1*cos(theta1) + 2*{L2UT}*cos(theta2))"),
+    "V_M": ("eq. 18", f"M*g*(2*L1*cos(theta1) + 2*{LMT}*cos(theta2))"),
+}
+KINETIC_PARTS = ("T_c", "T_vphi", "T_1", "T_m", "T_2l", "T_a", "T_2u", "T_M")   # eq. 3
+POTENTIAL_PARTS = ("V_1", "V_m", "V_2l", "V_a", "V_2u", "V_M")                  # eq. 4
+
+# eqs. 21-22 (and 39 = 21 - 22) with the constants as symbols; the printed "1/2 C16 phi'_2" is read
+# as 1/2 C16 phi'^2 (the only reading with the units of an energy)
+T_PRINTED = ("C21*(ddeltaL**2 + ddeltaR**2) + C22*ddeltaL*ddeltaR + 1/2*C8*dQ**2 + 1/2*C16*dphi**2"
+             " + C18*dtheta1**2 + 1/2*(C20 + C12*Q + C8*Q**2)*dtheta2**2"
+             " + C9*RW/2*L1*dtheta1*(ddeltaL + ddeltaR)*cos(theta1)"
+             " + RW/2*(C10 + C8*Q)*dtheta2*(ddeltaL + ddeltaR)*cos(theta2)"
+             " + 2*L1*(C10 + C8*Q)*dtheta1*dtheta2*cos(theta1 - theta2)")
+V_PRINTED = "C3*g*cos(theta1) + (C15 + C8*Q)*g*cos(theta2)"
+CONSTANTS = ("C3", "C8", "C9", "C10", "C12", "C13", "C14", "C15", "C16", "C18", "C20", "C21", "C22")
+UNUSED_CONSTANTS = ("C11", "C17", "C19")   # in the paper's range C8 ... C22 but used by no equation
+
+ENERGY_CORRECTIONS = {
+    "T_c": ("1/2*(MW*RW**2 + JW)*(ddeltaL**2 + ddeltaR**2)",
+            "Missing 1/2: each wheel's energy is 1/2 M_W (R_W delta')^2 + 1/2 J_W delta'^2."),
+    "T_2l": (_planar_ke("M2l", "2*L1", "L2l", "J2l", "dtheta2"),
+             "1/2 J_2l theta2'^2 printed inside M_2l's bracket (it would be multiplied by the mass)."),
+    "T_2u": (f"1/2*M2u*(({S_CART} + 2*L1*dtheta1*cos(theta1) + {L2UT}*dtheta2*cos(theta2) + dQ*sin(theta2))**2"
+             f" + (2*L1*dtheta1*sin(theta1) + {L2UT}*dtheta2*sin(theta2) - dQ*cos(theta2))**2)"
+             " + 1/2*J2u*dtheta2**2",
+             "Q' is along link 2, not orthogonal to the other velocities: the upper part's velocity is "
+             "(x', z') + Q' (sin theta2, cos theta2); eq. 11 adds Q'^2 and drops the cross terms "
+             "2 Q' (s sin theta2 + 2 L1 theta1' sin(theta2 - theta1))."),
+    "T_M": (f"1/2*M*(({S_CART} + 2*L1*dtheta1*cos(theta1) + {LMT}*dtheta2*cos(theta2) + dQ*sin(theta2))**2"
+            f" + (2*L1*dtheta1*sin(theta1) + {LMT}*dtheta2*sin(theta2) - dQ*cos(theta2))**2)"
+            " + 1/2*JM*dtheta2**2",
+            "As eq. 11: the payload's Q' is along link 2 (cross terms dropped in eq. 12)."),
+    "V_2u": (f"M2u*g*(2*L1*cos(theta1) + {L2UT}*cos(theta2))",
+             "Factor 2 on L_2u(t): eq. 19 already gives the COM's distance from O2 (and eq. 45 uses "
+             "M_2u L_2u(t) without it)."),
+    "V_M": (f"M*g*(2*L1*cos(theta1) + {LMT}*cos(theta2))",
+            "Factor 2 on L_M(t), as in eq. 17 (eq. 20 is the payload's distance from O2)."),
+}
+
+
+def _sympy_namespace(extra=()):
+    import sympy as sp
+    names = [p.name for p in PARAMETERS] + list(NAMES) + ["d" + n for n in NAMES] + ["dd" + n for n in NAMES]
+    names += ["TL", "TR", "Tm", "Fa", "Fd", "JIB", "dphi"] + list(CONSTANTS) + list(UNUSED_CONSTANTS) + list(extra)
+    return {n: sp.Symbol(n, real=True) for n in names}
+
+
+def _parse(text, ns):
+    from ..symbolic import parse
+    return parse(text, ns)
+
+
+@lru_cache(maxsize=None)
+def infer_constants(corrected: bool = False) -> dict:
+    """Infer C3, C8 ... C22 by matching eqs. 21-22 to the sum of the component energies (eqs. 5-20,
+    as printed, or with ``corrected`` energies), coefficient by coefficient of the monomials in the
+    rates, Q and the sines and cosines of theta1, theta2 (sympy, exact).
+
+    The yaw rate is kept as its own symbol dphi, as the paper writes it (eqs. 6, 21).
+    Returns {"values": {C: sympy expression} for the constants the match determines consistently,
+    "conflicts": {C: [the different values demanded by different coefficients]},
+    "unmatched": [residual monomials no choice of constants can absorb (missing terms in eq. 21)],
+    "undetermined": constants that appear in no matched equation}.
+    C13 and C14 (eqs. 47-48) come from eq. 45 (the COM moment) the same way.
+    """
+    import sympy as sp
+    ns = _sympy_namespace()
+    table = dict(ENERGY_PRINTED)
+    if corrected:
+        table.update({k: (table[k][0], v[0]) for k, v in ENERGY_CORRECTIONS.items()})
+    T = sum(_parse(table[k][1], ns) for k in KINETIC_PARTS)
+    V = sum(_parse(table[k][1], ns) for k in POTENTIAL_PARTS)
+    c1, s1, c2, s2 = sp.symbols("c1 s1 c2 s2")
+    trig = {sp.cos(ns["theta1"]): c1, sp.sin(ns["theta1"]): s1, sp.cos(ns["theta2"]): c2, sp.sin(ns["theta2"]): s2}
+    gens = [ns["d" + n] for n in NAMES] + [ns["dphi"], ns["Q"], c1, s1, c2, s2, ns["g"]]
+    consts = [ns[c] for c in CONSTANTS]
+    # eq. 45 (and 46 by cos): the IB's moment about the axle as printed, against C13, C14 of eq. 47
+    moment = _parse(f"(M1*L1 + Mm*(2*L1) + 2*L1*(M2l + Ma + M2u + M))*sin(theta1)"
+                    f" + (L2l*M2l + 2*L2l*Ma + M2u*{L2UT} + M*{LMT})*sin(theta2)", ns)
+    moment_c = _parse("C13*sin(theta1) + (C14 + C8*Q)*sin(theta2)", ns)
+    eqs = []
+    for lhs, rhs in ((T, _parse(T_PRINTED, ns)), (V, _parse(V_PRINTED, ns)), (moment, moment_c)):
+        diff = sp.expand(sp.expand(sp.expand_trig(lhs - rhs)).subs(trig).subs({s1**2: 1 - c1**2, s2**2: 1 - c2**2}))
+        poly = sp.Poly(diff, *gens)
+        eqs += [(mon, sp.expand(coef)) for mon, coef in poly.terms()]
+    values, conflicts, unmatched = {}, {}, []
+    pending = [(m, e, e) for m, e in eqs if e != 0]
+    # solve one-unknown equations first, substitute, repeat (the system is triangular in practice)
+    for _ in range(len(consts) + 1):
+        progress = False
+        rest = []
+        for mon, e0, e in pending:
+            e = sp.expand(e.subs(values))
+            if e == 0:
+                continue
+            unknowns = [c for c in consts if e.has(c)]
+            if len(unknowns) == 1 and unknowns[0] not in values:
+                sol = sp.solve(e, unknowns[0])
+                if len(sol) == 1:
+                    values[unknowns[0]] = sp.factor(sol[0])
+                    progress = True
+                    continue
+            rest.append((mon, e0, e))
+        pending = rest
+        if not progress:
+            break
+    for mon, e0, e in pending:
+        involved = [c for c in consts if e0.has(c)]
+        if not involved:   # a term of the energies that eqs. 21-22 have no place for
+            unmatched.append(sp.Mul(*[g ** k for g, k in zip(gens, mon)]))
+            continue
+        for c in involved:  # the value this coefficient demands, the others as determined
+            sol = sp.solve(e0.subs({k: v for k, v in values.items() if k != c}), c)
+            conflicts.setdefault(str(c), [values.get(c)]).extend(sp.factor(x) for x in sol)
+    for name in conflicts:
+        values.pop(ns[name], None)
+    used = {str(c) for c in values} | set(conflicts)
+    return {"values": {str(k): v for k, v in values.items()}, "conflicts": conflicts,
+            "unmatched": unmatched, "undetermined": [c for c in CONSTANTS if c not in used]}
+
+
+def jib_definition() -> str:
+    """J_IB (eq. 6), undefined in the paper: the intermediate body's inertia about the vertical
+    through the axle with both links upright (the parts' axial inertias; the payload's JM)."""
+    return "(r_link**2/2*(M1 + Mm + M2l + Ma + M2u) + JM)"
+
+
+def _yaw_inertia_text() -> str:
+    """The exact yaw inertia of the wheels' rotation and of the tilted body about the vertical
+    through the axle: sum of m x^2 + (J sin^2 + I_axial cos^2) of the parts' pitch."""
+    parts = [("M1", "J1", "M1*r_link**2/2", "L1*sin(theta1)", "theta1"),
+             ("Mm", "Jm", "Mm*r_link**2/2", "2*L1*sin(theta1)", "theta1"),
+             ("M2l", "J2l", "M2l*r_link**2/2", "2*L1*sin(theta1) + L2l*sin(theta2)", "theta2"),
+             ("Ma", "Ja", "Ma*r_link**2/2", "2*L1*sin(theta1) + La*sin(theta2)", "theta2"),
+             ("M2u", "J2u", "M2u*r_link**2/2", f"2*L1*sin(theta1) + {L2UT}*sin(theta2)", "theta2"),
+             ("M", "JM", "JM", f"2*L1*sin(theta1) + {LMT}*sin(theta2)", "theta2")]
+    body = " + ".join(f"{m}*({x})**2 + {J}*sin({th})**2 + {ia}*cos({th})**2" for m, J, ia, x, th in parts)
+    return f"(2*MW*(3*RW**2 + wW**2)/12 + {body})"
+
+
+YAW_CORRECTION = (f"1/2*{_yaw_inertia_text()}*dphi**2",
+                  "Modelling assumption: eq. 6 lumps all yaw energy into a constant (2 J_W + J_IB); the tilted "
+                  "body's yaw inertia depends on theta1, theta2 and Q (sum of m x^2 + J sin^2 + I_axial cos^2 of "
+                  "its parts) and a wheel turns about its diameter with M_W (3 R_W^2 + w_W^2)/12, not J_W. "
+                  "Equal at upright only with the wheels' diametral inertia.")
+
+# Eqs. 40-44 (left-hand sides). Eqs. 40 and 44 are readable and transcribed as printed; eqs. 42-43
+# are garbled beyond a faithful transcription ("(sin theta1 + sin theta2 + cos theta1 + cos theta2)",
+# "(cos - sin theta1)", products of accelerations): unreadable, reconstructed below from eq. 39.
+EOM_PRINTED = {
+    "EOM1": ("eq. 40", "2*C21*dddeltaL + C22*dddeltaR - C9*RW/2*L1*dtheta1**2*sin(theta1)"
+                       " + C9*RW/2*ddtheta1*cos(theta1) - RW/2*C10*dtheta2**2*sin(theta2)"
+                       " + RW/2*C10*ddtheta2*cos(theta2) + RW/2*C8*dQ*dtheta2 + Q*ddtheta2 + dQ*cos(theta2)"
+                       " - Q*dtheta2**2*sin(theta2) + ddtheta2*cos(theta2) - dtheta2**2*sin(theta2)"),
+    "EOM2": ("eq. 41", "2*C21*dddeltaR + C22*dddeltaL - C9*RW/2*L1*dtheta1**2*sin(theta1)"
+                       " + C9*RW/2*ddtheta1*cos(theta1) - RW/2*C10*dtheta2**2*sin(theta2)"
+                       " + RW/2*C10*ddtheta2*cos(theta2) + RW/2*C8*dQ*dtheta2 + Q*ddtheta2 + dQ*cos(theta2)"
+                       " - Q*dtheta2**2*sin(theta2) + ddtheta2*cos(theta2) - dtheta2**2*sin(theta2)"),
+    "EOM3": ("eq. 42", None),
+    "EOM4": ("eq. 43", None),
+    "EOM5": ("eq. 44", "C8*ddQ - 1/2*(C12 + 2*C8*Q)*dtheta2**2 - RW/2*C8*dtheta2*(ddeltaL + ddeltaR)*cos(theta2)"
+                       " - 2*L1*C8*dtheta1*dtheta2*cos(theta1 - theta2) + C8*g*cos(theta2)"),
+}
+EOM_UNREADABLE = {
+    "EOM3": "2 C18 theta1'' + C22 delta_L'' + C9 (R_W/2) L1 (delta_L'' + delta_R'') cos theta1 - ... - C3 g sin theta1 "
+            "= 0; the middle terms multiply accelerations and rates by (sin theta1 + sin theta2 + cos theta1 + "
+            "cos theta2)",
+    "EOM4": "((C20 + C12 Q + C8 Q^2) + 2 L1 (C8 + C10)(sin theta1 + sin theta2 + cos theta1 + cos theta2)) "
+            "theta2'' + ... = T_m - T_fm - L_d F_d",
+}
+# The paper's generalised forces, eqs. 25-29 (T_L, T_R, 0, T_M, F_a; friction eqs. 30-33 apart)
+Q_PRINTED = {"Q1": "TL", "Q2": "TR", "Q3": "0", "Q4": "Tm", "Q5": "Fa"}
+
+# The centre of mass of the intermediate body (links, motor, actuator, upper part, payload) about
+# the axle, eqs. 45-48; Meq = M1 + Mm + M2l + Ma + M2u + M
+MEQ = "(M1 + Mm + M2l + Ma + M2u + M)"
+COM_PRINTED = {
+    "LgMeq_sin": ("eq. 45", f"(M1*L1 + Mm*(2*L1) + 2*L1*(M2l + Ma + M2u + M))*sin(theta1)"
+                            f" + (L2l*M2l + 2*L2l*Ma + M2u*{L2UT} + M*{LMT})*sin(theta2)"),
+    "LgMeq_cos": ("eq. 46", f"(M1*L1 + Mm*(2*L1) + 2*L1*(M2l + Ma + M2u + M))*cos(theta1)"
+                            f" + (L2l*M2l + 2*L2l*Ma + M2u*{L2UT} + M*{LMT})*cos(theta2)"),
+    "Lg": ("eq. 47", f"(C13*sin(theta1) + (C14 + C8*Q)*sin(theta2))/({MEQ}*sin({{alpha}}))"),
+    "alpha": ("eq. 48", "atan((C13*sin(theta1) + (C14 + C8*Q)*sin(theta2))/(C13*cos(theta1) + (C14 + C8*Q)*cos(theta2)))"),
+}
+COM_PRINTED["Lg"] = (COM_PRINTED["Lg"][0], COM_PRINTED["Lg"][1].replace("{alpha}", COM_PRINTED["alpha"][1]))
+
+# Corrections of the totals: eq. 21 with the constants of the corrected energies lacks the Q' cross
+# terms of eqs. 11-12 (corrected) and has the constant yaw inertia of eq. 6
+_T_CROSS = "C8*dQ*(RW/2*(ddeltaL + ddeltaR)*sin(theta2) + 2*L1*dtheta1*sin(theta2 - theta1))"
+T_CORRECTED = (T_PRINTED.replace(" + 1/2*C16*dphi**2", "") + " + " + _T_CROSS + " + " + YAW_CORRECTION[0])
+L_PRINTED = T_PRINTED + " - (" + V_PRINTED + ")"
+L_CORRECTED = T_CORRECTED + " - (" + V_PRINTED + ")"
+
+
+@lru_cache(maxsize=None)
+def _corrected_el():
+    """Euler-Lagrange left-hand sides (5) of the corrected paper model: T_CORRECTED, V (eq. 22)
+    with the constants of the corrected energies, dphi = RW (ddeltaR - ddeltaL) / H (sympy)."""
+    import sympy as sp
+    ns = _sympy_namespace()
+    consts = {ns[k]: v for k, v in infer_constants(corrected=True)["values"].items()}
+    sub = {ns["dphi"]: _parse(DPHI, ns), ns["JIB"]: _parse(jib_definition(), ns), ns["La"]: 2 * ns["L2l"]}
+    T = _parse(T_CORRECTED, ns).subs(consts).subs(sub)
+    V = _parse(V_PRINTED, ns).subs(consts)
+    q = [ns[n] for n in NAMES]
+    qd = [ns["d" + n] for n in NAMES]
+    qdd = [ns["dd" + n] for n in NAMES]
+    out = []
+    for i in range(5):
+        dT = sp.diff(T, qd[i])
+        e = sum(sp.diff(dT, qd[j]) * qdd[j] + sp.diff(dT, q[j]) * qd[j] for j in range(5))
+        out.append(e - sp.diff(T, q[i]) + sp.diff(V, q[i]))
+    return out
+
+
+def printed_terms() -> list[dict]:
+    """Every printed quantity, as the generic "quantity" kind wants it: name (the paper's symbol),
+    equation, printed (sympy text; None: unreadable), corrected (text or None), reason, status if
+    the correction agrees ("paper typo" or "modelling assumption"), and the sampling ("all" states,
+    or "straight": delta_L' = delta_R', delta_L'' = delta_R'', where the yaw terms vanish)."""
+    import sympy as sp
+    rows = []
+    for name, (eq, text) in ENERGY_PRINTED.items():
+        corr, reason = ENERGY_CORRECTIONS.get(name, (None, ""))
+        kind = "paper typo"
+        if name == "T_vphi":
+            corr, reason, kind = YAW_CORRECTION[0], YAW_CORRECTION[1], "modelling assumption"
+        rows.append(dict(name=name, equation=eq, printed=text, corrected=corr, reason=reason, status=kind))
+    rows.append(dict(name="T", equation="eq. 21", printed=T_PRINTED, corrected=T_CORRECTED, status="paper typo",
+                     reason="With the constants of the corrected energies (C21 with 1/2 J_W, C20 without M_2l J_2l/2, "
+                            "C15 = C10) eq. 21 still lacks the payload's Q' cross terms " + _T_CROSS +
+                            " (no constants can supply them) and has eq. 6's constant yaw inertia."))
+    rows.append(dict(name="V", equation="eq. 22", printed=V_PRINTED, corrected=V_PRINTED, status="paper typo",
+                     reason="Form right; with the constants of the printed energies C15 carries the doubled "
+                            "L_2u(t), L_M(t) of eqs. 17-18 and C8 is demanded twice as large as eq. 21's."))
+    rows.append(dict(name="L", equation="eq. 39", printed=L_PRINTED, corrected=L_CORRECTED, status="paper typo",
+                     reason="T - V of eqs. 21-22, corrected as those."))
+    el = _corrected_el()
+    for k, (name, (eq, text)) in enumerate(EOM_PRINTED.items()):
+        rows.append(dict(name=name, equation=eq, printed=text, corrected=str(el[k]), status="paper typo",
+                         unreadable=EOM_UNREADABLE.get(name),
+                         reason=("Reconstructed: the Euler-Lagrange equation of eq. 39 corrected (Q' cross terms, "
+                                 "yaw inertia)." + {
+                                     "EOM1": " As printed: the C9 theta1'' term lacks L1, the (R_W/2) C8 (Q' theta2' "
+                                             "+ Q theta2'') cos theta2 - Q theta2'^2 sin theta2 group is garbled "
+                                             "(terms without C8, R_W), the yaw (C16) terms are dropped.",
+                                     "EOM2": " As eq. 40.",
+                                     "EOM5": " As printed it is eq. 39's Euler-Lagrange equation exactly, so it "
+                                             "inherits eq. 11-12's missing Q' cross terms: C8 (s' sin theta2 + 2 L1 "
+                                             "(theta1'' sin(theta2 - theta1) - theta1'^2 cos(theta2 - theta1)))."}
+                                 .get(name, ""))))
+    for name, text in Q_PRINTED.items():
+        corr, reason = None, ""
+        if name == "Q3":
+            corr, reason = "-Tm", ("The motor driving link 2 sits on link 1 (Table I, section II): its reaction "
+                                   "-T_m acts on theta1 (the generalised force of a torque on theta2 - theta1).")
+        rows.append(dict(name=name, equation="eq. 25", printed=text, corrected=corr, reason=reason,
+                         status="paper typo"))
+    for name, (eq, text) in COM_PRINTED.items():
+        rows.append(dict(name=name, equation=eq, printed=text, corrected=None, reason="", status="agrees"))
+    for r in rows:
+        r.setdefault("unreadable", None)
+        r["sampling"] = "straight" if r["name"] in ("EOM1", "EOM2") else "all"
+    del sp
+    return rows
+
+
+NONHOLONOMIC_NOTE = ("Eqs. 40-41 apply Euler-Lagrange to the wheel angles, which are not coordinates of a "
+                     "yawing vehicle (its position is not a function of delta_L, delta_R: the rolling "
+                     "constraint is nonholonomic). The equations of the wheels miss the constraint terms, "
+                     "which are proportional to the yaw rate: the rows are compared at straight-line states "
+                     "(delta_L' = delta_R'), where those vanish; at yawing states they differ from Pinocchio "
+                     "(with the rolling constraint's reduced dynamics) by up to 1 % of the row's scale.")
+
+
+def _inertias(mech) -> dict:
+    """pin.Inertia of every URDF link with mass, read from the URDF text by yourdfpy (not from the
+    parameters): Pinocchio merges fixed links, so per-part energies need them."""
+    import io
+    import yourdfpy
+    robot = yourdfpy.URDF.load(io.StringIO(mech.urdf), build_scene_graph=False, load_meshes=False)
+    out = {}
+    for link in robot.robot.links:
+        if link.inertial is None or link.inertial.mass is None:
+            continue
+        T = link.inertial.origin if link.inertial.origin is not None else np.eye(4)
+        R = T[:3, :3]
+        out[link.name] = pin.Inertia(float(link.inertial.mass), T[:3, 3].copy(), R @ link.inertial.inertia @ R.T)
+    return out
+
+
+PART_LINKS = {"T_1": "link1", "T_m": "motor", "T_2l": "link2_lower", "T_a": "actuator", "T_2u": "link2_upper",
+              "T_M": "payload"}
+POTENTIAL_LINKS = {"V_1": "link1", "V_m": "motor", "V_2l": "link2_lower", "V_a": "actuator", "V_2u": "link2_upper",
+                   "V_M": "payload"}
+
+
+def reference_quantities(mech, values: dict, inertias=None) -> dict:
+    """Every printed quantity computed from Pinocchio on ``mech`` at one state ``values`` (paper
+    coordinates, d+ rates, dd+ accelerations, inputs TL TR Tm Fa): the parts' energies from frame
+    velocities and the URDF's link inertias, centerOfMass of the link-1 subtree (the intermediate
+    body), J^T (M J p'' + h) and J^T B u in paper coordinates (J = the coordinate map's Jacobian).
+
+    Planar parts (T_1 ... T_M) are the parts' kinetic energies with the chassis's yaw rate set to
+    zero (the paper writes them for planar motion; a link's yaw energy has no cross term with its
+    planar motion); T_c is the wheels' energy less their rotation about the vertical; T_vphi is all
+    that remains (the yaw energy). The chassis (axle), which the paper's energy omits, is left out
+    of every quantity (see the model card)."""
+    model = pin.Model(mech.model)
+    # the paper's energy has no chassis (M_c is defined but never used): it is massless here
+    model.inertias[model.getJointId("root_joint")] = pin.Inertia.Zero()
+    data = model.createData()
+    inertias = inertias or _inertias(mech)
+    p = np.array([values[n] for n in NAMES])
+    pd = np.array([values["d" + n] for n in NAMES])
+    pdd = np.array([values.get("dd" + n, 0.0) for n in NAMES])
+    q, v = mech.to_model(p, pd)
+    J = mech.coordinates.jacobian(model)
+    iv_yaw = model.joints[model.getJointId("root_joint")].idx_v + 2
+
+    def ke(link, vv):
+        pin.forwardKinematics(model, data, q, vv)
+        pin.updateFramePlacements(model, data)
+        fid = model.getFrameId(link)
+        return 0.5 * float(inertias[link].vtiv(pin.getFrameVelocity(model, data, fid, pin.LOCAL)))
+
+    v_planar = v.copy()
+    v_planar[iv_yaw] = 0.0
+    out = {}
+    for name, link in PART_LINKS.items():
+        out[name] = ke(link, v_planar)
+    total = sum(ke(link, v) for link in inertias if link != "chassis")
+    tc = 0.0
+    for w in ("wheel_left", "wheel_right"):
+        Iw = inertias[w].inertia   # about the COM, wheel frame: its z axis stays vertical
+        tc += ke(w, v) - 0.5 * v[iv_yaw] ** 2 * Iw[2, 2]
+    out["T_c"] = tc
+    out["T_vphi"] = total - sum(out[k] for k in PART_LINKS) - tc
+    out["T"] = total
+    pin.forwardKinematics(model, data, q)
+    pin.updateFramePlacements(model, data)
+    g, rw = mech.params["g"], mech.params["RW"]
+    for name, link in POTENTIAL_LINKS.items():
+        fid = model.getFrameId(link)
+        z = (data.oMf[fid].act(inertias[link].lever))[2]
+        out[name] = inertias[link].mass * g * (z - rw)
+    out["V"] = sum(out[k] for k in POTENTIAL_LINKS)
+    out["L"] = out["T"] - out["V"]
+    # centre of mass of the intermediate body, about the axle, in the chassis's heading frame
+    pin.centerOfMass(model, data, q, True)
+    jid = model.getJointId("link1_joint")
+    # data.com[i] (i > 0) is the subtree's COM in joint i's frame; link1_joint's frame is at the axle
+    # and pitched by theta1: rotate back to the (level) chassis frame
+    rel = model.jointPlacements[jid].rotation @ (data.liMi[jid].rotation @ data.com[jid])
+    meq = data.mass[jid]
+    out["LgMeq_sin"], out["LgMeq_cos"] = meq * rel[0], meq * rel[2]
+    out["Lg"] = float(np.hypot(rel[0], rel[2]))
+    out["alpha"] = float(np.arctan2(rel[0], rel[2]))
+    Mq = pin.crba(model, data, q)
+    Mq = np.triu(Mq) + np.triu(Mq, 1).T
+    h = pin.nonLinearEffects(model, data, q, v)
+    eom = J.T @ (Mq @ (J @ pdd) + h)
+    for i in range(5):
+        out[f"EOM{i + 1}"] = float(eom[i])
+    u = np.array([values.get(k, 0.0) for k in ("TL", "TR", "Tm", "Fa")])
+    Qf = J.T @ (mech.input_matrix() @ u)
+    for i in range(5):
+        out[f"Q{i + 1}"] = float(Qf[i])
+    return out
+
+
+TERM_TOLERANCE = 1e-9   # relative to the term's largest reference magnitude over the states
+
+
+@lru_cache(maxsize=None)
+def _numeric(text, which: str):
+    """A numpy function f(values dict) of a printed or corrected text: the constants are those
+    inferred from the printed energies (``which`` = "printed"; C8 takes eq. 21's value, the first of
+    its conflict) or from the corrected ones ("corrected"); J_IB and dphi as in the transcription."""
+    import sympy as sp
+    ns = _sympy_namespace()
+    inf = infer_constants(corrected=(which == "corrected"))
+    consts = {ns[k]: v for k, v in inf["values"].items()}
+    consts.update({ns[k]: v[0] for k, v in inf["conflicts"].items()})
+    expr = _parse(text, ns).subs(consts).subs({ns["JIB"]: _parse(jib_definition(), ns),
+                                               ns["dphi"]: _parse(DPHI, ns)})
+    syms = sorted(expr.free_symbols, key=str)
+    f = sp.lambdify(syms, expr, "numpy")
+    names = [str(s) for s in syms]
+    return lambda values: float(f(*[values[n] for n in names])) if names else float(expr)
+
+
+def sample_values(mech, n: int, seed: int = 0) -> list[dict]:
+    """Random states: angles within +-0.8 rad, Q within the stroke, rates within +-2 /s,
+    accelerations within +-5 /s^2, inputs within +-5 N m or N (seeded)."""
+    rng = np.random.default_rng(seed)
+    lo, hi = mech.params["Qmin"], mech.params["Qmax"]
+    out = []
+    for _ in range(n):
+        v = dict(mech.params)
+        for name in NAMES:
+            v[name] = rng.uniform(lo, hi) if name == "Q" else rng.uniform(-0.8, 0.8)
+            v["d" + name] = rng.uniform(-2, 2)
+            v["dd" + name] = rng.uniform(-5, 5)
+        for u in ("TL", "TR", "Tm", "Fa", "Fd"):
+            v[u] = rng.uniform(-5, 5)
+        out.append(v)
+    return out
+
+
+def check_terms(mech=None, n_states: int = 40, seed: int = 0) -> list[dict]:
+    """Every printed quantity against Pinocchio (``reference_quantities``) at random states.
+
+    Each row: name, equation, status ("agrees" | "paper typo" | "modelling assumption" |
+    "unexplained"), err_printed, err_corrected (max relative error over the states; None when
+    unreadable / no correction), and the texts. Classification as for the other cross-checks:
+    agrees if the printed term agrees; else the correction's kind if the corrected term agrees;
+    else unexplained.
+    """
+    from ..mechanism import load
+    mech = mech or load("twip_extender")
+    inertias = _inertias(mech)
+    samples = {}
+    for kind in ("all", "straight"):
+        states = sample_values(mech, n_states, seed)
+        if kind == "straight":
+            for st in states:
+                st["ddeltaR"] = st["ddeltaL"]
+        samples[kind] = (states, [reference_quantities(mech, st, inertias) for st in states])
+    rows = []
+    for t in printed_terms():
+        states, refs = samples[t["sampling"]]
+        ref = np.array([r[t["name"]] for r in refs])
+        scale = max(np.abs(ref).max(), 1e-300)
+
+        def err(text, which):
+            if text is None:
+                return None
+            f = _numeric(text, which)
+            return float(np.abs(np.array([f(s) for s in states]) - ref).max() / scale)
+
+        ep, ec = err(t["printed"], "printed"), err(t["corrected"], "corrected")
+        if ep is not None and ep < TERM_TOLERANCE:
+            status = "agrees"
+        elif ec is not None and ec < TERM_TOLERANCE:
+            status = t["status"] if t["status"] != "agrees" else "paper typo"
+            if t["unreadable"]:
+                status = "unreadable"
+        else:
+            status = "unexplained"
+        rows.append({**t, "status": status, "err_printed": ep, "err_corrected": ec})
+    return rows
