@@ -87,7 +87,8 @@ PARAMETERS = (
               "lower end of the actuator's stroke"),
     Parameter("Qmax", 0.2, "m", "any", _chosen("a 0.2 m stroke"), "upper end of the actuator's stroke"),
     Parameter("r_link", 0.02, "m", "positive", _chosen("display radius; axial inertias m r^2 / 2"), "link radius"),
-    Parameter("Ld", 0.3, "m", "positive", _chosen("F_d acts 0.3 m up link 2"), "height of the disturbance F_d on link 2"),
+    Parameter("Ld", 0.3, "m", "positive", _chosen("F_d acts 0.3 m up link 2"),
+              "height of the disturbance F_d on link 2"),
     Parameter("g", 9.81, "m/s^2", "positive", "standard gravity", "gravity", target="model"),
 )
 
@@ -469,7 +470,7 @@ def infer_constants(corrected: bool = False) -> dict:
         pending = rest
         if not progress:
             break
-    for mon, e0, e in pending:
+    for mon, e0, _ in pending:
         involved = [c for c in consts if e0.has(c)]
         if not involved:   # a term of the energies that eqs. 21-22 have no place for
             unmatched.append(sp.Mul(*[g ** k for g, k in zip(gens, mon)]))
@@ -545,7 +546,8 @@ COM_PRINTED = {
     "LgMeq_cos": ("eq. 46", f"(M1*L1 + Mm*(2*L1) + 2*L1*(M2l + Ma + M2u + M))*cos(theta1)"
                             f" + (L2l*M2l + 2*L2l*Ma + M2u*{L2UT} + M*{LMT})*cos(theta2)"),
     "Lg": ("eq. 47", f"(C13*sin(theta1) + (C14 + C8*Q)*sin(theta2))/({MEQ}*sin({{alpha}}))"),
-    "alpha": ("eq. 48", "atan((C13*sin(theta1) + (C14 + C8*Q)*sin(theta2))/(C13*cos(theta1) + (C14 + C8*Q)*cos(theta2)))"),
+    "alpha": ("eq. 48", "atan((C13*sin(theta1) + (C14 + C8*Q)*sin(theta2))"
+                        "/(C13*cos(theta1) + (C14 + C8*Q)*cos(theta2)))"),
 }
 COM_PRINTED["Lg"] = (COM_PRINTED["Lg"][0], COM_PRINTED["Lg"][1].replace("{alpha}", COM_PRINTED["alpha"][1]))
 

@@ -39,7 +39,7 @@
   <!-- inertias about each part's own COM, pitch axis [kg m^2] (eqs. 7-12) -->
   <xacro:arg name="J1" default="0.068"/>   <!-- link 1 (Goher 2016: chassis J1) -->
   <xacro:arg name="Jm" default="0.0001"/>  <!-- motor (chosen) -->
-  <xacro:arg name="J2l" default="0.0016666666666666668"/> <!-- lower part of link 2: M2l (2 L2l)^2 / 12 -->
+  <xacro:arg name="J2l" default="0.001666666666666667"/> <!-- lower part of link 2: M2l (2 L2l)^2 / 12 -->
   <xacro:arg name="Ja" default="0.0001"/>  <!-- actuator body (chosen) -->
   <xacro:arg name="J2u" default="0.0093"/> <!-- upper part of link 2 (Goher 2016: moving mass J2) -->
   <xacro:arg name="JM" default="0.0005"/>  <!-- payload: solid sphere of 5 cm radius, 2/5 M r^2 -->
