@@ -167,32 +167,24 @@ def base_pose(model, q) -> tuple:
 PARTS = ("T_c", "T_axle", "T_1", "T_m", "T_2l", "T_a", "T_2u", "T_M")
 
 
-@lru_cache(maxsize=None)
-def symbolic_model():
-    """dict of sympy objects: symbols (p, pd, params), per-part kinetic energies (PARTS), per-part
-    potential energies V_1 ... V_M (gravity potential from the axle height), T, V, M (5 x 5)."""
+def _parts_energies(P, q, qd, base_v, wz):
+    """Kinetic and potential energy of every part (sympy): the chassis frame moves with velocity
+    base_v (3-vector, chassis axes) and turns at wz about z; see ``symbolic_model``."""
     import sympy as sp
-    names = [p.name for p in PARAMETERS]
-    P = {n: sp.Symbol(n, real=True) for n in names}
-    q = sp.symbols("deltaL deltaR theta1 theta2 Q", real=True)
-    qd = sp.symbols("ddeltaL ddeltaR dtheta1 dtheta2 dQ", real=True)
     dL, dR, th1, th2, Q = q
     ddL, ddR, dth1, dth2, dQ = qd
     RW, H, r = P["RW"], P["H"], P["r_link"]
-    s = RW * (ddL + ddR) / 2
-    w = RW * (ddR - ddL) / H
     ez = sp.Matrix([0, 0, 1])
 
     def Ry(a):
         return sp.Matrix([[sp.cos(a), 0, sp.sin(a)], [0, 1, 0], [-sp.sin(a), 0, sp.cos(a)]])
 
     def part(m, inertia_local, pitch, pitch_rate, r_pos):
-        # r' by the chain rule over the coordinates it depends on
-        r_dot = sp.zeros(3, 1)
+        r_dot = sp.zeros(3, 1)   # r' by the chain rule over the coordinates it depends on
         for c_, rate in zip(q, qd):
             r_dot += r_pos.diff(c_) * rate
-        v = sp.Matrix([s, 0, 0]) + ez.cross(r_pos) * w + r_dot
-        om = sp.Matrix([0, pitch_rate, w])
+        v = base_v + ez.cross(r_pos) * wz + r_dot
+        om = sp.Matrix([0, pitch_rate, wz])
         R = Ry(pitch)
         Iw = R * inertia_local * R.T
         return sp.Rational(1, 2) * m * (v.T * v)[0] + sp.Rational(1, 2) * (om.T * Iw * om)[0], m * r_pos[2]
@@ -202,14 +194,13 @@ def symbolic_model():
     u2 = sp.Matrix([sp.sin(th2), 0, sp.cos(th2)])
     O2 = axle + 2 * P["L1"] * u1
     diag = sp.diag
-    ra = r ** 2 / 2
     wheel_t = P["MW"] * (3 * RW ** 2 + P["wW"] ** 2) / 12
-    ax_r, ax_h = sp.Rational(1, 100), H
+    ax_r = sp.Rational(1, 100)
     T, V = {}, {}
     tl, _ = part(P["MW"], diag(wheel_t, P["JW"], wheel_t), 0, ddL, axle + sp.Matrix([0, H / 2, 0]))
     tr, _ = part(P["MW"], diag(wheel_t, P["JW"], wheel_t), 0, ddR, axle - sp.Matrix([0, H / 2, 0]))
     T["T_c"] = tl + tr
-    axle_t = P["Maxle"] * (3 * ax_r ** 2 + ax_h ** 2) / 12
+    axle_t = P["Maxle"] * (3 * ax_r ** 2 + H ** 2) / 12
     T["T_axle"], _ = part(P["Maxle"], diag(axle_t, P["Maxle"] * ax_r ** 2 / 2, axle_t), 0, 0, axle)
     specs = {
         "1": (P["M1"], P["J1"], th1, dth1, axle + P["L1"] * u1),
@@ -220,13 +211,69 @@ def symbolic_model():
         "M": (P["M"], P["JM"], th2, dth2, O2 + (2 * P["L2l"] + 2 * P["L2u"] + Q) * u2),
     }
     for key, (m, J, pitch, rate, pos) in specs.items():
-        axial = P["JM"] if key == "M" else m * ra
+        axial = P["JM"] if key == "M" else m * r ** 2 / 2
         T["T_" + key], z = part(m, diag(J, J, axial), pitch, rate, pos)
         V["V_" + key] = P["g"] * (z - m * RW)   # height above the axle: the paper's zero (eqs. 13-18)
+    return T, V
+
+
+@lru_cache(maxsize=None)
+def symbolic_model():
+    """dict of sympy objects: symbols (p, pd, params), per-part kinetic energies (PARTS), per-part
+    potential energies V_1 ... V_M (gravity potential from the axle height), T, V, M (5 x 5)."""
+    import sympy as sp
+    P = {p.name: sp.Symbol(p.name, real=True) for p in PARAMETERS}
+    q = sp.symbols("deltaL deltaR theta1 theta2 Q", real=True)
+    qd = sp.symbols("ddeltaL ddeltaR dtheta1 dtheta2 dQ", real=True)
+    s = P["RW"] * (qd[0] + qd[1]) / 2
+    wz = P["RW"] * (qd[1] - qd[0]) / P["H"]
+    T, V = _parts_energies(P, q, qd, sp.Matrix([s, 0, 0]), wz)
     Ttot = sum(T.values())
     Vtot = sum(V.values())
     Mp = sp.hessian(Ttot, qd)
     return {"P": P, "q": q, "qd": qd, "T": T, "V": V, "Ttot": Ttot, "Vtot": Vtot, "M": Mp}
+
+
+@lru_cache(maxsize=None)
+def exact_reduced_eom(chassis: bool = False):
+    """The exact equations of motion in paper coordinates with rolling without slipping (sympy,
+    no Pinocchio): Lagrange-d'Alembert. The parts' kinetic energy (``_parts_energies``; the chassis
+    only if ``chassis``: the paper has none) is written with the chassis's world velocity (x', y')
+    and yaw phi as free coordinates; the Euler-Lagrange expressions E_k of all eight coordinates
+    are projected on the constraint's tangent space, EOM = Jw^T E with q' = Jw p' (x' = s cos phi,
+    y' = s sin phi, phi' = RW (deltaR' - deltaL') / H, s = RW (deltaL' + deltaR') / 2) and
+    q'' = Jw p'' + Jw' p', then phi = 0 (the equations do not depend on the heading).
+    Returns the five left-hand sides over the paper's symbols (dd+name accelerations)."""
+    import sympy as sp
+    sm = symbolic_model()
+    P, q, qd = sm["P"], sm["q"], sm["qd"]
+    qdd = sp.symbols("dddeltaL dddeltaR ddtheta1 ddtheta2 ddQ", real=True)
+    x, y, phi, dx, dy, dphi, ddx, ddy, ddphi = sp.symbols("x y phi dx dy dphi ddx ddy ddphi", real=True)
+    u = dx * sp.cos(phi) + dy * sp.sin(phi)
+    w = -dx * sp.sin(phi) + dy * sp.cos(phi)
+    T, V = _parts_energies(P, q, qd, sp.Matrix([u, w, 0]), dphi)
+    if not chassis:
+        T.pop("T_axle")
+    Tf, Vf = sum(T.values()), sum(V.values())
+    Q = [x, y, phi] + list(q)
+    Qd = [dx, dy, dphi] + list(qd)
+    Qdd = [ddx, ddy, ddphi] + list(qdd)
+    E = []
+    for k in range(8):
+        dT = sp.diff(Tf, Qd[k])
+        e = sum(sp.diff(dT, Qd[j]) * Qdd[j] + sp.diff(dT, Q[j]) * Qd[j] for j in range(8))
+        E.append(e - sp.diff(Tf, Q[k]) + sp.diff(Vf, Q[k]))
+    s = P["RW"] * (qd[0] + qd[1]) / 2
+    sd = P["RW"] * (qdd[0] + qdd[1]) / 2
+    wz = P["RW"] * (qd[1] - qd[0]) / P["H"]
+    wzd = P["RW"] * (qdd[1] - qdd[0]) / P["H"]
+    rolling = {dx: s * sp.cos(phi), dy: s * sp.sin(phi), dphi: wz,
+               ddx: sd * sp.cos(phi) - s * wz * sp.sin(phi), ddy: sd * sp.sin(phi) + s * wz * sp.cos(phi),
+               ddphi: wzd}
+    E = [e.subs(rolling).subs(phi, 0) for e in E]
+    # Jw^T at phi = 0: x' = s, y' = 0, phi' = wz
+    rw, h = P["RW"], P["H"]
+    return [E[0] * rw / 2 - E[2] * rw / h + E[3], E[0] * rw / 2 + E[2] * rw / h + E[4], E[5], E[6], E[7]]
 
 
 @lru_cache(maxsize=None)
@@ -559,27 +606,6 @@ L_PRINTED = T_PRINTED + " - (" + V_PRINTED + ")"
 L_CORRECTED = T_CORRECTED + " - (" + V_PRINTED + ")"
 
 
-@lru_cache(maxsize=None)
-def _corrected_el():
-    """Euler-Lagrange left-hand sides (5) of the corrected paper model: T_CORRECTED, V (eq. 22)
-    with the constants of the corrected energies, dphi = RW (ddeltaR - ddeltaL) / H (sympy)."""
-    import sympy as sp
-    ns = _sympy_namespace()
-    consts = {ns[k]: v for k, v in infer_constants(corrected=True)["values"].items()}
-    sub = {ns["dphi"]: _parse(DPHI, ns), ns["JIB"]: _parse(jib_definition(), ns), ns["La"]: 2 * ns["L2l"]}
-    T = _parse(T_CORRECTED, ns).subs(consts).subs(sub)
-    V = _parse(V_PRINTED, ns).subs(consts)
-    q = [ns[n] for n in NAMES]
-    qd = [ns["d" + n] for n in NAMES]
-    qdd = [ns["dd" + n] for n in NAMES]
-    out = []
-    for i in range(5):
-        dT = sp.diff(T, qd[i])
-        e = sum(sp.diff(dT, qd[j]) * qdd[j] + sp.diff(dT, q[j]) * qd[j] for j in range(5))
-        out.append(e - sp.diff(T, q[i]) + sp.diff(V, q[i]))
-    return out
-
-
 def printed_terms() -> list[dict]:
     """Every printed quantity, as the generic "quantity" kind wants it: name (the paper's symbol),
     equation, printed (sympy text; None: unreadable), corrected (text or None), reason, status if
@@ -602,16 +628,18 @@ def printed_terms() -> list[dict]:
                             "L_2u(t), L_M(t) of eqs. 17-18 and C8 is demanded twice as large as eq. 21's."))
     rows.append(dict(name="L", equation="eq. 39", printed=L_PRINTED, corrected=L_CORRECTED, status="paper typo",
                      reason="T - V of eqs. 21-22, corrected as those."))
-    el = _corrected_el()
+    el = exact_reduced_eom()
     for k, (name, (eq, text)) in enumerate(EOM_PRINTED.items()):
         rows.append(dict(name=name, equation=eq, printed=text, corrected=str(el[k]), status="paper typo",
                          unreadable=EOM_UNREADABLE.get(name),
-                         reason=("Reconstructed: the Euler-Lagrange equation of eq. 39 corrected (Q' cross terms, "
-                                 "yaw inertia)." + {
+                         reason=("Reconstructed by Lagrange-d'Alembert from the corrected energies (eqs. 5-20 "
+                                 "corrected, the exact yaw inertia) with the rolling constraint: "
+                                 "exact_reduced_eom()." + {
                                      "EOM1": " As printed: the C9 theta1'' term lacks L1, the (R_W/2) C8 (Q' theta2' "
                                              "+ Q theta2'') cos theta2 - Q theta2'^2 sin theta2 group is garbled "
-                                             "(terms without C8, R_W), the yaw (C16) terms are dropped.",
-                                     "EOM2": " As eq. 40.",
+                                             "(terms without C8, R_W), the yaw (C16) terms are dropped. "
+                                             + NONHOLONOMIC_NOTE,
+                                     "EOM2": " As eq. 40. " + NONHOLONOMIC_NOTE,
                                      "EOM5": " As printed it is eq. 39's Euler-Lagrange equation exactly, so it "
                                              "inherits eq. 11-12's missing Q' cross terms: C8 (s' sin theta2 + 2 L1 "
                                              "(theta1'' sin(theta2 - theta1) - theta1'^2 cos(theta2 - theta1)))."}
@@ -627,17 +655,16 @@ def printed_terms() -> list[dict]:
         rows.append(dict(name=name, equation=eq, printed=text, corrected=None, reason="", status="agrees"))
     for r in rows:
         r.setdefault("unreadable", None)
-        r["sampling"] = "straight" if r["name"] in ("EOM1", "EOM2") else "all"
+        r["sampling"] = "all"
     del sp
     return rows
 
 
 NONHOLONOMIC_NOTE = ("Eqs. 40-41 apply Euler-Lagrange to the wheel angles, which are not coordinates of a "
                      "yawing vehicle (its position is not a function of delta_L, delta_R: the rolling "
-                     "constraint is nonholonomic). The equations of the wheels miss the constraint terms, "
-                     "which are proportional to the yaw rate: the rows are compared at straight-line states "
-                     "(delta_L' = delta_R'), where those vanish; at yawing states they differ from Pinocchio "
-                     "(with the rolling constraint's reduced dynamics) by up to 1 % of the row's scale.")
+                     "constraint is nonholonomic): even corrected, eq. 39's Euler-Lagrange equations of the "
+                     "wheels miss terms proportional to the yaw rate (about 1 % of the row's scale at the "
+                     "random states), which Lagrange-d'Alembert supplies.")
 
 
 def _inertias(mech) -> dict:
@@ -817,3 +844,91 @@ def check_terms(mech=None, n_states: int = 40, seed: int = 0) -> list[dict]:
             status = "unexplained"
         rows.append({**t, "status": status, "err_printed": ep, "err_corrected": ec})
     return rows
+
+
+
+# ----------------------------------------------------------------------------------------------
+# Registration with the generic cross-check (kind "quantity"). The texts with the inferred
+# constants written out (and the reconstructed equations) take seconds of sympy to build, too
+# slow for every import of the registry: they are generated once into robots/twip_extender/
+# printed_terms.json (``write_printed_terms``; a test fails when that file is stale).
+# ----------------------------------------------------------------------------------------------
+
+TERMS_FILE = robots_dir() / "twip_extender" / "printed_terms.json"
+
+
+def generate_printed_terms() -> dict:
+    """{"terms": [...]} with every text in plain symbols: the paper's constants replaced by their
+    values inferred from the printed energies (printed texts) or the corrected ones (corrections),
+    J_IB and dphi by their definitions."""
+    import sympy as sp
+    ns = _sympy_namespace()
+    inf = {w: infer_constants(corrected=(w == "corrected")) for w in ("printed", "corrected")}
+
+    def plain(text, which):
+        if text is None:
+            return None
+        c = {ns[k]: v for k, v in inf[which]["values"].items()}
+        c.update({ns[k]: v[0] for k, v in inf[which]["conflicts"].items()})
+        e = _parse(text, ns).subs(c).subs({ns["JIB"]: _parse(jib_definition(), ns), ns["dphi"]: _parse(DPHI, ns)})
+        return sp.sstr(e)
+
+    out = []
+    for r in printed_terms():
+        out.append({"name": r["name"], "equation": r["equation"], "printed": plain(r["printed"], "printed"),
+                    "corrected": plain(r["corrected"], "corrected"), "reason": r["reason"],
+                    "unreadable": r["unreadable"] or "", "transcribed": r["printed"]})
+    return {"source": "K. M. Goher and M. O. Tokhi, eqs. 5-22, 25-29, 39-48; constants inferred by "
+                      "twip_extender.infer_constants", "terms": out}
+
+
+def write_printed_terms(path=None) -> bool:
+    """Write the generated terms file; True if it changed."""
+    import json
+    path = path or TERMS_FILE
+    text = json.dumps(generate_printed_terms(), indent=1, sort_keys=True) + "\n"
+    old = path.read_text() if path.exists() else None
+    if old != text:
+        path.write_text(text)
+    return old != text
+
+
+_REF_CACHE: dict = {}
+
+
+def _reference(name):
+    """fn(mech, values) for the cross-check: one Pinocchio evaluation per state serves every term."""
+    def fn(mech, values):
+        key = (id(mech), mech.variant, tuple(sorted((k, float(v)) for k, v in values.items())))
+        if key not in _REF_CACHE:
+            if len(_REF_CACHE) > 5000:
+                _REF_CACHE.clear()
+            _REF_CACHE[key] = reference_quantities(mech, {**mech.params, **values})
+        return _REF_CACHE[key][name]
+    fn.__name__ = f"reference_{name}"
+    return fn
+
+
+def _build_printed_terms():
+    import json
+    from ..crosscheck import Correction, PrintedTerms, Term
+    if not TERMS_FILE.exists():
+        return None
+    data = json.loads(TERMS_FILE.read_text())
+    terms, corrections = [], []
+    for r in data["terms"]:
+        terms.append(Term(r["name"], "quantity", printed=r["printed"], equation=r["equation"], reference=r["name"],
+                          unreadable=r["unreadable"]))
+        if r["corrected"] is not None:
+            corrections.append(Correction(r["name"], r["reason"], expr=r["corrected"]))
+    return PrintedTerms(
+        source=data["source"], terms=tuple(terms), corrections=tuple(corrections), inputs=("TL", "TR", "Tm", "Fa"),
+        # near upright, where the paper's arctan (eq. 48) is the COM's angle; Q within the stroke
+        ranges={"theta1": (-0.8, 0.8), "theta2": (-0.8, 0.8), "Q": (0.0, 0.2), "deltaL": (-3.0, 3.0),
+                "deltaR": (-3.0, 3.0)},
+        # eq. 47 is 0/0 at upright: the reference state (energies' zero) is tilted
+        reference=(0.0, 0.0, 0.1, -0.05, 0.1),
+        references={r["name"]: _reference(r["name"]) for r in data["terms"]})
+
+
+SPEC.printed_terms = _build_printed_terms()
