@@ -78,11 +78,17 @@ def joint_friction(model, v, damping=None, coulomb=None, v_eps: float = COULOMB_
     return friction_law(v, b, mu if np.any(mu) else None, v_eps)
 
 
-def friction_stiffness(model, data, q, v_eps: float = COULOMB_V_EPS) -> float:
+def friction_stiffness(model, data, q, v_eps: float = COULOMB_V_EPS, basis=None) -> float:
     """Fastest rate [1/s] of joint friction linearised at v = 0: the largest eigenvalue of
-    M^-1 diag(b + mu / v_eps) (b = model.damping, mu = model.friction)."""
+    M^-1 diag(b + mu / v_eps) (b = model.damping, mu = model.friction). With velocity constraints,
+    ``basis`` S (nv x k, the admissible velocities v = S nu) gives the rate of the constrained
+    motion, (S^T M S)^-1 S^T D S: a rolling wheel's friction acts against the whole vehicle's
+    inertia, not the wheel's own."""
     D = -friction_law_jacobian(np.zeros(model.nv), np.asarray(model.damping), np.asarray(model.friction), v_eps)
-    return float(scipy.linalg.eigh(D, mass_matrix(model, data, q), eigvals_only=True).max())
+    M = mass_matrix(model, data, q)
+    if basis is not None:
+        D, M = basis.T @ D @ basis, basis.T @ M @ basis
+    return float(scipy.linalg.eigh(D, M, eigvals_only=True).max())
 
 
 def forward_dynamics(model, data, q, v, tau) -> np.ndarray:

@@ -38,7 +38,8 @@ def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None
         mech = mech.with_variant(sc.variant)
     dt = sc.dt if dt is None else dt
     t_final = sc.t_final if t_final is None else t_final
-    plant = mech.plant(friction=sc.friction, elements=sc.elements)  # the scenario's on top of the mechanism's
+    # the scenario's elements on top of the mechanism's; its plant options (Coulomb model, v_eps)
+    plant = mech.plant(friction=sc.friction, elements=sc.elements, **getattr(sc, "plant_options", {}))
     q0, v0 = mech.to_model(sc.p0, sc.pd0)
     result = simulate(plant, q0, v0, t_final, inputs=sc.inputs, dt=dt, integrator=integrator, **sim_kwargs)
     return trajectory_from_result(mech, result, sc.name, integrator, dt)

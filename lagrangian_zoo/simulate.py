@@ -236,7 +236,11 @@ def _check_rk4_stiffness(plant, q0, dt):
     regularised law: rate ~ mu / (v_eps M)); it would chatter at ~v_eps instead of resting."""
     if not plant.friction or not (np.any(plant.model.damping) or np.any(plant.model.friction)):
         return
-    rate = dynamics.friction_stiffness(plant.model, plant.data, q0, plant.v_eps)
+    basis = None
+    if getattr(plant, "constraints", None):  # the constrained motion's inertia (see friction_stiffness)
+        import scipy.linalg
+        basis = scipy.linalg.null_space(plant.constraint_matrix(q0))
+    rate = dynamics.friction_stiffness(plant.model, plant.data, q0, plant.v_eps, basis)
     if dt * rate > dynamics.RK4_STABILITY:
         raise ZooError(f"dt = {dt:g} s is beyond RK4's stability limit {dynamics.RK4_STABILITY / rate:.3g} s for "
                        f"this joint friction (rate {rate:.3g} 1/s); use a smaller dt, the adaptive integrator, "

@@ -69,6 +69,8 @@ class Scenario:
     friction: bool = True         # False: the URDF's damping/friction is switched off
     variant: str | None = None    # None: the variant the mechanism was loaded with
     elements: tuple = ()          # extra force elements for this scenario only (e.g. a disturbance push)
+    # keyword arguments of the Plant for this scenario, e.g. {"coulomb": "exact"} or {"v_eps": 0.05}
+    plant_options: dict = field(default_factory=dict)
 
 
 @dataclass

@@ -41,3 +41,35 @@ class JointTorquePulse:
 
     def potential_energy(self, model, data, q) -> float:
         return 0.0
+
+
+class FramePush:
+    """A force [N] (3-vector, world axes) at a frame's origin for start <= t < start + duration [s]:
+    a push on a body (a TWIP's disturbance F_d at a height L_d). Breakpoints at both edges, as for
+    ``JointTorquePulse``; its work is external work (work_external)."""
+    stores_energy = False
+
+    def __init__(self, frame: str, force, start: float, duration: float):
+        f = np.asarray(force, dtype=float).reshape(-1)
+        if f.size != 3 or not np.all(np.isfinite(f)):
+            raise ZooError(f"push at {frame}: force must be 3 finite numbers [N], got {force!r}")
+        if not (np.isfinite(start) and np.isfinite(duration)) or duration <= 0:
+            raise ZooError(f"push at {frame}: start must be finite and duration > 0 (got {start}, {duration})")
+        self.frame, self.force, self.start, self.duration = frame, f, float(start), float(duration)
+
+    def breakpoints(self, t0, t1) -> list:
+        return [t for t in (self.start, self.start + self.duration) if t0 < t < t1]
+
+    def bind(self, model):
+        from ..forces import _frame_id
+        self._f = _frame_id(model, self.frame)
+        return self
+
+    def generalized_force(self, model, data, q, v, t) -> np.ndarray:
+        if not (self.start <= t < self.start + self.duration):
+            return np.zeros(model.nv)
+        from ..forces import _point_jacobian
+        return _point_jacobian(model, data, self._f).T @ self.force
+
+    def potential_energy(self, model, data, q) -> float:
+        return 0.0
