@@ -329,10 +329,10 @@ def rolling_constraints(mech) -> list:
 # Scenarios
 # ==============================================================================================
 
-def _check_payload(mech, Q, what="payload start"):
+def _check_payload(mech, Q, what="payload start Q"):
     lo, hi = mech.params["Qmin"], mech.params["Qmax"]
-    if not (lo <= Q <= hi):
-        raise ZooError(f"{what} Q = {Q!r} m is outside the actuator's stroke [{lo:g}, {hi:g}] m")
+    if not (isinstance(Q, (int, float, np.floating)) and not isinstance(Q, bool) and lo <= Q <= hi):
+        raise ZooError(f"{what} = {Q!r} m is outside the actuator's stroke [{lo:g}, {hi:g}] m (its reach)")
 
 
 def passive(mech) -> Scenario:
@@ -998,7 +998,8 @@ def linearize_paper(mech, Q: float = 0.1, plant=None, h: float = 1e-6):
         e[k] = h
         A[5:, k] = (paper_acceleration(mech, plant, p0 + e, np.zeros(5), u0)
                     - paper_acceleration(mech, plant, p0 - e, np.zeros(5), u0)) / (2 * h)
-        A[5:, 5 + k] = (paper_acceleration(mech, plant, p0, e, u0) - paper_acceleration(mech, plant, p0, -e, u0)) / (2 * h)
+        A[5:, 5 + k] = (paper_acceleration(mech, plant, p0, e, u0)
+                        - paper_acceleration(mech, plant, p0, -e, u0)) / (2 * h)
     for k in range(4):
         e = np.zeros(4)
         e[k] = h
@@ -1179,7 +1180,7 @@ PID_GAINS = {"kpw": 0.4901, "kdw": 0.1036, "kiw": 0.0, "kp1": 11.994, "kd1": 2.6
 def lift_and_hold(mech, controller: str = "pid", distance: float = 1.0, Q_target: float = 0.18,
                   Q_start: float = 0.02, push_force: float = 10.0, push_time: float = 6.5,
                   push_duration: float = 0.1, limits=INPUT_LIMITS, rate: float = CONTROL_RATE,
-                  t_final: float = 9.0, dt: float = 2e-3) -> Scenario:
+                  t_final: float = 9.0, dt: float = 2.5e-3) -> Scenario:
     """Balance upright, drive `distance` m forward (0.5-3.5 s), raise the payload from Q_start to
     Q_target m (4-5.5 s) and hold it, with a push F_d = push_force N backwards (-x) at L_d on
     link 2 for push_duration s at push_time s; controller "pid" (the paper's five loops) or "lqr"

@@ -1,0 +1,240 @@
+"""twip_extender (Goher and Tokhi): coordinate map, dynamics against an independent sympy
+derivation, the paper's constants, its printed terms, end stops, scenarios and bad input.
+
+Independent references: ``symbolic_model`` / ``exact_reduced_eom`` derive the energies and the
+constrained equations of motion with sympy from the parts' kinematics (no Pinocchio); Pinocchio
+computes them from the URDF with the generic rolling constraint (constraints.RollingWheel, KKT).
+"""
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import lagrangian_zoo as lz
+from lagrangian_zoo import dynamics
+from lagrangian_zoo.errors import ParameterError, UnknownNameError, ZooError
+from lagrangian_zoo.mechanisms import twip_extender as te
+
+PARAMS = [p.name for p in te.PARAMETERS]
+
+
+@pytest.fixture(scope="module")
+def mech():
+    return lz.load("twip_extender")
+
+
+def _random_states(mech, n, seed=0):
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        p = rng.uniform(-0.8, 0.8, 5)
+        p[:2] = rng.uniform(-10, 10, 2)
+        p[4] = rng.uniform(mech.params["Qmin"], mech.params["Qmax"])
+        out.append((p, rng.uniform(-2, 2, 5), rng.uniform(-5, 5, 5)))
+    return out
+
+
+def test_coordinate_map_round_trip_and_rolling_jacobian(mech):
+    """p -> (q, v) -> p is the identity (wheel angles modulo 2 pi); v = J p'; the root's velocity the
+    map assigns satisfies the generic rolling constraint: A(q) J = 0 (A from RollingWheel)."""
+    plant = mech.plant()
+    J = mech.coordinates.jacobian(mech.model)
+    for p, pd, _ in _random_states(mech, 10):
+        q, v = mech.to_model(p, pd)
+        p2, pd2 = mech.from_model(q, v)
+        wrapped = (p[:2] + np.pi) % (2 * np.pi) - np.pi
+        np.testing.assert_allclose(p2, np.r_[wrapped, p[2:]], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(pd2, pd, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(v, J @ pd, rtol=0, atol=1e-12)
+        assert np.abs(plant.constraint_matrix(q) @ J).max() < 1e-12
+    # link2_joint is the relative angle theta2 - theta1
+    q, _ = mech.to_model([0, 0, 0.3, -0.2, 0.1])
+    j = mech.model.joints[mech.model.getJointId("link2_joint")]
+    assert q[j.idx_q] == pytest.approx(-0.5, abs=1e-15)
+
+
+def test_mass_matrix_by_the_map_equals_the_symbolic_derivation(mech):
+    """J^T M(q) J (Pinocchio CRBA, the map's Jacobian) = M(p) of the sympy derivation in paper
+    coordinates (3D kinematics of every part, yaw included), to round-off (1e-12 relative)."""
+    J = mech.coordinates.jacobian(mech.model)
+    for p, _, _ in _random_states(mech, 20):
+        q, _ = mech.to_model(p)
+        Mp = J.T @ dynamics.mass_matrix(mech.model, mech.data, q) @ J
+        Ms = te.symbolic_mass_matrix(mech.params, p)
+        assert np.abs(Mp - Ms).max() < 1e-12 * np.abs(Ms).max()
+        assert np.abs(Ms - Ms.T).max() == 0.0
+
+
+@pytest.mark.slow
+def test_constrained_dynamics_equals_lagrange_dalembert(mech):
+    """The Plant's acceleration (ABA terms + KKT with the rolling constraint) satisfies the symbolic
+    Lagrange-d'Alembert equations (exact_reduced_eom, chassis included): EOM(p, p', p'') =
+    J^T (B u + friction), to 1e-10 relative; and J^T (M J p'' + h) = EOM at arbitrary p''."""
+    import sympy as sp
+    sm = te.symbolic_model()
+    qdd = sp.symbols("dddeltaL dddeltaR ddtheta1 ddtheta2 ddQ", real=True)
+    args = list(sm["q"]) + list(sm["qd"]) + list(qdd) + [sm["P"][n] for n in PARAMS]
+    eom = sp.lambdify(args, te.exact_reduced_eom(chassis=True), "numpy")
+    par = [mech.params[n] for n in PARAMS]
+    plant = mech.plant(elements=())  # the end stops are inactive inside the stroke
+    J = mech.coordinates.jacobian(mech.model)
+    rng = np.random.default_rng(3)
+    for p, pd, pdd in _random_states(mech, 8, seed=1):
+        q, v = mech.to_model(p, pd)
+        Mq = dynamics.mass_matrix(mech.model, mech.data, q)
+        h = dynamics.nonlinear_effects(mech.model, mech.data, q, v)
+        ref = J.T @ (Mq @ J @ pdd + h)
+        got = np.array(eom(*p, *pd, *pdd, *par), dtype=float)
+        assert np.abs(got - ref).max() < 1e-12 * np.abs(ref).max()
+        u = rng.uniform(-2, 2, 4)
+        a = plant.acceleration(q, v, u)
+        pdd_plant = np.linalg.lstsq(J, a, rcond=None)[0]
+        np.testing.assert_allclose(J @ pdd_plant, a, rtol=0, atol=1e-10 * np.abs(a).max())
+        rhs = J.T @ (mech.input_matrix() @ u + plant.friction_force(v))
+        lhs = np.array(eom(*p, *pd, *pdd_plant, *par), dtype=float)
+        np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-10 * max(1.0, np.abs(rhs).max()))
+
+
+def test_constants_inferred_from_the_component_energies():
+    """Hand values (eqs. 5-22): with the printed energies C8 is demanded twice (eq. 21's Q'^2 and
+    Q^2 theta2'^2: M2u + M; eq. 22's Q g cos theta2 with the doubled L_2u(t), L_M(t) of eqs. 17-18:
+    2 (M2u + M)); the corrected energies give one C8, C15 = C10 (eq. 22 = eq. 45's moment) and
+    leave the payload's Q' cross terms, which eq. 21 has no place for."""
+    import sympy as sp
+    P = {n: sp.Symbol(n, real=True) for n in PARAMS + ["JIB"]}
+    meq = P["M1"] + P["Mm"] + P["M2l"] + P["Ma"] + P["M2u"] + P["M"]
+    pr = te.infer_constants(corrected=False)
+    assert set(pr["conflicts"]) == {"C8"}
+    c8 = pr["conflicts"]["C8"]
+    assert [sp.simplify(v - e) for v, e in zip(c8, (P["M2u"] + P["M"], 2 * (P["M2u"] + P["M"])))] == [0, 0]
+    assert sp.simplify(pr["values"]["C21"] - (P["MW"] * P["RW"]**2 + P["JW"] + P["RW"]**2 * meq / 8)) == 0
+    assert sp.simplify(pr["values"]["C22"] - P["RW"]**2 * meq / 4) == 0
+    assert sp.simplify(pr["values"]["C16"] - (2 * P["JW"] + P["JIB"])) == 0
+    co = te.infer_constants(corrected=True)
+    v = {k: sp.sympify(x, locals=P) for k, x in co["values"].items()}
+    assert co["conflicts"] == {}
+    assert sp.simplify(v["C8"] - (P["M2u"] + P["M"])) == 0
+    assert sp.simplify(v["C3"] - P["L1"] * v["C9"]) == 0 and sp.simplify(v["C13"] - v["C3"]) == 0
+    assert sp.simplify(v["C15"] - v["C10"]) == 0 and sp.simplify(v["C14"] - v["C10"]) == 0
+    assert sp.simplify(v["C21"] - ((P["MW"] * P["RW"]**2 + P["JW"]) / 2 + P["RW"]**2 * meq / 8)) == 0
+    a2u, aM = 2 * P["L2l"] + P["L2u"], 2 * P["L2l"] + 2 * P["L2u"]
+    assert sp.simplify(v["C12"] - 2 * (P["M2u"] * a2u + P["M"] * aM)) == 0
+    assert sp.simplify(v["C20"] - (P["M2l"] * P["L2l"]**2 + 4 * P["Ma"] * P["L2l"]**2 + P["M2u"] * a2u**2
+                                   + P["M"] * aM**2 + P["J2l"] + P["Ja"] + P["J2u"] + P["JM"])) == 0
+    assert len(co["unmatched"]) == 4 and all(m.has(sp.Symbol("dQ", real=True)) for m in co["unmatched"])
+    assert te.UNUSED_CONSTANTS == ("C11", "C17", "C19")
+
+
+def test_com_formulas_equal_pinocchio_center_of_mass(mech):
+    """Eqs. 45-48 (with the inferred C13, C14, C8) against Pinocchio's centerOfMass of the
+    link-1 subtree at random states, to round-off; and that subtree is the intermediate body: with
+    the wheels and chassis at the axle it recomposes the whole model's COM."""
+    f = {k: te._numeric(te.COM_PRINTED[k][1], "printed") for k in te.COM_PRINTED}
+    data = mech.model.createData()
+    rest = 2 * mech.params["MW"] + mech.params["Maxle"]
+    for p, _pd, _ in _random_states(mech, 20, seed=5):
+        values = {**mech.params, **dict(zip(te.NAMES, p))}
+        q, _ = mech.to_model(p)
+        pin.centerOfMass(mech.model, data, q, True)
+        jid = mech.model.getJointId("link1_joint")
+        com_ib = data.oMi[jid].act(data.com[jid])
+        axle = data.oMi[jid].translation
+        meq = data.mass[jid]
+        total = (meq * com_ib + rest * axle) / (meq + rest)
+        np.testing.assert_allclose(total, data.com[0], rtol=0, atol=1e-14)
+        heading = data.oMi[1].rotation
+        rel = heading.T @ (com_ib - axle)
+        assert f["LgMeq_sin"](values) == pytest.approx(meq * rel[0], abs=1e-13)
+        assert f["LgMeq_cos"](values) == pytest.approx(meq * rel[2], abs=1e-13)
+        assert f["Lg"](values) == pytest.approx(np.hypot(rel[0], rel[2]), rel=1e-12)
+        assert f["alpha"](values) == pytest.approx(math.atan2(rel[0], rel[2]), abs=1e-13)
+
+
+def test_cross_check_explains_every_term():
+    """`lagrangian-zoo check twip_extender`: every printed term is classified, 0 unexplained; the
+    errata the model card lists are where they are expected."""
+    from lagrangian_zoo import crosscheck
+    report = crosscheck.run_check("twip_extender", n_states=15)
+    status = {t.term: t.status for t in report.terms}
+    assert "unexplained" not in status.values()
+    assert {k for k, v in status.items() if v == "agrees"} == {
+        "T_1", "T_m", "T_a", "V_1", "V_m", "V_2l", "V_a", "Q1", "Q2", "Q4", "Q5",
+        "LgMeq_sin", "LgMeq_cos", "Lg", "alpha"}
+    assert status["EOM3"] == status["EOM4"] == "unreadable"
+    for name in ("T_c", "T_2l", "T_2u", "T_M", "V_2u", "V_M", "T", "V", "L", "EOM1", "EOM2", "EOM5", "Q3",
+                 "T_vphi"):
+        assert status[name] == "paper typo", name
+
+
+@pytest.mark.slow
+def test_printed_terms_file_is_current(tmp_path):
+    """robots/twip_extender/printed_terms.json is what generate_printed_terms gives now (~30 s)."""
+    out = tmp_path / "terms.json"
+    te.write_printed_terms(out)
+    assert out.read_text() == te.TERMS_FILE.read_text()
+
+
+def test_passive_conserves_energy(mech):
+    for integrator, tol in (("adaptive", 1e-8), ("rk4", 1e-6)):
+        tr = lz.run_scenario(mech, "passive", integrator=integrator)
+        drift = np.abs(tr.energy - tr.energy[0]).max() / np.abs(tr.energy).max()
+        assert drift < tol   # measured 6e-12 (adaptive), 1.6e-12 (RK4 at 1 ms)
+        lo, hi = mech.params["Qmin"], mech.params["Qmax"]
+        assert lo < tr.p[:, 4].min() and tr.p[:, 4].max() < hi   # the stops are never touched
+
+
+def test_payload_thrown_past_its_stroke_stops_at_the_end_stop(mech):
+    """From mid-stroke at Q' = 3 m/s, no friction: the upper stop (k = 1e5 N/m) stops it within
+    v sqrt(m / k) = 9.9 mm (m = M2u + M bounds the slider's effective mass: 1 / (e^T M^-1 e) <= M_ii;
+    stated bound 12 mm for gravity and the body's motion); the energy balance closes with the
+    stop's storage in E and its damper's loss in work_external."""
+    from lagrangian_zoo.simulate import simulate
+    plant = mech.plant(friction=False)
+    q0, v0 = mech.to_model([0, 0, 0.0, 0.0, 0.1], [0, 0, 0, 0, 3.0])
+    out = simulate(plant, q0, v0, 0.15, dt=1e-3, integrator="adaptive")
+    p, _ = mech.coordinates.from_trajectory(mech.model, out["q"], out["v"], out["t"])
+    m = mech.params["M2u"] + mech.params["M"]
+    assert p[:, 4].max() - mech.params["Qmax"] < 0.012
+    assert p[:, 4].max() > mech.params["Qmax"]   # it did reach the stop
+    assert 3.0 * math.sqrt(m / te.STOP_K) < 0.012
+    assert out["work_external"][-1] < -0.5        # the stop's damper took most of the 4.95 J
+    err = np.abs(out["energy"] - out["energy"][0] - out["work_external"]).max()
+    assert err < 1e-8 * 0.5 * m * 9.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", ["pid", "lqr"])
+def test_lift_and_hold(mech, controller):
+    """Balance, drive 1 m, lift the payload from 0.02 to 0.18 m, hold it through a 10 N x 0.1 s push
+    at 6.5 s. Bands: |theta1| < 0.25 rad, |theta2| < 0.05 rad throughout; the payload within 5 mm of
+    0.18 m from 6 s on and inside the stroke (+1 mm: the end stop's penetration); |F_a| within its
+    50 N limit; the drive ends within 2 cm of 1 m; the energy balance closes."""
+    tr = lz.run_scenario(mech, "lift_and_hold", options={"controller": controller})
+    P, t = tr.p, tr.t
+    assert np.abs(P[:, 2]).max() < 0.25 and np.abs(P[:, 3]).max() < 0.05
+    after = t >= 6.0
+    assert np.abs(P[after, 4] - 0.18).max() < 5e-3
+    assert P[:, 4].min() > mech.params["Qmin"] - 1e-3 and P[:, 4].max() < mech.params["Qmax"] + 1e-3
+    limits = np.array(te.INPUT_LIMITS)
+    assert np.all(np.abs(tr.u) <= limits + 1e-12)
+    x_end = 0.5 * (P[-1, 0] + P[-1, 1]) * mech.params["RW"]
+    assert abs(x_end - 1.0) < 0.02
+    assert tr.energy_balance_error() < 1e-4
+
+
+def test_bad_input(mech):
+    with pytest.raises(ZooError, match="payload start Q_start = 0.3 m is outside the actuator's stroke"):
+        lz.run_scenario(mech, "lift_and_hold", options={"Q_start": 0.3})
+    with pytest.raises(ZooError, match="commanded payload height Q_target = 0.5 m is outside"):
+        mech.spec.scenario("lift_and_hold", mech, Q_target=0.5)
+    with pytest.raises(ParameterError, match="'cv' = -0.1"):
+        lz.load("twip_extender", cv=-0.1)
+    with pytest.raises(ParameterError, match="'cc' = -1"):
+        lz.load("twip_extender", cc=-1)
+    with pytest.raises(UnknownNameError, match="unknown parameter of twip_extender 'C8'"):
+        lz.load("twip_extender", C8=1.0)
+    with pytest.raises(ParameterError, match="Qmin < Qmax"):
+        lz.load("twip_extender", Qmin=0.3)
+    with pytest.raises(UnknownNameError, match="controller of lift_and_hold 'pd'"):
+        mech.spec.scenario("lift_and_hold", mech, controller="pd")
