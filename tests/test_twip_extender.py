@@ -238,3 +238,25 @@ def test_bad_input(mech):
         lz.load("twip_extender", Qmin=0.3)
     with pytest.raises(UnknownNameError, match="controller of lift_and_hold 'pd'"):
         mech.spec.scenario("lift_and_hold", mech, controller="pd")
+
+
+@pytest.mark.slow
+def test_damping_study_linear_part():
+    """The upright equilibrium's spectrum against c_v. Without damping the linearised system is
+    Hamiltonian: its spectrum is symmetric (lambda, -lambda) to round-off of the differences (1e-6
+    relative). With damping the dominant eigenvalue drops but stays positive for every c_v
+    (Kelvin-Tait-Chetaev: dissipation cannot stabilise a maximum of the potential energy); the
+    same items on two processes (sweep.run_many) give the same numbers."""
+    import lagrangian_zoo as lz
+    lin = te.linearize_paper(lz.load("twip_extender", cv=0.0, cc=0.0))
+    ev = np.linalg.eigvals(lin.A)
+    ev = ev[np.abs(ev) > te.STRUCTURAL_ZERO]
+    mirrored = np.sort_complex(-ev)
+    np.testing.assert_allclose(np.sort_complex(ev), mirrored, rtol=0, atol=1e-6 * np.abs(ev).max())
+    study = te.damping_study(cv_values=(0.0, 0.1, 0.5, 2.0), simulate=False)
+    ol = [r["open_loop"].real for r in study["cv"]]
+    assert all(x > 0 for x in ol) and all(a > b for a, b in zip(ol, ol[1:]))
+    assert study["cv"][1]["pid"].real < 0           # the five loops stabilise it at the default c_v
+    from lagrangian_zoo.sweep import run_many
+    items = [{"cv": 0.1}, {"cv": 0.5}]
+    assert run_many(te.damping_study_item, items, workers=2) == [te.damping_study_item(i) for i in items]
