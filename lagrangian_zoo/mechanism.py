@@ -48,6 +48,7 @@ class Mechanism:
         """The mechanism's Plant: its own force elements and constraints (spec.plant_extras) plus
         ``elements`` and ``constraints`` given here (e.g. a scenario's push)."""
         extras = self.spec.plant_extras(self) if self.spec.plant_extras else {}
+        kwargs = {**getattr(self.spec, "plant_options", {}), **kwargs}
         return Plant(self.model, B=self.input_matrix(), friction=friction,
                      elements=[*extras.get("elements", ()), *elements],
                      constraints=[*extras.get("constraints", ()), *constraints], **kwargs)

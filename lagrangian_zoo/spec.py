@@ -159,6 +159,9 @@ class MechanismSpec:
     citation: Citation | None = None
     # what the mechanism offers, for the README table; "" = derived from the spec (see ``status_text``)
     status: str = ""
+    # keyword arguments of every Plant of the mechanism (``Mechanism.plant``), e.g. {"v_eps": 0.05}, a
+    # Coulomb width suited to its inertias; a scenario's ``plant_options`` and the caller's override them
+    plant_options: dict = field(default_factory=dict)
 
     def reference(self) -> str:
         """The paper's bibliographic reference as one line of text."""

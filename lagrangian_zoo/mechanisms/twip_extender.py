@@ -30,7 +30,13 @@ import pinocchio as pin
 from ..coordinates import JointCoordinateMap, as_vector
 from ..errors import ZooError
 from ..paths import robots_dir
-from ..spec import MechanismSpec, Parameter, Scenario
+from ..spec import Citation, MechanismSpec, Parameter, Scenario
+
+CITATION = Citation(
+    title="A New Configuration of Two-Wheeled Inverted Pendulum: A Lagrangian-Based Mathematical Approach",
+    authors=("Goher, K. M.", "Tokhi, M. O."), kind="conference paper",
+    note="venue and year are not given in the transcription the model was built from (its reference [1] is the "
+         "authors' 4th IEEE International Systems Conference paper, San Diego, 2010); no DOI is known")
 
 G16 = ("Goher 2016 (K. M. Goher, 'A two-wheeled machine with a handling mechanism in two different "
        "directions', Robotics and Biomimetics 3:17, 2016), Table 2")
@@ -345,6 +351,11 @@ def passive(mech) -> Scenario:
                     t_final=0.25, inputs=None, friction=False)
 
 
+# Width of the regularised Coulomb law of this mechanism's plants [rad/s or m/s]: the wheels' yaw
+# mode is light (about 5e-4 kg m^2 per wheel angle), so the default 1e-3 would make the friction a
+# damper of rate 2.6e4 1/s and RK4 would need 0.1 ms steps; with 0.05 the rate is 510 1/s.
+SCENARIO_V_EPS = 0.05
+
 EQUILIBRIA = {"upright": [0.0, 0.0, 0.0, 0.0, 0.1]}
 
 
@@ -369,6 +380,10 @@ SPEC = MechanismSpec(
     plant_extras=plant_extras,
     equilibria=EQUILIBRIA,
     relations=_relations(),
+    citation=CITATION,
+    plant_options={"v_eps": SCENARIO_V_EPS},
+    status="model, simulation, replay, cross-check (31 terms), exact stick-slip, end stops, five-loop PID and LQR, "
+           "damping study",
 )
 
 
@@ -945,10 +960,6 @@ SPEC.printed_terms = _build_printed_terms()
 # (a geared hub motor of a small wheelchair-type vehicle), link-2 motor 5 N m, linear actuator 50 N
 # (4.6 times the weight of the moving mass M2u + M).
 INPUT_LIMITS = (5.0, 5.0, 5.0, 50.0)
-# Width of the regularised Coulomb law in the controlled scenarios [rad/s or m/s]: the wheels' yaw
-# mode is light (about 5e-4 kg m^2 per wheel angle), so the default 1e-3 would make the friction a
-# damper of rate 2.6e4 1/s and RK4 would need 0.1 ms steps; with 0.05 the rate is 510 1/s.
-SCENARIO_V_EPS = 0.05
 CONTROL_RATE = 200.0   # Hz, zero-order hold
 
 
@@ -1027,7 +1038,7 @@ class LiftAndHoldReference:
     Q_start to Q_target [m] (minimum jerk over [t_lift, t_lift + T_lift]); links upright throughout.
     ``__call__(t)`` -> (p_ref (5,), pd_ref (5,))."""
 
-    def __init__(self, mech, distance=1.0, Q_start=0.02, Q_target=0.18, t_drive=0.5, T_drive=3.0, t_lift=4.0,
+    def __init__(self, mech, distance=1.0, Q_start=0.02, Q_target=0.18, t_drive=0.0, T_drive=3.0, t_lift=4.0,
                  T_lift=1.5):
         for name, Q in (("commanded payload height Q_target", Q_target), ("payload start Q_start", Q_start)):
             _check_payload(mech, Q, name)
@@ -1181,7 +1192,7 @@ def lift_and_hold(mech, controller: str = "pid", distance: float = 1.0, Q_target
                   Q_start: float = 0.02, push_force: float = 10.0, push_time: float = 6.5,
                   push_duration: float = 0.1, limits=INPUT_LIMITS, rate: float = CONTROL_RATE,
                   t_final: float = 9.0, dt: float = 2.5e-3) -> Scenario:
-    """Balance upright, drive `distance` m forward (0.5-3.5 s), raise the payload from Q_start to
+    """Balance upright, drive `distance` m forward (0-3 s), raise the payload from Q_start to
     Q_target m (4-5.5 s) and hold it, with a push F_d = push_force N backwards (-x) at L_d on
     link 2 for push_duration s at push_time s; controller "pid" (the paper's five loops) or "lqr"
     (sampled LQR on the linearised model in paper coordinates); limits (T_L, T_R, T_m [N m], F_a
@@ -1203,8 +1214,7 @@ def lift_and_hold(mech, controller: str = "pid", distance: float = 1.0, Q_target
     push = (FramePush("disturbance_point", [-push_force, 0.0, 0.0], push_time, push_duration),) if push_force else ()
     return Scenario(f"lift_and_hold{'_lqr' if controller == 'lqr' else ''}", lift_and_hold.__doc__,
                     p0=[0.0, 0.0, 0.0, 0.0, Q_start], pd0=[0.0] * 5, t_final=t_final,
-                    inputs=ZeroOrderHold(law, 1.0 / rate), dt=dt, elements=push,
-                    plant_options={"v_eps": SCENARIO_V_EPS})
+                    inputs=ZeroOrderHold(law, 1.0 / rate), dt=dt, elements=push)
 
 
 def lift_and_hold_lqr(mech, **options) -> Scenario:
@@ -1217,7 +1227,7 @@ SPEC.demo_scenarios = ("passive", "lift_and_hold")
 
 
 def balance_recovery(mech, controller: str = "pid", tilt: float = 0.05, Q: float = 0.1, t_final: float = 4.0,
-                     limits=INPUT_LIMITS, rate: float = CONTROL_RATE, dt: float = 2.5e-3) -> Scenario:
+                     limits=INPUT_LIMITS, rate: float = CONTROL_RATE, dt: float = 5e-4) -> Scenario:
     """Hold upright in place with the payload at Q [m] from a link-1 tilt of `tilt` rad at rest
     (the damping study's run): controller "pid" or "lqr"."""
     from ..control.saturation import check_limits
@@ -1233,8 +1243,7 @@ def balance_recovery(mech, controller: str = "pid", tilt: float = 0.05, Q: float
         from ..errors import unknown
         raise unknown("controller of balance_recovery", controller, ("pid", "lqr"))
     return Scenario("balance_recovery", balance_recovery.__doc__, p0=[0.0, 0.0, float(tilt), 0.0, Q], pd0=[0.0] * 5,
-                    t_final=t_final, inputs=ZeroOrderHold(law, 1.0 / rate), dt=dt,
-                    plant_options={"v_eps": SCENARIO_V_EPS})
+                    t_final=t_final, inputs=ZeroOrderHold(law, 1.0 / rate), dt=dt)
 
 
 SPEC.scenarios["balance_recovery"] = balance_recovery
@@ -1290,7 +1299,7 @@ def damping_study_item(item: dict) -> dict:
         # RK4 step within its stability bound for this friction (rate ~ c_v + c_c / v_eps over the
         # lightest constrained inertia, the wheels' yaw mode), at most 2.5 ms
         import scipy.linalg
-        plant = mech.plant(v_eps=SCENARIO_V_EPS)
+        plant = mech.plant()
         q0, _ = mech.to_model([0, 0, 0, 0, 0.1])
         rate = dynamics_friction_rate(plant, q0)
         dt = min(2.5e-3, 2.0 / rate) if rate > 0 else 2.5e-3
