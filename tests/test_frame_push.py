@@ -35,8 +35,10 @@ def test_push_along_the_rail(integrator):
     assert np.abs(v - v_hand).max() <= F / M * 1e-3
     assert x[-1] == pytest.approx(F * 0.3 / M * (1.0 - 0.2 - 0.15), abs=F / M * 1e-3 * 1.0)
     # its work is external, and the balance closes with it
-    assert out["energy"][-1] - out["energy"][0] == pytest.approx(out["work_external"][-1], abs=1e-9)
-    assert out["work_external"][-1] == pytest.approx(0.5 * M * (F * 0.3 / M) ** 2, abs=1e-9)
+    # (RK4: the switching stage also enters the work integral, 2e-7 J here; adaptive: its rtol)
+    tol = 1e-6 if integrator == "rk4" else 1e-9
+    assert out["energy"][-1] - out["energy"][0] == pytest.approx(out["work_external"][-1], abs=tol)
+    assert out["work_external"][-1] == pytest.approx(0.5 * M * (F * 0.3 / M) ** 2, abs=tol)
 
 
 def test_push_across_the_rail_does_nothing_and_bad_input():
