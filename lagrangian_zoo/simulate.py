@@ -181,6 +181,10 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
 
 # a mode switching this many times at one instant without time advancing is a Zeno point
 MAX_EVENTS_AT_ONE_TIME = 50
+# a sliding joint has stopped when its velocity has reversed by this much [rad/s or m/s]: a joint
+# released at v = 0 starts exactly on the root of mode * v, which scipy's root finder would return
+# at once if the joint stops again within the first step; the velocity is then reset to exactly 0
+SLIP_ZERO = 1e-12
 
 
 def _stick_slip_events(plant, rhs, q_a, mode, u_fn):
@@ -194,7 +198,7 @@ def _stick_slip_events(plant, rhs, q_a, mode, u_fn):
     for i in plant.coulomb_index:
         if mode[i] != 0:
             def ev(tt, yy, i=i, s=mode[i]):
-                return s * yy[nv + i]
+                return s * yy[nv + i] + SLIP_ZERO
         else:
             k = stuck.index(i)
 
