@@ -238,6 +238,11 @@ def test_bad_input(mech):
         lz.load("twip_extender", Qmin=0.3)
     with pytest.raises(UnknownNameError, match="controller of lift_and_hold 'pd'"):
         mech.spec.scenario("lift_and_hold", mech, controller="pd")
+    with pytest.raises(UnknownNameError, match="Coulomb friction model 'tanh'"):
+        mech.spec.scenario("balance_recovery", mech, coulomb="tanh")
+    sc = mech.spec.scenario("balance_recovery", mech, coulomb="exact", t_final=0.05)
+    with pytest.raises(ZooError, match="needs the adaptive integrator"):
+        lz.run_scenario(mech, sc)
 
 
 @pytest.mark.slow

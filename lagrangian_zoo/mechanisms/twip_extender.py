@@ -1191,12 +1191,13 @@ PID_GAINS = {"kpw": 0.4901, "kdw": 0.1036, "kiw": 0.0, "kp1": 11.994, "kd1": 2.6
 def lift_and_hold(mech, controller: str = "pid", distance: float = 1.0, Q_target: float = 0.18,
                   Q_start: float = 0.02, push_force: float = 10.0, push_time: float = 6.5,
                   push_duration: float = 0.1, limits=INPUT_LIMITS, rate: float = CONTROL_RATE,
-                  t_final: float = 9.0, dt: float = 2.5e-3) -> Scenario:
+                  t_final: float = 9.0, dt: float = 2.5e-3, coulomb: str = "regularised") -> Scenario:
     """Balance upright, drive `distance` m forward (0-3 s), raise the payload from Q_start to
     Q_target m (4-5.5 s) and hold it, with a push F_d = push_force N backwards (-x) at L_d on
     link 2 for push_duration s at push_time s; controller "pid" (the paper's five loops) or "lqr"
     (sampled LQR on the linearised model in paper coordinates); limits (T_L, T_R, T_m [N m], F_a
-    [N]); rate: control rate [Hz] (zero-order hold). Starts at rest, upright, Q = Q_start."""
+    [N]); rate: control rate [Hz] (zero-order hold); coulomb: "regularised" or "exact" (stick-slip,
+    adaptive integrator only). Starts at rest, upright, Q = Q_start."""
     from ..control import FramePush
     from ..control.saturation import check_limits
     from ..inputs import ZeroOrderHold
@@ -1214,7 +1215,8 @@ def lift_and_hold(mech, controller: str = "pid", distance: float = 1.0, Q_target
     push = (FramePush("disturbance_point", [-push_force, 0.0, 0.0], push_time, push_duration),) if push_force else ()
     return Scenario(f"lift_and_hold{'_lqr' if controller == 'lqr' else ''}", lift_and_hold.__doc__,
                     p0=[0.0, 0.0, 0.0, 0.0, Q_start], pd0=[0.0] * 5, t_final=t_final,
-                    inputs=ZeroOrderHold(law, 1.0 / rate), dt=dt, elements=push)
+                    inputs=ZeroOrderHold(law, 1.0 / rate), dt=dt, elements=push,
+                    plant_options=_coulomb_option(coulomb))
 
 
 def lift_and_hold_lqr(mech, **options) -> Scenario:
@@ -1227,9 +1229,11 @@ SPEC.demo_scenarios = ("passive", "lift_and_hold")
 
 
 def balance_recovery(mech, controller: str = "pid", tilt: float = 0.05, Q: float = 0.1, t_final: float = 4.0,
-                     limits=INPUT_LIMITS, rate: float = CONTROL_RATE, dt: float = 5e-4) -> Scenario:
+                     limits=INPUT_LIMITS, rate: float = CONTROL_RATE, dt: float = 5e-4,
+                     coulomb: str = "regularised") -> Scenario:
     """Hold upright in place with the payload at Q [m] from a link-1 tilt of `tilt` rad at rest
-    (the damping study's run): controller "pid" or "lqr"."""
+    (the damping study's run): controller "pid" or "lqr"; coulomb "regularised" or "exact"
+    (stick-slip, adaptive integrator only; measured: 11 stick-slip events in 2 s, balance 3e-14 J)."""
     from ..control.saturation import check_limits
     from ..inputs import ZeroOrderHold
     _check_payload(mech, Q, "payload height Q")
@@ -1243,7 +1247,16 @@ def balance_recovery(mech, controller: str = "pid", tilt: float = 0.05, Q: float
         from ..errors import unknown
         raise unknown("controller of balance_recovery", controller, ("pid", "lqr"))
     return Scenario("balance_recovery", balance_recovery.__doc__, p0=[0.0, 0.0, float(tilt), 0.0, Q], pd0=[0.0] * 5,
-                    t_final=t_final, inputs=ZeroOrderHold(law, 1.0 / rate), dt=dt)
+                    t_final=t_final, inputs=ZeroOrderHold(law, 1.0 / rate), dt=dt,
+                    plant_options=_coulomb_option(coulomb))
+
+
+def _coulomb_option(coulomb: str) -> dict:
+    from ..plant import COULOMB_MODELS
+    if coulomb not in COULOMB_MODELS:
+        from ..errors import unknown
+        raise unknown("Coulomb friction model", coulomb, COULOMB_MODELS)
+    return {"coulomb": coulomb}
 
 
 SPEC.scenarios["balance_recovery"] = balance_recovery
