@@ -21,6 +21,7 @@ coordinate: it follows from integrating the wheel rates.
 """
 from __future__ import annotations
 
+import inspect
 import math
 from functools import lru_cache
 
@@ -38,8 +39,7 @@ CITATION = Citation(
     note="venue and year are not given in the transcription the model was built from (its reference [1] is the "
          "authors' 4th IEEE International Systems Conference paper, San Diego, 2010); no DOI is known")
 
-G16 = ("Goher 2016 (K. M. Goher, 'A two-wheeled machine with a handling mechanism in two different "
-       "directions', Robotics and Biomimetics 3:17, 2016), Table 2")
+G16 = "Goher 2016 (Robotics and Biomimetics 3:17) Table 2"   # full reference: module docstring, card
 
 
 def _chosen(why):
@@ -1222,6 +1222,11 @@ def lift_and_hold(mech, controller: str = "pid", distance: float = 1.0, Q_target
 def lift_and_hold_lqr(mech, **options) -> Scenario:
     """lift_and_hold with the LQR (options as lift_and_hold's)."""
     return lift_and_hold(mech, controller="lqr", **options)
+
+
+# the options it takes are lift_and_hold's but the controller (what spec.scenario checks against)
+_sig = inspect.signature(lift_and_hold)
+lift_and_hold_lqr.__signature__ = _sig.replace(parameters=[p for n, p in _sig.parameters.items() if n != "controller"])
 
 
 SPEC.scenarios.update({"lift_and_hold": lift_and_hold, "lift_and_hold_lqr": lift_and_hold_lqr})
