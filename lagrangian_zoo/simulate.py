@@ -18,7 +18,8 @@ velocity with Coulomb friction mu_i > 0 has a mode: sliding (+1 / -1: friction -
 constant force, so the right-hand side is smooth while the mode holds) or stuck (0: v_i held at
 exactly 0 by a constraint row in the KKT system; its multiplier is the holding force). DOP853 is
 stopped by terminal events and the mode switched there:
-  sliding -> 0:   event mode_i * v_i = 0 (falling): the joint stopped. v_i is set to exactly 0 and
+  sliding -> 0:   event mode_i * v_i + SLIP_ZERO = 0 (falling): the joint stopped (its velocity
+                  reversed by 1e-12). v_i is set to exactly 0 and
                   ``Plant.stick_slip_mode`` decides: it sticks if the holding force is within
                   [-mu_i, mu_i], else slides on in the direction the other forces push it;
   stuck -> slide: event mu_i - |holding force_i| = 0 (falling): the load exceeds the static limit;
@@ -193,7 +194,7 @@ def _stick_slip_events(plant, rhs, q_a, mode, u_fn):
     for a stuck one (falls through 0 when the load exceeds the static limit)."""
     nv = plant.nv
     stuck = list(plant.coulomb_index[mode[plant.coulomb_index] == 0])
-    mu = plant.model.friction
+    mu = plant._coulomb
     events = []
     for i in plant.coulomb_index:
         if mode[i] != 0:
