@@ -12,7 +12,7 @@ from .pid import PID, PIDLoop
 from .saturation import Saturated, check_limits, saturate
 from .swing_up import EnergySwingUp, PassiveEnergy
 from .switching import NearEquilibrium, Outside, Switching
-from .disturbance import FramePush, JointTorquePulse
+from .disturbance import FramePush as FramePush, JointTorquePulse  # "as": re-exported
 from .pfl import CollocatedPFL
 from .recipes import balance_controller, bryson_weights, default_weights, swing_up_and_balance
 
@@ -20,5 +20,5 @@ __all__ = ["Linearization", "controllability_rank", "count_unstable", "equilibri
            "equilibrium_names", "linearize", "linearize_mechanism", "state_deviation", "LQRDesign",
            "StateFeedback", "check_weights", "lqr", "lqr_controller", "PID", "PIDLoop", "Saturated",
            "check_limits", "saturate", "EnergySwingUp", "PassiveEnergy", "NearEquilibrium", "Outside", "Switching",
-           "JointTorquePulse", "FramePush", "CollocatedPFL", "balance_controller", "bryson_weights", "default_weights",
+           "JointTorquePulse", "CollocatedPFL", "balance_controller", "bryson_weights", "default_weights",
            "swing_up_and_balance"]
