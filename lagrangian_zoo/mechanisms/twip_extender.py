@@ -366,7 +366,7 @@ def _relations():
 
 SPEC = MechanismSpec(
     name="twip_extender",
-    title="Two-wheeled inverted pendulum with a two-link body and a prismatic extender (5 DOF)",
+    title="Two-wheeled inverted pendulum with a two-link body and a prismatic extender",
     paper="K. M. Goher and M. O. Tokhi, 'A New Configuration of Two-Wheeled Inverted Pendulum: A "
           "Lagrangian-Based Mathematical Approach' (conference paper)",
     xacro=robots_dir() / "twip_extender" / "twip_extender.urdf.xacro",
