@@ -20,11 +20,12 @@ def trajectory_from_result(mech: Mechanism, result: dict, scenario: str, integra
 
 def scenario_setup(mech: Mechanism, sc: Scenario):
     """(mechanism, plant, q0, v0) of a built scenario: its variant, the plant with the scenario's
-    elements on top of the mechanism's, the initial state. run_scenario and the batch sweeps both
-    use it, so a scenario means the same on every path."""
+    elements on top of the mechanism's and its plant options (Coulomb model, v_eps), the initial
+    state. run_scenario and the batch sweeps both use it, so a scenario means the same on every path."""
     if sc.variant and sc.variant != mech.variant:
         mech = mech.with_variant(sc.variant)
-    plant = mech.plant(friction=sc.friction, elements=sc.elements)  # the scenario's on top of the mechanism's
+    # the scenario's elements on top of the mechanism's; its plant options (Coulomb model, v_eps)
+    plant = mech.plant(friction=sc.friction, elements=sc.elements, **getattr(sc, "plant_options", {}))
     q0, v0 = mech.to_model(sc.p0, sc.pd0)
     return mech, plant, q0, v0
 
