@@ -532,6 +532,10 @@ def simulate_batch(plants, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk
     for i in range(B):
         plants[i].check_state(Q0[i], V0[i])
         _check_constraints(plants[i], Q0[i], V0[i])
+    reasons = {r for r in map(single_path_reason, plants) if r}
+    if reasons:
+        return _per_row_simulate(plants, Q0, V0, t_final, inputs, dt, integrator, rtol, atol, max_step,
+                                 check_stiffness, record_every, energy, progress, "; ".join(sorted(reasons)))
     if integrator == "rk4" and check_stiffness:
         seen = set()
         for i, p in enumerate(plants):
@@ -540,10 +544,6 @@ def simulate_batch(plants, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk
                 if key not in seen:
                     seen.add(key)
                     _check_rk4_stiffness(p, Q0[i], dt)
-    reasons = {r for r in map(single_path_reason, plants) if r}
-    if reasons:
-        return _per_row_simulate(plants, Q0, V0, t_final, inputs, dt, integrator, rtol, atol, max_step,
-                                 check_stiffness, record_every, energy, progress, "; ".join(sorted(reasons)))
     rhs = BatchRHS(plants, threads)
     u_obj = as_batch_inputs(inputs, B, p0.nu)
     if hasattr(u_obj, "reset"):

@@ -291,20 +291,21 @@ def test_bad_batch_input(rotary):
         simulate_batch(plant, Q * 2, V, 0.1)
 
 
-class _EventPlant(Plant):
-    """Stands in for a plant that needs simulate's event handling (exact stick-slip Coulomb)."""
-    exact_coulomb = True
-
-
 def test_plants_needing_events_run_simulate_per_row(rotary):
-    plant = _EventPlant(rotary.model, B=rotary.input_matrix())
-    Q, V = _rotary_states(rotary, 3)
+    """Exact stick-slip Coulomb friction (event-driven, adaptive only) runs simulate row by row."""
+    model = rotary.model.copy()
+    model.friction[:] = 0.002
+    plant = Plant(model, B=rotary.input_matrix(), coulomb="exact")
+    Q, V = _rotary_states(rotary, 2)
     sc = rotary.spec.scenario("paper_torque_test", rotary)
-    res = simulate_batch(plant, Q, V, 0.1, inputs=sc.inputs, record_every=5)
+    res = simulate_batch(plant, Q, V, 0.1, inputs=sc.inputs, record_every=5, integrator="adaptive")
     assert res.info["paths"].startswith("per-row simulate (exact stick-slip")
-    for i in range(3):
-        single = simulate(plant, Q[i], V[i], 0.1, inputs=sc.inputs)
+    for i in range(2):
+        single = simulate(plant, Q[i], V[i], 0.1, inputs=sc.inputs, integrator="adaptive")
         np.testing.assert_array_equal(res.q[:, i], single["q"][::5])
         np.testing.assert_array_equal(res.work[:, i, 0], single["work_input"][::5])
     with pytest.raises(ZooError, match="a batched input cannot drive these plants"):
-        simulate_batch(plant, Q, V, 0.1, inputs=BatchContinuous(lambda t, q, v: np.zeros((3, 2))))
+        simulate_batch(plant, Q, V, 0.1, inputs=BatchContinuous(lambda t, q, v: np.zeros((2, 2))),
+                       integrator="adaptive")
+    with pytest.raises(ZooError, match="needs the adaptive integrator"):
+        simulate_batch(plant, Q, V, 0.1, inputs=sc.inputs)
