@@ -150,3 +150,99 @@ class ExternalForce:
 
     def potential_energy(self, model, data, q) -> float:
         return 0.0  # not conservative in general; its work enters the balance as input power
+
+
+def _skew(x) -> np.ndarray:
+    return np.array([[0.0, -x[2], x[1]], [x[2], 0.0, -x[0]], [-x[1], x[0], 0.0]])
+
+
+@dataclass
+class Bushing:
+    """Nonlinear 3-D spring and damper between two frames (a suspension element, a bushing).
+
+    The deflection is the position of frame_b's origin relative to frame_a, in frame_a's axes,
+    Delta = R_a^T (p_b - p_a) [m] (zero when the frames coincide: build them coincident at the
+    unloaded position), and, if any rotational coefficient is set, the relative rotation vector
+    r = log3(R_a^T R_b) [rad]. Coefficients are diagonal in frame_a's axes:
+      k, c        (3,) translational stiffness [N/m] and damping [N s/m] along a's x, y, z;
+      k_rot, c_rot (3,) rotational stiffness [N m/rad] and damping [N m s/rad] about a's x, y, z.
+    Strain energy V = 1/2 Delta^T K Delta + 1/2 r^T K_rot r [J]; Rayleigh dissipation function
+    D = 1/2 Delta'^T C Delta' + 1/2 r'^T C_rot r' [W / 2], Delta' = d(Delta)/dt, r' = d(r)/dt.
+
+    The generalised force is exactly -dV/dq - dD/dv (virtual work): the force K Delta + C Delta'
+    acts on b at p_b and, reversed, on the material point of a that coincides with p_b (so the
+    moment of an anisotropic spring about a is included and a conservative element conserves
+    energy to integration accuracy); the rotational part goes through Pinocchio's Jlog3.
+    """
+    frame_a: str
+    frame_b: str
+    k: tuple = (0.0, 0.0, 0.0)
+    c: tuple = (0.0, 0.0, 0.0)
+    k_rot: tuple = (0.0, 0.0, 0.0)
+    c_rot: tuple = (0.0, 0.0, 0.0)
+    stores_energy = True
+
+    def bind(self, model):
+        from .errors import ParameterError
+        for what, value in (("k", self.k), ("c", self.c), ("k_rot", self.k_rot), ("c_rot", self.c_rot)):
+            arr = np.asarray(value, dtype=float).reshape(-1)
+            if arr.size != 3 or not np.all(np.isfinite(arr)) or np.any(arr < 0):
+                raise ParameterError(f"Bushing {self.frame_a}-{self.frame_b}: {what} = {value!r} is not allowed; "
+                                     f"three finite coefficients >= 0 (diagonal, in {self.frame_a}'s axes)")
+        self._a, self._b = _frame_id(model, self.frame_a), _frame_id(model, self.frame_b)
+        self._K, self._C = np.asarray(self.k, float), np.asarray(self.c, float)
+        self._Kr, self._Cr = np.asarray(self.k_rot, float), np.asarray(self.c_rot, float)
+        self._rot = bool(np.any(self._Kr) or np.any(self._Cr))
+        return self
+
+    def deflection(self, model, data):
+        """(Delta [m], r [rad]) in frame_a's axes; frame placements must be current."""
+        Ma, Mb = data.oMf[self._a], data.oMf[self._b]
+        delta = Ma.rotation.T @ (Mb.translation - Ma.translation)
+        r = pin.log3(Ma.rotation.T @ Mb.rotation) if self._rot else np.zeros(3)
+        return delta, r
+
+    def _kinematics(self, model, data, v):
+        Ma, Mb = data.oMf[self._a], data.oMf[self._b]
+        Ra = Ma.rotation
+        d = Mb.translation - Ma.translation
+        Ja, Jb = _frame_jacobian(model, data, self._a), _frame_jacobian(model, data, self._b)
+        # linear Jacobian of the relative velocity of b's origin w.r.t. a's material point there
+        Jrel = Jb[:3] - (Ja[:3] - _skew(d) @ Ja[3:])
+        delta = Ra.T @ d
+        ddelta = Ra.T @ (Jrel @ v)
+        out = {"Ra": Ra, "Jrel": Jrel, "delta": delta, "ddelta": ddelta}
+        if self._rot:
+            Rrel = Ra.T @ Mb.rotation
+            Jl = pin.Jlog3(Rrel)
+            Jw = Mb.rotation.T @ (Jb[3:] - Ja[3:])  # relative angular velocity in b's axes
+            out.update(r=pin.log3(Rrel), Jr=Jl @ Jw)
+            out["dr"] = out["Jr"] @ v
+        return out
+
+    def generalized_forces(self, model, data, q, v, t):
+        """(total, conservative: the springs' alone) [N or N m per velocity coordinate]."""
+        kin = self._kinematics(model, data, v)
+        Jt = kin["Ra"].T @ kin["Jrel"]          # d(Delta)/dq in the tangent space
+        spring = -Jt.T @ (self._K * kin["delta"])
+        damper = -Jt.T @ (self._C * kin["ddelta"])
+        if self._rot:
+            spring = spring - kin["Jr"].T @ (self._Kr * kin["r"])
+            damper = damper - kin["Jr"].T @ (self._Cr * kin["dr"])
+        return spring + damper, spring
+
+    def generalized_force(self, model, data, q, v, t) -> np.ndarray:
+        return self.generalized_forces(model, data, q, v, t)[0]
+
+    def potential_energy(self, model, data, q) -> float:
+        delta, r = self.deflection(model, data)
+        return 0.5 * float(delta @ (self._K * delta) + r @ (self._Kr * r))
+
+    def dissipation(self, model, data, q, v) -> float:
+        """Rayleigh's dissipation function D [W/2]: the damper's power is -2 D. Needs the joint
+        Jacobians and frame placements current (pin.computeJointJacobians, updateFramePlacements)."""
+        kin = self._kinematics(model, data, v)
+        d = 0.5 * float(kin["ddelta"] @ (self._C * kin["ddelta"]))
+        if self._rot:
+            d += 0.5 * float(kin["dr"] @ (self._Cr * kin["dr"]))
+        return d

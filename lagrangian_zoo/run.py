@@ -34,7 +34,10 @@ def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None
         sc = scenario
     else:
         sc = mech.spec.scenario(scenario or mech.spec.default_scenario, mech, **(options or {}))
-    if sc.variant and sc.variant != mech.variant:
+    if sc.params:  # the scenario's own parameter values on top of the caller's overrides
+        overrides = {**{k: mech.params[k] for k in mech._overrides}, **sc.params}
+        mech = load(mech.spec, variant=sc.variant or mech.variant, **overrides)
+    elif sc.variant and sc.variant != mech.variant:
         mech = mech.with_variant(sc.variant)
     dt = sc.dt if dt is None else dt
     t_final = sc.t_final if t_final is None else t_final

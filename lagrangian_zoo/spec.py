@@ -27,7 +27,8 @@ class Parameter:
     default: a number, or a function of the other (resolved) parameters, e.g. ``l1 = L1/2``.
     source: where the default comes from (paper table, reference set, or "chosen: <why>").
     target: "xacro" (passed as a xacro argument) or "model" (applied to the Pinocchio model by the
-    loader; the only one it knows is "g", gravity [m/s^2] along -z).
+    loader; the only one it knows is "g", gravity [m/s^2] along -z) or "plant" (used only by the
+    mechanism's ``plant_extras``: force-element stiffness, damping, speeds; not in the URDF).
     """
     name: str
     default: float | Callable[[dict], float]
@@ -69,6 +70,8 @@ class Scenario:
     friction: bool = True         # False: the URDF's damping/friction is switched off
     variant: str | None = None    # None: the variant the mechanism was loaded with
     elements: tuple = ()          # extra force elements for this scenario only (e.g. a disturbance push)
+    params: dict = field(default_factory=dict)  # parameter overrides for this scenario (e.g. a speed,
+    #                               damping switched off); run_scenario reloads the mechanism with them
 
 
 @dataclass
@@ -97,6 +100,10 @@ class MechanismSpec:
     relations: tuple = ()
     # equilibrium name -> paper coordinates (at rest), e.g. {"upright": [0, 0, 0]}; lagrangian_zoo.control
     equilibria: dict = field(default_factory=dict)
+    # static scene geometry for replay pages (rails, ground marks): fn(mech) -> list of dicts with
+    # "name", "box" (sizes x y z [m]), "xyz" (centre, world [m]), "rgba"; optional "velocity" (m/s,
+    # world: the item moves at constant velocity) and "wrap" (m: its x position wraps modulo this)
+    scene: Callable | None = None
 
     def parameter(self, name: str) -> Parameter:
         for p in self.parameters:

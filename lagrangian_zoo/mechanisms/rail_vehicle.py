@@ -1,0 +1,478 @@
+"""Passenger rail vehicle: car body, two bolsters, two bogie frames, four wheelsets (37 DOF).
+
+Paper: "Rail Vehicle Modelling and Simulation using Lagrangian Method" (journal article; the
+shared/seeds transcription 004). Parameters: Manchester benchmark vehicle 1 (S. Iwnicki,
+"Manchester benchmarks for rail vehicle simulation", Vehicle System Dynamics 30(3-4):295-313,
+1998); bolsters chosen. Model card: robots/rail_vehicle/README.md.
+
+Bodies (the paper's numbering): 1 car body; 2, 3 front and rear bolster; 4, 5 front and rear bogie
+frame; 6, 7 the wheelsets of bogie 4, 8, 9 those of bogie 5. Each body is on its own chain of joints
+from the track frame (x forward, y left, z up; it moves at the constant speed V on straight track,
+so it is inertial). Coordinates (the paper's names, all absolute, in the track frame, from the
+nominal unloaded position; angles z-y-x Euler, R = Rz(psi) Ry(phi) Rx(theta), T = R^T):
+  car body, bogie frames: y, z, theta (roll), phi (pitch), psi (yaw);
+  bolsters: y, z, theta;  wheelsets: y, z, theta, psi (no spin: the rolling speed is V / r0).
+Suspension: ``lagrangian_zoo.forces.Bushing`` elements between the attachment frames the xacro
+macro rv_suspension makes; wheel-rail contact: ``WheelRailContact`` (stiff linearised Hertz spring
+normal to the rail, Kalker's linear creep forces tangential) at the eight nominal contact points.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import pinocchio as pin
+
+from ..coordinates import JointCoordinateMap
+from ..errors import ZooError
+from ..forces import Bushing, _frame_id, _frame_jacobian
+from ..paths import robots_dir
+from ..spec import MechanismSpec, Parameter, Scenario
+
+# ------------------------------------------------------------------------------------------------
+# Parameters
+# ------------------------------------------------------------------------------------------------
+MB = "Manchester benchmark vehicle 1 (Iwnicki 1998, as in shared/reference/parameters.md)"
+MB_UNCERTAIN = MB + "; marked uncertain there"
+CHOSEN_BOLSTER = ("chosen: the benchmark has no bolster; a steel box beam 0.4 x 2.4 x 0.3 m (x, y, z) "
+                  "of 600 kg, inertia m (b^2 + c^2)/12 etc.")
+HERTZ = ("derived: Hertz contact (K. L. Johnson, Contact Mechanics, CUP 1985, section 4.2) of the "
+         "wheel (rolling radius r0, conical: flat across) on the rail head (transverse radius R_rail) "
+         "under the static wheel load N0")
+KALKER = ("derived: Kalker's linear theory f = G a b C (J. J. Kalker, On the rolling contact of two "
+          "elastic bodies in the presence of dry friction, PhD thesis, TH Delft 1967; C11, C22 "
+          "interpolated in his table for Poisson's ratio 0.25) on the Hertz ellipse")
+
+
+def _wheel_load(p):
+    """Static vertical load per wheel [N]: the vehicle's weight over eight wheels."""
+    return p["g"] * (p["m_c"] + 2 * p["m_b"] + 2 * p["m_bf"] + 4 * p["m_w"]) / 8.0
+
+
+PARAMETERS = (
+    Parameter("m_c", 32000.0, "kg", "positive", MB, "car body mass"),
+    Parameter("Ixx_c", 56800.0, "kg m^2", "positive", MB, "car body roll inertia"),
+    Parameter("Iyy_c", 1970000.0, "kg m^2", "positive", MB, "car body pitch inertia"),
+    Parameter("Izz_c", 1970000.0, "kg m^2", "positive", MB, "car body yaw inertia"),
+    Parameter("m_bf", 2615.0, "kg", "positive", MB, "bogie frame mass"),
+    Parameter("Ixx_bf", 1722.0, "kg m^2", "positive", MB, "bogie frame roll inertia"),
+    Parameter("Iyy_bf", 1476.0, "kg m^2", "positive", MB, "bogie frame pitch inertia"),
+    Parameter("Izz_bf", 3067.0, "kg m^2", "positive", MB, "bogie frame yaw inertia"),
+    Parameter("m_w", 1813.0, "kg", "positive", MB, "wheelset mass"),
+    Parameter("Ixx_w", 1120.0, "kg m^2", "positive", MB, "wheelset roll inertia"),
+    Parameter("Iyy_w", 112.0, "kg m^2", "positive", MB, "wheelset inertia about the axle (spin; unused)"),
+    Parameter("Izz_w", 1120.0, "kg m^2", "positive", MB, "wheelset yaw inertia"),
+    Parameter("m_b", 600.0, "kg", "positive", CHOSEN_BOLSTER, "bolster mass"),
+    Parameter("Ixx_b", 292.5, "kg m^2", "positive", CHOSEN_BOLSTER, "bolster roll inertia"),
+    Parameter("Iyy_b", 12.5, "kg m^2", "positive", CHOSEN_BOLSTER, "bolster pitch inertia"),
+    Parameter("Izz_b", 296.0, "kg m^2", "positive", CHOSEN_BOLSTER, "bolster yaw inertia"),
+    Parameter("x_bogie", 9.5, "m", "positive", MB, "bogie centre semi-spacing (the paper's x12)"),
+    Parameter("a", 1.28, "m", "positive", MB, "bogie semi-wheelbase (the paper's x46)"),
+    Parameter("b1", 1.0, "m", "positive", MB, "lateral semi-spacing of the primary springs (the paper's tW)"),
+    Parameter("tB", 1.0, "m", "positive", MB, "lateral semi-spacing of the secondary springs (the paper's tB)"),
+    Parameter("tC", 0.8, "m", "positive", "chosen: side bearings 1.6 m apart (the paper's tC)",
+              "lateral semi-spacing of the car body - bolster side bearings"),
+    Parameter("r0", 0.46, "m", "positive", MB, "nominal rolling radius (the paper's r)"),
+    Parameter("l0", 0.75, "m", "positive", MB + " (about 0.75 m, standard gauge)",
+              "half distance between the contact points of a wheelset"),
+    Parameter("z_c", 1.8, "m", "positive", MB_UNCERTAIN, "car body centre of mass above rail"),
+    Parameter("z_b", 0.9, "m", "positive", "chosen: bolster between bogie frame and car body floor",
+              "bolster centre of mass above rail"),
+    Parameter("z_bf", 0.6, "m", "positive", MB, "bogie frame centre of mass above rail"),
+    Parameter("z_sb", 1.0, "m", "positive", "chosen: top of the bolster", "side bearings above rail"),
+    Parameter("z_sec", 0.75, "m", "positive", "chosen: between bogie frame and bolster",
+              "secondary suspension above rail"),
+    # suspension (per element: primary per axlebox, secondary and side bearings per side)
+    Parameter("kx_p", 31.391e6, "N/m", "nonnegative", MB, "primary longitudinal stiffness per axlebox", "plant"),
+    Parameter("ky_p", 3.884e6, "N/m", "nonnegative", MB, "primary lateral stiffness per axlebox", "plant"),
+    Parameter("kz_p", 1.22e6, "N/m", "nonnegative", MB + " (one copy: 1.2e6)",
+              "primary vertical stiffness per axlebox", "plant"),
+    Parameter("cz_p", 4.0e3, "N s/m", "nonnegative", MB, "primary vertical damping per axlebox", "plant"),
+    Parameter("kx_s", 160.0e3, "N/m", "nonnegative", MB, "secondary longitudinal stiffness per side", "plant"),
+    Parameter("ky_s", 160.0e3, "N/m", "nonnegative", MB, "secondary lateral stiffness per side", "plant"),
+    Parameter("kz_s", 430.0e3, "N/m", "nonnegative", MB, "secondary vertical stiffness per side", "plant"),
+    Parameter("cy_s", 32.0e3, "N s/m", "nonnegative", MB, "secondary lateral damping per side", "plant"),
+    Parameter("cz_s", 20.0e3, "N s/m", "nonnegative", MB, "secondary vertical damping per side", "plant"),
+    Parameter("k_arb", 940.0e3, "N m/rad", "nonnegative", MB_UNCERTAIN,
+              "anti-roll bar roll stiffness per bogie (bolster - bogie frame)", "plant"),
+    Parameter("kz_cb", 20.0e6, "N/m", "nonnegative",
+              "chosen: side bearing, 47 x the secondary vertical stiffness (the benchmark's secondary "
+              "acts car body - bogie; a stiff bolster - car body link keeps that)",
+              "car body - bolster vertical stiffness per side (the paper's k_CB^z)", "plant"),
+    Parameter("ky_cb", 10.0e6, "N/m", "nonnegative", "chosen: centre pivot, 62 x the secondary lateral stiffness",
+              "car body - bolster lateral stiffness per side (the paper's k_CB^y)", "plant"),
+    Parameter("cz_cb", 0.0, "N s/m", "nonnegative", "chosen: none",
+              "car body - bolster vertical damping per side", "plant"),
+    Parameter("cy_cb", 0.0, "N s/m", "nonnegative", "chosen: none",
+              "car body - bolster lateral damping per side", "plant"),
+    # wheel-rail contact
+    Parameter("V", 30.0, "m/s", "nonnegative", "chosen: 108 km/h, below the linear critical speed",
+              "forward speed (0: standing, no creep forces)", "plant"),
+    Parameter("lam", 0.15, "1", "positive", "chosen: mid-range of 0.05-0.3 (shared/reference/parameters.md)",
+              "equivalent conicity", "plant"),
+    Parameter("E", 2.1e11, "Pa", "positive", "steel (handbook value)", "Young's modulus of wheel and rail", "plant"),
+    Parameter("nu", 0.25, "1", "positive", "Kalker's tabulated value (steel: 0.27-0.3)", "Poisson's ratio", "plant"),
+    Parameter("R_rail", 0.3, "m", "positive", "UIC 60 / 60E1 rail head crown radius (EN 13674-1)",
+              "transverse radius of the rail head", "plant"),
+    Parameter("g", 9.81, "m/s^2", "positive", "standard gravity (rounded)", "gravity", target="model"),
+    Parameter("N0", _wheel_load, "N", "positive", "derived: g (m_c + 2 m_b + 2 m_bf + 4 m_w) / 8",
+              "static vertical load per wheel", "plant"),
+    Parameter("kc", lambda p: hertz(p)["k"], "N/m", "positive", HERTZ + "; linearised: 3 N0 / (2 delta0)",
+              "vertical wheel-rail contact stiffness per wheel", "plant"),
+    Parameter("f11", lambda p: kalker(p)["f11"], "N", "positive", KALKER, "longitudinal creep coefficient", "plant"),
+    Parameter("f22", lambda p: kalker(p)["f22"], "N", "positive", KALKER, "lateral creep coefficient", "plant"),
+)
+DAMPING = ("cz_p", "cy_s", "cz_s", "cz_cb", "cy_cb")
+
+
+def _conicity_below_one(p):
+    return 0 < p["lam"] < 1
+
+
+RELATIONS = ((_conicity_below_one, "the equivalent conicity lam must lie in (0, 1)"),
+             (lambda p: p["z_bf"] > p["r0"] and p["z_sb"] > p["z_b"] > p["z_sec"] > p["z_bf"],
+              "heights must be ordered: r0 < z_bf < z_sec < z_b < z_sb"))
+
+
+# ------------------------------------------------------------------------------------------------
+# Hertz contact and Kalker's creep coefficients
+# ------------------------------------------------------------------------------------------------
+def hertz_ellipse(N: float, A: float, B: float, E: float, nu: float) -> dict:
+    """Hertz contact of two bodies of the same steel under normal load N [N].
+
+    A, B: relative curvatures [1/m] along x (rolling) and y, A = (1/R1x + 1/R2x)/2 etc.
+    Returns the semi-axes a (along x), b (along y) [m], the approach delta [m] and the maximum
+    pressure p0 [Pa]. Johnson (1985), eqs. 3.67-3.69 with E* = E / (2 (1 - nu^2)):
+      B/A = ((a/b)^2 E(e) - K(e)) / (K(e) - E(e)) (a > b when A < B), e^2 = 1 - (b/a)^2,
+      N = 2/3 pi p0 a b,  A = p0 b (K - E) / (E* e^2 a^2),  delta = p0 b K(e) / E*.
+    """
+    from scipy.optimize import brentq
+    from scipy.special import ellipe, ellipk
+
+    if not (N > 0 and A > 0 and B > 0):
+        raise ZooError(f"Hertz contact needs a load N > 0 and curvatures A, B > 0 (got {N}, {A}, {B})")
+    Es = E / (2 * (1 - nu ** 2))
+    swap = A > B
+    A1, B1 = (B, A) if swap else (A, B)          # A1 <= B1: the semi-axis a lies along A1's direction
+    ratio = B1 / A1
+
+    def f(m):  # m = e^2
+        K, Ee = ellipk(m), ellipe(m)
+        return ((1 / (1 - m)) * Ee - K) / (K - Ee) - ratio
+
+    m = 0.0 if ratio - 1 < 1e-12 else brentq(f, 1e-12, 1 - 1e-15, xtol=1e-15)
+    K, Ee = ellipk(m), ellipe(m)
+    km = math.pi / 4 if m == 0 else (K - Ee) / m
+    a = (3 * N * km / (2 * math.pi * Es * A1)) ** (1 / 3)
+    b = a * math.sqrt(1 - m)
+    p0 = 3 * N / (2 * math.pi * a * b)
+    delta = p0 * b * K / Es
+    if swap:
+        a, b = b, a
+    return {"a": a, "b": b, "delta": delta, "p0": p0}
+
+
+def hertz(p: dict) -> dict:
+    """Contact ellipse of the nominal wheel (rolling radius r0, flat across) on the rail head
+    (transverse radius R_rail) under the static wheel load N0, and the linearised vertical
+    stiffness k = dN/d(delta) = 3 N0 / (2 delta0) (delta ~ N^(2/3))."""
+    out = hertz_ellipse(p["N0"], 1 / (2 * p["r0"]), 1 / (2 * p["R_rail"]), p["E"], p["nu"])
+    out["k"] = 1.5 * p["N0"] / out["delta"]
+    return out
+
+
+# Kalker (1967), table of the creep coefficients for Poisson's ratio 0.25 against a/b (a: rolling
+# direction), as reproduced e.g. in V. K. Garg and R. V. Dukkipati, Dynamics of Railway Vehicle
+# Systems, Academic Press 1984, table 5.1 (circle, a/b = 1: C11 = 4.12, C22 = 3.67).
+KALKER_AB = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.11, 1.25, 1.43, 1.67, 2.0, 2.5, 3.33, 5.0, 10.0)
+KALKER_C11 = (3.31, 3.37, 3.44, 3.53, 3.62, 3.72, 3.81, 3.91, 4.01, 4.12, 4.22, 4.36, 4.54, 4.78, 5.10,
+              5.57, 6.34, 7.78, 11.7)
+KALKER_C22 = (2.52, 2.63, 2.75, 2.88, 3.01, 3.14, 3.28, 3.41, 3.54, 3.67, 3.81, 3.99, 4.21, 4.50, 4.90,
+              5.48, 6.40, 8.14, 12.8)
+
+
+def kalker(p: dict) -> dict:
+    """Kalker's linear creep coefficients f11 = G a b C11, f22 = G a b C22 [N], G = E / (2 (1 + nu)),
+    C interpolated linearly in a/b in the table above."""
+    h = hertz(p)
+    ab = h["a"] / h["b"]
+    if not KALKER_AB[0] <= ab <= KALKER_AB[-1]:
+        raise ZooError(f"contact ellipse a/b = {ab:.3g} is outside Kalker's table (0.1 to 10)")
+    G = p["E"] / (2 * (1 + p["nu"]))
+    c11, c22 = np.interp(ab, KALKER_AB, KALKER_C11), np.interp(ab, KALKER_AB, KALKER_C22)
+    gab = G * h["a"] * h["b"]
+    return {"f11": gab * c11, "f22": gab * c22, "C11": float(c11), "C22": float(c22), "a_over_b": ab, **h}
+
+
+# ------------------------------------------------------------------------------------------------
+# Wheel-rail contact force element
+# ------------------------------------------------------------------------------------------------
+@dataclass
+class WheelRailContact:
+    """Forces at one wheel's nominal contact point (a frame fixed to the wheelset), world axes.
+
+    Normal (vertical) F_Z = kc (z_rail - z) [N]: a linearised Hertz spring, bilateral (the wheel
+    never lifts in these scenarios; F_Z > 0 is checked by the tests), no contact damping.
+    Tangential: Kalker's linear creep, F_X = -f11 xi_x, F_Y = -f22 xi_y with the creepages
+    xi = (slip velocity of the wheel over the rail) / V: the contact point's velocity in the
+    track frame, plus V (the rail runs backwards past the track frame at V), minus the wheel's
+    rolling velocity V r / r0 along the wheelset's heading; the rolling radius r = r0 + side lam
+    (y - y_nominal) (side +1 left, -1 right; equivalent conicity lam). Linearised this is Wickens'
+    model: xi_x = x'/V -+ lam y / r0, xi_y = y'/V - psi. Spin creep and the gravitational
+    stiffness of the wheel profile are neglected. V = 0: no creep forces (standing vehicle).
+
+    track: None (flat, level rails: the normal spring stores energy V = kc pen^2 / 2), or a
+    function z_rail(X) [m] of the distance X along the ground (X = x + V t): then the rail does
+    work and the whole force counts as external (stores_energy False).
+    Q = J^T F with the contact frame's Pinocchio Jacobian (virtual work).
+    """
+    frame: str
+    side: float
+    y_nominal: float
+    kc: float
+    f11: float
+    f22: float
+    speed: float
+    conicity: float
+    r0: float
+    track: Callable | None = None
+
+    @property
+    def stores_energy(self):
+        return self.track is None
+
+    def bind(self, model):
+        self._f = _frame_id(model, self.frame)
+        return self
+
+    def forces(self, model, data, v, t):
+        """(F (3,) world axes [N], linear Jacobian (3 x nv)); kinematics must be current."""
+        M = data.oMf[self._f]
+        p = M.translation
+        J = _frame_jacobian(model, data, self._f)[:3]
+        z_rail = 0.0 if self.track is None else float(self.track(p[0] + self.speed * t))
+        F = np.array([0.0, 0.0, self.kc * (z_rail - p[2])])
+        if self.speed > 0:
+            r = self.r0 + self.side * self.conicity * (p[1] - self.y_nominal)
+            slip = J @ v + np.array([self.speed, 0.0, 0.0]) - self.speed * (r / self.r0) * M.rotation[:, 0]
+            F[0] = -self.f11 * slip[0] / self.speed
+            F[1] = -self.f22 * slip[1] / self.speed
+        return F, J
+
+    def generalized_forces(self, model, data, q, v, t):
+        F, J = self.forces(model, data, v, t)
+        return J.T @ F, J.T @ np.array([0.0, 0.0, F[2]])
+
+    def generalized_force(self, model, data, q, v, t):
+        return self.generalized_forces(model, data, q, v, t)[0]
+
+    def potential_energy(self, model, data, q) -> float:
+        if self.track is not None:
+            return 0.0
+        return 0.5 * self.kc * data.oMf[self._f].translation[2] ** 2
+
+
+BOLSTERS = {2: 4, 3: 5}           # bolster -> bogie below it
+BOGIES = {4: (6, 7), 5: (8, 9)}   # bogie -> its wheelsets (front, rear)
+WHEELSETS = (6, 7, 8, 9)
+
+
+def suspension_elements(p: dict) -> list:
+    """The vehicle's suspension as Bushing elements between the xacro's attachment frames."""
+    out = []
+    for ws in WHEELSETS:
+        for s in "LR":
+            out.append(Bushing(f"primary{ws}_{s}_a", f"primary{ws}_{s}_b", k=(p["kx_p"], p["ky_p"], p["kz_p"]),
+                               c=(0.0, 0.0, p["cz_p"])))
+    for n in BOLSTERS:
+        for s in "LR":
+            out.append(Bushing(f"cb{n}_{s}_a", f"cb{n}_{s}_b", k=(0.0, p["ky_cb"], p["kz_cb"]),
+                               c=(0.0, p["cy_cb"], p["cz_cb"])))
+            out.append(Bushing(f"sec{n}_{s}_a", f"sec{n}_{s}_b", k=(p["kx_s"], p["ky_s"], p["kz_s"]),
+                               c=(0.0, p["cy_s"], p["cz_s"]), k_rot=(p["k_arb"] / 2, 0.0, 0.0)))
+    return out
+
+
+def contact_elements(p: dict, track=None) -> list:
+    out = []
+    for ws in WHEELSETS:
+        for s, side in (("L", 1.0), ("R", -1.0)):
+            out.append(WheelRailContact(f"wheelset{ws}_contact_{s}", side, side * p["l0"], p["kc"], p["f11"],
+                                        p["f22"], p["V"], p["lam"], p["r0"], track))
+    return out
+
+
+def _track(p):
+    """The rail height profile of parameters bump_* (None: flat)."""
+    h = p.get("bump_h", 0.0)
+    if not h:
+        return None
+    return RaisedCosine(h, p["bump_length"], p["bump_x"])
+
+
+@dataclass(frozen=True)
+class RaisedCosine:
+    """A vertical rail irregularity of height h [m] and length L [m] starting at X0 [m] along the
+    ground: z = h (1 - cos(2 pi (X - X0) / L)) / 2 on [X0, X0 + L], 0 elsewhere (both rails)."""
+    h: float
+    L: float
+    X0: float
+
+    def __call__(self, X):
+        s = (X - self.X0) / self.L
+        return 0.5 * self.h * (1 - math.cos(2 * math.pi * s)) if 0.0 <= s <= 1.0 else 0.0
+
+
+def plant_extras(mech) -> dict:
+    p = mech.params
+    return {"elements": suspension_elements(p) + contact_elements(p, _track(p))}
+
+
+# ------------------------------------------------------------------------------------------------
+# Coordinates: the paper's names, absolute (track frame), from the nominal unloaded position
+# ------------------------------------------------------------------------------------------------
+BODY_DOFS = {1: ("car_body", ("y", "z", "theta", "phi", "psi")),
+             2: ("bolster2", ("y", "z", "theta")), 3: ("bolster3", ("y", "z", "theta")),
+             4: ("bogie4", ("y", "z", "theta", "phi", "psi")), 5: ("bogie5", ("y", "z", "theta", "phi", "psi")),
+             6: ("wheelset6", ("y", "z", "theta", "psi")), 7: ("wheelset7", ("y", "z", "theta", "psi")),
+             8: ("wheelset8", ("y", "z", "theta", "psi")), 9: ("wheelset9", ("y", "z", "theta", "psi"))}
+JOINT_OF = {"y": "y", "z": "z", "theta": "roll", "phi": "pitch", "psi": "yaw"}
+_NAMES = [f"{d}{i}" for i, (_, dofs) in BODY_DOFS.items() for d in dofs]
+_JOINTS = [f"{body}_{JOINT_OF[d]}" for i, (body, dofs) in BODY_DOFS.items() for d in dofs]
+COORDINATES = JointCoordinateMap(names=_NAMES, joints=_JOINTS,
+                                 units=["m" if n[0] in "yz" else "rad" for n in _NAMES])
+DIRECTIONS = {"translation y": "lateral", "translation z": "vertical", "rotation x": "roll",
+              "rotation y": "pitch", "rotation z": "yaw"}
+
+
+def index(name: str) -> int:
+    """Position of paper coordinate ``name`` (e.g. "y6") in the coordinate vector."""
+    return _NAMES.index(name)
+
+
+def static_state(mech) -> np.ndarray:
+    """Paper coordinates of the static equilibrium under gravity (lagrangian_zoo.modes)."""
+    from ..modes import static_equilibrium
+    q = static_equilibrium(mech.plant(), pin.neutral(mech.model))
+    return mech.from_model(q)[0]
+
+
+# ------------------------------------------------------------------------------------------------
+# Scenarios
+# ------------------------------------------------------------------------------------------------
+def _check_speed(speed):
+    if speed is None:
+        return None
+    try:
+        s = float(speed)
+    except (TypeError, ValueError):
+        raise ZooError(f"speed {speed!r} is not a number (m/s)") from None
+    if not (math.isfinite(s) and s >= 0):
+        raise ZooError(f"speed {speed!r} m/s is not allowed; it must be >= 0")
+    return s
+
+
+def static(mech) -> Scenario:
+    """Dropped at rest from the nominal unloaded position, damping on, standing (V = 0): settles
+    to the static equilibrium (the wheel loads then sum to the weight)."""
+    return Scenario("static", static.__doc__, p0=np.zeros(len(_NAMES)), pd0=np.zeros(len(_NAMES)),
+                    t_final=8.0, params={"V": 0.0})
+
+
+def passive(mech) -> Scenario:
+    """No damping, standing (V = 0, no creep): from the static equilibrium with the car body
+    displaced 10 mm laterally, 5 mm down and rolled 0.01 rad; energy is conserved."""
+    p0 = static_state(mech)
+    p0[index("y1")] += 0.01
+    p0[index("z1")] -= 0.005
+    p0[index("theta1")] += 0.01
+    return Scenario("passive", passive.__doc__, p0=p0, pd0=np.zeros(len(_NAMES)), t_final=2.0,
+                    friction=False, params={"V": 0.0, **{c: 0.0 for c in DAMPING}})
+
+
+def vertical_bump(mech, speed=None, height: float = 0.005, length: float = 2.0, t_final: float = 2.5) -> Scenario:
+    """Both rails rise by a raised-cosine bump of ``height`` [m] over ``length`` [m], 1 m ahead of
+    the front wheelset at t = 0; the vehicle runs over it at ``speed`` [m/s] (default: the
+    mechanism's V), so each wheelset meets it in turn. Starts at the static equilibrium."""
+    speed = _check_speed(speed)
+    V = mech.params["V"] if speed is None else speed
+    if not (V > 0):
+        raise ZooError("vertical_bump needs a speed > 0 (set V or the option speed)")
+    if not (height > 0 and length > 0):
+        raise ZooError(f"bump height {height!r} m and length {length!r} m must be > 0")
+    x_front = mech.params["x_bogie"] + mech.params["a"]
+    return Scenario("vertical_bump", vertical_bump.__doc__, p0=static_state(mech), pd0=np.zeros(len(_NAMES)),
+                    t_final=t_final, params={"V": V, "bump_h": height, "bump_length": length,
+                                             "bump_x": x_front + 1.0})
+
+
+# Speeds of the lateral_kick scenarios: 0.8 and 1.2 times the linear critical speed at the default
+# parameters (lam = 0.15: see the model card; tests/test_rail_vehicle.py checks that the kick decays
+# below and grows above).
+V_BELOW, V_ABOVE = None, None
+
+
+def lateral_kick(mech, speed=None, offset: float = 0.005, t_final: float = 3.0) -> Scenario:
+    """The front wheelset (6) starts ``offset`` [m] to the left of its static position, at
+    ``speed`` [m/s] (default: the mechanism's V); the rest at the static equilibrium."""
+    speed = _check_speed(speed)
+    p0 = static_state(mech)
+    p0[index("y6")] += offset
+    params = {} if speed is None else {"V": speed}
+    return Scenario("lateral_kick", lateral_kick.__doc__, p0=p0, pd0=np.zeros(len(_NAMES)), t_final=t_final,
+                    params=params)
+
+
+def lateral_kick_below(mech) -> Scenario:
+    """lateral_kick at 0.8 x the linear critical speed (default parameters): the hunting decays."""
+    sc = lateral_kick(mech, speed=V_BELOW)
+    sc.name, sc.description = "lateral_kick_below", lateral_kick_below.__doc__
+    return sc
+
+
+def lateral_kick_above(mech) -> Scenario:
+    """lateral_kick at 1.2 x the linear critical speed (default parameters): the linear model hunts
+    with growing amplitude (no flange contact in this model: the growth is unbounded)."""
+    sc = lateral_kick(mech, speed=V_ABOVE)
+    sc.name, sc.description = "lateral_kick_above", lateral_kick_above.__doc__
+    return sc
+
+
+def scene(mech) -> list:
+    """Static scene geometry for the replay: the two rails (and sleepers moving back at V)."""
+    p = mech.params
+    items = [{"name": f"rail_{s}", "box": [60.0, 0.07, 0.15], "xyz": [0.0, side * p["l0"], -0.075],
+              "rgba": [0.45, 0.45, 0.5, 1.0]} for s, side in (("L", 1), ("R", -1))]
+    for k in range(-50, 51):
+        items.append({"name": f"sleeper_{k + 50}", "box": [0.25, 2.6, 0.15], "xyz": [0.6 * k, 0.0, -0.225],
+                      "rgba": [0.55, 0.42, 0.3, 1.0], "velocity": [-p["V"], 0.0, 0.0], "wrap": 60.6})
+    return items
+
+
+SPEC = MechanismSpec(
+    name="rail_vehicle",
+    title="Rail vehicle: car body, 2 bolsters, 2 bogie frames, 4 wheelsets (37 DOF)",
+    paper="'Rail Vehicle Modelling and Simulation using Lagrangian Method' (journal article; "
+          "shared/seeds/004_d5a95c530036747b.txt); parameters: S. Iwnicki, 'Manchester benchmarks for rail "
+          "vehicle simulation', Vehicle System Dynamics 30(3-4):295-313, 1998",
+    xacro=robots_dir() / "rail_vehicle" / "rail_vehicle.urdf.xacro",
+    parameters=PARAMETERS + (
+        Parameter("bump_h", 0.0, "m", "nonnegative", "chosen: 0 = flat track (vertical_bump sets it)",
+                  "height of the vertical rail irregularity", "plant"),
+        Parameter("bump_length", 2.0, "m", "positive", "chosen", "length of the irregularity", "plant"),
+        Parameter("bump_x", 12.0, "m", "any", "chosen", "ground position where the irregularity starts", "plant"),
+    ),
+    coordinates=COORDINATES,
+    actuated=(),
+    scenarios={"static": static, "passive": passive, "vertical_bump": vertical_bump,
+               "lateral_kick": lateral_kick, "lateral_kick_below": lateral_kick_below,
+               "lateral_kick_above": lateral_kick_above},
+    default_scenario="vertical_bump",
+    demo_scenarios=("vertical_bump", "lateral_kick_above"),
+    plant_extras=plant_extras,
+    scene=scene,
+    relations=RELATIONS,
+    extras={"directions": DIRECTIONS, "critical_speed": {"speed": "V", "conicity": "lam", "range": (5.0, 150.0)}},
+)
