@@ -269,3 +269,63 @@ def mode_trajectory(mech, system: SecondOrder, mode: Mode, periods: float = 3.0,
                       input_names=list(mech.spec.actuated), mechanism=mech.name, variant=mech.variant,
                       scenario=f"mode {mode.frequency_hz:.3g} Hz {mode.body} {mode.direction}",
                       integrator="modal", dt=1.0 / fps, params=dict(mech.params))
+
+
+# ------------------------------------------------------------------------------------------------
+# Stability against a parameter (a speed): the critical value where the least-damped eigenvalue
+# crosses the imaginary axis
+# ------------------------------------------------------------------------------------------------
+def with_parameters(mech, **values):
+    """The mechanism with parameters changed: a copy sharing the model when they are all used only
+    by the plant (target "plant"), else reloaded from its xacro."""
+    import dataclasses
+
+    from .mechanism import load
+    overrides = {**{k: mech.params[k] for k in mech._overrides}, **values}
+    if all(mech.spec.parameter(k).target == "plant" for k in values):
+        new = dataclasses.replace(mech, params=mech.spec.resolve(overrides))
+        new._overrides = tuple(overrides)
+        return new
+    return load(mech.spec, variant=mech.variant, **overrides)
+
+
+def least_damped(eigenvalues, zero_tol: float = 1e-9):
+    """(largest real part [1/s], smallest damping ratio) among the eigenvalues, zero ones (rigid
+    body motions, |s| <= zero_tol max(|s|, 1)) left out."""
+    s = np.asarray(eigenvalues)
+    s = s[np.abs(s) > zero_tol * max(np.max(np.abs(s)), 1.0)]
+    return float(np.max(s.real)), float(np.min(-s.real / np.abs(s)))
+
+
+def stability_sweep(mech, parameter: str, values, q_eq=None, h: float = FD_STEP) -> list[dict]:
+    """For each value of ``parameter``: the eigenvalues of the linearisation about the static
+    equilibrium (recomputed from the previous one), the largest real part and the least damping."""
+    out = []
+    for value in values:
+        m = with_parameters(mech, **{parameter: float(value)})
+        plant = m.plant()
+        q_eq = static_equilibrium(plant, pin.neutral(m.model) if q_eq is None else q_eq)
+        s = second_order(plant, q_eq, h).eigenvalues()
+        growth, zeta = least_damped(s)
+        out.append({"value": float(value), "max_real": growth, "min_damping_ratio": zeta,
+                    "eigenvalues": s, "q_eq": q_eq})
+    return out
+
+
+def critical_value(mech, parameter: str, values, tol: float = 1e-3, h: float = FD_STEP):
+    """(critical value or None, sweep): where the largest real part of the eigenvalues first turns
+    from negative to positive along the increasing grid ``values``, refined by bisection to ``tol``
+    (relative). None when there is no such crossing on the grid (stable throughout, or unstable
+    from its first value on: then widen the grid)."""
+    sweep = stability_sweep(mech, parameter, values, h=h)
+    growth = [r["max_real"] for r in sweep]
+    k = next((i for i in range(1, len(growth)) if growth[i - 1] < 0 <= growth[i]), None)
+    if k is None:
+        return None, sweep
+    lo, hi = sweep[k - 1]["value"], sweep[k]["value"]
+    q_eq = sweep[k]["q_eq"]
+    while hi - lo > tol * hi:
+        mid = 0.5 * (lo + hi)
+        g = stability_sweep(mech, parameter, [mid], q_eq=q_eq, h=h)[0]["max_real"]
+        lo, hi = (mid, hi) if g < 0 else (lo, mid)
+    return 0.5 * (lo + hi), sweep

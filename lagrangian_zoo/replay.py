@@ -85,8 +85,12 @@ def bounding_radius(geom) -> float:
     return 0.0
 
 
-def scene_commands(model, gmodel, times, Q, fps: float) -> list[str]:
-    """meshcat commands (base64 msgpack) for the objects, their animation and the camera."""
+def scene_commands(model, gmodel, times, Q, fps: float, scene=()) -> list[str]:
+    """meshcat commands (base64 msgpack) for the objects, their animation and the camera.
+
+    scene: static geometry of the mechanism (``MechanismSpec.scene``: boxes such as rails, each
+    optionally moving at a constant velocity); drawn and animated, but left out of the camera
+    framing (a 60 m rail would otherwise shrink the mechanism to a dot)."""
     gdata = gmodel.createData()
     data = model.createData()
     root = ("meshcat", "zoo")
@@ -115,6 +119,22 @@ def scene_commands(model, gmodel, times, Q, fps: float) -> list[str]:
             radii.append(radius)
             if frame == 0:
                 cmds.append(_pack(SetTransform(T, node)))
+    for item in scene:
+        node = MPath(root + (f"scene_{item['name']}",))
+        color, opacity = _color(item.get("rgba", (0.6, 0.6, 0.65, 1.0)))
+        material = mg.MeshLambertMaterial(color=color, opacity=opacity, transparent=opacity < 1)
+        cmds.append(_pack(SetObject(mg.Box(list(item["box"])), material, node)))
+        xyz0, vel = np.asarray(item["xyz"], dtype=float), np.asarray(item.get("velocity", (0, 0, 0)), dtype=float)
+        for frame, tk in enumerate(times if np.any(vel) else times[:1]):
+            T = np.eye(4)
+            T[:3, 3] = xyz0 + vel * tk
+            if item.get("wrap"):
+                w = float(item["wrap"])
+                T[0, 3] = (T[0, 3] + w / 2) % w - w / 2
+            if frame == 0:
+                cmds.append(_pack(SetTransform(T, node)))
+            if np.any(vel):
+                anim.at_frame(_Node(node), frame).set_transform(T)
     cmds.extend(_camera_commands(np.array(centres), np.array(radii), root))
     cmds.append(_pack(SetAnimation(anim, play=True, repetitions=1000)))
     return cmds
@@ -202,7 +222,8 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
         raise ZooError(f"trajectory q has {traj.q.shape[1]} columns; {mech.name} has nq = {model.nq}")
     gmodel = pin.buildGeomFromUrdfString(model, mech.urdf, pin.GeometryType.VISUAL)
     times, Q = resample(model, traj.t, traj.q, fps)
-    cmds = scene_commands(model, gmodel, times, Q, fps)
+    scene = mech.spec.scene(mech) if mech.spec.scene is not None else ()
+    cmds = scene_commands(model, gmodel, times, Q, fps, scene)
     mainjs = (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text(encoding="utf-8")
     title = f"{traj.mechanism} / {traj.scenario}"
     # meshcat's GUI (main.min.js, Animator.load): button "Open Controls", folder "Animations" >

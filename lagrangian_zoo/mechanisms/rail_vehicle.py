@@ -408,13 +408,13 @@ def vertical_bump(mech, speed=None, height: float = 0.005, length: float = 2.0, 
                                              "bump_x": x_front + 1.0})
 
 
-# Speeds of the lateral_kick scenarios: 0.8 and 1.2 times the linear critical speed at the default
-# parameters (lam = 0.15: see the model card; tests/test_rail_vehicle.py checks that the kick decays
-# below and grows above).
-V_BELOW, V_ABOVE = None, None
+# Speeds of the lateral_kick scenarios: 0.8 and 1.1 times the linear critical speed at the default
+# parameters (82.54 m/s at lam = 0.15, `lagrangian-zoo critical-speed rail_vehicle`; the model card);
+# tests/test_rail_vehicle.py checks that the kick decays below and grows above.
+V_BELOW, V_ABOVE = 66.0, 90.8
 
 
-def lateral_kick(mech, speed=None, offset: float = 0.005, t_final: float = 3.0) -> Scenario:
+def lateral_kick(mech, speed=None, offset: float = 0.002, t_final: float = 2.5) -> Scenario:
     """The front wheelset (6) starts ``offset`` [m] to the left of its static position, at
     ``speed`` [m/s] (default: the mechanism's V); the rest at the static equilibrium."""
     speed = _check_speed(speed)
@@ -433,8 +433,8 @@ def lateral_kick_below(mech) -> Scenario:
 
 
 def lateral_kick_above(mech) -> Scenario:
-    """lateral_kick at 1.2 x the linear critical speed (default parameters): the linear model hunts
-    with growing amplitude (no flange contact in this model: the growth is unbounded)."""
+    """lateral_kick at 1.1 x the linear critical speed (default parameters): the wheelsets hunt with
+    growing amplitude (no flange contact in this model: nothing bounds the growth)."""
     sc = lateral_kick(mech, speed=V_ABOVE)
     sc.name, sc.description = "lateral_kick_above", lateral_kick_above.__doc__
     return sc
@@ -476,3 +476,176 @@ SPEC = MechanismSpec(
     relations=RELATIONS,
     extras={"directions": DIRECTIONS, "critical_speed": {"speed": "V", "conicity": "lam", "range": (5.0, 150.0)}},
 )
+
+
+# ================================================================================================
+# The paper's printed quantities, for the cross-check (kind "quantity": rotation-matrix entries,
+# sweeping matrix, angular velocities, potentials, suspension energies, generalised forces).
+#
+# Transcribed from sections 3-7 of the paper as printed, in sympy syntax: psi1, phi1, theta1 ...
+# the paper's coordinates, d<name> their rates; x12 = x_bogie, z12 = z_c - z_b, tC, tB as the
+# parameters; F_Y1..F_Y4, F_Z1..F_Z4 contact forces. Reference values come from Pinocchio on this
+# model (T1, S1, [psi], [phi], [theta]) or on the paper's own relative tree (``paper_tree``: the
+# bolster's roll relative to the car body for eqs. 17-22, the chain of eqs. 37-40 for eqs. 41-48).
+# Corrections are the typos the paper's own equations reveal; tests/test_rail_vehicle_crosscheck.py
+# checks every entry (until the generic "quantity" kind of the cross-check is on main).
+# ================================================================================================
+_T1_PRINTED = {  # eq. 8
+    "T1_11": "cos(psi1)*cos(phi1)", "T1_12": "sin(psi1)*cos(phi1)", "T1_13": "-sin(phi1)",
+    "T1_21": "-sin(psi1)*cos(theta1) + cos(psi1)*sin(phi1)*sin(theta1)",
+    "T1_22": "cos(psi1)*cos(theta1)",
+    "T1_23": "cos(phi1)*sin(theta1)",
+    "T1_31": "sin(psi1)*sin(theta1) + cos(psi1)*sin(phi1)*cos(theta1)",
+    "T1_32": "-cos(psi1)*sin(theta1)",
+    "T1_33": "cos(phi1)*cos(theta1) + sin(psi1)*sin(phi1)*cos(theta1)",
+}
+_EULER_PRINTED = {  # eqs. 4, 5, 6: [psi1], [phi1], [theta1]
+    "psi": ("cos(psi1)", "sin(psi1)", "0", "-sin(psi1)", "cos(psi1)", "0", "0", "0", "1"),
+    "phi": ("cos(phi1)", "0", "-sin(phi1)", "0", "1", "0", "sin(phi1)", "0", "cos(phi1)"),
+    "theta": ("1", "0", "0", "0", "cos(theta1)", "sin(theta1)", "0", "-sin(theta1)", "cos(theta1)"),
+}
+_S1_PRINTED = ("1", "0", "-sin(phi1)", "0", "cos(theta1)", "cos(phi1)*sin(theta1)",
+               "0", "-sin(theta1)", "cos(phi1)*cos(theta1)")            # eq. 16, Omega1 = (theta1', phi1', psi1')
+_OMEGA2_PRINTED = {  # eq. 20 multiplied out, its vector printed (theta1' + theta2', phi1', phi1')
+    "omega2_1": "(dtheta1 + dtheta2) - sin(phi1)*dphi1",
+    "omega2_2": "cos(theta1 + theta2)*dphi1 + cos(phi1)*sin(theta1 + theta2)*dphi1",
+    "omega2_3": "-sin(theta1 + theta2)*dphi1 + cos(phi1)*cos(theta1 + theta2)*dphi1",
+}
+_PSI_FOR_PHI = "the third entry of eq. 20's vector is psi1', not phi1' (eq. 17: (theta1', phi1', psi1'))"
+
+PRINTED_QUANTITIES = (
+    [{"name": k, "printed": v, "equation": "eq. 8", "reference": "T1"} for k, v in _T1_PRINTED.items()]
+    + [{"name": f"{m}_{i // 3 + 1}{i % 3 + 1}", "printed": e, "equation": f"eq. {4 + j}", "reference": m}
+       for j, (m, entries) in enumerate(_EULER_PRINTED.items()) for i, e in enumerate(entries)]
+    + [{"name": f"S1_{i // 3 + 1}{i % 3 + 1}", "printed": e, "equation": "eq. 16", "reference": "S1"}
+       for i, e in enumerate(_S1_PRINTED)]
+    + [{"name": k, "printed": v, "equation": "eqs. 17-20", "reference": "omega2"} for k, v in _OMEGA2_PRINTED.items()]
+    + [{"name": "V1", "printed": "m_c*g*(z1 - zST1)", "equation": "eq. 29", "reference": "V1"},
+       {"name": "V1_eq28", "printed": "m_c*(g*z1 + g*zST1)", "equation": "eq. 28", "reference": "V1"},
+       {"name": "V2", "printed": "m_b*g*(z1 - sin(phi1)*x12 + cos(phi1)*sin(theta1)*y2"
+                                 " + cos(phi1)*cos(theta1)*(z2 - z12) - zST2)", "equation": "eq. 34",
+        "reference": "V2"},
+       {"name": "Qy1", "printed": "F_Y1 + F_Y2 + F_Y3 + F_Y4", "equation": "eq. 47 (front bogie's four points)",
+        "reference": "Q_y1"},
+       {"name": "Qy2", "printed": "(F_Y1 + F_Y2 + F_Y3 + F_Y4) + (F_Z1 + F_Z2 + F_Z3 + F_Z4)*(theta1 + theta2)",
+        "equation": "eq. 48", "reference": "Q_y2"}]
+)
+
+# eq. 35 (car body - bolster 2) and eq. 36 (bolster 2 - bogie 4), as printed
+E12_PRINTED = ("1/2*kz_CB*(z1 - tC*theta1 + tC*theta2 - z2 - x12*phi1)**2"
+               " + 1/2*k*kz_CB*(z1 + tC*theta1 - tC*theta2 - z2 - x12*phi1)**2"
+               " + 1/2*(2*ky_CB)*(y1 - y2 + x12*psi1)**2")
+D12_PRINTED = ("1/2*cz_CB*(z1 - tC*dtheta1 + tC*dtheta2 - z2 - x12*dphi1)**2"
+               " + 1/2*cz_CB*(z1 + tC*dtheta1 - tC*dtheta2 - z2 - x12*dphi1)**2"
+               " + 1/2*(2*cy_CB)*(y1 - y2 + x12*psi1)**2")
+E24_PRINTED = ("1/2*(2*kz_BBF)*(z2 + tB*theta2 - z4 - tB*theta4)**2 + 1/2*ky_BBF*(y2 - y4)**2"
+               " + 1/2*kpsi_BBF*psi4**2")
+D24_PRINTED = ("1/2*cz_BBF*(dz2 + tB*dtheta2 - z4 - tB*dtheta4)**2"
+               " + 1/2*cz_BBF*(z2 - tB*dtheta2 - z4 + tB*dtheta4)**2 + 1/2*cy_BBF*(dy2 - dy4)**2")
+
+CORRECTIONS = {
+    "T1_22": ("cos(psi1)*cos(theta1) + sin(psi1)*sin(phi1)*sin(theta1)",
+              "eq. 8 drops sin(psi1) sin(phi1) sin(theta1): [theta][phi][psi] (eq. 7) multiplied out"),
+    "T1_32": ("-cos(psi1)*sin(theta1) + sin(psi1)*sin(phi1)*cos(theta1)",
+              "eq. 8 moves sin(psi1) sin(phi1) cos(theta1) from T1_32 to T1_33"),
+    "T1_33": ("cos(phi1)*cos(theta1)", "as T1_32; eq. 34 itself uses cos(phi1) cos(theta1)"),
+    "omega2_1": ("(dtheta1 + dtheta2) - sin(phi1)*dpsi1", _PSI_FOR_PHI),
+    "omega2_2": ("cos(theta1 + theta2)*dphi1 + cos(phi1)*sin(theta1 + theta2)*dpsi1", _PSI_FOR_PHI),
+    "omega2_3": ("-sin(theta1 + theta2)*dphi1 + cos(phi1)*cos(theta1 + theta2)*dpsi1", _PSI_FOR_PHI),
+    "V1_eq28": ("m_c*(g*z1 - g*zST1)", "eq. 28 adds d^T h_ST1 where eq. 27 subtracts it (eq. 29 subtracts)"),
+    # energies: stray factor, rates for displacements, the missing side, and (assumption) roll terms
+    "E12": ("1/2*kz_CB*(z1 - tC*theta1 + tC*theta2 - z2 - x12*phi1)**2"
+            " + 1/2*kz_CB*(z1 + tC*theta1 - tC*theta2 - z2 - x12*phi1)**2"
+            " + 1/2*(2*ky_CB)*(y1 - y2 + x12*psi1 - hC*theta1 + hB*theta2)**2",
+            "'k k_CB^z' for k_CB^z; assumption made explicit: the side bearings are hC = z_sb - z_c "
+            "below the car body's and hB = z_sb - z_b above the bolster's centre of mass, so roll moves "
+            "them sideways (the paper's lateral term holds for attachments at the centres of mass)"),
+    "D12": ("1/2*cz_CB*(dz1 - tC*dtheta1 + tC*dtheta2 - dz2 - x12*dphi1)**2"
+            " + 1/2*cz_CB*(dz1 + tC*dtheta1 - tC*dtheta2 - dz2 - x12*dphi1)**2"
+            " + 1/2*(2*cy_CB)*(dy1 - dy2 + x12*dpsi1 - hC*dtheta1 + hB*dtheta2)**2",
+            "Rayleigh's function is quadratic in rates: z1, z2, y1, y2, psi1 printed for their rates"),
+    "E24": ("1/2*(2*kz_BBF)*(z2 + tB*theta2 - z4 - tB*theta4)**2"
+            " + 1/2*(2*kz_BBF)*(z2 - tB*theta2 - z4 + tB*theta4)**2"
+            " + 1/2*ky_BBF*(y2 - y4 - h2*theta2 + h4*theta4)**2 + 1/2*kpsi_BBF*psi4**2",
+            "the second side's vertical springs are missing (the damper term has both sides); roll terms "
+            "of the lateral deflection as in E12 (h2 = z_sec - z_b, h4 = z_sec - z_bf)"),
+    "D24": ("1/2*cz_BBF*(dz2 + tB*dtheta2 - dz4 - tB*dtheta4)**2"
+            " + 1/2*cz_BBF*(dz2 - tB*dtheta2 - dz4 + tB*dtheta4)**2"
+            " + 1/2*cy_BBF*(dy2 - dy4 - h2*dtheta2 + h4*dtheta4)**2",
+            "z4 and z2 printed for their rates; roll terms as in E24"),
+}
+
+
+def paper_symbols(p: dict) -> dict:
+    """The paper's geometric symbols in this model's parameters (model card, coordinates)."""
+    return {"x12": p["x_bogie"], "z12": p["z_c"] - p["z_b"], "z24": p["z_b"] - p["z_bf"],
+            "x46": p["a"], "z46": p["z_bf"] - p["r0"], "a_L": p["l0"], "r": p["r0"], "tC": p["tC"],
+            "tB": p["tB"], "hC": p["z_sb"] - p["z_c"], "hB": p["z_sb"] - p["z_b"], "h2": p["z_sec"] - p["z_b"],
+            "h4": p["z_sec"] - p["z_bf"], "kz_CB": p["kz_cb"], "ky_CB": p["ky_cb"], "cz_CB": p["cz_cb"],
+            "cy_CB": p["cy_cb"], "kz_BBF": p["kz_s"] / 2, "ky_BBF": 2 * p["ky_s"],
+            "kpsi_BBF": 2 * p["kx_s"] * p["tB"] ** 2, "cz_BBF": p["cz_s"], "cy_BBF": 2 * p["cy_s"], "k": 1.0}
+
+
+def paper_tree(mech, bolster: str = "eq. 39") -> pin.Model:
+    """Pinocchio model of the paper's own relative chain, car body -> front bolster -> front bogie ->
+    its wheelsets 6, 7, with the contact frames L1, R1 (wheelset 6) and L2, R2 (wheelset 7).
+
+    Each body's coordinates are relative to the body above, as eqs. 17-22 and 37-40 use them:
+      car body: y1, z1 (track frame), then psi1, phi1, theta1;
+      bolster at (x12, 0, -z12) in car-body axes: bolster="eq. 31": y2, z2 along the car body's axes,
+        then theta2 (eq. 31: T1^T [x12, y2, z2 - z12]); bolster="eq. 39": theta2 first, then y2, z2
+        along the bolster's own axes ([0, y2, z2 + z24][i2 j2 k2]); eq. 17: the bolster has only roll
+        relative to the car body and so shares its yaw and pitch;
+      bogie at (0, 0, -z24) in bolster axes (eq. 39 prints +z24), psi4, phi4, theta4, then y4, z4 in
+        its own axes; wheelsets at (+-x46, 0, -z46) in bogie axes, psi6, theta6, then y6, z6 in their
+        axes; contact points at (0, +-a_L, -r) in wheelset axes.
+    Inertias are the model's (they do not enter the kinematic checks).
+    """
+    if bolster not in ("eq. 31", "eq. 39"):
+        raise ZooError(f"paper_tree: bolster must be 'eq. 31' or 'eq. 39', not {bolster!r}")
+    p = mech.params
+    s = paper_symbols(p)
+    model = pin.Model()
+    I3 = np.eye(3)
+
+    def chain(parent, placement, kinds, prefix, inertia):
+        j = parent
+        for k, (kind, name) in enumerate(kinds):
+            jm = {"PY": pin.JointModelPY, "PZ": pin.JointModelPZ, "RX": pin.JointModelRX,
+                  "RY": pin.JointModelRY, "RZ": pin.JointModelRZ}[kind]()
+            j = model.addJoint(j, jm, placement if k == 0 else pin.SE3.Identity(), name)
+        model.appendBodyToJoint(j, inertia, pin.SE3.Identity())
+        model.addBodyFrame(prefix, j, pin.SE3.Identity(), -1)
+        return j
+
+    def inertia(m, ixx, iyy, izz):
+        return pin.Inertia(m, np.zeros(3), np.diag([ixx, iyy, izz]))
+
+    jc = chain(0, pin.SE3(I3, np.array([0.0, 0.0, p["z_c"]])),
+               [("PY", "y1"), ("PZ", "z1"), ("RZ", "psi1"), ("RY", "phi1"), ("RX", "theta1")], "car_body",
+               inertia(p["m_c"], p["Ixx_c"], p["Iyy_c"], p["Izz_c"]))
+    bolster_dofs = ([("PY", "y2"), ("PZ", "z2"), ("RX", "theta2")] if bolster == "eq. 31"
+                    else [("RX", "theta2"), ("PY", "y2"), ("PZ", "z2")])
+    jb = chain(jc, pin.SE3(I3, np.array([s["x12"], 0.0, -s["z12"]])), bolster_dofs, "bolster2",
+               inertia(p["m_b"], p["Ixx_b"], p["Iyy_b"], p["Izz_b"]))
+    jf = chain(jb, pin.SE3(I3, np.array([0.0, 0.0, -s["z24"]])),
+               [("RZ", "psi4"), ("RY", "phi4"), ("RX", "theta4"), ("PY", "y4"), ("PZ", "z4")], "bogie4",
+               inertia(p["m_bf"], p["Ixx_bf"], p["Iyy_bf"], p["Izz_bf"]))
+    for ws, x, pts in ((6, s["x46"], ("1", "2")), (7, -s["x46"], ("3", "4"))):
+        jw = chain(jf, pin.SE3(I3, np.array([x, 0.0, -s["z46"]])),
+                   [("RZ", f"psi{ws}"), ("RX", f"theta{ws}"), ("PY", f"y{ws}"), ("PZ", f"z{ws}")], f"wheelset{ws}",
+                   inertia(p["m_w"], p["Ixx_w"], p["Iyy_w"], p["Izz_w"]))
+        for point, side in zip(pts, (1.0, -1.0)):
+            model.addFrame(pin.Frame(f"contact{point}", jw, pin.SE3(I3, np.array([0.0, side * s["a_L"], -s["r"]])),
+                                     pin.FrameType.OP_FRAME))
+    return model
+
+
+def paper_tree_state(model, values: dict):
+    """(q, v) of a paper-tree model from the paper's coordinates and rates by name (missing: 0)."""
+    q, v = np.zeros(model.nq), np.zeros(model.nv)
+    for j in range(1, model.njoints):
+        name = model.names[j]
+        q[model.joints[j].idx_q] = values.get(name, 0.0)
+        v[model.joints[j].idx_v] = values.get("d" + name, 0.0)
+    return q, v

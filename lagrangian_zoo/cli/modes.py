@@ -1,0 +1,57 @@
+"""lagrangian-zoo modes NAME [--at EQUILIBRIUM] [--json] [--animate N -o mode.html] [--set K=V ...]"""
+import json
+
+import numpy as np
+
+from ..errors import ZooError
+from ..mechanism import load
+from ..modes import FD_STEP, modal_analysis, mode_trajectory, velocity_names
+from .common import add_set_option, parse_overrides, writable_output
+
+
+def add_parser(sub):
+    p = sub.add_parser("modes", help="natural frequencies, damping ratios and mode shapes about the static equilibrium",
+                       description="Find the static equilibrium under gravity (Newton from the named equilibrium, "
+                                   "or the model's neutral configuration), linearise about it to M, C, K (gravity "
+                                   "preload and force elements included) and print the modes: frequency [Hz], "
+                                   "damping ratio, dominant body and direction. Any mechanism.")
+    p.add_argument("name", help="mechanism name")
+    p.add_argument("--at", metavar="EQUILIBRIUM", help="start Newton from this equilibrium of the mechanism")
+    p.add_argument("--step", type=float, default=FD_STEP, help=f"finite-difference step (default {FD_STEP:g})")
+    p.add_argument("--json", action="store_true", help="print JSON: {'modes': [{frequency_hz, damping_ratio, "
+                                                       "body, direction, shape}, ...]}")
+    p.add_argument("--animate", type=int, metavar="N", help="write a replay page animating mode N (1 = first row)")
+    p.add_argument("-o", "--output", help="replay page for --animate (.html)")
+    p.add_argument("--amplitude", type=float, default=0.05, help="animation amplitude of the largest entry "
+                                                                 "(m or rad, default 0.05)")
+    add_set_option(p)
+    p.set_defaults(run=run)
+
+
+def run(args):
+    mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
+    if args.animate is not None and not args.output:
+        raise ZooError("--animate needs -o FILE.html")
+    if not (np.isfinite(args.amplitude) and args.amplitude > 0):
+        raise ZooError(f"--amplitude {args.amplitude!r} is not allowed; it must be > 0")
+    system, modes = modal_analysis(mech, at=args.at, h=args.step)
+    names = velocity_names(mech.model)
+    if args.animate is not None:
+        if not 1 <= args.animate <= len(modes):
+            raise ZooError(f"--animate {args.animate}: there are modes 1 to {len(modes)}")
+        from ..replay import write_replay
+        path = writable_output(args.output, "replay page")
+        mode = modes[args.animate - 1]
+        info = write_replay(mode_trajectory(mech, system, mode, amplitude=args.amplitude), path, mech=mech)
+        if not args.json:
+            print(f"wrote {path}: mode {args.animate} ({mode.frequency_hz:.4g} Hz, {mode.body} {mode.direction}), "
+                  f"{info['frames']} frames")
+    if args.json:
+        print(json.dumps({"mechanism": mech.name, "modes": [m.as_dict(names) for m in modes]}, indent=1))
+        return 0
+    print(f"{mech.name}: {len(modes)} modes about the static equilibrium (M, C, K {system.M.shape[0]}x"
+          f"{system.M.shape[0]})")
+    print(f"{'#':>3} {'frequency [Hz]':>14} {'damping ratio':>13}  body / direction")
+    for k, m in enumerate(modes, 1):
+        print(f"{k:>3} {m.frequency_hz:14.4f} {m.damping_ratio:13.4f}  {m.body} {m.direction}")
+    return 0
