@@ -133,8 +133,10 @@ WHEELSET_URDF = """<robot name="wheelset"><link name="track"/>
     <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
   <joint name="roll" type="revolute"><parent link="lyaw"/><child link="ws"/><axis xyz="1 0 0"/>
     <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-  <joint name="cl" type="fixed"><parent link="ws"/><child link="wheelset6_contact_L"/><origin xyz="0 {l0} -{r0}"/></joint>
-  <joint name="cr" type="fixed"><parent link="ws"/><child link="wheelset6_contact_R"/><origin xyz="0 -{l0} -{r0}"/></joint>
+  <joint name="cl" type="fixed"><parent link="ws"/><child link="wheelset6_contact_L"/>
+    <origin xyz="0 {l0} -{r0}"/></joint>
+  <joint name="cr" type="fixed"><parent link="ws"/><child link="wheelset6_contact_R"/>
+    <origin xyz="0 -{l0} -{r0}"/></joint>
 </robot>"""
 
 
@@ -157,7 +159,7 @@ def test_free_wheelset_kinematic_wavelength():
 def test_critical_speed_cli_and_lateral_kick_bracket(tmp_path, capsys):
     """The critical speed on a coarse grid with the CLI; the scenarios' speeds lie below and above it."""
     plot = tmp_path / "damping.png"
-    assert main(["critical-speed", "rail_vehicle", "--conicity", "0.15", "--speeds", "60:100:5",
+    assert main(["critical-speed", "rail_vehicle", "--conicity", "0.15", "--speeds", "76:90:2",
                  "--plot", str(plot), "--json"]) == 0
     import json
     out = json.loads(capsys.readouterr().out)
