@@ -566,9 +566,12 @@ CORRECTIONS = {
             "Rayleigh's function is quadratic in rates: z1, z2, y1, y2, psi1 printed for their rates"),
     "E24": ("1/2*(2*kz_BBF)*(z2 + tB*theta2 - z4 - tB*theta4)**2"
             " + 1/2*(2*kz_BBF)*(z2 - tB*theta2 - z4 + tB*theta4)**2"
-            " + 1/2*ky_BBF*(y2 - y4 - h2*theta2 + h4*theta4)**2 + 1/2*kpsi_BBF*psi4**2",
+            " + 1/2*ky_BBF*(y2 - y4 - h2*theta2 + h4*theta4)**2 + 1/2*kpsi_BBF*psi4**2"
+            " + 1/2*(2*kx_BBF)*(h4*phi4)**2",
             "the second side's vertical springs are missing (the damper term has both sides); roll terms "
-            "of the lateral deflection as in E12 (h2 = z_sec - z_b, h4 = z_sec - z_bf)"),
+            "of the lateral deflection as in E12 (h2 = z_sec - z_b, h4 = z_sec - z_bf); the longitudinal "
+            "springs that give k_psi = 2 kx tB^2 also resist the bogie's pitch, their attachment being h4 "
+            "above its centre of mass (assumption made explicit)"),
     "D24": ("1/2*cz_BBF*(dz2 + tB*dtheta2 - dz4 - tB*dtheta4)**2"
             " + 1/2*cz_BBF*(dz2 - tB*dtheta2 - dz4 + tB*dtheta4)**2"
             " + 1/2*cy_BBF*(dy2 - dy4 - h2*dtheta2 + h4*dtheta4)**2",
@@ -583,7 +586,8 @@ def paper_symbols(p: dict) -> dict:
             "tB": p["tB"], "hC": p["z_sb"] - p["z_c"], "hB": p["z_sb"] - p["z_b"], "h2": p["z_sec"] - p["z_b"],
             "h4": p["z_sec"] - p["z_bf"], "kz_CB": p["kz_cb"], "ky_CB": p["ky_cb"], "cz_CB": p["cz_cb"],
             "cy_CB": p["cy_cb"], "kz_BBF": p["kz_s"] / 2, "ky_BBF": 2 * p["ky_s"],
-            "kpsi_BBF": 2 * p["kx_s"] * p["tB"] ** 2, "cz_BBF": p["cz_s"], "cy_BBF": 2 * p["cy_s"], "k": 1.0}
+            "kpsi_BBF": 2 * p["kx_s"] * p["tB"] ** 2, "kx_BBF": p["kx_s"],
+            "cz_BBF": p["cz_s"], "cy_BBF": 2 * p["cy_s"], "k": 1.0}
 
 
 def paper_tree(mech, bolster: str = "eq. 39") -> pin.Model:
@@ -615,7 +619,7 @@ def paper_tree(mech, bolster: str = "eq. 39") -> pin.Model:
                   "RY": pin.JointModelRY, "RZ": pin.JointModelRZ}[kind]()
             j = model.addJoint(j, jm, placement if k == 0 else pin.SE3.Identity(), name)
         model.appendBodyToJoint(j, inertia, pin.SE3.Identity())
-        model.addBodyFrame(prefix, j, pin.SE3.Identity(), -1)
+        model.addFrame(pin.Frame(prefix, j, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
         return j
 
     def inertia(m, ixx, iyy, izz):
