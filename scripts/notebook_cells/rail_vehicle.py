@@ -60,7 +60,9 @@ print(f"critical speed at conicity 0.15: {vc:.1f} m/s = {3.6 * vc:.0f} km/h")'''
     new_markdown_cell("## A lateral kick above the critical speed\nThe front wheelset starts 2 mm to the left at "
                       "1.1 x the critical speed; the bogie hunts with growing amplitude (no flange in this linear "
                       "contact model). The replay page draws the two rails and sleepers running past."),
-    new_code_cell('''kick = lz.run_scenario(mech, "lateral_kick_above", t_final=2.0)
+    new_code_cell('''from lagrangian_zoo.replay import write_replay
+
+kick = lz.run_scenario(mech, "lateral_kick_above", t_final=2.0)
 fig, ax = plt.subplots(figsize=(8, 3.5))
 for name in ("y6", "y7", "y4", "y1"):
     ax.plot(kick.t, 1000 * kick.p[:, rv.index(name)], label=name)
@@ -68,7 +70,5 @@ ax.set_xlabel("t [s]")
 ax.set_ylabel("lateral [mm]")
 ax.legend()
 ax.grid(True)
-from lagrangian_zoo.replay import write_replay
-
 write_replay(kick, OUT / "lateral_kick_above.html")'''),
 ]
