@@ -29,7 +29,13 @@ from ..coordinates import JointCoordinateMap
 from ..errors import ZooError
 from ..forces import Bushing, _frame_id, _frame_jacobian
 from ..paths import robots_dir
-from ..spec import MechanismSpec, Parameter, Scenario
+from ..spec import Citation, MechanismSpec, Parameter, Scenario
+
+CITATION = Citation(
+    title="Rail Vehicle Modelling and Simulation using Lagrangian Method", kind="journal article",
+    note="authors, venue and year are not given in the transcription the model was built from; no DOI is known; "
+         "parameters: S. Iwnicki, Manchester benchmarks for rail vehicle simulation, Vehicle System Dynamics "
+         "30(3-4):295-313, 1998")
 
 # ------------------------------------------------------------------------------------------------
 # Parameters
@@ -474,6 +480,8 @@ SPEC = MechanismSpec(
     plant_extras=plant_extras,
     scene=scene,
     relations=RELATIONS,
+    citation=CITATION,
+    status="model, simulation, replay, modes, critical speed, cross-check (tests)",
     extras={"directions": DIRECTIONS, "critical_speed": {"speed": "V", "conicity": "lam", "range": (5.0, 150.0)}},
 )
 
