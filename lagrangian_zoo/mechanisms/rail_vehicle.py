@@ -20,12 +20,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Callable
 
 import numpy as np
 import pinocchio as pin
 
 from ..coordinates import JointCoordinateMap
+from ..crosscheck import Assumption, Correction, PrintedTerms, Term
 from ..errors import ZooError
 from ..forces import Bushing, _frame_id, _frame_jacobian
 from ..paths import robots_dir
@@ -125,8 +127,15 @@ PARAMETERS = (
     Parameter("g", 9.81, "m/s^2", "positive", "standard gravity (rounded)", "gravity", target="model"),
     Parameter("N0", _wheel_load, "N", "positive", "derived: g (m_c + 2 m_b + 2 m_bf + 4 m_w) / 8",
               "static vertical load per wheel", "plant"),
-    Parameter("kc", lambda p: hertz(p)["k"], "N/m", "positive", HERTZ + "; linearised: 3 N0 / (2 delta0)",
-              "vertical wheel-rail contact stiffness per wheel", "plant"),
+    Parameter("k_hertz", lambda p: hertz(p)["k"], "N/m", "positive", HERTZ + "; linearised: 3 N0 / (2 delta0)",
+              "wheel-rail Hertz contact stiffness per wheel", "plant"),
+    Parameter("k_track", 1.0e8, "N/m", "positive",
+              "chosen: order of magnitude of ballasted track under one wheel (rail pads and sleeper supports "
+              "of 50-150 kN/mm each, the load spread over two to three sleepers)",
+              "vertical track stiffness under one wheel", "plant"),
+    Parameter("kc", lambda p: 1.0 / (1.0 / p["k_hertz"] + 1.0 / p["k_track"]), "N/m", "positive",
+              "derived: Hertz contact and track in series, 1 / (1 / k_hertz + 1 / k_track)",
+              "vertical wheel support stiffness per wheel", "plant"),
     Parameter("f11", lambda p: kalker(p)["f11"], "N", "positive", KALKER, "longitudinal creep coefficient", "plant"),
     Parameter("f22", lambda p: kalker(p)["f22"], "N", "positive", KALKER, "lateral creep coefficient", "plant"),
 )
@@ -368,6 +377,12 @@ def static_state(mech) -> np.ndarray:
 # ------------------------------------------------------------------------------------------------
 # Scenarios
 # ------------------------------------------------------------------------------------------------
+# RK4 step of the scenarios [s]: the stiffest modes (wheelsets on the track, bolsters on the side
+# bearings) are at ~50 Hz; at 0.25 ms (w dt ~ 0.08) RK4's energy error over 0.2 s is below 1e-6 of the
+# motion's energy scale (measured 2e-10 .. 6e-7), at 1 ms it is ~1e-3.
+DT = 2.5e-4
+
+
 def _check_speed(speed):
     if speed is None:
         return None
@@ -384,7 +399,7 @@ def static(mech) -> Scenario:
     """Dropped at rest from the nominal unloaded position, damping on, standing (V = 0): settles
     to the static equilibrium (the wheel loads then sum to the weight)."""
     return Scenario("static", static.__doc__, p0=np.zeros(len(_NAMES)), pd0=np.zeros(len(_NAMES)),
-                    t_final=8.0, params={"V": 0.0})
+                    t_final=8.0, params={"V": 0.0}, dt=DT)
 
 
 def passive(mech) -> Scenario:
@@ -395,10 +410,10 @@ def passive(mech) -> Scenario:
     p0[index("z1")] -= 0.005
     p0[index("theta1")] += 0.01
     return Scenario("passive", passive.__doc__, p0=p0, pd0=np.zeros(len(_NAMES)), t_final=2.0,
-                    friction=False, params={"V": 0.0, **{c: 0.0 for c in DAMPING}})
+                    friction=False, params={"V": 0.0, **{c: 0.0 for c in DAMPING}}, dt=DT)
 
 
-def vertical_bump(mech, speed=None, height: float = 0.005, length: float = 2.0, t_final: float = 2.5) -> Scenario:
+def vertical_bump(mech, speed=None, height: float = 0.005, length: float = 2.0, t_final: float = 1.5) -> Scenario:
     """Both rails rise by a raised-cosine bump of ``height`` [m] over ``length`` [m], 1 m ahead of
     the front wheelset at t = 0; the vehicle runs over it at ``speed`` [m/s] (default: the
     mechanism's V), so each wheelset meets it in turn. Starts at the static equilibrium."""
@@ -411,11 +426,11 @@ def vertical_bump(mech, speed=None, height: float = 0.005, length: float = 2.0, 
     x_front = mech.params["x_bogie"] + mech.params["a"]
     return Scenario("vertical_bump", vertical_bump.__doc__, p0=static_state(mech), pd0=np.zeros(len(_NAMES)),
                     t_final=t_final, params={"V": V, "bump_h": height, "bump_length": length,
-                                             "bump_x": x_front + 1.0})
+                                             "bump_x": x_front + 1.0}, dt=DT)
 
 
 # Speeds of the lateral_kick scenarios: 0.8 and 1.1 times the linear critical speed at the default
-# parameters (82.54 m/s at lam = 0.15, `lagrangian-zoo critical-speed rail_vehicle`; the model card);
+# parameters (82.30 m/s at lam = 0.15, `lagrangian-zoo critical-speed rail_vehicle`; the model card);
 # tests/test_rail_vehicle.py checks that the kick decays below and grows above.
 V_BELOW, V_ABOVE = 66.0, 90.8
 
@@ -428,7 +443,7 @@ def lateral_kick(mech, speed=None, offset: float = 0.002, t_final: float = 2.5) 
     p0[index("y6")] += offset
     params = {} if speed is None else {"V": speed}
     return Scenario("lateral_kick", lateral_kick.__doc__, p0=p0, pd0=np.zeros(len(_NAMES)), t_final=t_final,
-                    params=params)
+                    params=params, dt=DT)
 
 
 def lateral_kick_below(mech) -> Scenario:
@@ -661,3 +676,144 @@ def paper_tree_state(model, values: dict):
         q[model.joints[j].idx_q] = values.get(name, 0.0)
         v[model.joints[j].idx_v] = values.get("d" + name, 0.0)
     return q, v
+
+
+# ---- registration with the generic cross-check (kind "quantity") ---------------------------------
+def _set_car_body(mech, values):
+    p = np.zeros(len(_NAMES))
+    for k in ("y1", "z1", "theta1", "phi1", "psi1"):
+        p[index(k)] = values.get(k, 0.0)
+    return mech.to_model(p)[0]
+
+
+def _unit_entry(x) -> float:
+    """An entry of a rotation matrix or of S1 (dimensionless, |x| <= 1) to 1e-15 absolute: products
+    of sines leave ~1e-16 of round-off where an entry is identically zero (e.g. [phi]_12), which the
+    cross-check's per-quantity scale would otherwise read as a relative error of 1."""
+    return float(np.round(x, 15))
+
+
+@lru_cache(maxsize=8)
+def _cached_tree(bolster, items):
+    from types import SimpleNamespace
+    return paper_tree(SimpleNamespace(params=dict(items)), bolster)
+
+
+def _tree(mech, bolster):
+    return _cached_tree(bolster, tuple(sorted(mech.params.items())))
+
+
+def _rotation_entry(matrix, i, j):
+    def ref(mech, values):
+        model, data = mech.model, mech.model.createData()
+        pin.framesForwardKinematics(model, data, _set_car_body(mech, values))
+        R = {n: data.oMf[model.getFrameId(n)].rotation
+             for n in ("car_body_yaw_link", "car_body_pitch_link", "car_body")}
+        T = {"T1": R["car_body"].T, "psi": R["car_body_yaw_link"].T,
+             "phi": (R["car_body_yaw_link"].T @ R["car_body_pitch_link"]).T,
+             "theta": (R["car_body_pitch_link"].T @ R["car_body"]).T}[matrix]
+        return _unit_entry(T[i, j])
+    return ref
+
+
+def _s1_entry(i, j):
+    def ref(mech, values):
+        model, data = mech.model, mech.model.createData()
+        q = _set_car_body(mech, values)
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        col = model.joints[model.getJointId(f"car_body_{('roll', 'pitch', 'yaw')[j]}")].idx_v
+        J = pin.getFrameJacobian(model, data, model.getFrameId("car_body"), pin.ReferenceFrame.LOCAL)
+        return _unit_entry(J[3 + i, col])
+    return ref
+
+
+def _omega2(i):
+    def ref(mech, values):
+        tree = _tree(mech, "eq. 31")
+        data = tree.createData()
+        q, v = paper_tree_state(tree, values)
+        pin.forwardKinematics(tree, data, q, v)
+        pin.updateFramePlacements(tree, data)
+        return float(pin.getFrameVelocity(tree, data, tree.getFrameId("bolster2"), pin.ReferenceFrame.LOCAL).angular[i])
+    return ref
+
+
+def _v1(mech, values):
+    model, data = mech.model, mech.model.createData()
+    pin.framesForwardKinematics(model, data, _set_car_body(mech, values))
+    z = data.oMf[model.getFrameId("car_body")].translation[2]
+    return float(mech.params["m_c"] * mech.params["g"] * (z - mech.params["z_c"] - values["zST1"]))
+
+
+def _v2(mech, values):
+    tree = _tree(mech, "eq. 31")
+    data = tree.createData()
+    pin.framesForwardKinematics(tree, data, paper_tree_state(tree, values)[0])
+    z = data.oMf[tree.getFrameId("bolster2")].translation[2] - mech.params["z_c"]
+    return float(mech.params["m_b"] * mech.params["g"] * (z - values["zST2"]))
+
+
+def _contact_q(mech, values, coordinate):
+    """Q_coordinate = sum_j J_j^T F_j over the front bogie's four contact points on the paper's tree
+    (eq. 39), F_j = (0, F_Yj, F_Zj). Variant ``small_angles`` (the paper's linearisation): the
+    first-order Taylor polynomial in the angles, by central differences of step 1e-6 (error ~1e-12)."""
+    tree = _tree(mech, "eq. 39")
+    data = tree.createData()
+    F = {j: np.array([0.0, values[f"F_Y{j}"], values[f"F_Z{j}"]]) for j in range(1, 5)}
+    col = tree.joints[tree.getJointId(coordinate)].idx_v
+
+    def Q(vals):
+        q, _ = paper_tree_state(tree, vals)
+        pin.computeJointJacobians(tree, data, q)
+        pin.updateFramePlacements(tree, data)
+        return float(sum(pin.getFrameJacobian(tree, data, tree.getFrameId(f"contact{j}"),
+                                               pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3, col] @ F[j] for j in F))
+    if mech.variant != "small_angles":
+        return Q(values)
+    angles = [n for n in tree.names[1:] if n[0] in "pt"]
+    zero = {**values, **{a: 0.0 for a in angles}}
+    h = 1e-6
+    return Q(zero) + sum(values.get(a, 0.0) * (Q({**zero, a: h}) - Q({**zero, a: -h})) / (2 * h) for a in angles)
+
+
+def _paper_text(text):
+    """The paper's geometric symbols in this model's parameter names (see ``paper_symbols``)."""
+    return text.replace("x12", "x_bogie").replace("z12", "(z_c - z_b)")
+
+
+_REF = {}
+for _d in PRINTED_QUANTITIES:
+    _n, _r = _d["name"], _d["reference"]
+    if _r in ("T1", "psi", "phi", "theta"):
+        _ij = _n.split("_")[1]
+        _REF[_n] = _rotation_entry(_r, int(_ij[0]) - 1, int(_ij[1]) - 1)
+    elif _r == "S1":
+        _ij = _n.split("_")[1]
+        _REF[_n] = _s1_entry(int(_ij[0]) - 1, int(_ij[1]) - 1)
+    elif _r == "omega2":
+        _REF[_n] = _omega2(int(_n[-1]) - 1)
+_REF.update({"V1": _v1, "V1_eq28": _v1, "V2": _v2,
+             "Qy1": lambda mech, values: _contact_q(mech, values, "y1"),
+             "Qy2": lambda mech, values: _contact_q(mech, values, "y2")})
+
+SMALL_ANGLES = Assumption(
+    name="small angles in the generalised forces", variant="small_angles",
+    description="Eqs. 41-48 keep the virtual displacements of the contact points to first order in the "
+                "angles: Q_y2 = sum F_Y + (theta1 + theta2) sum F_Z (cos ~ 1, sin ~ angle; the -psi1 sum F_X "
+                "term of eq. 43 vanishes for Fig. 8's forces); the variant's reference is the first-order "
+                "Taylor polynomial of J^T F in the angles.")
+
+PRINTED_TERMS = PrintedTerms(
+    source="shared/seeds/004_d5a95c530036747b.txt, sections 3-7, eqs. 4-8, 16-20, 27-34, 47-48",
+    terms=tuple(Term(d["name"], "quantity", (), _paper_text(d["printed"]), d["equation"], reference=d["name"])
+                for d in PRINTED_QUANTITIES),
+    corrections=tuple(Correction(name, reason, expr=_paper_text(expr)) for name, (expr, reason) in CORRECTIONS.items()
+                      if name in {d["name"] for d in PRINTED_QUANTITIES}),
+    assumptions=(SMALL_ANGLES,),
+    ranges={"zST1": (-0.3, 0.0), "zST2": (-0.3, 0.0),
+            **{f"F_Y{j}": (-2e4, 2e4) for j in range(1, 5)}, **{f"F_Z{j}": (4e4, 7e4) for j in range(1, 5)}},
+    references=_REF,
+)
+SPEC.printed_terms = PRINTED_TERMS
+SPEC.variants = {"consistent": {}, "small_angles": {}}

@@ -17,20 +17,20 @@
   <xacro:include filename="rail_macros.xacro"/>
 
   <!-- Manchester benchmark vehicle 1 (see the model card for each source) -->
-  <xacro:arg name="m_c" default="32000"/>        <!-- car body mass [kg] -->
-  <xacro:arg name="Ixx_c" default="56800"/>      <!-- car body roll inertia [kg m^2] -->
-  <xacro:arg name="Iyy_c" default="1970000"/>    <!-- car body pitch inertia [kg m^2] -->
-  <xacro:arg name="Izz_c" default="1970000"/>    <!-- car body yaw inertia [kg m^2] -->
-  <xacro:arg name="m_bf" default="2615"/>        <!-- bogie frame mass [kg] -->
-  <xacro:arg name="Ixx_bf" default="1722"/>
-  <xacro:arg name="Iyy_bf" default="1476"/>
-  <xacro:arg name="Izz_bf" default="3067"/>
-  <xacro:arg name="m_w" default="1813"/>         <!-- wheelset mass [kg] -->
-  <xacro:arg name="Ixx_w" default="1120"/>
-  <xacro:arg name="Iyy_w" default="112"/>
-  <xacro:arg name="Izz_w" default="1120"/>
+  <xacro:arg name="m_c" default="32000.0"/>        <!-- car body mass [kg] -->
+  <xacro:arg name="Ixx_c" default="56800.0"/>      <!-- car body roll inertia [kg m^2] -->
+  <xacro:arg name="Iyy_c" default="1970000.0"/>    <!-- car body pitch inertia [kg m^2] -->
+  <xacro:arg name="Izz_c" default="1970000.0"/>    <!-- car body yaw inertia [kg m^2] -->
+  <xacro:arg name="m_bf" default="2615.0"/>        <!-- bogie frame mass [kg] -->
+  <xacro:arg name="Ixx_bf" default="1722.0"/>
+  <xacro:arg name="Iyy_bf" default="1476.0"/>
+  <xacro:arg name="Izz_bf" default="3067.0"/>
+  <xacro:arg name="m_w" default="1813.0"/>         <!-- wheelset mass [kg] -->
+  <xacro:arg name="Ixx_w" default="1120.0"/>
+  <xacro:arg name="Iyy_w" default="112.0"/>
+  <xacro:arg name="Izz_w" default="1120.0"/>
   <!-- chosen (not in the benchmark): bolster, a steel box beam 0.4 x 2.4 x 0.3 m of 600 kg -->
-  <xacro:arg name="m_b" default="600"/>
+  <xacro:arg name="m_b" default="600.0"/>
   <xacro:arg name="Ixx_b" default="292.5"/>
   <xacro:arg name="Iyy_b" default="12.5"/>
   <xacro:arg name="Izz_b" default="296.0"/>
