@@ -413,7 +413,7 @@ def passive(mech) -> Scenario:
                     friction=False, params={"V": 0.0, **{c: 0.0 for c in DAMPING}}, dt=DT)
 
 
-def vertical_bump(mech, speed=None, height: float = 0.005, length: float = 2.0, t_final: float = 1.5) -> Scenario:
+def vertical_bump(mech, speed=None, height: float = 0.005, length: float = 2.0, t_final: float = 1.0) -> Scenario:
     """Both rails rise by a raised-cosine bump of ``height`` [m] over ``length`` [m], 1 m ahead of
     the front wheelset at t = 0; the vehicle runs over it at ``speed`` [m/s] (default: the
     mechanism's V), so each wheelset meets it in turn. Starts at the static equilibrium."""
@@ -435,7 +435,7 @@ def vertical_bump(mech, speed=None, height: float = 0.005, length: float = 2.0, 
 V_BELOW, V_ABOVE = 66.0, 90.8
 
 
-def lateral_kick(mech, speed=None, offset: float = 0.002, t_final: float = 2.5) -> Scenario:
+def lateral_kick(mech, speed=None, offset: float = 0.002, t_final: float = 2.0) -> Scenario:
     """The front wheelset (6) starts ``offset`` [m] to the left of its static position, at
     ``speed`` [m/s] (default: the mechanism's V); the rest at the static equilibrium."""
     speed = _check_speed(speed)

@@ -62,7 +62,7 @@ print(f"critical speed at conicity 0.15: {vc:.1f} m/s = {3.6 * vc:.0f} km/h")'''
                       "contact model). The replay page draws the two rails and sleepers running past."),
     new_code_cell('''from lagrangian_zoo.replay import write_replay
 
-kick = lz.run_scenario(mech, "lateral_kick_above", t_final=2.0)
+kick = lz.run_scenario(mech, "lateral_kick_above", t_final=1.5)
 fig, ax = plt.subplots(figsize=(8, 3.5))
 for name in ("y6", "y7", "y4", "y1"):
     ax.plot(kick.t, 1000 * kick.p[:, rv.index(name)], label=name)
