@@ -534,7 +534,7 @@ _OMEGA2_PRINTED = {  # eq. 20 multiplied out, its vector printed (theta1' + thet
     "omega2_2": "cos(theta1 + theta2)*dphi1 + cos(phi1)*sin(theta1 + theta2)*dphi1",
     "omega2_3": "-sin(theta1 + theta2)*dphi1 + cos(phi1)*cos(theta1 + theta2)*dphi1",
 }
-_PSI_FOR_PHI = "the third entry of eq. 20's vector is psi1', not phi1' (eq. 17: (theta1', phi1', psi1'))"
+_PSI_FOR_PHI = "the third entry of eq. 20's vector is psi1', not phi1' (eq. 17: (theta1', phi1', psi1'))."
 
 PRINTED_QUANTITIES = (
     [{"name": k, "printed": v, "equation": "eq. 8", "reference": "T1"} for k, v in _T1_PRINTED.items()]
@@ -568,14 +568,14 @@ D24_PRINTED = ("1/2*cz_BBF*(dz2 + tB*dtheta2 - z4 - tB*dtheta4)**2"
 
 CORRECTIONS = {
     "T1_22": ("cos(psi1)*cos(theta1) + sin(psi1)*sin(phi1)*sin(theta1)",
-              "eq. 8 drops sin(psi1) sin(phi1) sin(theta1): [theta][phi][psi] (eq. 7) multiplied out"),
+              "eq. 8 drops sin(psi1) sin(phi1) sin(theta1): [theta][phi][psi] (eq. 7) multiplied out."),
     "T1_32": ("-cos(psi1)*sin(theta1) + sin(psi1)*sin(phi1)*cos(theta1)",
-              "eq. 8 moves sin(psi1) sin(phi1) cos(theta1) from T1_32 to T1_33"),
-    "T1_33": ("cos(phi1)*cos(theta1)", "as T1_32; eq. 34 itself uses cos(phi1) cos(theta1)"),
+              "eq. 8 moves sin(psi1) sin(phi1) cos(theta1) from T1_32 to T1_33."),
+    "T1_33": ("cos(phi1)*cos(theta1)", "as T1_32; eq. 34 itself uses cos(phi1) cos(theta1)."),
     "omega2_1": ("(dtheta1 + dtheta2) - sin(phi1)*dpsi1", _PSI_FOR_PHI),
     "omega2_2": ("cos(theta1 + theta2)*dphi1 + cos(phi1)*sin(theta1 + theta2)*dpsi1", _PSI_FOR_PHI),
     "omega2_3": ("-sin(theta1 + theta2)*dphi1 + cos(phi1)*cos(theta1 + theta2)*dpsi1", _PSI_FOR_PHI),
-    "V1_eq28": ("m_c*(g*z1 - g*zST1)", "eq. 28 adds d^T h_ST1 where eq. 27 subtracts it (eq. 29 subtracts)"),
+    "V1_eq28": ("m_c*(g*z1 - g*zST1)", "eq. 28 adds d^T h_ST1 where eq. 27 subtracts it (eq. 29 subtracts)."),
     # energies: stray factor, rates for displacements, the missing side, and (assumption) roll terms
     "E12": ("1/2*kz_CB*(z1 - tC*theta1 + tC*theta2 - z2 - x12*phi1)**2"
             " + 1/2*kz_CB*(z1 + tC*theta1 - tC*theta2 - z2 - x12*phi1)**2"
