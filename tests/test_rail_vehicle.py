@@ -183,6 +183,24 @@ def test_lateral_kick_decays_below_and_grows_above_critical_speed(mech):
     assert d_below > 0
 
 
+@pytest.mark.slow
+def test_static_scenario_settles_to_the_equilibrium(mech, q_static):
+    """Dropped from the unloaded position, the vehicle settles: after 8 s the car body is within 1 mm
+    of the static solution and the wheel loads sum to the weight within 1 % (the remaining bounce,
+    decayed by exp(-zeta w t) ~ 1e-3 of the 0.23 m drop, accounts for ~6e-4)."""
+    tr = lz.run_scenario(mech, "static")
+    q = tr.q[-1]
+    model, data = mech.model, mech.model.createData()
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    Fz = sum(e.bind(model).forces(model, data, np.zeros(model.nv), 0.0)[0][2]
+             for e in rv.contact_elements(mech.params))
+    p = mech.params
+    assert Fz == pytest.approx(p["g"] * (p["m_c"] + 2 * p["m_b"] + 2 * p["m_bf"] + 4 * p["m_w"]), rel=1e-2)
+    z1 = rv.index("z1")
+    assert tr.p[-1, z1] == pytest.approx(mech.from_model(q_static)[0][z1], abs=1e-3)
+
+
 def test_passive_conserves_energy(mech):
     tr = lz.run_scenario(mech, "passive", t_final=0.05, integrator="adaptive")
     E = tr.energy

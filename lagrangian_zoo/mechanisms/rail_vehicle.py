@@ -399,7 +399,7 @@ def static(mech) -> Scenario:
     """Dropped at rest from the nominal unloaded position, damping on, standing (V = 0): settles
     to the static equilibrium (the wheel loads then sum to the weight)."""
     return Scenario("static", static.__doc__, p0=np.zeros(len(_NAMES)), pd0=np.zeros(len(_NAMES)),
-                    t_final=8.0, params={"V": 0.0}, dt=DT)
+                    t_final=8.0, params={"V": 0.0}, dt=1e-3)  # settling only: 1 ms is stable (w dt 0.3)
 
 
 def passive(mech) -> Scenario:
