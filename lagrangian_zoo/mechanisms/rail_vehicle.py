@@ -679,11 +679,29 @@ def paper_tree_state(model, values: dict):
 
 
 # ---- registration with the generic cross-check (kind "quantity") ---------------------------------
+_KIN = {}
+
+
+def _kinematics(model):
+    """(data, q index of each car-body joint, frame ids) of a model, made once per model object (the
+    cross-check calls the references ~10^4 times; createData of this 37-joint model costs ~1 ms)."""
+    key = id(model)
+    if key not in _KIN or _KIN[key][0] is not model:
+        if len(_KIN) > 8:
+            _KIN.clear()
+        idx = {k: model.joints[model.getJointId(f"car_body_{JOINT_OF[k[:-1]]}")].idx_q
+               for k in ("y1", "z1", "theta1", "phi1", "psi1")}
+        frames = {n: model.getFrameId(n) for n in ("car_body_yaw_link", "car_body_pitch_link", "car_body")}
+        _KIN[key] = (model, model.createData(), idx, frames)
+    return _KIN[key][1:]
+
+
 def _set_car_body(mech, values):
-    p = np.zeros(len(_NAMES))
-    for k in ("y1", "z1", "theta1", "phi1", "psi1"):
-        p[index(k)] = values.get(k, 0.0)
-    return mech.to_model(p)[0]
+    data, idx, _ = _kinematics(mech.model)
+    q = pin.neutral(mech.model)
+    for k, i in idx.items():
+        q[i] = values.get(k, 0.0)
+    return q
 
 
 def _unit_entry(x) -> float:
@@ -705,10 +723,10 @@ def _tree(mech, bolster):
 
 def _rotation_entry(matrix, i, j):
     def ref(mech, values):
-        model, data = mech.model, mech.model.createData()
+        model = mech.model
+        data, _, frames = _kinematics(model)
         pin.framesForwardKinematics(model, data, _set_car_body(mech, values))
-        R = {n: data.oMf[model.getFrameId(n)].rotation
-             for n in ("car_body_yaw_link", "car_body_pitch_link", "car_body")}
+        R = {n: data.oMf[f].rotation for n, f in frames.items()}
         T = {"T1": R["car_body"].T, "psi": R["car_body_yaw_link"].T,
              "phi": (R["car_body_yaw_link"].T @ R["car_body_pitch_link"]).T,
              "theta": (R["car_body_pitch_link"].T @ R["car_body"]).T}[matrix]
@@ -718,7 +736,8 @@ def _rotation_entry(matrix, i, j):
 
 def _s1_entry(i, j):
     def ref(mech, values):
-        model, data = mech.model, mech.model.createData()
+        model = mech.model
+        data = _kinematics(model)[0]
         q = _set_car_body(mech, values)
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
@@ -740,7 +759,8 @@ def _omega2(i):
 
 
 def _v1(mech, values):
-    model, data = mech.model, mech.model.createData()
+    model = mech.model
+    data = _kinematics(model)[0]
     pin.framesForwardKinematics(model, data, _set_car_body(mech, values))
     z = data.oMf[model.getFrameId("car_body")].translation[2]
     return float(mech.params["m_c"] * mech.params["g"] * (z - mech.params["z_c"] - values["zST1"]))
