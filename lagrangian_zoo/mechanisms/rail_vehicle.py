@@ -1,7 +1,8 @@
 """Passenger rail vehicle: car body, two bolsters, two bogie frames, four wheelsets (37 DOF).
 
-Paper: "Rail Vehicle Modelling and Simulation using Lagrangian Method" (journal article; the
-shared/seeds transcription 004). Parameters: Manchester benchmark vehicle 1 (S. Iwnicki,
+Paper: "Rail Vehicle Modelling and Simulation using Lagrangian Method" (journal article; authors,
+venue and year not given in the transcription the model was built from).
+Parameters: Manchester benchmark vehicle 1 (S. Iwnicki,
 "Manchester benchmarks for rail vehicle simulation", Vehicle System Dynamics 30(3-4):295-313,
 1998); bolsters chosen. Model card: robots/rail_vehicle/README.md.
 
@@ -42,7 +43,7 @@ CITATION = Citation(
 # ------------------------------------------------------------------------------------------------
 # Parameters
 # ------------------------------------------------------------------------------------------------
-MB = "Manchester benchmark vehicle 1 (Iwnicki 1998, as in shared/reference/parameters.md)"
+MB = "Manchester benchmark vehicle 1 (Iwnicki 1998; values as reproduced in public codes citing it)"
 MB_UNCERTAIN = MB + "; marked uncertain there"
 CHOSEN_BOLSTER = ("chosen: the benchmark has no bolster; a steel box beam 0.4 x 2.4 x 0.3 m (x, y, z) "
                   "of 600 kg, inertia m (b^2 + c^2)/12 etc.")
@@ -118,7 +119,7 @@ PARAMETERS = (
     # wheel-rail contact
     Parameter("V", 30.0, "m/s", "nonnegative", "chosen: 108 km/h, below the linear critical speed",
               "forward speed (0: standing, no creep forces)", "plant"),
-    Parameter("lam", 0.15, "1", "positive", "chosen: mid-range of 0.05-0.3 (shared/reference/parameters.md)",
+    Parameter("lam", 0.15, "1", "positive", "chosen: mid-range of the typical 0.05-0.3",
               "equivalent conicity", "plant"),
     Parameter("E", 2.1e11, "Pa", "positive", "steel (handbook value)", "Young's modulus of wheel and rail", "plant"),
     Parameter("nu", 0.25, "1", "positive", "Kalker's tabulated value (steel: 0.27-0.3)", "Poisson's ratio", "plant"),
@@ -475,9 +476,9 @@ def scene(mech) -> list:
 SPEC = MechanismSpec(
     name="rail_vehicle",
     title="Rail vehicle: car body, 2 bolsters, 2 bogie frames, 4 wheelsets (37 DOF)",
-    paper="'Rail Vehicle Modelling and Simulation using Lagrangian Method' (journal article; "
-          "shared/seeds/004_d5a95c530036747b.txt); parameters: S. Iwnicki, 'Manchester benchmarks for rail "
-          "vehicle simulation', Vehicle System Dynamics 30(3-4):295-313, 1998",
+    paper="'Rail Vehicle Modelling and Simulation using Lagrangian Method' (journal article); parameters: "
+          "S. Iwnicki, 'Manchester benchmarks for rail vehicle simulation', Vehicle System Dynamics "
+          "30(3-4):295-313, 1998",
     xacro=robots_dir() / "rail_vehicle" / "rail_vehicle.urdf.xacro",
     parameters=PARAMETERS + (
         Parameter("bump_h", 0.0, "m", "nonnegative", "chosen: 0 = flat track (vertical_bump sets it)",
@@ -825,7 +826,7 @@ SMALL_ANGLES = Assumption(
                 "Taylor polynomial of J^T F in the angles.")
 
 PRINTED_TERMS = PrintedTerms(
-    source="shared/seeds/004_d5a95c530036747b.txt, sections 3-7, eqs. 4-8, 16-20, 27-34, 47-48",
+    source=f"{CITATION.short()}, sections 3-7, eqs. 4-8, 16-20, 27-34, 47-48",
     terms=tuple(Term(d["name"], "quantity", (), _paper_text(d["printed"]), d["equation"], reference=d["name"])
                 for d in PRINTED_QUANTITIES),
     corrections=tuple(Correction(name, reason, expr=_paper_text(expr)) for name, (expr, reason) in CORRECTIONS.items()

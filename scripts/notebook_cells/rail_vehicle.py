@@ -6,7 +6,7 @@ from ._common import SETUP
 CELLS = [
     new_markdown_cell("""# Rail vehicle: car body, bolsters, bogies, wheelsets (37 DOF)
 
-From *Rail Vehicle Modelling and Simulation using Lagrangian Method* (`shared/seeds/004_…`), with the
+From *Rail Vehicle Modelling and Simulation using Lagrangian Method* (journal article), with the
 Manchester benchmark vehicle 1 (Iwnicki 1998). Model card: `robots/rail_vehicle/README.md`.
 
 Each of the nine bodies hangs from the track frame on its own chain of joints; the suspension is a set of
