@@ -85,7 +85,10 @@ def test_demo_writes_every_output(capsys, tmp_path):
         for suffix in (".npz", ".png", ".html"):
             assert (folder / f"{r['scenario']}{suffix}").stat().st_size > 0
         assert (folder / f"{r['mechanism']}.urdf").is_file()
-        assert r["energy_balance_error_J"] < 1e-5
+        # 1e-5 J, or 1e-9 of the run's largest |E| for a heavy mechanism (a 45 t rail vehicle's energy is
+        # ~1e6 J, a 41 g pendulum's ~0.2 J: the integrators' balance error scales with the energy)
+        energy = Trajectory.load(folder / f"{r['scenario']}.npz").energy
+        assert r["energy_balance_error_J"] < max(1e-5, 1e-9 * float(np.abs(energy).max()))
 
 
 def test_console_script_help():
