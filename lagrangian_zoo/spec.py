@@ -160,6 +160,14 @@ class MechanismSpec:
     citation: Citation | None = None
     # what the mechanism offers, for the README table; "" = derived from the spec (see ``status_text``)
     status: str = ""
+    # input map other than unit columns on the actuated joints (e.g. a motor in a moving body whose
+    # torque reacts on that body): fn(mech) -> B (nv x nu); None: ``Mechanism.input_matrix``'s default
+    input_map: Callable | None = None
+    # reduced velocities nu of a constrained mechanism, as (joint, velocity component, name) of the
+    # entries of v that are independent under its constraints (lagrangian_zoo.reduced.PartitionBasis)
+    reduced_velocities: tuple = ()
+    # Pinocchio frames whose path the replay draws as a line (e.g. a wheeled robot's footprint)
+    replay_traces: tuple = ()
     # static scene geometry for replay pages (rails, ground marks): fn(mech) -> list of dicts with
     # "name", "box" (sizes x y z [m]), "xyz" (centre, world [m]), "rgba"; optional "velocity" (m/s,
     # world: the item moves at constant velocity) and "wrap" (m: its x position wraps modulo this)
