@@ -70,6 +70,8 @@ class Scenario:
     friction: bool = True         # False: the URDF's damping/friction is switched off
     variant: str | None = None    # None: the variant the mechanism was loaded with
     elements: tuple = ()          # extra force elements for this scenario only (e.g. a disturbance push)
+    # keyword arguments of the Plant for this scenario, e.g. {"coulomb": "exact"} or {"v_eps": 0.05}
+    plant_options: dict = field(default_factory=dict)
     params: dict = field(default_factory=dict)  # parameter overrides for this scenario (e.g. a speed,
     #                               damping switched off); run_scenario reloads the mechanism with them
 
@@ -168,6 +170,9 @@ class MechanismSpec:
     reduced_velocities: tuple = ()
     # Pinocchio frames whose path the replay draws as a line (e.g. a wheeled robot's footprint)
     replay_traces: tuple = ()
+    # keyword arguments of every Plant of the mechanism (``Mechanism.plant``), e.g. {"v_eps": 0.05}, a
+    # Coulomb width suited to its inertias; a scenario's ``plant_options`` and the caller's override them
+    plant_options: dict = field(default_factory=dict)
     # static scene geometry for replay pages (rails, ground marks): fn(mech) -> list of dicts with
     # "name", "box" (sizes x y z [m]), "xyz" (centre, world [m]), "rgba"; optional "velocity" (m/s,
     # world: the item moves at constant velocity) and "wrap" (m: its x position wraps modulo this)

@@ -12,7 +12,7 @@ from .pid import PID, PIDLoop
 from .saturation import Saturated, check_limits, saturate
 from .swing_up import EnergySwingUp, PassiveEnergy
 from .switching import NearEquilibrium, Outside, Switching
-from .disturbance import JointTorquePulse
+from .disturbance import FramePush as FramePush, JointTorquePulse  # "as": re-exported
 from .pfl import CollocatedPFL
 from .recipes import balance_controller, bryson_weights, default_weights, swing_up_and_balance
 from .reduced import (ReducedLinearization, ReducedModel, ReducedStateFeedback, coordinate_selection,
