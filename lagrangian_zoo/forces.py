@@ -152,6 +152,69 @@ class ExternalForce:
         return 0.0  # not conservative in general; its work enters the balance as input power
 
 
+@dataclass
+class EndStop:
+    """Unilateral spring-damper end stops of one revolute or prismatic joint at its limits.
+
+    Below ``lower`` (penetration d = lower - x > 0) it pushes up with f = max(k d - c x', 0); above
+    ``upper`` (d = x - upper > 0) it pushes down with f = -max(k d + c x', 0); between the limits it
+    exerts nothing. k [N/m or N m/rad], c [N s/m or N m s/rad]; lower, upper [m or rad] default to
+    the URDF's <limit lower upper>. The max(., 0) keeps the stop from pulling the joint back while
+    it separates fast (a stop pushes, it never sticks).
+
+    Why a stiff spring-damper and not an impact event: it works unchanged with both integrators,
+    with velocity constraints and with the exact stick-slip friction, and its energy is accounted
+    continuously: the spring's storage V = k d^2 / 2 is in ``Plant.energy`` (``stores_energy``), the
+    damper's loss (and the clipping) is non-conservative power, in the ``work_external`` channel.
+    The price is a penetration: static F / k under a load F, about v sqrt(m / k) at an impact at
+    speed v (undamped bound). RK4 needs dt sqrt(k / m) < 2.8 for the effective mass m at the joint.
+    """
+    joint: str
+    k: float
+    c: float = 0.0
+    lower: float | None = None
+    upper: float | None = None
+    stores_energy = True
+
+    def bind(self, model):
+        from .errors import ModelError
+        slot = joint_slot(model, self.joint, purpose="EndStop")
+        if slot.is_angle:
+            raise ModelError(f"EndStop on {self.joint!r}: a continuous joint has no limits; use a revolute "
+                             f"or prismatic joint")
+        if not (np.isfinite(self.k) and self.k > 0 and np.isfinite(self.c) and self.c >= 0):
+            raise ModelError(f"EndStop on {self.joint!r}: k = {self.k!r} must be > 0 and c = {self.c!r} >= 0")
+        self._iq, self._iv = slot.idx_q, slot.idx_v
+        self._lo = float(model.lowerPositionLimit[slot.idx_q] if self.lower is None else self.lower)
+        self._hi = float(model.upperPositionLimit[slot.idx_q] if self.upper is None else self.upper)
+        if not self._lo < self._hi:
+            raise ModelError(f"EndStop on {self.joint!r}: lower = {self._lo} must be below upper = {self._hi}")
+        return self
+
+    def penetration(self, q) -> float:
+        """Signed penetration [m or rad]: > 0 below lower, < 0 above upper, 0 in between."""
+        x = q[self._iq]
+        return max(self._lo - x, 0.0) - max(x - self._hi, 0.0)
+
+    def generalized_forces(self, model, data, q, v, t):
+        """(total, conservative: the spring's alone) [N or N m]."""
+        total, conservative = np.zeros(model.nv), np.zeros(model.nv)
+        d = self.penetration(q)
+        if d > 0:
+            conservative[self._iv] = self.k * d
+            total[self._iv] = max(self.k * d - self.c * v[self._iv], 0.0)
+        elif d < 0:
+            conservative[self._iv] = self.k * d
+            total[self._iv] = -max(-self.k * d + self.c * v[self._iv], 0.0)
+        return total, conservative
+
+    def generalized_force(self, model, data, q, v, t) -> np.ndarray:
+        return self.generalized_forces(model, data, q, v, t)[0]
+
+    def potential_energy(self, model, data, q) -> float:
+        return 0.5 * self.k * self.penetration(q) ** 2
+
+
 def _skew(x) -> np.ndarray:
     return np.array([[0.0, -x[2], x[1]], [x[2], 0.0, -x[0]], [-x[1], x[0], 0.0]])
 
@@ -231,63 +294,6 @@ class Bushing:
             damper = damper - kin["Jr"].T @ (self._Cr * kin["dr"])
         return spring + damper, spring
 
-
-@dataclass
-class EndStop:
-    """Unilateral spring-damper end stops of one revolute or prismatic joint at its limits.
-
-    Below ``lower`` (penetration d = lower - x > 0) it pushes up with f = max(k d - c x', 0); above
-    ``upper`` (d = x - upper > 0) it pushes down with f = -max(k d + c x', 0); between the limits it
-    exerts nothing. k [N/m or N m/rad], c [N s/m or N m s/rad]; lower, upper [m or rad] default to
-    the URDF's <limit lower upper>. The max(., 0) keeps the stop from pulling the joint back while
-    it separates fast (a stop pushes, it never sticks).
-
-    Why a stiff spring-damper and not an impact event: it works unchanged with both integrators,
-    with velocity constraints and with the exact stick-slip friction, and its energy is accounted
-    continuously: the spring's storage V = k d^2 / 2 is in ``Plant.energy`` (``stores_energy``), the
-    damper's loss (and the clipping) is non-conservative power, in the ``work_external`` channel.
-    The price is a penetration: static F / k under a load F, about v sqrt(m / k) at an impact at
-    speed v (undamped bound). RK4 needs dt sqrt(k / m) < 2.8 for the effective mass m at the joint.
-    """
-    joint: str
-    k: float
-    c: float = 0.0
-    lower: float | None = None
-    upper: float | None = None
-    stores_energy = True
-
-    def bind(self, model):
-        from .errors import ModelError
-        slot = joint_slot(model, self.joint, purpose="EndStop")
-        if slot.is_angle:
-            raise ModelError(f"EndStop on {self.joint!r}: a continuous joint has no limits; use a revolute "
-                             f"or prismatic joint")
-        if not (np.isfinite(self.k) and self.k > 0 and np.isfinite(self.c) and self.c >= 0):
-            raise ModelError(f"EndStop on {self.joint!r}: k = {self.k!r} must be > 0 and c = {self.c!r} >= 0")
-        self._iq, self._iv = slot.idx_q, slot.idx_v
-        self._lo = float(model.lowerPositionLimit[slot.idx_q] if self.lower is None else self.lower)
-        self._hi = float(model.upperPositionLimit[slot.idx_q] if self.upper is None else self.upper)
-        if not self._lo < self._hi:
-            raise ModelError(f"EndStop on {self.joint!r}: lower = {self._lo} must be below upper = {self._hi}")
-        return self
-
-    def penetration(self, q) -> float:
-        """Signed penetration [m or rad]: > 0 below lower, < 0 above upper, 0 in between."""
-        x = q[self._iq]
-        return max(self._lo - x, 0.0) - max(x - self._hi, 0.0)
-
-    def generalized_forces(self, model, data, q, v, t):
-        """(total, conservative: the spring's alone) [N or N m]."""
-        total, conservative = np.zeros(model.nv), np.zeros(model.nv)
-        d = self.penetration(q)
-        if d > 0:
-            conservative[self._iv] = self.k * d
-            total[self._iv] = max(self.k * d - self.c * v[self._iv], 0.0)
-        elif d < 0:
-            conservative[self._iv] = self.k * d
-            total[self._iv] = -max(-self.k * d + self.c * v[self._iv], 0.0)
-        return total, conservative
-
     def generalized_force(self, model, data, q, v, t) -> np.ndarray:
         return self.generalized_forces(model, data, q, v, t)[0]
 
@@ -303,6 +309,3 @@ class EndStop:
         if self._rot:
             d += 0.5 * float(kin["dr"] @ (self._Cr * kin["dr"]))
         return d
-
-
-        return 0.5 * self.k * self.penetration(q) ** 2
