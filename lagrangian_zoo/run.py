@@ -22,7 +22,10 @@ def scenario_setup(mech: Mechanism, sc: Scenario):
     """(mechanism, plant, q0, v0) of a built scenario: its variant, the plant with the scenario's
     elements on top of the mechanism's and its plant options (Coulomb model, v_eps), the initial
     state. run_scenario and the batch sweeps both use it, so a scenario means the same on every path."""
-    if sc.variant and sc.variant != mech.variant:
+    if sc.params:  # the scenario's own parameter values on top of the caller's overrides
+        overrides = {**{k: mech.params[k] for k in mech._overrides}, **sc.params}
+        mech = load(mech.spec, variant=sc.variant or mech.variant, **overrides)
+    elif sc.variant and sc.variant != mech.variant:
         mech = mech.with_variant(sc.variant)
     # the scenario's elements on top of the mechanism's; its plant options (Coulomb model, v_eps)
     plant = mech.plant(friction=sc.friction, elements=sc.elements, **getattr(sc, "plant_options", {}))

@@ -27,7 +27,8 @@ class Parameter:
     default: a number, or a function of the other (resolved) parameters, e.g. ``l1 = L1/2``.
     source: where the default comes from (paper table, reference set, or "chosen: <why>").
     target: "xacro" (passed as a xacro argument) or "model" (applied to the Pinocchio model by the
-    loader; the only one it knows is "g", gravity [m/s^2] along -z).
+    loader; the only one it knows is "g", gravity [m/s^2] along -z) or "plant" (used only by the
+    mechanism's ``plant_extras``: force-element stiffness, damping, speeds; not in the URDF).
     """
     name: str
     default: float | Callable[[dict], float]
@@ -71,6 +72,8 @@ class Scenario:
     elements: tuple = ()          # extra force elements for this scenario only (e.g. a disturbance push)
     # keyword arguments of the Plant for this scenario, e.g. {"coulomb": "exact"} or {"v_eps": 0.05}
     plant_options: dict = field(default_factory=dict)
+    params: dict = field(default_factory=dict)  # parameter overrides for this scenario (e.g. a speed,
+    #                               damping switched off); run_scenario reloads the mechanism with them
 
 
 @dataclass(frozen=True)
@@ -170,6 +173,10 @@ class MechanismSpec:
     # keyword arguments of every Plant of the mechanism (``Mechanism.plant``), e.g. {"v_eps": 0.05}, a
     # Coulomb width suited to its inertias; a scenario's ``plant_options`` and the caller's override them
     plant_options: dict = field(default_factory=dict)
+    # static scene geometry for replay pages (rails, ground marks): fn(mech) -> list of dicts with
+    # "name", "box" (sizes x y z [m]), "xyz" (centre, world [m]), "rgba"; optional "velocity" (m/s,
+    # world: the item moves at constant velocity) and "wrap" (m: its x position wraps modulo this)
+    scene: Callable | None = None
 
     def reference(self) -> str:
         """The paper's bibliographic reference as one line of text."""

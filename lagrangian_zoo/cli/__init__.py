@@ -10,7 +10,7 @@ from ..errors import ZooError
 
 # subcommand modules, in the order --help lists them
 COMMANDS = ("list_cmd", "urdf", "simulate_cmd", "replay_cmd", "demo", "check", "linearize", "controllability",
-            "bench_cmd", "sweep_cmd")
+            "bench_cmd", "sweep_cmd", "modes", "critical_speed")
 
 
 def build_parser() -> argparse.ArgumentParser:
