@@ -200,6 +200,12 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
         raise ZooError(f"the trajectory ends at t = {traj.t[-1]:g} s; a replay runs from t = 0")
     if traj.q.shape[1] != model.nq:
         raise ZooError(f"trajectory q has {traj.q.shape[1]} columns; {mech.name} has nq = {model.nq}")
+    if list(traj.joint_names) != mech.joint_names:
+        raise ZooError(f"the trajectory's joints {list(traj.joint_names)} are not those of {mech.name} "
+                       f"{mech.joint_names}: it was not recorded on this model")
+    if traj.q.shape[0] and not pin.isNormalized(model, traj.q[0], 1e-6):
+        raise ZooError(f"the trajectory's first configuration is not on {mech.name}'s configuration manifold "
+                       "(unit quaternions, unit (cos, sin) pairs)")
     gmodel = pin.buildGeomFromUrdfString(model, mech.urdf, pin.GeometryType.VISUAL)
     times, Q = resample(model, traj.t, traj.q, fps)
     cmds = scene_commands(model, gmodel, times, Q, fps)
@@ -207,13 +213,26 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
     title = f"{traj.mechanism} / {traj.scenario}"
     # meshcat's GUI (main.min.js, Animator.load): button "Open Controls", folder "Animations" >
     # "default" with play, pause, reset and a "time" slider
-    caption = html.escape(f"lagrangian-zoo: {title} ({traj.t[-1]:.3g} s, {traj.integrator}); plays "
+    caption = html.escape(f"lagrangian-zoo: {title} ({traj.t[-1]:.3g} s, {traj.variant}, {traj.integrator}); plays "
                           "automatically, looping; Open Controls > Animations > default to pause, "
                           "reset or scrub (time)")
-    meta = json.dumps({"mechanism": traj.mechanism, "scenario": traj.scenario, "duration": float(traj.t[-1]),
-                       "fps": fps, "frames": len(times)})
+    # every text here may come from a trajectory file: JSON made safe for a <script> block
+    meta = script_json({"mechanism": traj.mechanism, "variant": traj.variant, "scenario": traj.scenario,
+                        "integrator": traj.integrator, "duration": float(traj.t[-1]), "fps": fps,
+                        "frames": len(times), "joint_names": list(traj.joint_names),
+                        "coordinate_names": list(traj.coordinate_names), "input_names": list(traj.input_names),
+                        "params": {k: float(v) for k, v in mech.params.items()}})
     return PAGE.format(title=html.escape(title), caption=caption, mainjs=mainjs.replace("</script>", "<\\/script>"),
-                       meta=meta, commands=json.dumps(cmds))
+                       meta=meta, commands=script_json(cmds))
+
+
+def script_json(obj) -> str:
+    """JSON text that is safe inside an HTML <script> block: '<', '>' and '&' written as \\u003c,
+    \\u003e, \\u0026 (the same string to JSON and JavaScript), so no text can close the block
+    (``</script>``), open a comment (``<!--``) or form an entity; U+2028/U+2029 are already escaped by
+    ``ensure_ascii``. NaN and inf are refused (not JSON)."""
+    text = json.dumps(obj, ensure_ascii=True, allow_nan=False)
+    return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 
 def _overrides_of(traj: Trajectory) -> dict:

@@ -115,6 +115,7 @@ class Trajectory:
         if not isinstance(params, dict):
             raise TrajectoryFileError(f"{path}: field 'params' is not a JSON object of parameter values")
         n = _check_arrays(path, data)
+        _check_text(path, data)
         get = lambda k, default: data[k] if k in data else default  # noqa: E731
         nu = data["u"].shape[1] if "u" in data else 0
         return cls(
@@ -129,6 +130,22 @@ class Trajectory:
             mechanism=str(data["mechanism"]), variant=str(get("variant", "consistent")),
             scenario=str(get("scenario", "")), integrator=str(get("integrator", "")),
             dt=float(get("dt", np.nan)), params=params)
+
+
+def _check_text(path, data) -> None:
+    """Text fields are single strings, name lists are 1-D arrays of strings (no numbers or nested
+    arrays that str() would turn into something else)."""
+    for k in TEXT_FIELDS + ("params",):
+        if k in data and not (data[k].ndim == 0 and data[k].dtype.kind in "US"):
+            raise TrajectoryFileError(f"{path}: field {k!r} must be one string, got shape {data[k].shape} "
+                                      f"of {data[k].dtype}")
+    for k in LIST_FIELDS:
+        if k in data and not (data[k].ndim == 1 and data[k].dtype.kind in "US"):
+            raise TrajectoryFileError(f"{path}: field {k!r} must be a 1-D array of strings, got shape "
+                                      f"{data[k].shape} of {data[k].dtype}")
+    if "q" in data and len(data["joint_names"]) > data["q"].shape[1]:
+        raise TrajectoryFileError(f"{path}: {len(data['joint_names'])} joint names for {data['q'].shape[1]} "
+                                  "configuration columns")
 
 
 # (number of dimensions, fields whose width it must equal) of each array field; one row per sample
