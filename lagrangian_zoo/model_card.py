@@ -38,7 +38,8 @@ def update_section(name: str, key: str, content: str) -> bool:
     old = path.read_text()
     new = replace_section(old, key, content)
     if new != old:
-        path.write_text(new)
+        from .atomic import write_text
+        write_text(path, new)
     return new != old
 
 

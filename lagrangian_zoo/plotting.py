@@ -5,6 +5,8 @@ from pathlib import Path
 
 import matplotlib
 
+from .atomic import atomic_output
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -29,6 +31,13 @@ def plot_trajectory(traj, path=None):
     fig.suptitle(f"{traj.mechanism} / {traj.scenario} ({traj.integrator}, dt = {traj.dt:g} s)")
     fig.tight_layout()
     if path is not None:
-        fig.savefig(Path(path), dpi=90)
-        plt.close(fig)
+        path = Path(path)
+        fmt = path.suffix[1:].lower() or "png"  # as savefig infers it from a file name
+        if not path.suffix:
+            path = path.with_suffix(".png")
+        try:
+            with atomic_output(path) as f:
+                fig.savefig(f, format=fmt, dpi=90)
+        finally:
+            plt.close(fig)
     return fig

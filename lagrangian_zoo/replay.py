@@ -24,6 +24,7 @@ from meshcat.animation import Animation
 from meshcat.commands import SetAnimation, SetObject, SetProperty, SetTransform
 from meshcat.path import Path as MPath
 
+from .atomic import write_text
 from .errors import ZooError
 from .trajectory import Trajectory
 
@@ -256,6 +257,6 @@ def write_replay(traj: Trajectory, path, fps: float = 30.0, mech=None) -> dict:
     """Write the replay page of ``traj`` to ``path`` (.html or .htm); frames, fps and size in bytes."""
     path = html_path(path)
     text = replay_html(traj, fps=fps, mech=mech)
-    path.write_text(text, encoding="utf-8")
+    write_text(path, text)
     frames = len(np.arange(0.0, traj.t[-1] + 1e-9, 1.0 / fps))  # as resample() makes them
     return {"frames": frames, "fps": fps, "bytes": len(text.encode("utf-8"))}

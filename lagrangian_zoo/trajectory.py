@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .atomic import atomic_output
 from .errors import TrajectoryFileError
 
 FORMAT_VERSION = 1
@@ -72,8 +73,9 @@ class Trajectory:
             path.parent.mkdir(parents=True, exist_ok=True)
             fields = {k: np.asarray(getattr(self, k), dtype=float) for k in ARRAY_FIELDS}
             fields.update({k: np.array(getattr(self, k), dtype=str) for k in TEXT_FIELDS + LIST_FIELDS})
-            np.savez_compressed(path, dt=np.float64(self.dt), params=np.array(json.dumps(self.params)),
-                                format_version=np.int64(FORMAT_VERSION), **fields)
+            with atomic_output(path) as f:  # whole or not at all (see lagrangian_zoo.atomic)
+                np.savez_compressed(f, dt=np.float64(self.dt), params=np.array(json.dumps(self.params)),
+                                    format_version=np.int64(FORMAT_VERSION), **fields)
         except OSError as exc:
             raise TrajectoryFileError(f"cannot write trajectory {path}: {exc.strerror or exc}") from None
         return path

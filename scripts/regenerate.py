@@ -8,6 +8,7 @@ import argparse
 import sys
 
 from lagrangian_zoo import list_mechanisms, load
+from lagrangian_zoo.atomic import write_text
 from lagrangian_zoo.mechanisms import get
 from lagrangian_zoo.model_card import card_path, replace_section, scenario_results_markdown
 from lagrangian_zoo.paths import robots_dir
@@ -35,7 +36,7 @@ def main(argv=None):
             if not path.exists() or path.read_text() != text:
                 stale.append(path)
                 if not args.check:
-                    path.write_text(text)
+                    write_text(path, text)
     for path in stale:
         print(("stale: " if args.check else "wrote: ") + str(path))
     return 1 if (args.check and stale) else 0

@@ -7,6 +7,7 @@ import importlib
 import sys
 
 from ..errors import ZooError
+from ..interrupts import EXIT_SIGTERM, Terminated, sigterm_raises
 
 # subcommand modules, in the order --help lists them
 COMMANDS = ("list_cmd", "urdf", "simulate_cmd", "replay_cmd", "demo", "check", "linearize")
@@ -28,7 +29,10 @@ def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.run(args) or 0)
+        with sigterm_raises():  # SIGTERM unwinds like Ctrl-C: no partial file, no server left
+            return int(args.run(args) or 0)
+    except Terminated:
+        return EXIT_SIGTERM
     except ZooError as exc:
         print(f"lagrangian-zoo {args.command}: error: {exc}", file=sys.stderr)
         return 2

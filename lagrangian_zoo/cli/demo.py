@@ -5,6 +5,7 @@ import time
 
 from tqdm import tqdm
 
+from ..atomic import write_text
 from ..mechanism import list_mechanisms, load
 from ..mechanisms import get
 from ..plotting import plot_trajectory
@@ -31,7 +32,7 @@ def run(args):
     for name, scenario in tqdm(jobs, desc="demo", unit="run", disable=args.no_progress):
         if name not in mechs:
             mechs[name] = load(name)
-            (writable_dir(out / name) / f"{name}.urdf").write_text(mechs[name].urdf)
+            write_text(writable_dir(out / name) / f"{name}.urdf", mechs[name].urdf)
         mech, folder = mechs[name], out / name
         start = time.perf_counter()
         traj = run_scenario(mech, scenario)
@@ -43,7 +44,7 @@ def run(args):
         rows.append({"mechanism": name, "scenario": scenario, "t_final": float(traj.t[-1]),
                      "steps": len(traj) - 1, "seconds": elapsed, "final": traj.final(),
                      "energy_balance_error_J": balance})
-    (out / "summary.json").write_text(json.dumps(rows, indent=2))
+    write_text(out / "summary.json", json.dumps(rows, indent=2))
     print(f"{'mechanism':18s} {'scenario':24s} {'t [s]':>6s} {'steps':>7s} {'wall [s]':>8s} "
           f"{'max|dE-W| [J]':>13s}  final state (paper coordinates)")
     for r in rows:

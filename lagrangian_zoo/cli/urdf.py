@@ -1,6 +1,7 @@
 """lagrangian-zoo urdf NAME [--set KEY=VALUE ...] [-o FILE]"""
 import sys
 
+from ..atomic import write_text
 from ..mechanism import load
 from .common import add_set_option, parse_overrides, writable_output
 
@@ -18,7 +19,7 @@ def run(args):
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     if args.output:
         path = writable_output(args.output, "URDF")
-        path.write_text(mech.urdf)
+        write_text(path, mech.urdf)
         print(f"wrote {path} (nq = {mech.model.nq}, nv = {mech.model.nv})", file=sys.stderr)
     else:
         sys.stdout.write(mech.urdf)

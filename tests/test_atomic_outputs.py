@@ -1,0 +1,211 @@
+"""Outputs appear whole or not at all: failures, a full disk and interrupts (SIGINT, SIGTERM) leave
+no partial file and no stray temporary. Bad trajectory and xacro files give clear errors."""
+import json
+import os
+import resource
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import lagrangian_zoo as lz
+from lagrangian_zoo.atomic import atomic_output, stray_temporaries, write_text
+from lagrangian_zoo.errors import ModelError, TrajectoryFileError
+from lagrangian_zoo.trajectory import Trajectory
+from lagrangian_zoo.urdf_build import build_urdf
+
+ROOT = Path(__file__).resolve().parent.parent
+ENV = dict(os.environ, PYTHONPATH=str(ROOT))
+CLI = [sys.executable, "-m", "lagrangian_zoo"]
+
+
+def _listing(folder):
+    return sorted(p.relative_to(folder).as_posix() for p in Path(folder).rglob("*"))
+
+
+def test_failure_keeps_the_old_file_and_leaves_no_temporary(tmp_path):
+    target = tmp_path / "out.json"
+    write_text(target, "old")
+    with pytest.raises(RuntimeError):
+        with atomic_output(target, "w", encoding="utf-8") as f:
+            f.write("half of the new")
+            raise RuntimeError("the caller fails mid-write")
+    assert target.read_text() == "old" and _listing(tmp_path) == ["out.json"]
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_output(tmp_path / "new.bin") as f:
+            f.write(b"x" * 1000)
+            raise KeyboardInterrupt
+    assert _listing(tmp_path) == ["out.json"]
+
+
+def test_permissions_are_those_of_a_plain_open(tmp_path):
+    plain = tmp_path / "plain"
+    plain.write_text("x")
+    write_text(tmp_path / "atomic", "x")
+    assert (tmp_path / "atomic").stat().st_mode == plain.stat().st_mode
+    os.chmod(plain, 0o640)
+    write_text(plain, "y")  # an existing file keeps its mode
+    assert (plain.stat().st_mode & 0o777) == 0o640 and plain.read_text() == "y"
+
+
+def test_a_device_is_written_in_place_not_replaced():
+    with pytest.raises(OSError):  # /dev/full stays the device: the write fails as it should
+        write_text("/dev/full", "x" * 100000)
+    assert Path("/dev/full").is_char_device()
+
+
+def _limit_file_size(limit):
+    def preexec():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # then a write past the limit fails with EFBIG
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return preexec
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("argv,name", [
+    (["simulate", "rotary_pendulum", "--t-final", "2", "--dt", "1e-4"], "t.npz"),
+    (["replay", "{npz}"], "t.html"),
+])
+def test_a_full_disk_leaves_nothing(tmp_path, torque_test, argv, name):
+    """A file-size limit of 100 kB stands in for a full disk: the write fails part-way."""
+    npz = torque_test.save(tmp_path / "in.npz")
+    out = tmp_path / "out"
+    out.mkdir()
+    argv = [a.format(npz=npz) for a in argv] + ["-o", str(out / name)]
+    res = subprocess.run(CLI + argv, env=ENV, capture_output=True, text=True, preexec_fn=_limit_file_size(100_000))
+    assert res.returncode == 2, res.stderr
+    assert "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
+    assert "File too large" in res.stderr
+    assert _listing(out) == []
+
+
+_INTERRUPT_MID_WRITE = textwrap.dedent("""
+    import os, signal, sys
+    import numpy.lib.format as fmt
+    from lagrangian_zoo.cli import main
+    real, calls = fmt.write_array, [0]
+    def write_array(*args, **kwargs):  # the signal arrives after the third array of the archive
+        calls[0] += 1
+        if calls[0] == 3:
+            os.kill(os.getpid(), getattr(signal, sys.argv[1]))
+        return real(*args, **kwargs)
+    fmt.write_array = write_array
+    sys.exit(main(sys.argv[2:]))
+""")
+
+
+@pytest.mark.parametrize("sig,code", [("SIGTERM", 143), ("SIGINT", 130)])
+def test_signal_in_the_middle_of_writing_a_trajectory(tmp_path, sig, code):
+    out = tmp_path / "out"
+    res = subprocess.run([sys.executable, "-c", _INTERRUPT_MID_WRITE, sig, "simulate", "rotary_pendulum",
+                          "--t-final", "0.3", "-o", str(out / "t.npz")], env=ENV, capture_output=True, text=True)
+    assert res.returncode == code, res.stderr
+    assert "Traceback" not in res.stderr
+    assert _listing(out) == []  # the folder was made, the file never appeared, no temporary
+
+
+def _wait_for(predicate, timeout=60.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig,code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_interrupted_long_simulate_leaves_no_file(tmp_path, sig, code):
+    out = tmp_path / "long.npz"
+    proc = subprocess.Popen(CLI + ["simulate", "rotary_pendulum", "--scenario", "swing_up_and_balance",
+                                   "--t-final", "60", "-o", str(out)], env=ENV, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)  # imports done, integrating (60 s of a 500 Hz controller takes far longer)
+    assert proc.poll() is None
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == code, err
+    assert "Traceback" not in err
+    assert _listing(tmp_path) == []
+
+
+def _complete(path: Path):
+    """The file is whole: it parses as what its suffix says."""
+    if path.suffix == ".npz":
+        Trajectory.load(path)
+        with zipfile.ZipFile(path) as z:
+            assert z.testzip() is None
+    elif path.suffix == ".png":
+        import matplotlib.image
+        assert matplotlib.image.imread(path).size > 0
+    elif path.suffix == ".html":
+        assert path.read_text(encoding="utf-8").rstrip().endswith("</html>")
+    elif path.suffix == ".urdf":
+        assert "</robot>" in path.read_text()
+    elif path.suffix == ".json":
+        json.loads(path.read_text())
+    else:
+        raise AssertionError(f"unexpected output {path}")
+
+
+@pytest.mark.slow
+def test_interrupted_demo_leaves_only_whole_files(tmp_path):
+    out = tmp_path / "d"
+    proc = subprocess.Popen(CLI + ["demo", "--out", str(out), "--no-progress"], env=ENV,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        # interrupt once the first run's files are being written (its .npz exists)
+        assert _wait_for(lambda: any(out.rglob("*.npz")), timeout=120), "demo wrote no trajectory"
+        time.sleep(0.15)
+    finally:
+        proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode in (143, 0), err
+    files = [p for p in out.rglob("*") if p.is_file()]
+    assert files and stray_temporaries(out) == []
+    for p in files:
+        _complete(p)
+
+
+def test_truncated_trajectory_is_a_clear_error(torque_test, tmp_path):
+    data = torque_test.save(tmp_path / "t.npz").read_bytes()
+    for cut in (len(data) // 3, len(data) - 100, 30):
+        bad = tmp_path / f"cut{cut}.npz"
+        bad.write_bytes(data[:cut])
+        with pytest.raises(TrajectoryFileError, match="not a readable .npz trajectory"):
+            Trajectory.load(bad)
+
+
+def test_trajectory_of_another_mechanism_is_refused(torque_test, tmp_path):
+    """Every other registered mechanism's name on a rotary-pendulum file: a clear error, by width or
+    by joint names, never a page of the wrong model."""
+    from lagrangian_zoo.errors import ZooError
+    from lagrangian_zoo.replay import replay_html
+
+    others = [n for n in lz.list_mechanisms() if n != "rotary_pendulum"]
+    for name in others:
+        path = torque_test.save(tmp_path / "t.npz")
+        with np.load(path, allow_pickle=False) as z:
+            data = {k: z[k] for k in z.files}
+        data.update(mechanism=np.array(name), params=np.array("{}"), variant=np.array("consistent"))
+        np.savez(path, **data)
+        with pytest.raises(ZooError, match=f"{name}"):
+            replay_html(Trajectory.load(path), fps=5)
+
+
+def test_xacro_missing_argument_and_malformed(tmp_path):
+    src = tmp_path / "a.urdf.xacro"
+    src.write_text("<robot name='x' xmlns:xacro='http://www.ros.org/wiki/xacro'>"
+                   "<link name='a'><inertial><mass value='$(arg m)'/>"
+                   "<inertia ixx='1' iyy='1' izz='1' ixy='0' ixz='0' iyz='0'/></inertial></link></robot>")
+    with pytest.raises(ModelError, match=r"xacro could not process .*a.urdf.xacro.*\bm\b"):
+        build_urdf(src)
+    assert "<mass value=\"2\"/>" in build_urdf(src, {"m": 2})
+    src.write_text("<robot name='x'><link name='a'>")  # truncated
+    with pytest.raises(ModelError, match="malformed xacro"):
+        build_urdf(src)
