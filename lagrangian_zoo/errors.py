@@ -34,3 +34,13 @@ def unknown(kind: str, name: object, allowed) -> UnknownNameError:
     """Build the standard "unknown X 'name'; allowed: a, b, c" error."""
     allowed = sorted(allowed)
     return UnknownNameError(f"unknown {kind} {name!r}; allowed: {', '.join(map(str, allowed)) or '(none)'}")
+
+
+class DivergenceError(ZooError):
+    """An integration that diverged: the message names the time, the step and the offending
+    coordinates. ``partial`` holds what ``simulate`` had recorded up to the last good sample (the
+    result dict, with a ``diverged`` entry), ``t`` [s], ``step`` and ``coordinates`` the details."""
+
+    def __init__(self, message: str, t: float = float("nan"), step: int = -1, coordinates=(), partial=None):
+        super().__init__(message)
+        self.t, self.step, self.coordinates, self.partial = t, step, tuple(coordinates), partial

@@ -15,7 +15,8 @@ def trajectory_from_result(mech: Mechanism, result: dict, scenario: str, integra
         work_external=result["work_external"],
         p=p, pd=pd, joint_names=mech.joint_names, coordinate_names=list(mech.coordinates.names),
         input_names=list(mech.spec.actuated), mechanism=mech.name, variant=mech.variant,
-        scenario=scenario, integrator=integrator, dt=dt, params=dict(mech.params))
+        scenario=scenario, integrator=integrator, dt=dt, params=dict(mech.params),
+        diverged=result.get("diverged", ""))
 
 
 def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None, t_final: float | None = None,
@@ -26,7 +27,9 @@ def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None
     scenario: a name (default: the mechanism's default), with ``options`` for its factory (e.g.
     ``{"torque_limits": [0.1, 0.1]}``), or a ``Scenario`` built by the caller.
     t_final: duration [s] (default: the scenario's); dt: RK4 step and recording interval [s]
-    (default: the scenario's); integrator: "rk4" or "adaptive"; sim_kwargs go to ``simulate``.
+    (default: the scenario's); integrator: "rk4" or "adaptive"; sim_kwargs go to ``simulate``
+    (e.g. ``keep_partial=True``: a diverged run returns the trajectory up to the last good sample,
+    with ``traj.diverged`` saying why, instead of raising ``DivergenceError``).
     """
     if isinstance(mech, str):
         mech = load(mech)

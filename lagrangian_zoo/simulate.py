@@ -15,12 +15,15 @@ Input schedules switch only at segment boundaries (their breakpoints), never ins
 """
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pinocchio as pin
+import scipy.linalg
 from scipy.integrate import solve_ivp
 
 from . import dynamics
-from .errors import StateError, ZooError
+from .errors import DivergenceError, StateError, ZooError
 from .inputs import Constant, Continuous, Zero
 from .joints import IDENTITY_TANGENT_JOINTS
 
@@ -135,11 +138,16 @@ def _check_constraints(plant, q0, v0, rtol=1e-9):
 
 
 def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rtol=1e-10, atol=1e-12,
-             max_step=np.inf, check_stiffness=True):
+             max_step=np.inf, check_stiffness=True, keep_partial=False):
     """Integrate from (q0, v0) over [0, t_final].
 
     dt: the RK4 step, and for both integrators the recording interval [s].
     check_stiffness: refuse an RK4 step beyond the stability limit of the joint friction.
+    keep_partial: when the integration diverges (a non-finite state, a speed above MAX_SPEED, a
+    singular constraint system, the adaptive step collapsing), return what was recorded up to the
+    last good sample, with ``diverged`` (the message) in the result, instead of raising
+    ``DivergenceError`` (which names the time, the step and the coordinates, and carries the same
+    partial result in its ``partial``).
     Returns a dict of arrays: t, q, v, u, tau (= B u), energy, and the work integrals [J]
     work_input (of B u), work_friction (joint friction), work_external (non-conservative force
     elements: dampers, external forces, pushes); E(t) - E(0) = their sum.
@@ -155,9 +163,90 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
     input_breaks = list(inputs.breakpoints(0.0, t_final))
     # steps also end where a force element switches (a timed push): an adaptive step would jump it
     step_breaks = sorted(set(input_breaks) | set(plant.breakpoints(0.0, t_final)))
-    with np.errstate(over="ignore", invalid="ignore"):  # divergence is reported below, as one error
-        return _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step,
-                          input_breaks, step_breaks)
+    box = {}  # the run's record and state, for a partial result
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        # divergence is reported below, as one error; an ill-conditioned constraint solve is one
+        warnings.simplefilter("error", scipy.linalg.LinAlgWarning)
+        try:
+            return _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step,
+                              input_breaks, step_breaks, box=box)
+        except (_Stop, np.linalg.LinAlgError, scipy.linalg.LinAlgWarning) as exc:
+            return _stopped(plant, box, exc, keep_partial)
+
+
+# [rad/s or m/s] A speed beyond this is taken as divergence: no mechanism of the zoo comes within
+# orders of magnitude of it (a wheel at 1e6 rad/s turns 160,000 times a second), and a state that
+# reaches it has left the accuracy of any step the integrators take.
+MAX_SPEED = 1e6
+_REMEDY = "reduce dt, use the adaptive integrator, or check the inputs and parameters"
+
+
+class _Stop(Exception):
+    """Raised inside the integration loops: (t [s], what happened, offending coordinates)."""
+
+    def __init__(self, t, what, names):
+        super().__init__(what)
+        self.t, self.what, self.names = t, what, names
+
+
+def velocity_names(model) -> list[str]:
+    """A name for each velocity coordinate: the joint's, with [k] for multi-dof joints."""
+    names = []
+    for jid in range(1, model.njoints):
+        n, nv = model.names[jid], model.joints[jid].nv
+        names += [n] if nv == 1 else [f"{n}[{k}]" for k in range(nv)]
+    return names
+
+
+def _diverging(y, nv) -> bool:
+    return not np.all(np.isfinite(y)) or np.abs(y[nv:2 * nv]).max() > MAX_SPEED
+
+
+def _offending(model, delta, v):
+    """(names, text) of the velocity coordinates whose chart step or velocity is non-finite or whose
+    speed exceeds MAX_SPEED; the three fastest when none is (a collapse without a blow-up)."""
+    names = velocity_names(model)
+    bad = ~np.isfinite(delta) | ~np.isfinite(v) | (np.abs(np.nan_to_num(v, nan=np.inf)) > MAX_SPEED)
+    idx = np.flatnonzero(bad)
+    if idx.size == 0:
+        idx = np.argsort(-np.abs(np.nan_to_num(v)))[:3]
+    return [names[i] for i in idx], ", ".join(f"{names[i]} (v = {v[i]:.3g})" for i in idx)
+
+
+def _stopped(plant, box, exc, keep_partial):
+    """A diverged run: the partial result (keep_partial), or DivergenceError carrying it."""
+    record, state = box["record"], box["state"]
+    t, step = state.get("t", 0.0), state.get("step", 0)
+    if isinstance(exc, _Stop):
+        t, what, names, remedy = exc.t, exc.what, exc.names, _REMEDY
+    else:  # LinAlgError / LinAlgWarning from the constraint solve
+        A = plant.constraint_matrix(state["q"])
+        names = [n for n, col in zip(velocity_names(plant.model), A.T) if np.any(col)]
+        what = (f"the constrained dynamics are singular (dependent constraint rows, or a singular mass "
+                f"matrix) in the coordinates {', '.join(names or velocity_names(plant.model))}")
+        remedy = "check that the constraints are independent at this configuration"
+    kept = record["t"][-1] if record["t"] else None
+    message = (f"simulation diverged at t = {t:.6g} s (step {step}): {what}; {remedy}"
+               + (f"; keep_partial=True (--keep-partial) keeps the trajectory up to t = {kept:.6g} s"
+                  if kept is not None and not keep_partial else ""))
+    partial = _finish(plant, record) if record["t"] else None
+    if partial is not None:
+        partial["diverged"] = message
+    if keep_partial and partial is not None:
+        return partial
+    raise DivergenceError(message, t=t, step=step, coordinates=names, partial=partial)
+
+
+def _finish(plant, record) -> dict:
+    """The result dict of the recorded samples."""
+    out = {k: np.array(val) for k, val in record.items()}
+    out["tau"] = out["u"] @ plant.B.T
+    out["energy"] = np.array([plant.energy(q, v) for q, v in zip(out["q"], out["v"])])
+    out["work_input"] = out["work"][:, 0]
+    out["work_friction"] = out["work"][:, 1]
+    out["work_external"] = out["work"][:, 2]
+    del out["work"]
+    return out
 
 
 def _check_rk4_stiffness(plant, q0, dt):
@@ -172,15 +261,17 @@ def _check_rk4_stiffness(plant, q0, dt):
                        f"or a larger Coulomb width v_eps")
 
 
-def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step, input_breaks, step_breaks):
+def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step, input_breaks, step_breaks,
+               box=None):
     grid, steps, on_grid = _time_grid(t_final, dt, step_breaks)
     # index of the input segment (held value) each step starts in
     segment = np.searchsorted(np.array([0.0] + input_breaks), steps + TIME_EPS, side="right") - 1
 
     rhs = _RHS(plant)
     nv = plant.nv
-    record = {"t": [], "q": [], "v": [], "u": [], "work": []}
-    state = {"q": q0.copy(), "v": v0.copy(), "W": np.zeros(3)}
+    box = {} if box is None else box
+    record = box["record"] = {"t": [], "q": [], "v": [], "u": [], "work": []}
+    state = box["state"] = {"q": q0.copy(), "v": v0.copy(), "W": np.zeros(3)}
     u_held = None
 
     def u_of(t, q, v):
@@ -188,10 +279,10 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
         try:
             return plant.check_input(u)
         except StateError:
-            if np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.max(np.abs(v)) < 1e6:
+            if np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.max(np.abs(v)) < MAX_SPEED:
                 raise
-            raise ZooError(f"simulation diverged at t = {t:.6g} s (|v| = {np.max(np.abs(v)):.3g}, inputs "
-                           f"not finite); reduce dt or check the initial state") from None
+            names, shown = _offending(plant.model, np.zeros(plant.nv), v)
+            raise _Stop(t, f"the inputs are not finite; {shown}", names) from None
 
     def push(t, q, v, W, u):
         record["t"].append(t)
@@ -209,6 +300,7 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
         current_seg = -1
         for k in range(len(steps)):
             t = steps[k]
+            state["t"], state["step"] = t, k
             q, v, W = state["q"], state["v"], state["W"]
             if inputs.hold and segment[k] != current_seg:
                 u_held = u_of(t, q, v)
@@ -225,11 +317,13 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
             k3 = f(t + h / 2, y + h / 2 * k2)
             k4 = f(t + h, y + h * k3)
             y1 = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            if _diverging(y1, nv):  # the state stays the one before this step
+                names, shown = _offending(plant.model, y1[:nv], y1[nv:2 * nv])
+                raise _Stop(t, f"the step of h = {h:.3g} s from t = {t:.6g} s ends not finite or faster "
+                            f"than {MAX_SPEED:g} rad/s or m/s: {shown}", names)
             state["q"] = pin.integrate(plant.model, q, y1[:nv])
             state["v"] = y1[nv:2 * nv]
             state["W"] = y1[2 * nv:]
-            if not np.all(np.isfinite(y1)):
-                raise ZooError(f"simulation diverged at t = {t:.6g} s (non-finite state); reduce dt")
     else:
         bounds = np.concatenate([[0.0], step_breaks, [t_final]])
         bound_segment = np.searchsorted(np.array([0.0] + input_breaks), bounds + TIME_EPS, side="right") - 1
@@ -244,6 +338,7 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                 rec = grid[(grid >= ta - TIME_EPS)]
             t = ta
             while True:
+                state["t"], state["step"] = t, len(record["t"])
                 q_a = state["q"]
                 y0 = np.concatenate([np.zeros(nv), state["v"], state["W"]])
                 events = None
@@ -254,27 +349,26 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                     events = leave_chart
                 sol = solve_ivp(lambda tt, yy: rhs(tt, yy, q_a, current_u), (t, tb), y0, method="DOP853",
                                 rtol=rtol, atol=atol, dense_output=True, events=events, max_step=max_step)
-                if sol.status < 0:
-                    raise ZooError(f"adaptive integration failed at t = {sol.t[-1]:.6g} s: {sol.message}")
+                yend = sol.y[:, -1]
+                failed = sol.status < 0 or _diverging(yend, nv)
                 t_end = sol.t[-1]
                 for tr in rec[(rec >= t - TIME_EPS) & (rec <= t_end + TIME_EPS)]:
                     if record["t"] and tr <= record["t"][-1] + TIME_EPS:
                         continue
                     yy = sol.sol(tr)
+                    if failed and _diverging(yy, nv):  # a failed solve: keep its good samples only
+                        break
                     qq = pin.integrate(plant.model, q_a, yy[:nv])
                     push(tr, qq, yy[nv:2 * nv], yy[2 * nv:], current_u(tr, qq, yy[nv:2 * nv]))
-                yend = sol.y[:, -1]
+                if failed:
+                    state["step"] = len(record["t"])
+                    names, shown = _offending(plant.model, yend[:nv], yend[nv:2 * nv])
+                    why = sol.message if sol.status < 0 else f"not finite or faster than {MAX_SPEED:g} rad/s or m/s"
+                    raise _Stop(t_end, f"the adaptive integration failed ({why}); {shown}", names)
                 state["q"] = pin.integrate(plant.model, q_a, yend[:nv])
                 state["v"] = yend[nv:2 * nv]
                 state["W"] = yend[2 * nv:]
                 t = t_end
                 if t >= tb - TIME_EPS:
                     break
-    out = {k: np.array(val) for k, val in record.items()}
-    out["tau"] = out["u"] @ plant.B.T
-    out["energy"] = np.array([plant.energy(q, v) for q, v in zip(out["q"], out["v"])])
-    out["work_input"] = out["work"][:, 0]
-    out["work_friction"] = out["work"][:, 1]
-    out["work_external"] = out["work"][:, 2]
-    del out["work"]
-    return out
+    return _finish(plant, record)

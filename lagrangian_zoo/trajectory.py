@@ -5,7 +5,8 @@ tau (N, nv) applied generalised input forces B u; energy (N,) [J]; work_input, w
 work_external (N,) [J] (integrated with the state: inputs, joint friction, non-conservative force
 elements such as dampers and pushes; E(t) - E(0) equals their sum); p, pd (N, n_p) the paper's
 coordinates and velocities; joint_names, coordinate_names, input_names; mechanism, variant,
-scenario, integrator; dt; params (JSON of the SI parameter values); format_version.
+scenario, integrator; dt; params (JSON of the SI parameter values); diverged (empty, or why a run
+kept with ``keep_partial`` stopped early); format_version.
 """
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ from .errors import TrajectoryFileError
 
 FORMAT_VERSION = 1
 ARRAY_FIELDS = ("t", "q", "v", "u", "tau", "energy", "work_input", "work_friction", "work_external", "p", "pd")
-TEXT_FIELDS = ("mechanism", "variant", "scenario", "integrator")
+TEXT_FIELDS = ("mechanism", "variant", "scenario", "integrator", "diverged")
 LIST_FIELDS = ("joint_names", "coordinate_names", "input_names")
 REQUIRED = ("t", "q", "v", "tau", "energy", "joint_names", "mechanism", "params")
 
@@ -49,6 +50,7 @@ class Trajectory:
     integrator: str
     dt: float
     params: dict = field(default_factory=dict)
+    diverged: str = ""  # empty for a complete run; else why it stopped early (simulate's keep_partial)
 
     def __len__(self):
         return len(self.t)
@@ -131,7 +133,7 @@ class Trajectory:
             input_names=[str(x) for x in get("input_names", [])],
             mechanism=str(data["mechanism"]), variant=str(get("variant", "consistent")),
             scenario=str(get("scenario", "")), integrator=str(get("integrator", "")),
-            dt=float(get("dt", np.nan)), params=params)
+            dt=float(get("dt", np.nan)), params=params, diverged=str(get("diverged", "")))
 
 
 def _check_text(path, data) -> None:

@@ -71,3 +71,35 @@ def validate_inertias(model: pin.Model, allow: frozenset[str] = frozenset()) -> 
         link = next((f.name for f in model.frames if f.parentJoint == jid and f.type == pin.FrameType.BODY),
                     model.names[jid])
         check_inertia(link, float(inertia.mass), np.array(inertia.inertia), semidefinite_ok=link in allow)
+
+
+# A mass matrix whose smallest eigenvalue is below this fraction of its largest is singular to
+# working precision: its inverse (ABA) amplifies round-off by more than 1e12.
+MASS_MATRIX_RCOND = 1e-12
+
+
+def validate_mass_matrix(model: pin.Model, n_random: int = 3, seed: int = 0) -> None:
+    """Refuse a model whose mass matrix M(q) is singular at the neutral configuration or at a few
+    seeded random ones: some motion would then meet no inertia (a joint moving only bodies with no
+    mass or no inertia about its axis) and every integrator would return inf or garbage.
+
+    The ModelError names the joints that the null motion moves (components of its eigenvector
+    above 10 % of the largest) and the configuration."""
+    from .simulate import velocity_names
+
+    data = model.createData()
+    rng = np.random.default_rng(seed)  # a local generator: no global state touched
+    configs = [pin.neutral(model)] + [pin.integrate(model, pin.neutral(model), rng.uniform(-np.pi, np.pi, model.nv))
+                                      for _ in range(n_random)]
+    for q in configs:
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        if not np.all(np.isfinite(M)):
+            raise ModelError(f"mass matrix has non-finite entries at q = {np.round(q, 4).tolist()}")
+        eig, vec = np.linalg.eigh(M)
+        if eig[0] <= MASS_MATRIX_RCOND * max(eig[-1], np.finfo(float).tiny):
+            null = np.abs(vec[:, 0])
+            joints = [n for n, x in zip(velocity_names(model), null) if x > 0.1 * null.max()]
+            raise ModelError(f"the mass matrix is singular at q = {np.round(q, 4).tolist()} (smallest eigenvalue "
+                             f"{eig[0]:.3g}, largest {eig[-1]:.3g}): motion of {', '.join(joints)} meets no inertia; "
+                             "give the bodies these joints move a mass and an inertia about their axes")

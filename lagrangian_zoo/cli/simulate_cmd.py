@@ -1,4 +1,5 @@
 """lagrangian-zoo simulate NAME --scenario S [...] -o FILE.npz"""
+import sys
 import time
 
 from ..mechanism import load
@@ -17,6 +18,8 @@ def add_parser(sub):
     p.add_argument("--option", dest="options", action="append", default=[], metavar="KEY=VALUE",
                    help="scenario option, repeatable, e.g. --option torque_limits=0.1,0.1 --option rate=250")
     add_set_option(p)
+    p.add_argument("--keep-partial", action="store_true",
+                   help="if the integration diverges, save the trajectory up to the last good sample (exit 1)")
     p.add_argument("-o", "--output", required=True, help="trajectory file to write (.npz)")
     p.set_defaults(run=run)
 
@@ -26,9 +29,13 @@ def run(args):
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     start = time.perf_counter()
     traj = run_scenario(mech, args.scenario, t_final=args.t_final, dt=args.dt, integrator=args.integrator,
-                        options=parse_options(args.options))
+                        options=parse_options(args.options), keep_partial=args.keep_partial)
     elapsed = time.perf_counter() - start
     traj.save(path)
+    if traj.diverged:
+        print(f"lagrangian-zoo simulate: error: {traj.diverged}; kept {len(traj)} samples up to "
+              f"t = {traj.t[-1]:g} s in {path}", file=sys.stderr)
+        return 1
     final = ", ".join(f"{k} = {v:.6g}" for k, v in traj.final().items())
     print(f"{mech.name}/{traj.scenario}: {traj.t[-1]:g} s simulated ({traj.integrator}, {len(traj)} samples "
           f"every {traj.dt:g} s) in {elapsed:.3f} s wall ({traj.t[-1] / elapsed:.1f}x real time); "

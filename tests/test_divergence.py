@@ -1,0 +1,121 @@
+"""A diverging integration stops with an error naming the time, the step and the coordinates; the
+trajectory up to there can be kept; a model with a singular mass matrix is refused at load."""
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import lagrangian_zoo as lz
+from lagrangian_zoo.cli import main
+from lagrangian_zoo.constraints import LinearVelocityConstraint
+from lagrangian_zoo.coordinates import JointCoordinateMap
+from lagrangian_zoo.dynamics import mass_matrix
+from lagrangian_zoo.errors import DivergenceError, ModelError
+from lagrangian_zoo.forces import JointSpring
+from lagrangian_zoo.simulate import MAX_SPEED, simulate
+from lagrangian_zoo.spec import MechanismSpec
+from lagrangian_zoo.trajectory import Trajectory
+
+RK4_IMAGINARY_LIMIT = 2 * np.sqrt(2)  # classical RK4 is stable on the imaginary axis for |h w| <= 2 sqrt(2)
+
+
+def _spring_plant(rotary, h_omega, dt):
+    """A stiff spring on the pendulum joint whose fastest frequency w gives h w = h_omega."""
+    q0, _ = rotary.to_model([0, 0, 0])
+    Minv = np.linalg.inv(mass_matrix(rotary.model, rotary.model.createData(), q0))
+    k = (h_omega / dt) ** 2 / Minv[2, 2]  # w^2 = k (M^-1)_33 for a spring on one joint (rank-one stiffness)
+    return rotary.plant(friction=False, elements=[JointSpring("joint3", k)]), k
+
+
+def test_stiff_spring_beyond_rk4_stability_diverges_with_time_step_and_joint(rotary):
+    dt = 1e-3
+    plant, k = _spring_plant(rotary, 2.0 * RK4_IMAGINARY_LIMIT / 2 * 1.4, dt)  # h w = 3.96 > 2.83
+    q0, v0 = rotary.to_model([0, 0, 0.01])
+    with pytest.raises(DivergenceError) as info:
+        simulate(plant, q0, v0, 1.0, dt=dt)
+    err = info.value
+    msg = str(err)
+    assert f"t = {err.t:.6g} s (step {err.step})" in msg and "joint3" in msg and "keep_partial" in msg
+    assert "joint3" in err.coordinates
+    # |R(3.96 i)| = 7.3 per step: from 0.01 rad to 1e6 rad/s takes some ten steps, not hundreds
+    assert 3 <= err.step <= 30
+    part = err.partial
+    assert part["t"][-1] == pytest.approx(err.t, abs=1e-12)  # kept up to the start of the failing step
+    assert np.all(np.isfinite(part["v"])) and np.abs(part["v"]).max() <= MAX_SPEED
+    # inside the stability limit (h w = 2) the same spring is integrated, and the adaptive
+    # integrator handles the stiff one: conservative, so the energy stays at its start value
+    plant_ok, _ = _spring_plant(rotary, 2.0, dt)
+    res = simulate(plant_ok, q0, v0, 0.2, dt=dt)
+    assert np.all(np.isfinite(res["v"]))
+    res = simulate(plant, q0, v0, 0.05, dt=dt, integrator="adaptive")
+    assert abs(res["energy"] - res["energy"][0]).max() < 1e-6 * res["energy"][0]
+
+
+def test_huge_torque_stops_and_keeps_the_good_part(rotary, tmp_path):
+    plant = rotary.plant()
+    q0, v0 = rotary.to_model([0, 0, 0])
+    with pytest.raises(DivergenceError, match=r"diverged at t = .* s \(step \d+\).*joint\d \(v = -?[0-9.]+e\+0[6-9]\)"):
+        simulate(plant, q0, v0, 1.0, inputs=[1e3, 0.0])
+    part = simulate(plant, q0, v0, 1.0, inputs=[1e3, 0.0], keep_partial=True)
+    assert "diverged at t" in part["diverged"] and "keep_partial=True" not in part["diverged"]
+    assert 0 < part["t"][-1] < 1.0 and np.all(np.isfinite(part["q"]))
+    assert np.abs(part["v"]).max() <= MAX_SPEED and len(part["t"]) == int(round(part["t"][-1] / 1e-3)) + 1
+    # immediately non-finite: 1e300 N m gives an infinite acceleration at the first step
+    with pytest.raises(DivergenceError, match=r"step 0\).*joint1 \(v = (inf|nan)"):
+        simulate(plant, q0, v0, 1.0, inputs=[1e300, 0.0])
+
+
+def test_singular_constraint_system_names_the_coordinates(rotary):
+    # two dependent rows on the same joint: the KKT matrix is singular
+    plant = rotary.plant(constraints=[LinearVelocityConstraint([[1.0, 0, 0], [2.0, 0, 0]])])
+    q0, v0 = rotary.to_model([0, 0, 0.2])
+    with pytest.raises(DivergenceError, match=r"t = 0 s \(step 0\).*singular.*joint1") as info:
+        simulate(plant, q0, v0, 0.1)
+    assert info.value.coordinates == ("joint1",) and len(info.value.partial["t"]) == 1  # the start only
+
+
+def test_keep_partial_through_run_scenario_and_the_cli(capsys, tmp_path):
+    opts = {"push_torque": 1e6, "push_time": 0.1, "t_final": 0.3}
+    with pytest.raises(DivergenceError, match="joint3"):
+        lz.run_scenario("rotary_pendulum", "swing_up_and_balance", options=opts)
+    traj = lz.run_scenario("rotary_pendulum", "swing_up_and_balance", options=opts, keep_partial=True)
+    assert 0.1 <= traj.t[-1] < 0.13 and "diverged" in traj.diverged
+    back = Trajectory.load(traj.save(tmp_path / "p.npz"))
+    assert back.diverged == traj.diverged
+    argv = ["simulate", "rotary_pendulum", "--scenario", "swing_up_and_balance", "--option", "push_torque=1e6",
+            "--option", "push_time=0.1", "--option", "t_final=0.3", "-o", str(tmp_path / "c.npz")]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "diverged at t = 0.1" in err and "joint3" in err
+    assert not (tmp_path / "c.npz").exists()
+    assert main(argv + ["--keep-partial"]) == 1
+    err = capsys.readouterr().err
+    assert "kept" in err and "joint3" in err
+    kept = Trajectory.load(tmp_path / "c.npz")
+    assert kept.t[-1] == pytest.approx(traj.t[-1]) and kept.diverged
+
+
+_MASSLESS_AXIS = """<robot name="spinner">
+  <link name="base"><inertial><mass value="1"/>
+    <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="spin" type="revolute"><parent link="base"/><child link="rod"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="10"/></joint>
+  <link name="rod"><inertial><origin xyz="0 0 0.2"/><mass value="0.1"/>
+    <inertia ixx="1e-3" iyy="1e-3" izz="0" ixy="0" ixz="0" iyz="0"/></inertial></link>
+</robot>
+"""
+
+
+def test_singular_mass_matrix_is_refused_at_load(tmp_path):
+    """A rod on the axis of its joint with no inertia about that axis: nothing resists spinning it
+    (M = [0]); its inertia is allowed to be semi-definite by a variant, so only the new check stops it."""
+    src = tmp_path / "spinner.urdf.xacro"
+    src.write_text(_MASSLESS_AXIS)
+    spec = MechanismSpec(name="spinner", title="t", paper="none", xacro=src, parameters=(),
+                         coordinates=JointCoordinateMap(("th",), ("spin",)), actuated=("spin",), scenarios={},
+                         default_scenario="", variant_allow={"consistent": frozenset({"rod"})})
+    with pytest.raises(ModelError, match=r"mass matrix is singular at q = \[0.0\].*motion of spin meets no inertia"):
+        lz.load(spec)
+    # the same rod with an axial inertia loads, and its M is that inertia (parallel axes: COM on the axis)
+    src.write_text(_MASSLESS_AXIS.replace('izz="0"', 'izz="2e-5"'))
+    mech = lz.load(spec)
+    assert mass_matrix(mech.model, mech.model.createData(), pin.neutral(mech.model))[0, 0] == pytest.approx(2e-5)
