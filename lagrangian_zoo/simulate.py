@@ -220,11 +220,10 @@ def _stopped(plant, box, exc, keep_partial):
     if isinstance(exc, _Stop):
         t, what, names, remedy = exc.t, exc.what, exc.names, _REMEDY
     else:  # LinAlgError / LinAlgWarning from the constraint solve
-        A = plant.constraint_matrix(state["q"])
-        names = [n for n, col in zip(velocity_names(plant.model), A.T) if np.any(col)]
-        what = (f"the constrained dynamics are singular (dependent constraint rows, or a singular mass "
-                f"matrix) in the coordinates {', '.join(names or velocity_names(plant.model))}")
-        remedy = "check that the constraints are independent at this configuration"
+        names = _singular_coordinates(plant, state["q"])
+        what = (f"the constrained dynamics are singular: the motion of {', '.join(names)} meets no inertia "
+                "within the constraints (the KKT matrix [[M, A^T], [A, 0]] has a null vector there)")
+        remedy = "give the bodies these coordinates move a mass and an inertia, or constrain them"
     kept = record["t"][-1] if record["t"] else None
     message = (f"simulation diverged at t = {t:.6g} s (step {step}): {what}; {remedy}"
                + (f"; keep_partial=True (--keep-partial) keeps the trajectory up to t = {kept:.6g} s"
@@ -235,6 +234,20 @@ def _stopped(plant, box, exc, keep_partial):
     if keep_partial and partial is not None:
         return partial
     raise DivergenceError(message, t=t, step=step, coordinates=names, partial=partial)
+
+
+def _singular_coordinates(plant, q) -> list[str]:
+    """The velocity coordinates that the null vector of the KKT matrix moves (components above 10 %
+    of its largest); the constrained ones if it lies in the multipliers alone."""
+    names = velocity_names(plant.model)
+    M = dynamics.mass_matrix(plant.model, plant.data, q)
+    A = plant.constraint_matrix(q)
+    n, m = M.shape[0], A.shape[0]
+    K = np.block([[M, A.T], [A, np.zeros((m, m))]])
+    null = np.abs(np.linalg.svd(K)[2][-1, :n])
+    if null.max() > 1e-8:
+        return [x for x, c in zip(names, null) if c > 0.1 * null.max()]
+    return [x for x, col in zip(names, A.T) if np.any(col)] or names
 
 
 def _finish(plant, record) -> dict:

@@ -64,13 +64,35 @@ def test_huge_torque_stops_and_keeps_the_good_part(rotary, tmp_path):
         simulate(plant, q0, v0, 1.0, inputs=[1e300, 0.0])
 
 
-def test_singular_constraint_system_names_the_coordinates(rotary):
-    # two dependent rows on the same joint: the KKT matrix is singular
+_SLIDER_AND_SPINNER = """<robot name="slider_spinner">
+  <link name="world_link"/>
+  <joint name="slide" type="prismatic"><parent link="world_link"/><child link="block"/><axis xyz="1 0 0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <link name="block"><inertial><mass value="1"/>
+    <inertia ixx="1e-2" iyy="1e-2" izz="1e-2" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="spin" type="revolute"><parent link="block"/><child link="rod"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="10"/></joint>
+  <link name="rod"><inertial><mass value="0.1"/>
+    <inertia ixx="1e-3" iyy="1e-3" izz="0" ixy="0" ixz="0" iyz="0"/></inertial></link>
+</robot>
+"""
+
+
+def test_singular_constraint_system_names_the_coordinates():
+    """M = diag(1, 0) (the rod has no inertia about its axis), the block held by A = [1, 0]: the
+    KKT matrix [[M, A^T], [A, 0]] is singular, its null vector is the spin alone."""
+    from lagrangian_zoo.plant import Plant
+    model = pin.buildModelFromXML(_SLIDER_AND_SPINNER)
+    plant = Plant(model, friction=False, constraints=[LinearVelocityConstraint([[1.0, 0.0]])])
+    with pytest.raises(DivergenceError, match=r"t = 0 s \(step 0\).*singular: the motion of spin meets no") as info:
+        simulate(plant, np.zeros(2), np.zeros(2), 0.1)
+    assert info.value.coordinates == ("spin",) and len(info.value.partial["t"]) == 1  # the start only
+    # dependent constraint rows are not singular motion: they are reduced (constraints.independent_rows)
+    rotary = lz.load("rotary_pendulum")
     plant = rotary.plant(constraints=[LinearVelocityConstraint([[1.0, 0, 0], [2.0, 0, 0]])])
     q0, v0 = rotary.to_model([0, 0, 0.2])
-    with pytest.raises(DivergenceError, match=r"t = 0 s \(step 0\).*singular.*joint1") as info:
-        simulate(plant, q0, v0, 0.1)
-    assert info.value.coordinates == ("joint1",) and len(info.value.partial["t"]) == 1  # the start only
+    res = simulate(plant, q0, v0, 0.05)
+    assert np.abs(res["v"][:, 0]).max() < 1e-12  # joint 1 held
 
 
 def test_keep_partial_through_run_scenario_and_the_cli(capsys, tmp_path):
