@@ -1,6 +1,10 @@
 """Run a mechanism's scenario and package the result as a Trajectory."""
 from __future__ import annotations
 
+import copy
+from contextlib import contextmanager
+
+from .errors import ZooError
 from .mechanism import Mechanism, load
 from .simulate import simulate
 from .spec import Scenario
@@ -36,7 +40,29 @@ def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None
     if isinstance(scenario, Scenario):
         sc = scenario
     else:
-        sc = mech.spec.scenario(scenario or mech.spec.default_scenario, mech, **(options or {}))
+        name = scenario or mech.spec.default_scenario
+        with _naming_options(name, options):
+            return _run(mech, mech.spec.scenario(name, mech, **(options or {})), t_final, dt, integrator, sim_kwargs)
+    return _run(mech, sc, t_final, dt, integrator, sim_kwargs)
+
+
+@contextmanager
+def _naming_options(scenario: str, options: dict | None):
+    """A ZooError raised while a scenario built with ``options`` is made or run (a controller
+    refusing a limit, a state of the wrong size) names the options, which its own message, from
+    deep in the library, cannot."""
+    try:
+        yield
+    except ZooError as exc:
+        if not options or any(str(k) in str(exc) for k in options):
+            raise
+        shown = ", ".join(f"{k}={v!r}" for k, v in options.items())
+        named = copy.copy(exc)  # same class and details (a DivergenceError keeps its partial result)
+        named.args = (f"scenario {scenario} with {shown}: {exc}",)
+        raise named from None
+
+
+def _run(mech, sc, t_final, dt, integrator, sim_kwargs):
     if sc.variant and sc.variant != mech.variant:
         mech = mech.with_variant(sc.variant)
     dt = sc.dt if dt is None else dt

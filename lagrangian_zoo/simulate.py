@@ -105,6 +105,17 @@ def _check_args(plant, t_final, dt, integrator):
     return t_final, dt
 
 
+def _check_tolerances(rtol, atol, max_step):
+    """The adaptive integrator's settings: scipy would raise its own errors (or warn and clip)."""
+    for name, value, lo in (("rtol", rtol, 1e-14), ("atol", atol, 0.0)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+                or not (np.isfinite(value) and lo <= value < 1):
+            raise ZooError(f"{name} = {value!r} is not allowed; it must be a number in [{lo:g}, 1)")
+    if isinstance(max_step, bool) or not isinstance(max_step, (int, float, np.integer, np.floating)) \
+            or np.isnan(max_step) or max_step <= 0:
+        raise ZooError(f"max_step = {max_step!r} is not allowed; it must be a number of seconds > 0 (inf: no limit)")
+
+
 def as_inputs(inputs, nu: int):
     """Accept what a user is likely to pass: None (zero), an input object of lagrangian_zoo.inputs,
     a constant vector, or a plain function u(t, q, v) (treated as a continuous-time law)."""
@@ -153,6 +164,7 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
     elements: dampers, external forces, pushes); E(t) - E(0) = their sum.
     """
     t_final, dt = _check_args(plant, t_final, dt, integrator)
+    _check_tolerances(rtol, atol, max_step)
     q0, v0 = plant.check_state(q0, v0)
     _check_constraints(plant, q0, v0)
     if integrator == "rk4" and check_stiffness:

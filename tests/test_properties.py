@@ -1,0 +1,296 @@
+"""Property-based tests (hypothesis) across the public API and the CLI, for every registered mechanism.
+
+Each outcome is either a result that passes the physical invariants (finite; energy balance
+E(t) - E(0) = W(t); velocity constraints kept) or a ``ZooError`` whose one-line message names the
+bad value or its name; never another exception, never NaN or inf in a success.
+
+Profiles: ``ci`` (default) is derandomised (the same examples every run) and small, with the
+example count per (property, mechanism) shrinking as mechanisms are added so that the whole file
+stays within ~30 s; ``LAGRANGIAN_ZOO_HYPOTHESIS=long`` runs 400 random examples per case. Run with
+``--hypothesis-show-statistics`` to see the counts.
+"""
+import inspect
+import math
+import os
+from functools import lru_cache
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, note, settings
+from hypothesis import strategies as st
+
+import lagrangian_zoo as lz
+from lagrangian_zoo.cli import main
+from lagrangian_zoo.errors import DivergenceError, ZooError
+from lagrangian_zoo.mechanisms import get
+from lagrangian_zoo.simulate import simulate
+from lagrangian_zoo.trajectory import Trajectory
+
+MECHANISMS = lz.list_mechanisms()
+# sympy (imported by the cross-check on first load) raises the recursion limit: not ours to reset
+pytestmark = pytest.mark.filterwarnings("ignore:The recursion limit will not be reset")
+PROFILE = os.environ.get("LAGRANGIAN_ZOO_HYPOTHESIS", "ci")
+_common = dict(deadline=None, database=None, print_blob=True,
+               suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
+                                      HealthCheck.filter_too_much, HealthCheck.data_too_large])
+settings.register_profile("ci", derandomize=True, **_common)
+settings.register_profile("long", **_common)
+settings.load_profile(PROFILE)
+
+
+def examples(ci_total: int) -> int:
+    """Examples per mechanism: ``ci_total`` shared by the registered mechanisms (at least 4 each)."""
+    return 400 if PROFILE == "long" else max(4, ci_total // len(MECHANISMS))
+
+
+@lru_cache(maxsize=None)
+def mechanism(name):
+    return lz.load(name)
+
+
+@lru_cache(maxsize=None)
+def plant(name):
+    return mechanism(name).plant()
+
+
+# ------------------------------------------------------------------------------ strategies
+BAD_NUMBERS = st.sampled_from([math.nan, math.inf, -math.inf, 0.0, -0.0, -1.0, 1e308, -1e308, 5e-324, 1e-300, 1e300])
+WEIRD = st.one_of(st.text(max_size=6), st.booleans(), st.none(), st.lists(st.floats(-1, 1), max_size=3),
+                  st.just({"a": 1}), st.just(1j), st.just(object()))
+
+
+def near(x):
+    """A value inside a physical range: the default scaled by 0.5 to 2 (or a small number near 0)."""
+    if x == 0:
+        return st.floats(-1.0, 1.0)
+    return st.floats(0.5, 2.0).map(lambda f: f * x)
+
+
+def value_like(default):
+    """Values of the kind of a scenario option's default, inside and outside its range, and of other kinds."""
+    if isinstance(default, bool):
+        return st.one_of(st.booleans(), WEIRD)
+    if isinstance(default, (int, float)):
+        return st.one_of(near(float(default)), BAD_NUMBERS, WEIRD)
+    if isinstance(default, (tuple, list)) and all(isinstance(x, (int, float)) for x in default):
+        n = len(default)
+        same = st.tuples(*[near(float(x)) for x in default]).map(list) if n else st.just([])
+        return st.one_of(same, st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=n + 2),
+                         same.map(lambda v: v[:-1] if v else [math.nan]), WEIRD)
+    if default is None:
+        return st.one_of(st.none(), st.dictionaries(st.text(max_size=4), st.floats(), max_size=2), WEIRD)
+    return WEIRD
+
+
+# ------------------------------------------------------------------------------ invariants
+def energy_scale(energy, works) -> float:
+    """What the balance is measured against [J]: the largest energy change or work over the run."""
+    e = np.asarray(energy)
+    return float(max(np.abs(e - e[0]).max(), *(np.abs(w).max() for w in works), 1e-12))
+
+
+def check_result(res, plant_=None, rtol=1e-6):
+    """A success: every array finite, E(t) - E(0) = W(t) to ``rtol`` of the energy scale, and the
+    velocity constraints held (|A v| stays at its start value, 0 up to round-off)."""
+    for k in ("t", "q", "v", "u", "energy", "work_input", "work_friction", "work_external"):
+        a = np.asarray(res[k] if isinstance(res, dict) else getattr(res, k))
+        assert np.all(np.isfinite(a)), f"{k} has NaN/inf in a successful result"
+    get_ = (lambda k: res[k]) if isinstance(res, dict) else (lambda k: getattr(res, k))
+    works = [get_("work_input"), get_("work_friction"), get_("work_external")]
+    balance = np.abs(get_("energy") - get_("energy")[0] - sum(works)).max()
+    assert balance <= rtol * energy_scale(get_("energy"), works) + 1e-9, (balance, energy_scale(get_("energy"), works))
+    if plant_ is not None and plant_.constraints:
+        for q, v in zip(get_("q"), get_("v")):
+            assert np.abs(plant_.constraint_matrix(q) @ v).max() < 1e-6
+
+
+def check_error(exc, *names):
+    """A refusal: a ZooError of one line that names at least one of ``names`` (keys or values)."""
+    assert isinstance(exc, ZooError), f"not a ZooError: {type(exc).__name__}: {exc}"
+    msg = str(exc)
+    assert "\n" not in msg.strip(), msg
+    shown = [n for n in names if n is not None and str(n) in msg]
+    assert shown, f"message names none of {names}: {msg}"
+
+
+def _reprs(value):
+    out = [repr(value), str(value)]
+    if isinstance(value, float):
+        out += [f"{value:g}", repr(float(value))]
+    return out
+
+
+# ------------------------------------------------------------------------------ parameters
+@pytest.mark.parametrize("name", MECHANISMS)
+@settings(max_examples=examples(40))
+@given(data=st.data())
+def test_parameter_overrides(name, data):
+    spec = get(name)
+    defaults = spec.resolve({})
+    keys = [p.name for p in spec.parameters]
+    chosen = data.draw(st.lists(st.sampled_from(keys + ["not_a_parameter"]), min_size=1, max_size=3, unique=True))
+    overrides = {k: data.draw(st.one_of(near(defaults.get(k, 1.0)), BAD_NUMBERS, WEIRD), label=k) for k in chosen}
+    try:
+        mech = lz.load(name, **overrides)
+    except ZooError as exc:
+        names = list(chosen) + [r for v in overrides.values() for r in _reprs(v)]
+        names += list(keys)  # a relation between parameters names the related ones
+        check_error(exc, *names)
+        return
+    for k, v in overrides.items():
+        assert mech.params[k] == float(v)
+    import pinocchio as pin
+    M = pin.crba(mech.model, mech.data, pin.neutral(mech.model))
+    assert np.all(np.isfinite(M)) and np.linalg.eigvalsh((M + M.T) / 2).min() > 0
+
+
+# ------------------------------------------------------------------------------ states
+MUTATIONS = ("none", "nan_q", "inf_v", "short_q", "long_v", "off_manifold", "violate_constraint", "text", "huge_v")
+
+
+@pytest.mark.parametrize("name", MECHANISMS)
+@settings(max_examples=examples(60))
+@given(data=st.data())
+def test_states(name, data):
+    mech, pl = mechanism(name), plant(name)
+    n = mech.coordinates.size
+    p = data.draw(st.lists(st.floats(-3, 3), min_size=n, max_size=n), label="p")
+    pd = data.draw(st.lists(st.floats(-5, 5), min_size=n, max_size=n), label="pd")
+    mutation = data.draw(st.sampled_from(MUTATIONS), label="mutation")
+    q, v = mech.to_model(p, pd)
+    if pl.constraints:
+        v = pl.project_velocity(q, v)
+    note(f"q={q.tolist()} v={v.tolist()}")
+    q, v = q.astype(object), v.astype(object)
+    if mutation == "nan_q":
+        q[data.draw(st.integers(0, len(q) - 1))] = math.nan
+    elif mutation == "inf_v":
+        v[data.draw(st.integers(0, len(v) - 1))] = -math.inf
+    elif mutation == "short_q":
+        q = q[:-1]
+    elif mutation == "long_v":
+        v = np.append(v, 0.0)
+    elif mutation == "off_manifold":
+        q = q * data.draw(st.sampled_from([0.0, 0.5, 1.01, 3.0]))
+    elif mutation == "violate_constraint":
+        v = v + data.draw(st.lists(st.floats(-1, 1), min_size=len(v), max_size=len(v)).map(np.array))
+    elif mutation == "text":
+        q = list(q)
+        q[0] = "zero"
+    elif mutation == "huge_v":
+        v = v * 1e7
+    try:
+        res = simulate(pl, q, v, 0.005, dt=1e-3)
+    except DivergenceError as exc:  # allowed: a state so fast it leaves every step's accuracy
+        assert mutation == "huge_v", exc
+        check_error(exc, "diverged")
+        return
+    except ZooError as exc:
+        assert mutation != "none", exc  # a valid state is simulated
+        check_error(exc, "configuration q", "velocity v", "initial velocity", "velocity constraints", "zero")
+        return
+    valid_anyway = {"none", "huge_v", "violate_constraint" if not pl.constraints else None,
+                    "off_manifold" if mech.model.nq == mech.model.nv else None}
+    assert mutation in valid_anyway, f"{mutation} was accepted"
+    check_result(res, pl)
+
+
+@pytest.mark.parametrize("name", MECHANISMS)
+@settings(max_examples=examples(20))
+@given(data=st.data())
+def test_paper_coordinates(name, data):
+    mech = mechanism(name)
+    n = mech.coordinates.size
+    p = data.draw(st.one_of(st.lists(st.floats(-3, 3), min_size=n, max_size=n),
+                            st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=n + 1), WEIRD), label="p")
+    try:
+        q, v = mech.to_model(p)
+    except ZooError as exc:
+        check_error(exc, "paper coordinates", "entries", "numbers")
+        return
+    assert np.all(np.isfinite(q)) and np.all(np.isfinite(v))
+    back, _ = mech.from_model(q, v)
+    assert back.shape == (n,) and np.all(np.isfinite(back))
+
+
+# ------------------------------------------------------------------------------ scenario options
+def _options(spec, scenario):
+    factory = spec.scenarios[scenario]
+    return {k: prm.default for k, prm in inspect.signature(factory).parameters.items()
+            if k != "mech" and prm.default is not inspect.Parameter.empty}
+
+
+@pytest.mark.parametrize("name", MECHANISMS)
+@settings(max_examples=examples(60))
+@given(data=st.data())
+def test_scenario_options(name, data):
+    spec, mech = get(name), mechanism(name)
+    scenario = data.draw(st.sampled_from(sorted(spec.scenarios)), label="scenario")
+    known = _options(spec, scenario)
+    keys = data.draw(st.lists(st.sampled_from(sorted(known) + ["no_such_option"]), max_size=3, unique=True),
+                     label="keys")
+    opts = {k: data.draw(value_like(known.get(k, 1.0)), label=k) for k in keys}
+    integrator = data.draw(st.sampled_from(["rk4", "adaptive"]), label="integrator")
+    try:
+        traj = lz.run_scenario(mech, scenario, options=opts, t_final=0.02, integrator=integrator)
+    except ZooError as exc:
+        check_error(exc, *keys, *[r for v in opts.values() for r in _reprs(v)], "diverged")
+        return
+    check_result(traj, None, rtol=1e-3 if integrator == "rk4" else 1e-6)
+    assert np.all(np.isfinite(traj.p)) and np.all(np.isfinite(traj.pd))
+
+
+# ------------------------------------------------------------------------------ integrator settings
+@pytest.mark.parametrize("name", MECHANISMS)
+@settings(max_examples=examples(60))
+@given(t_final=st.one_of(st.floats(1e-3, 0.02), BAD_NUMBERS, WEIRD),
+       dt=st.one_of(st.floats(1e-4, 1e-2), BAD_NUMBERS, WEIRD),
+       integrator=st.one_of(st.sampled_from(["rk4", "adaptive"]), st.text(max_size=5)),
+       rtol=st.one_of(st.just(1e-10), st.floats(1e-12, 1e-3), BAD_NUMBERS, WEIRD),
+       max_step=st.one_of(st.just(math.inf), st.floats(1e-4, 1.0), BAD_NUMBERS, WEIRD))
+def test_integrator_settings(name, t_final, dt, integrator, rtol, max_step):
+    mech, pl = mechanism(name), plant(name)
+    sc = mech.spec.scenario(mech.spec.default_scenario, mech)
+    q0, v0 = mech.to_model(sc.p0, sc.pd0)
+    if isinstance(t_final, (int, float)) and isinstance(dt, (int, float)) and not isinstance(dt, bool):
+        assume(not (0 < dt < math.inf and 0 < t_final < math.inf) or t_final / dt < 2e3)  # keep examples quick
+    try:
+        res = simulate(pl, q0, v0, t_final, inputs=sc.inputs, dt=dt, integrator=integrator, rtol=rtol,
+                       max_step=max_step)
+    except ZooError as exc:
+        check_error(exc, "t_final", "dt", "integrator", "rtol", "max_step", "stability limit", "samples", "diverged")
+        return
+    tight = integrator == "adaptive" and rtol <= 1e-8
+    check_result(res, pl, rtol=1e-6 if tight else 1e-2)  # RK4 at dt up to 1e-2 s, or a loose rtol: 1 %
+    assert res["t"][-1] == pytest.approx(float(t_final), abs=1e-12)
+
+
+# ------------------------------------------------------------------------------ the CLI
+KEY_TEXT = st.text(st.characters(codec="ascii", exclude_characters="\x00"), max_size=6)
+VALUE_TEXT = st.one_of(st.floats(allow_nan=True, allow_infinity=True).map(repr), KEY_TEXT,
+                       st.sampled_from(["", "1e999", "nan", "-1", "0x10", "1,2", " 3 ", "1,,2", "=", "1e-3"]))
+
+
+@pytest.mark.parametrize("name", MECHANISMS)
+@settings(max_examples=examples(40))
+@given(data=st.data())
+def test_cli_set_and_option_strings(name, data, tmp_path_factory, capsys):
+    spec = get(name)
+    sc = spec.default_scenario
+    set_key = data.draw(st.one_of(st.sampled_from([p.name for p in spec.parameters]), KEY_TEXT), label="set key")
+    opt_key = data.draw(st.one_of(st.sampled_from(sorted(_options(spec, sc)) or ["x"]), KEY_TEXT), label="option key")
+    sep = data.draw(st.sampled_from(["=", ""]), label="separator")
+    argv = ["simulate", name, "--scenario", sc, "--t-final", "0.01",
+            f"--set={set_key}{sep}{data.draw(VALUE_TEXT, label='set value')}",
+            f"--option={opt_key}={data.draw(VALUE_TEXT, label='option value')}"]
+    out = tmp_path_factory.mktemp("cli") / "t.npz"
+    capsys.readouterr()
+    code = main(argv + ["-o", str(out)])
+    _, err = capsys.readouterr()
+    note(f"argv={argv} code={code} err={err}")
+    assert "Traceback" not in err
+    if code == 0:
+        check_result(Trajectory.load(out))
+        return
+    assert code == 2 and not out.exists()
+    assert len(err.strip().splitlines()) == 1 and err.startswith("lagrangian-zoo simulate: error: "), err
