@@ -12,7 +12,7 @@ from .joints import joint_slot
 from .plant import Plant
 from .spec import MechanismSpec
 from .urdf_build import build_urdf
-from .validation import validate_inertias, validate_mass_matrix, validate_urdf_text
+from .validation import validate_finite_numbers, validate_inertias, validate_mass_matrix, validate_urdf_text
 
 
 @dataclass
@@ -95,11 +95,18 @@ def load(name: "str | MechanismSpec", variant: str = "consistent", **overrides) 
     """
     spec = name if isinstance(name, MechanismSpec) else mechanisms.get(name)
     params = spec.resolve(overrides)
-    urdf = build_mechanism_urdf(spec, params, variant)
-    validate_urdf_text(urdf, spec.name)
-    model = build_model(urdf, spec.root_joint, spec.name)
-    validate_inertias(model, spec.variant_allow.get(variant, frozenset()))
-    validate_mass_matrix(model)  # no motion without inertia (e.g. a massless link on a joint)
+    try:
+        urdf = build_mechanism_urdf(spec, params, variant)
+        validate_urdf_text(urdf, spec.name)
+        validate_finite_numbers(urdf, spec.name)
+        model = build_model(urdf, spec.root_joint, spec.name)
+        validate_inertias(model, spec.variant_allow.get(variant, frozenset()))
+        validate_mass_matrix(model)  # no motion without inertia (e.g. a massless link on a joint)
+    except ModelError as exc:
+        if not overrides:
+            raise
+        shown = ", ".join(f"{k} = {v!r}" for k, v in overrides.items())
+        raise ModelError(f"{spec.name} with {shown}: {exc}") from None  # the values that made the model
     for p in spec.parameters:
         if p.target == "model" and p.name != "g":
             raise ModelError(f"{spec.name}: parameter {p.name!r} has target 'model', but the loader only "

@@ -56,7 +56,7 @@ def _naming_options(scenario: str, options: dict | None):
     except ZooError as exc:
         if not options or any(str(k) in str(exc) for k in options):
             raise
-        shown = ", ".join(f"{k}={v!r}" for k, v in options.items())
+        shown = ", ".join(f"{k if str(k).isprintable() else repr(k)}={v!r}" for k, v in options.items())
         named = copy.copy(exc)  # same class and details (a DivergenceError keeps its partial result)
         named.args = (f"scenario {scenario} with {shown}: {exc}",)
         raise named from None

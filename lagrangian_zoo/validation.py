@@ -33,6 +33,32 @@ def validate_urdf_text(urdf: str, name: str = "model") -> None:
         raise ModelError(f"URDF of {name} is invalid: {errors}")
 
 
+def validate_finite_numbers(urdf: str, name: str = "model") -> None:
+    """Every numeric attribute of the URDF is finite: parameters that overflow in xacro's
+    expressions (a length of 1e308 squared) would give 'inf'/'nan' text, which Pinocchio rejects
+    with messages of its own on stderr, or accepts as garbage."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.fromstring(urdf)
+    except ET.ParseError as exc:
+        raise ModelError(f"URDF of {name} does not parse: {exc}") from None
+    parents = {child: parent for parent in root.iter() for child in parent}
+    for elem in root.iter():
+        for attr, text in elem.attrib.items():
+            for token in text.split():
+                try:
+                    x = float(token)
+                except ValueError:
+                    continue
+                if not np.isfinite(x):
+                    where, up = [], elem
+                    while up is not None and up is not root:
+                        where.append(up.get("name") or up.tag)
+                        up = parents.get(up)
+                    raise ModelError(f"URDF of {name}: {'/'.join(reversed(where))} {attr}={text!r} is not finite")
+
+
 def check_inertia(link: str, mass: float, inertia: np.ndarray, semidefinite_ok: bool = False) -> None:
     """Raise ModelError if (mass, rotational inertia about the COM) is not physical."""
     if not np.isfinite(mass) or mass <= 0.0:

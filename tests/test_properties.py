@@ -294,3 +294,21 @@ def test_cli_set_and_option_strings(name, data, tmp_path_factory, capsys):
         return
     assert code == 2 and not out.exists()
     assert len(err.strip().splitlines()) == 1 and err.startswith("lagrangian-zoo simulate: error: "), err
+
+
+# ------------------------------------------------------------------------------ what the long profile found
+def test_found_overflowing_parameters_name_the_value():
+    """Found by the long profile: L3 = 1e308 overflows in Pinocchio (COM lever squared), r3 = 1e200 in
+    xacro ('inf' in the URDF, which Pinocchio rejects on stderr); both now name the parameter."""
+    from lagrangian_zoo.errors import ModelError
+    with pytest.raises(ModelError, match=r"with L3 = 1e\+308: link 'pendulum': inertia has non-finite"):
+        lz.load("rotary_pendulum", L3=1e308)
+    with pytest.raises(ModelError, match=r"with r3 = 1e\+200: .*pendulum/inertial/inertia izz='inf' is not finite"):
+        lz.load("rotary_pendulum", r3=1e200)
+
+
+def test_found_control_characters_stay_on_one_line(capsys, tmp_path):
+    """Found by the long profile: an option key with a carriage return split the error line."""
+    code = main(["simulate", "rotary_pendulum", "--option=0\r0=0", "-o", str(tmp_path / "t.npz")])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "0\\r0" in err

@@ -33,8 +33,9 @@ def main(argv=None) -> int:
             return int(args.run(args) or 0)
     except Terminated:
         return EXIT_SIGTERM
-    except ZooError as exc:
-        print(f"lagrangian-zoo {args.command}: error: {exc}", file=sys.stderr)
+    except ZooError as exc:  # one line, whatever text the user gave (a CR or newline is shown escaped)
+        msg = "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(exc))
+        print(f"lagrangian-zoo {args.command}: error: {msg}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130
