@@ -236,11 +236,11 @@ def _stopped(plant, box, exc, keep_partial):
         what = (f"the constrained dynamics are singular: the motion of {', '.join(names)} meets no inertia "
                 "within the constraints (the KKT matrix [[M, A^T], [A, 0]] has a null vector there)")
         remedy = "give the bodies these coordinates move a mass and an inertia, or constrain them"
-    kept = record["t"][-1] if record["t"] else None
+    kept = record["t"][-1] if len(record["t"]) else None
     message = (f"simulation diverged at t = {t:.6g} s (step {step}): {what}; {remedy}"
                + (f"; keep_partial=True (--keep-partial) keeps the trajectory up to t = {kept:.6g} s"
                   if kept is not None and not keep_partial else ""))
-    partial = _finish(plant, record) if record["t"] else None
+    partial = _finish(plant, record) if len(record["t"]) else None
     if partial is not None:
         partial["diverged"] = message
     if keep_partial and partial is not None:
@@ -262,9 +262,37 @@ def _singular_coordinates(plant, q) -> list[str]:
     return [x for x, col in zip(names, A.T) if np.any(col)] or names
 
 
+class _Record:
+    """The recorded samples, in arrays allocated once for the recording grid (doubled should a run
+    record more): a long run holds its trajectory and nothing per step beyond it (a list of small
+    arrays per sample would cost ~5x the samples' bytes in object headers)."""
+
+    FIELDS = ("t", "q", "v", "u", "work")
+
+    def __init__(self, n, nq, nv, nu):
+        self.n = 0
+        self.data = {"t": np.empty(n), "q": np.empty((n, nq)), "v": np.empty((n, nv)), "u": np.empty((n, nu)),
+                     "work": np.empty((n, 3))}
+
+    def push(self, t, q, v, u, W):
+        if self.n == len(self.data["t"]):
+            self.data = {k: np.concatenate([a, np.empty_like(a)]) for k, a in self.data.items()}
+        i = self.n
+        self.data["t"][i], self.data["q"][i], self.data["v"][i], self.data["u"][i], self.data["work"][i] = t, q, v, u, W
+        self.n += 1
+
+    def __getitem__(self, key):
+        return self.data[key][:self.n]
+
+    def arrays(self) -> dict:
+        """The filled rows: the buffers themselves when full, else copies (a view would keep them)."""
+        full = self.n == len(self.data["t"])
+        return {k: (a if full else a[:self.n].copy()) for k, a in self.data.items()}
+
+
 def _finish(plant, record) -> dict:
     """The result dict of the recorded samples."""
-    out = {k: np.array(val) for k, val in record.items()}
+    out = record.arrays()
     out["tau"] = out["u"] @ plant.B.T
     out["energy"] = np.array([plant.energy(q, v) for q, v in zip(out["q"], out["v"])])
     out["work_input"] = out["work"][:, 0]
@@ -295,7 +323,7 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
     rhs = _RHS(plant)
     nv = plant.nv
     box = {} if box is None else box
-    record = box["record"] = {"t": [], "q": [], "v": [], "u": [], "work": []}
+    record = box["record"] = _Record(len(grid), plant.nq, nv, plant.nu)
     state = box["state"] = {"q": q0.copy(), "v": v0.copy(), "W": np.zeros(3)}
     u_held = None
 
@@ -310,11 +338,7 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
             raise _Stop(t, f"the inputs are not finite; {shown}", names) from None
 
     def push(t, q, v, W, u):
-        record["t"].append(t)
-        record["q"].append(q.copy())
-        record["v"].append(v.copy())
-        record["u"].append(u.copy())
-        record["work"].append(W.copy())
+        record.push(t, q, v, u, W)
 
     def current_u(t, q, v):
         if inputs.hold:
@@ -378,7 +402,7 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                 failed = sol.status < 0 or _diverging(yend, nv)
                 t_end = sol.t[-1]
                 for tr in rec[(rec >= t - TIME_EPS) & (rec <= t_end + TIME_EPS)]:
-                    if record["t"] and tr <= record["t"][-1] + TIME_EPS:
+                    if len(record["t"]) and tr <= record["t"][-1] + TIME_EPS:
                         continue
                     yy = sol.sol(tr)
                     if failed and _diverging(yy, nv):  # a failed solve: keep its good samples only

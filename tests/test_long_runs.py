@@ -1,0 +1,75 @@
+"""Long runs: 60 s at 1 kHz (60,001 samples) of every mechanism; the memory held is the stored
+trajectory and nothing that grows with the steps.
+
+Each mechanism runs in a fresh process (the test process's own high-water mark would hide
+everything) which reports its resident set size (RSS, /proc/self/statm and getrusage): before the
+run, after it with the result held, and the peak of a second identical run after the first result
+is dropped. A per-step leak, in Python or in Pinocchio's C++, would raise the second peak above the
+first; a per-step overhead in the recording would raise the first above the stored arrays.
+"""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import lagrangian_zoo as lz
+
+ROOT = Path(__file__).resolve().parent.parent
+PROBE = r"""
+import gc, json, os, resource, sys, time
+import numpy as np
+import lagrangian_zoo as lz
+from lagrangian_zoo.simulate import simulate
+
+def rss():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+def peak():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+name = sys.argv[1]
+mech = lz.load(name)
+spec = mech.spec
+sc = spec.scenario("passive" if "passive" in spec.scenarios else spec.default_scenario, mech)
+plant = mech.plant(friction=sc.friction, elements=sc.elements)
+q0, v0 = mech.to_model(sc.p0, sc.pd0)
+run = lambda: simulate(plant, q0, v0, 60.0, inputs=sc.inputs, dt=1e-3)
+simulate(plant, q0, v0, 0.1, inputs=sc.inputs, dt=1e-3)  # warm-up: imports, caches, first allocations
+gc.collect()
+before = rss()
+start = time.perf_counter()
+res = run()
+wall = time.perf_counter() - start
+held, peak1 = rss(), peak()
+stored = sum(a.nbytes for a in res.values() if isinstance(a, np.ndarray))
+n = len(res["t"])
+finite = all(bool(np.all(np.isfinite(a))) for a in res.values() if isinstance(a, np.ndarray))
+del res
+gc.collect()
+res = run()
+peak2 = peak()
+print(json.dumps({"scenario": sc.name, "samples": n, "wall_s": wall, "stored_MB": stored / 1e6,
+                  "held_MB": (held - before) / 1e6, "peak_over_start_MB": (peak1 - before) / 1e6,
+                  "second_peak_minus_first_MB": (peak2 - peak1) / 1e6, "finite": finite}))
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", lz.list_mechanisms())
+def test_60_s_at_1_khz_holds_only_the_trajectory(name):
+    res = subprocess.run([sys.executable, "-c", PROBE, name], env=dict(os.environ, PYTHONPATH=str(ROOT)),
+                         capture_output=True, text=True, timeout=1200)
+    assert res.returncode == 0, res.stderr[-2000:]
+    m = json.loads(res.stdout.strip().splitlines()[-1])
+    print(f"\n{name}: {json.dumps(m)}")
+    assert m["samples"] == 60001 and m["finite"]
+    # held with the result: the stored arrays (+ allocator slack of a few MB)
+    assert m["held_MB"] <= 1.25 * m["stored_MB"] + 8, m
+    # peak: the preallocated record and the result's arrays side by side at the end (<= 2x), + slack
+    assert m["peak_over_start_MB"] <= 2.0 * m["stored_MB"] + 16, m
+    # a second run after dropping the first reuses its memory: nothing accumulated per step
+    assert m["second_peak_minus_first_MB"] <= 4, m
