@@ -147,6 +147,9 @@ def _check_text(path, data) -> None:
         if k in data and not (data[k].ndim == 1 and data[k].dtype.kind in "US"):
             raise TrajectoryFileError(f"{path}: field {k!r} must be a 1-D array of strings, got shape "
                                       f"{data[k].shape} of {data[k].dtype}")
+    if "dt" in data and not (data["dt"].ndim == 0 and data["dt"].dtype.kind in "fiu"):
+        raise TrajectoryFileError(f"{path}: field 'dt' must be one number of seconds, got shape {data['dt'].shape} "
+                                  f"of {data['dt'].dtype}")
     if "q" in data and len(data["joint_names"]) > data["q"].shape[1]:
         raise TrajectoryFileError(f"{path}: {len(data['joint_names'])} joint names for {data['q'].shape[1]} "
                                   "configuration columns")
@@ -165,7 +168,7 @@ def _check_arrays(path, data) -> int:
         if k not in data:
             continue
         a = data[k]
-        if not np.issubdtype(a.dtype, np.number) or a.ndim != ndim:
+        if a.dtype.kind not in "fiu" or a.ndim != ndim:  # real numbers (complex would pass np.number)
             raise TrajectoryFileError(f"{path}: field {k!r} must be a {ndim}-D numeric array, "
                                       f"got shape {a.shape} of {a.dtype}")
         if len(a) != len(data["t"]):

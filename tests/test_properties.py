@@ -13,6 +13,7 @@ import inspect
 import math
 import os
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -312,3 +313,54 @@ def test_found_control_characters_stay_on_one_line(capsys, tmp_path):
     code = main(["simulate", "rotary_pendulum", "--option=0\r0=0", "-o", str(tmp_path / "t.npz")])
     err = capsys.readouterr().err
     assert code == 2 and len(err.strip().splitlines()) == 1 and "0\\r0" in err
+
+
+# ------------------------------------------------------------------------------ trajectory files
+@lru_cache(maxsize=None)
+def saved_trajectory(name, folder):
+    mech = mechanism(name)
+    return lz.run_scenario(mech, mech.spec.default_scenario, t_final=0.05).save(Path(folder) / f"{name}.npz")
+
+
+FIELD_VALUES = st.one_of(st.floats(allow_nan=True, allow_infinity=True).map(np.array),
+                         st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=4).map(np.array),
+                         st.text(max_size=8).map(np.array),
+                         st.lists(st.text(max_size=3), max_size=3).map(lambda x: np.array(x, dtype=str)),
+                         st.just(np.zeros((2, 2, 2))), st.just(np.array([], dtype=float)),
+                         st.just(np.array(1e-3 + 1j)), st.just(np.ones((61, 6), dtype=complex)))
+
+
+@pytest.mark.parametrize("name", MECHANISMS)
+@settings(max_examples=examples(30))
+@given(data=st.data())
+def test_corrupted_trajectory_files(name, data, tmp_path_factory):
+    """A trajectory file truncated, with flipped bytes, or with a field replaced by anything: a
+    TrajectoryFileError (or another ZooError from replay), or a trajectory and replay that work."""
+    from lagrangian_zoo.replay import replay_html
+    folder = tmp_path_factory.getbasetemp() / "corrupt"
+    folder.mkdir(exist_ok=True)
+    good = saved_trajectory(name, str(folder))
+    raw = good.read_bytes()
+    how = data.draw(st.sampled_from(["truncate", "flip", "field"]), label="how")
+    path = folder / "bad.npz"
+    if how == "truncate":
+        path.write_bytes(raw[:data.draw(st.integers(0, len(raw) - 1), label="cut")])
+    elif how == "flip":
+        b = bytearray(raw)
+        for i in data.draw(st.lists(st.integers(0, len(raw) - 1), min_size=1, max_size=4), label="positions"):
+            b[i] ^= 0xFF
+        path.write_bytes(bytes(b))
+    else:
+        with np.load(good, allow_pickle=False) as z:
+            fields = {k: z[k] for k in z.files}
+        key = data.draw(st.sampled_from(sorted(fields)), label="field")
+        fields[key] = data.draw(FIELD_VALUES, label="value")
+        np.savez(path, **fields)
+    try:
+        traj = Trajectory.load(path)
+        page = replay_html(traj, fps=5)
+    except ZooError as exc:
+        check_error(exc, str(path), "trajectory", "field", "joints", "columns", "parameter", "unknown", "fps",
+                    "configuration", "t = ", "replay")
+        return
+    assert "</html>" in page and np.all(np.isfinite(traj.t))
