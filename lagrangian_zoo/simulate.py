@@ -180,10 +180,59 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
         # divergence is reported below, as one error; an ill-conditioned constraint solve is one
         warnings.simplefilter("error", scipy.linalg.LinAlgWarning)
         try:
-            return _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step,
-                              input_breaks, step_breaks, box=box)
+            result = _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step,
+                                input_breaks, step_breaks, box=box)
         except (_Stop, np.linalg.LinAlgError, scipy.linalg.LinAlgWarning) as exc:
             return _stopped(plant, box, exc, keep_partial)
+    return _check_balance(plant, result, keep_partial)
+
+
+# A run whose energy balance |E(t) - E(0) - W(t)| exceeds this fraction of its energy scale (largest
+# kinetic energy + largest |E - E(0)| + largest |W| of each kind so far) has diverged without
+# blowing up: no integration the zoo relies on comes near it (its scenarios keep < 1e-5 of it), and
+# past it the numbers are not a solution of the equations of motion.
+BALANCE_LIMIT = 0.1
+
+
+def _breach(plant, res):
+    """(first sample whose energy balance exceeds BALANCE_LIMIT of the scale, balance, scale), or None."""
+    E = res["energy"]
+    works = (res["work_input"], res["work_friction"], res["work_external"])
+    balance = np.abs(E - E[0] - sum(works))
+    T = np.array([dynamics.kinetic_energy(plant.model, plant.data, q, v) for q, v in zip(res["q"], res["v"])])
+    scale = (np.maximum.accumulate(T) + np.maximum.accumulate(np.abs(E - E[0]))
+             + sum(np.maximum.accumulate(np.abs(w)) for w in works))
+    bad = (balance > BALANCE_LIMIT * scale) & (balance > 1e-10 * (1.0 + np.abs(E).max()))
+    if not np.any(bad):
+        return None
+    k = int(np.argmax(bad))
+    return k, float(balance[k]), float(scale[k])
+
+
+def _head(res, k):
+    """The first k samples of a result dict."""
+    n = len(res["t"])
+    return {key: (val[:k] if isinstance(val, np.ndarray) and val.ndim and len(val) == n else val)
+            for key, val in res.items()}
+
+
+def _check_balance(plant, res, keep_partial):
+    """The result, or (from the first sample past BALANCE_LIMIT) a DivergenceError / partial result."""
+    found = _breach(plant, res)
+    if found is None:
+        return res
+    k, balance, scale = found
+    names, shown = _offending(plant.model, np.zeros(plant.nv), res["v"][k])
+    message = (f"simulation diverged at t = {res['t'][k]:.6g} s (sample {k}): the energy balance broke down, "
+               f"|E - E(0) - W| = {balance:.3g} J against an energy scale of {scale:.3g} J (more than "
+               f"{BALANCE_LIMIT:.0%}); fastest: {shown}; {_REMEDY}")
+    partial = _head(res, k)
+    partial["diverged"] = message
+    if keep_partial:
+        return partial
+    raise DivergenceError(message + f"; keep_partial=True (--keep-partial) keeps the trajectory up to "
+                          f"t = {res['t'][k - 1]:.6g} s", t=float(res["t"][k]), step=k, coordinates=names,
+                          partial=partial)
 
 
 # [rad/s or m/s] A speed beyond this is taken as divergence: no mechanism of the zoo comes within
@@ -236,11 +285,15 @@ def _stopped(plant, box, exc, keep_partial):
         what = (f"the constrained dynamics are singular: the motion of {', '.join(names)} meets no inertia "
                 "within the constraints (the KKT matrix [[M, A^T], [A, 0]] has a null vector there)")
         remedy = "give the bodies these coordinates move a mass and an inertia, or constrain them"
-    kept = record["t"][-1] if len(record["t"]) else None
+    partial = _finish(plant, record) if len(record["t"]) else None
+    if partial is not None:
+        found = _breach(plant, partial)  # the samples before the blow-up may already be garbage
+        if found is not None:
+            partial = _head(partial, max(found[0], 1))
+    kept = partial["t"][-1] if partial is not None else None
     message = (f"simulation diverged at t = {t:.6g} s (step {step}): {what}; {remedy}"
                + (f"; keep_partial=True (--keep-partial) keeps the trajectory up to t = {kept:.6g} s"
                   if kept is not None and not keep_partial else ""))
-    partial = _finish(plant, record) if len(record["t"]) else None
     if partial is not None:
         partial["diverged"] = message
     if keep_partial and partial is not None:
@@ -364,7 +417,9 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
             k1 = f(t, y)
             k2 = f(t + h / 2, y + h / 2 * k1)
             k3 = f(t + h / 2, y + h / 2 * k2)
-            k4 = f(t + h, y + h * k3)
+            # the last stage at the step's end, seen from inside the step: a force element that
+            # switches there (a push starting at a breakpoint) must not act on the step before it
+            k4 = f(np.nextafter(t + h, t), y + h * k3)
             y1 = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
             if _diverging(y1, nv):  # the state stays the one before this step
                 names, shown = _offending(plant.model, y1[:nv], y1[nv:2 * nv])
@@ -396,7 +451,8 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                         return CHART_RADIUS - np.max(np.abs(yy[:nv]))
                     leave_chart.terminal = True
                     events = leave_chart
-                sol = solve_ivp(lambda tt, yy: rhs(tt, yy, q_a, current_u), (t, tb), y0, method="DOP853",
+                inside = np.nextafter(tb, ta)  # stages at tb are the left limit (see the RK4 step)
+                sol = solve_ivp(lambda tt, yy: rhs(min(tt, inside), yy, q_a, current_u), (t, tb), y0, method="DOP853",
                                 rtol=rtol, atol=atol, dense_output=True, events=events, max_step=max_step)
                 yend = sol.y[:, -1]
                 failed = sol.status < 0 or _diverging(yend, nv)

@@ -39,13 +39,19 @@ def test_stiff_spring_beyond_rk4_stability_diverges_with_time_step_and_joint(rot
     # |R(3.96 i)| = 7.3 per step: from 0.01 rad to 1e6 rad/s takes some ten steps, not hundreds
     assert 3 <= err.step <= 30
     part = err.partial
-    assert part["t"][-1] == pytest.approx(err.t, abs=1e-12)  # kept up to the start of the failing step
+    # kept: the samples before the failing step whose energy balance still held (here the start: RK4
+    # gains energy from the first step on, 7.3x in amplitude per step)
+    assert part["t"][-1] <= err.t and f"keeps the trajectory up to t = {part['t'][-1]:.6g} s" in msg
     assert np.all(np.isfinite(part["v"])) and np.abs(part["v"]).max() <= MAX_SPEED
-    # inside the stability limit (h w = 2) the same spring is integrated, and the adaptive
-    # integrator handles the stiff one: conservative, so the energy stays at its start value
-    plant_ok, _ = _spring_plant(rotary, 2.0, dt)
+    # well inside the stability limit (h w = 0.5) RK4 loses 1 - |R(0.5 i)|^400 = 4.3 % of the mode's
+    # energy in 200 steps (|R|^2 = 0.99978 per step): within the 10 % balance limit, so integrated; at h w = 2
+    # (|R| = 0.745: half the energy lost per step) it is stable but no solution: refused as well
+    plant_ok, _ = _spring_plant(rotary, 0.5, dt)
     res = simulate(plant_ok, q0, v0, 0.2, dt=dt)
-    assert np.all(np.isfinite(res["v"]))
+    assert np.all(np.isfinite(res["v"])) and abs(res["energy"][-1] / res["energy"][0] - 1) < 0.1
+    plant_damped, _ = _spring_plant(rotary, 2.0, dt)
+    with pytest.raises(DivergenceError, match="energy balance broke down"):
+        simulate(plant_damped, q0, v0, 0.2, dt=dt)
     res = simulate(plant, q0, v0, 0.05, dt=dt, integrator="adaptive")
     assert abs(res["energy"] - res["energy"][0]).max() < 1e-6 * res["energy"][0]
 
@@ -59,6 +65,20 @@ def test_huge_torque_stops_and_keeps_the_good_part(rotary, tmp_path):
     assert "diverged at t" in part["diverged"] and "keep_partial=True" not in part["diverged"]
     assert 0 < part["t"][-1] < 1.0 and np.all(np.isfinite(part["q"]))
     assert np.abs(part["v"]).max() <= MAX_SPEED and len(part["t"]) == int(round(part["t"][-1] / 1e-3)) + 1
+    # what is kept is a solution: its energy balance holds (work of the torque = energy change) to
+    # within BALANCE_LIMIT of the energy scale; the samples where it did not were cut
+    balance = np.abs(part["energy"] - part["energy"][0] - part["work_input"] - part["work_friction"]).max()
+    T = [pin.computeKineticEnergy(rotary.model, rotary.model.createData(), q, v) for q, v in zip(part["q"], part["v"])]
+    scale = max(T) + np.abs(part["energy"] - part["energy"][0]).max() + np.abs(part["work_input"]).max() \
+        + np.abs(part["work_friction"]).max()
+    assert balance <= 0.1 * scale
+    # a smaller torque that never reaches the speed limit within 1 s but breaks the balance (RK4 at
+    # 460 rad/s and dt = 1 ms): refused too, and not silently returned
+    with pytest.raises(DivergenceError, match=r"energy balance broke down"):
+        simulate(plant, q0, v0, 1.0, inputs=[30.0, 0.0])
+    ok = simulate(plant, q0, v0, 1.0, inputs=[30.0, 0.0], dt=1e-4)  # a 10x finer step resolves it:
+    assert np.abs(ok["energy"] - ok["energy"][0] - ok["work_input"] - ok["work_friction"]).max() \
+        < 1e-3 * np.abs(ok["work_input"]).max()  # 3e-4 of the 5e4 J of work (RK4 at ~0.05 rad per step)
     # immediately non-finite: 1e300 N m gives an infinite acceleration at the first step
     with pytest.raises(DivergenceError, match=r"step 0\).*joint1 \(v = (inf|nan)"):
         simulate(plant, q0, v0, 1.0, inputs=[1e300, 0.0])
