@@ -122,16 +122,19 @@ def _wait_for(predicate, timeout=60.0):
 @pytest.mark.slow
 @pytest.mark.parametrize("sig,code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_interrupted_long_simulate_leaves_no_file(tmp_path, sig, code):
-    out = tmp_path / "long.npz"
+    out = tmp_path / "sub" / "long.npz"
     proc = subprocess.Popen(CLI + ["simulate", "rotary_pendulum", "--scenario", "swing_up_and_balance",
                                    "--t-final", "60", "-o", str(out)], env=ENV, stderr=subprocess.PIPE, text=True)
-    time.sleep(3.0)  # imports done, integrating (60 s of a 500 Hz controller takes far longer)
+    # the command makes the output folder once it runs (its signal handling in place); then it loads
+    # and integrates (60 s of a 500 Hz controller takes far longer than the second waited here)
+    assert _wait_for(out.parent.is_dir, timeout=120)
+    time.sleep(1.0)
     assert proc.poll() is None
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == code, err
     assert "Traceback" not in err
-    assert _listing(tmp_path) == []
+    assert _listing(tmp_path) == ["sub"]  # the folder it made, and no file or temporary in it
 
 
 def _complete(path: Path):
