@@ -364,3 +364,46 @@ def test_corrupted_trajectory_files(name, data, tmp_path_factory):
                     "configuration", "t = ", "replay")
         return
     assert "</html>" in page and np.all(np.isfinite(traj.t))
+
+
+@pytest.mark.parametrize("name", MECHANISMS)
+@settings(max_examples=examples(30))
+@given(data=st.data())
+def test_cli_other_commands(name, data, tmp_path_factory, capsys):
+    """urdf, linearize, list, check and replay with random --set, --at, --states, --fps strings."""
+    spec = get(name)
+    command = data.draw(st.sampled_from(["urdf", "linearize", "list", "check", "replay"]), label="command")
+    value = data.draw(VALUE_TEXT, label="value")
+    key = data.draw(st.one_of(st.sampled_from([p.name for p in spec.parameters]), KEY_TEXT), label="key")
+    if command == "urdf":
+        argv = ["urdf", name, f"--set={key}={value}"]
+    elif command == "linearize":
+        at = data.draw(st.one_of(st.sampled_from(sorted(spec.equilibria) or ["upright"]), KEY_TEXT), label="at")
+        argv = ["linearize", name, f"--at={at}", f"--set={key}={value}", "--json"]
+    elif command == "list":
+        argv = ["list", data.draw(st.one_of(st.just(name), KEY_TEXT.filter(lambda s: not s.startswith("-"))))]
+    elif command == "check":
+        if spec.printed_terms is None:
+            return
+        argv = ["check", name, "--json", f"--states={data.draw(st.sampled_from(['0', '-1', '3', '1e9', 'x']))}",
+                f"--seed={data.draw(st.sampled_from(['0', '-5', '7']))}"]
+    else:
+        folder = tmp_path_factory.mktemp("rp")
+        npz = saved_trajectory(name, str(tmp_path_factory.getbasetemp()))
+        argv = ["replay", str(npz), "-o", str(folder / "r.html"), f"--fps={value}"]
+    capsys.readouterr()
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own refusal of a value of the wrong type: usage + one line
+        code = exc.code
+        assert code == 2
+        return
+    out, err = capsys.readouterr()
+    note(f"argv={argv} code={code} err={err}")
+    assert "Traceback" not in err
+    if code == 2:
+        assert len(err.strip().splitlines()) == 1 and err.startswith(f"lagrangian-zoo {command}: error: "), err
+    else:
+        assert code in (0, 1) and (out or command == "replay")
+        if command == "linearize":
+            assert "nan" not in out.lower() and "inf" not in out.lower()
