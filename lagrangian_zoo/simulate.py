@@ -149,7 +149,7 @@ def _check_constraints(plant, q0, v0, rtol=1e-9):
 
 
 def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rtol=1e-10, atol=1e-12,
-             max_step=np.inf, check_stiffness=True, keep_partial=False):
+             max_step=np.inf, check_stiffness=True, keep_partial=False, check_balance=True):
     """Integrate from (q0, v0) over [0, t_final].
 
     dt: the RK4 step, and for both integrators the recording interval [s].
@@ -159,6 +159,8 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
     last good sample, with ``diverged`` (the message) in the result, instead of raising
     ``DivergenceError`` (which names the time, the step and the coordinates, and carries the same
     partial result in its ``partial``).
+    check_balance: also count as divergence an energy balance off by more than BALANCE_LIMIT of the
+    energy scale (a run that stays finite but is no solution); False to study such runs anyway.
     Returns a dict of arrays: t, q, v, u, tau (= B u), energy, and the work integrals [J]
     work_input (of B u), work_friction (joint friction), work_external (non-conservative force
     elements: dampers, external forces, pushes); E(t) - E(0) = their sum.
@@ -184,7 +186,7 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
                                 input_breaks, step_breaks, box=box)
         except (_Stop, np.linalg.LinAlgError, scipy.linalg.LinAlgWarning) as exc:
             return _stopped(plant, box, exc, keep_partial)
-    return _check_balance(plant, result, keep_partial)
+    return _check_balance(plant, result, keep_partial) if check_balance else result
 
 
 # A run whose energy balance |E(t) - E(0) - W(t)| exceeds this fraction of its energy scale (largest

@@ -115,7 +115,7 @@ def test_rk4_step_bound_for_coulomb_stiffness():
             with pytest.raises(ZooError, match="beyond RK4's stability limit"):
                 simulate(Plant(model), np.zeros(1), np.array([0.2]), 0.3, dt=1e-3, integrator="rk4")
         out = simulate(Plant(model), np.zeros(1), np.array([0.2]), 0.3, dt=1e-3, integrator="rk4",
-                       check_stiffness=False)
+                       check_stiffness=False, check_balance=False)  # the chatter breaks the energy balance
         rest.append((1e-3 * rate / dynamics.RK4_STABILITY, np.abs(out["v"][-50:, 0]).max()))
     (ratio_ok, v_ok), (ratio_bad, v_bad) = rest
     assert ratio_ok < 1 and v_ok < 1e-12
