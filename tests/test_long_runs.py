@@ -1,11 +1,12 @@
 """Long runs: 60 s at 1 kHz (60,001 samples) of every mechanism; the memory held is the stored
 trajectory and nothing that grows with the steps.
 
-Each mechanism runs in a fresh process (the test process's own high-water mark would hide
-everything) which reports its resident set size (RSS, /proc/self/statm and getrusage): before the
-run, after it with the result held, and the peak of a second identical run after the first result
-is dropped. A per-step leak, in Python or in Pinocchio's C++, would raise the second peak above the
-first; a per-step overhead in the recording would raise the first above the stored arrays.
+Each mechanism runs in a fresh process (the test process's own memory would hide everything)
+which reports its anonymous resident memory (RssAnon, the heap; sampled every 2 ms by a thread
+for the peaks): before the run, after it with the result held, its peak, and the peak of a second
+identical run after the first result is dropped. A per-step leak, in Python or in Pinocchio's
+C++, would raise the second peak above the first; a per-step overhead in the recording would raise
+the first above the stored arrays.
 """
 import json
 import os
@@ -19,17 +20,34 @@ import lagrangian_zoo as lz
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBE = r"""
-import gc, json, os, resource, sys, time
+import gc, json, sys, threading, time
 import numpy as np
 import lagrangian_zoo as lz
 from lagrangian_zoo.simulate import simulate
 
-def rss():
-    with open("/proc/self/statm") as f:
-        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+def anon():
+    # anonymous resident memory [B]: the heap; file-backed pages (libraries) are left out, as the
+    # kernel may drop and re-read those under memory pressure from other processes
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("RssAnon:"):
+                return int(line.split()[1]) * 1024
 
-def peak():
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+def sampled(fn):
+    # (fn(), the peak of anon() while it ran, sampled every 2 ms by a thread)
+    peak, stop = [anon()], threading.Event()
+    def watch():
+        while not stop.is_set():
+            peak[0] = max(peak[0], anon())
+            stop.wait(0.002)
+    th = threading.Thread(target=watch)
+    th.start()
+    try:
+        out = fn()
+    finally:
+        stop.set()
+        th.join()
+    return out, max(peak[0], anon())
 
 name = sys.argv[1]
 mech = lz.load(name)
@@ -40,18 +58,17 @@ q0, v0 = mech.to_model(sc.p0, sc.pd0)
 run = lambda: simulate(plant, q0, v0, 60.0, inputs=sc.inputs, dt=1e-3)
 simulate(plant, q0, v0, 0.1, inputs=sc.inputs, dt=1e-3)  # warm-up: imports, caches, first allocations
 gc.collect()
-before = rss()
+before = anon()
 start = time.perf_counter()
-res = run()
+res, peak1 = sampled(run)
 wall = time.perf_counter() - start
-held, peak1 = rss(), peak()
+held = anon()
 stored = sum(a.nbytes for a in res.values() if isinstance(a, np.ndarray))
 n = len(res["t"])
 finite = all(bool(np.all(np.isfinite(a))) for a in res.values() if isinstance(a, np.ndarray))
 del res
 gc.collect()
-res = run()
-peak2 = peak()
+res, peak2 = sampled(run)
 print(json.dumps({"scenario": sc.name, "samples": n, "wall_s": wall, "stored_MB": stored / 1e6,
                   "held_MB": (held - before) / 1e6, "peak_over_start_MB": (peak1 - before) / 1e6,
                   "second_peak_minus_first_MB": (peak2 - peak1) / 1e6, "finite": finite}))

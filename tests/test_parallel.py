@@ -93,7 +93,10 @@ def test_server_ends_when_its_python_process_dies(sig):
 
 
 def test_a_dead_server_is_a_clear_error(torque_test):
-    with LiveViewer(timeout=2) as viewer:
+    import zmq
+    with LiveViewer() as viewer:
+        viewer.timeout = 2  # for the reply only (starting may take longer on a loaded machine)
+        viewer.socket.setsockopt(zmq.RCVTIMEO, 2000)
         viewer.proc.kill()
         viewer.proc.wait()
         with pytest.raises(ZooError, match="did not answer within 2 s"):
