@@ -212,3 +212,52 @@ def test_xacro_missing_argument_and_malformed(tmp_path):
     src.write_text("<robot name='x'><link name='a'>")  # truncated
     with pytest.raises(ModelError, match="malformed xacro"):
         build_urdf(src)
+
+
+def _raw_writes(source: str):
+    """(line, call) of every file write in ``source`` that is not inside ``with atomic_output(...)``:
+    Path.write_text/write_bytes, open(..., 'w'/'a'/'x'), savefig, np.save/savez/savetxt, to_csv."""
+    import ast
+
+    tree = ast.parse(source)
+    guarded = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.With) and any(
+                isinstance(item.context_expr, ast.Call) and getattr(item.context_expr.func, "id",
+                                                                     getattr(item.context_expr.func, "attr", ""))
+                == "atomic_output" for item in node.items):
+            guarded |= {id(n) for n in ast.walk(node)}
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call) or id(node) in guarded:
+            continue
+        name = getattr(node.func, "attr", getattr(node.func, "id", ""))
+        if name in ("save", "savez", "savez_compressed", "savetxt"):  # numpy's; Trajectory.save is atomic
+            if isinstance(node.func, ast.Attribute) and getattr(node.func.value, "id", "") in ("np", "numpy"):
+                found.append((node.lineno, name))
+        elif name in ("write_text", "write_bytes", "savefig"):
+            if name == "write_text" and isinstance(node.func, ast.Name):
+                continue  # lagrangian_zoo.atomic.write_text imported by name
+            found.append((node.lineno, name))
+        elif name == "open" and isinstance(node.func, ast.Name):
+            mode = node.args[1] if len(node.args) > 1 else next((k.value for k in node.keywords if k.arg == "mode"),
+                                                                 None)
+            if isinstance(mode, ast.Constant) and set(str(mode.value)) & set("wax"):
+                found.append((node.lineno, f"open(..., {mode.value!r})"))
+    return found
+
+
+def test_every_output_of_the_library_goes_through_atomic_output():
+    """A guard for outputs added later: the library (and its scripts) write files only through
+    lagrangian_zoo.atomic; a plain write_text/savefig/open('w') would leave partial files again."""
+    offenders = []
+    for path in sorted([*(ROOT / "lagrangian_zoo").rglob("*.py"), *(ROOT / "scripts").glob("*.py")]):
+        if path.name == "atomic.py":
+            continue
+        offenders += [f"{path.relative_to(ROOT)}:{line}: {call}" for line, call in _raw_writes(path.read_text())]
+    assert offenders == [], "write through lagrangian_zoo.atomic (atomic_output / write_text):\n" + "\n".join(offenders)
+    # the guard sees what it must
+    assert _raw_writes("p.write_text('x')\nopen(f, 'w')\nfig.savefig(p)\nnp.savez(p, a=1)") == [
+        (1, "write_text"), (2, "open(..., 'w')"), (3, "savefig"), (4, "savez")]
+    assert _raw_writes("with atomic_output(p) as f:\n    fig.savefig(f)\n"
+                       "write_text(p, 'x')\nopen(p)\ntraj.save(p)") == []
