@@ -180,8 +180,9 @@ def test_states(name, data):
         q[0] = "zero"
     elif mutation == "huge_v":
         v = v * 1e7
+    dt = mech.spec.scenario(mech.spec.default_scenario, mech).dt  # the step the mechanism is run at
     try:
-        res = simulate(pl, q, v, 0.005, dt=1e-3)
+        res = simulate(pl, q, v, 5 * dt, dt=dt)
     except DivergenceError as exc:  # allowed: a state so fast it leaves every step's accuracy
         assert mutation == "huge_v", exc
         check_error(exc, "diverged")
@@ -193,7 +194,10 @@ def test_states(name, data):
     valid_anyway = {"none", "huge_v", "violate_constraint" if not pl.constraints else None,
                     "off_manifold" if mech.model.nq == mech.model.nv else None}
     assert mutation in valid_anyway, f"{mutation} was accepted"
-    check_result(res, pl)
+    # five RK4 steps from an arbitrary state: the balance against the (small) energy change of so
+    # short a run is RK4's local error, 1e-4..1e-3 of it for the stiff compliant mechanisms (it falls
+    # as dt^4); the accuracy of full runs is the conformance suite's; here: no blow-up, no NaN
+    check_result(res, pl, rtol=1e-2)
 
 
 @pytest.mark.parametrize("name", MECHANISMS)
