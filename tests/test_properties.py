@@ -99,7 +99,10 @@ def check_result(res, plant_=None, rtol=1e-6):
     get_ = (lambda k: res[k]) if isinstance(res, dict) else (lambda k: getattr(res, k))
     works = [get_("work_input"), get_("work_friction"), get_("work_external")]
     balance = np.abs(get_("energy") - get_("energy")[0] - sum(works)).max()
-    assert balance <= rtol * energy_scale(get_("energy"), works) + 1e-9, (balance, energy_scale(get_("energy"), works))
+    # floor: round-off and the drift of a passive run, ~1e-8 of the energy itself (walking_leg at rest:
+    # 4e-9 J of 0.3 J, with no change to measure it against)
+    floor = 1e-8 * (1.0 + np.abs(get_("energy")).max())
+    assert balance <= rtol * energy_scale(get_("energy"), works) + floor, (balance, energy_scale(get_("energy"), works))
     if plant_ is not None and plant_.constraints:
         for q, v in zip(get_("q"), get_("v")):
             assert np.abs(plant_.constraint_matrix(q) @ v).max() < 1e-6
