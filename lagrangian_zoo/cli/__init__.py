@@ -10,7 +10,7 @@ from ..errors import ZooError
 from ..interrupts import EXIT_SIGTERM, Terminated, sigterm_raises
 
 # subcommand modules, in the order --help lists them
-COMMANDS = ("list_cmd", "urdf", "simulate_cmd", "replay_cmd", "demo", "check", "linearize")
+COMMANDS = ("list_cmd", "urdf", "simulate_cmd", "replay_cmd", "demo", "check", "linearize", "controllability")
 
 
 def build_parser() -> argparse.ArgumentParser:
