@@ -3,10 +3,10 @@ trajectory and nothing that grows with the steps.
 
 Each mechanism runs in a fresh process (the test process's own memory would hide everything)
 which reports its anonymous resident memory (RssAnon, the heap; sampled every 2 ms by a thread
-for the peaks): before the run, after it with the result held, its peak, and the peak of a second
-identical run after the first result is dropped. A per-step leak, in Python or in Pinocchio's
-C++, would raise the second peak above the first; a per-step overhead in the recording would raise
-the first above the stored arrays.
+for the peak): before the run, after it with the result held, its peak, and what stays once the
+result is dropped and the heap trimmed (malloc_trim). A per-step leak, in Python or in
+Pinocchio's C++, would stay; a per-step overhead in the recording would raise the peak above the
+stored arrays.
 """
 import json
 import os
@@ -68,10 +68,12 @@ n = len(res["t"])
 finite = all(bool(np.all(np.isfinite(a))) for a in res.values() if isinstance(a, np.ndarray))
 del res
 gc.collect()
-res, peak2 = sampled(run)
+import ctypes
+ctypes.CDLL("libc.so.6").malloc_trim(0)  # hand freed heap back to the system: what stays is retained
+after = anon()
 print(json.dumps({"scenario": sc.name, "samples": n, "wall_s": wall, "stored_MB": stored / 1e6,
                   "held_MB": (held - before) / 1e6, "peak_over_start_MB": (peak1 - before) / 1e6,
-                  "second_peak_minus_first_MB": (peak2 - peak1) / 1e6, "finite": finite}))
+                  "retained_after_free_MB": (after - before) / 1e6, "finite": finite}))
 """
 
 
@@ -88,5 +90,6 @@ def test_60_s_at_1_khz_holds_only_the_trajectory(name):
     assert m["held_MB"] <= 1.25 * m["stored_MB"] + 8, m
     # peak: the preallocated record and the result's arrays side by side at the end (<= 2x), + slack
     assert m["peak_over_start_MB"] <= 2.0 * m["stored_MB"] + 16, m
-    # a second run after dropping the first reuses its memory: nothing accumulated per step
-    assert m["second_peak_minus_first_MB"] <= 4, m
+    # the result dropped, nothing stays but heap fragments (rotary: 2.3 MB); a leak of 140 bytes per
+    # step (one small numpy array) would keep 8 MB more
+    assert m["retained_after_free_MB"] <= 8, m
