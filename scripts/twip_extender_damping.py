@@ -11,6 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from lagrangian_zoo.atomic import write_text
 from lagrangian_zoo.errors import ZooError
 from lagrangian_zoo.mechanisms import twip_extender as te
 
@@ -32,7 +33,7 @@ def main(argv=None):
     except ZooError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    (out / "damping_study.md").write_text(te.damping_table(study))
+    write_text(out / "damping_study.md", te.damping_table(study))
     te.plot_damping_study(study, out / "damping_study.png")
     print(te.damping_table(study))
     return 0

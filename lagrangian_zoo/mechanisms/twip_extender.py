@@ -907,7 +907,8 @@ def write_printed_terms(path=None) -> bool:
     text = json.dumps(generate_printed_terms(), indent=1, sort_keys=True) + "\n"
     old = path.read_text() if path.exists() else None
     if old != text:
-        path.write_text(text)
+        from ..atomic import write_text
+        write_text(path, text)
     return old != text
 
 
@@ -1401,5 +1402,9 @@ def plot_damping_study(study: dict, path=None):
     b.set_title("balance recovery from a 0.05 rad tilt")
     b.legend()
     if path is not None:
-        fig.savefig(path, dpi=110)
+        from pathlib import Path
+
+        from ..atomic import atomic_output
+        with atomic_output(path) as f:  # whole or not at all
+            fig.savefig(f, format=Path(path).suffix[1:] or "png", dpi=110)
     return fig
