@@ -10,7 +10,8 @@ from ..errors import ZooError
 from ..interrupts import EXIT_SIGTERM, Terminated, sigterm_raises
 
 # subcommand modules, in the order --help lists them
-COMMANDS = ("list_cmd", "urdf", "simulate_cmd", "replay_cmd", "demo", "check", "linearize", "controllability")
+COMMANDS = ("list_cmd", "urdf", "simulate_cmd", "replay_cmd", "demo", "check", "linearize", "controllability",
+            "bench_cmd", "sweep_cmd")
 
 
 def build_parser() -> argparse.ArgumentParser:
