@@ -1,6 +1,10 @@
 """Run a mechanism's scenario and package the result as a Trajectory."""
 from __future__ import annotations
 
+import copy
+from contextlib import contextmanager
+
+from .errors import ZooError
 from .mechanism import Mechanism, load
 from .simulate import simulate
 from .spec import Scenario
@@ -15,7 +19,8 @@ def trajectory_from_result(mech: Mechanism, result: dict, scenario: str, integra
         work_external=result["work_external"],
         p=p, pd=pd, joint_names=mech.joint_names, coordinate_names=list(mech.coordinates.names),
         input_names=list(mech.spec.actuated), mechanism=mech.name, variant=mech.variant,
-        scenario=scenario, integrator=integrator, dt=dt, params=dict(mech.params))
+        scenario=scenario, integrator=integrator, dt=dt, params=dict(mech.params),
+        diverged=result.get("diverged", ""))
 
 
 def scenario_setup(mech: Mechanism, sc: Scenario):
@@ -41,14 +46,38 @@ def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None
     scenario: a name (default: the mechanism's default), with ``options`` for its factory (e.g.
     ``{"torque_limits": [0.1, 0.1]}``), or a ``Scenario`` built by the caller.
     t_final: duration [s] (default: the scenario's); dt: RK4 step and recording interval [s]
-    (default: the scenario's); integrator: "rk4" or "adaptive"; sim_kwargs go to ``simulate``.
+    (default: the scenario's); integrator: "rk4" or "adaptive"; sim_kwargs go to ``simulate``
+    (e.g. ``keep_partial=True``: a diverged run returns the trajectory up to the last good sample,
+    with ``traj.diverged`` saying why, instead of raising ``DivergenceError``).
     """
     if isinstance(mech, str):
         mech = load(mech)
     if isinstance(scenario, Scenario):
         sc = scenario
     else:
-        sc = mech.spec.scenario(scenario or mech.spec.default_scenario, mech, **(options or {}))
+        name = scenario or mech.spec.default_scenario
+        with _naming_options(name, options):
+            return _run(mech, mech.spec.scenario(name, mech, **(options or {})), t_final, dt, integrator, sim_kwargs)
+    return _run(mech, sc, t_final, dt, integrator, sim_kwargs)
+
+
+@contextmanager
+def _naming_options(scenario: str, options: dict | None):
+    """A ZooError raised while a scenario built with ``options`` is made or run (a controller
+    refusing a limit, a state of the wrong size) names the options, which its own message, from
+    deep in the library, cannot."""
+    try:
+        yield
+    except ZooError as exc:
+        if not options or any(str(k) in str(exc) for k in options):
+            raise
+        shown = ", ".join(f"{k if str(k).isprintable() else repr(k)}={v!r}" for k, v in options.items())
+        named = copy.copy(exc)  # same class and details (a DivergenceError keeps its partial result)
+        named.args = (f"scenario {scenario} with {shown}: {exc}",)
+        raise named from None
+
+
+def _run(mech, sc, t_final, dt, integrator, sim_kwargs):
     mech, plant, q0, v0 = scenario_setup(mech, sc)
     dt = sc.dt if dt is None else dt
     t_final = sc.t_final if t_final is None else t_final

@@ -31,12 +31,15 @@ and zero while stuck, so the energy balance holds exactly as with the regularise
 """
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pinocchio as pin
+import scipy.linalg
 from scipy.integrate import solve_ivp
 
 from . import dynamics
-from .errors import StateError, ZooError
+from .errors import DivergenceError, StateError, ZooError
 from .inputs import Constant, Continuous, Zero
 from .joints import IDENTITY_TANGENT_JOINTS
 
@@ -119,6 +122,17 @@ def _check_args(plant, t_final, dt, integrator):
     return t_final, dt
 
 
+def _check_tolerances(rtol, atol, max_step):
+    """The adaptive integrator's settings: scipy would raise its own errors (or warn and clip)."""
+    for name, value, lo in (("rtol", rtol, 1e-14), ("atol", atol, 0.0)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+                or not (np.isfinite(value) and lo <= value < 1):
+            raise ZooError(f"{name} = {value!r} is not allowed; it must be a number in [{lo:g}, 1)")
+    if isinstance(max_step, bool) or not isinstance(max_step, (int, float, np.integer, np.floating)) \
+            or np.isnan(max_step) or max_step <= 0:
+        raise ZooError(f"max_step = {max_step!r} is not allowed; it must be a number of seconds > 0 (inf: no limit)")
+
+
 def as_inputs(inputs, nu: int):
     """Accept what a user is likely to pass: None (zero), an input object of lagrangian_zoo.inputs,
     a constant vector, or a plain function u(t, q, v) (treated as a continuous-time law)."""
@@ -152,16 +166,24 @@ def _check_constraints(plant, q0, v0, rtol=1e-9):
 
 
 def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rtol=1e-10, atol=1e-12,
-             max_step=np.inf, check_stiffness=True):
+             max_step=np.inf, check_stiffness=True, keep_partial=False, check_balance=True):
     """Integrate from (q0, v0) over [0, t_final].
 
     dt: the RK4 step, and for both integrators the recording interval [s].
     check_stiffness: refuse an RK4 step beyond the stability limit of the joint friction.
+    keep_partial: when the integration diverges (a non-finite state, a speed above MAX_SPEED, a
+    singular constraint system, the adaptive step collapsing), return what was recorded up to the
+    last good sample, with ``diverged`` (the message) in the result, instead of raising
+    ``DivergenceError`` (which names the time, the step and the coordinates, and carries the same
+    partial result in its ``partial``).
+    check_balance: also count as divergence an energy balance off by more than BALANCE_LIMIT of the
+    energy scale (a run that stays finite but is no solution); False to study such runs anyway.
     Returns a dict of arrays: t, q, v, u, tau (= B u), energy, and the work integrals [J]
     work_input (of B u), work_friction (joint friction), work_external (non-conservative force
     elements: dampers, external forces, pushes); E(t) - E(0) = their sum.
     """
     t_final, dt = _check_args(plant, t_final, dt, integrator)
+    _check_tolerances(rtol, atol, max_step)
     q0, v0 = plant.check_state(q0, v0)
     _check_constraints(plant, q0, v0)
     if integrator == "rk4" and getattr(plant, "exact_coulomb", False):
@@ -175,9 +197,184 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
     input_breaks = list(inputs.breakpoints(0.0, t_final))
     # steps also end where a force element switches (a timed push): an adaptive step would jump it
     step_breaks = sorted(set(input_breaks) | set(plant.breakpoints(0.0, t_final)))
-    with np.errstate(over="ignore", invalid="ignore"):  # divergence is reported below, as one error
-        return _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step,
-                          input_breaks, step_breaks)
+    box = {}  # the run's record and state, for a partial result
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        # divergence is reported below, as one error; an ill-conditioned constraint solve is one
+        warnings.simplefilter("error", scipy.linalg.LinAlgWarning)
+        try:
+            result = _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step,
+                                input_breaks, step_breaks, box=box)
+        except (_Stop, np.linalg.LinAlgError, scipy.linalg.LinAlgWarning) as exc:
+            return _stopped(plant, box, exc, keep_partial)
+    return _check_balance(plant, result, keep_partial) if check_balance else result
+
+
+# A run whose energy balance |E(t) - E(0) - W(t)| exceeds this fraction of its energy scale (largest
+# kinetic energy + largest |E - E(0)| + largest |W| of each kind so far) has diverged without
+# blowing up: no integration the zoo relies on comes near it (its scenarios keep < 1e-5 of it), and
+# past it the numbers are not a solution of the equations of motion.
+BALANCE_LIMIT = 0.1
+
+
+def _breach(plant, res):
+    """(first sample whose energy balance exceeds BALANCE_LIMIT of the scale, balance, scale), or None."""
+    E = res["energy"]
+    works = (res["work_input"], res["work_friction"], res["work_external"])
+    balance = np.abs(E - E[0] - sum(works))
+    T = np.array([dynamics.kinetic_energy(plant.model, plant.data, q, v) for q, v in zip(res["q"], res["v"])])
+    scale = (np.maximum.accumulate(T) + np.maximum.accumulate(np.abs(E - E[0]))
+             + sum(np.maximum.accumulate(np.abs(w)) for w in works))
+    bad = (balance > BALANCE_LIMIT * scale) & (balance > 1e-10 * (1.0 + np.abs(E).max()))
+    if not np.any(bad):
+        return None
+    k = int(np.argmax(bad))
+    return k, float(balance[k]), float(scale[k])
+
+
+def _head(res, k):
+    """The first k samples of a result dict."""
+    n = len(res["t"])
+    return {key: (val[:k] if isinstance(val, np.ndarray) and val.ndim and len(val) == n else val)
+            for key, val in res.items()}
+
+
+def _check_balance(plant, res, keep_partial):
+    """The result, or (from the first sample past BALANCE_LIMIT) a DivergenceError / partial result."""
+    found = _breach(plant, res)
+    if found is None:
+        return res
+    k, balance, scale = found
+    names, shown = _offending(plant.model, np.zeros(plant.nv), res["v"][k])
+    message = (f"simulation diverged at t = {res['t'][k]:.6g} s (sample {k}): the energy balance broke down, "
+               f"|E - E(0) - W| = {balance:.3g} J against an energy scale of {scale:.3g} J (more than "
+               f"{BALANCE_LIMIT:.0%}); fastest: {shown}; {_REMEDY}")
+    partial = _head(res, k)
+    partial["diverged"] = message
+    if keep_partial:
+        return partial
+    raise DivergenceError(message + f"; keep_partial=True (--keep-partial) keeps the trajectory up to "
+                          f"t = {res['t'][k - 1]:.6g} s", t=float(res["t"][k]), step=k, coordinates=names,
+                          partial=partial)
+
+
+# [rad/s or m/s] A speed beyond this is taken as divergence: no mechanism of the zoo comes within
+# orders of magnitude of it (a wheel at 1e6 rad/s turns 160,000 times a second), and a state that
+# reaches it has left the accuracy of any step the integrators take.
+MAX_SPEED = 1e6
+_REMEDY = "reduce dt, use the adaptive integrator, or check the inputs and parameters"
+
+
+class _Stop(Exception):
+    """Raised inside the integration loops: (t [s], what happened, offending coordinates)."""
+
+    def __init__(self, t, what, names):
+        super().__init__(what)
+        self.t, self.what, self.names = t, what, names
+
+
+def velocity_names(model) -> list[str]:
+    """A name for each velocity coordinate: the joint's, with [k] for multi-dof joints."""
+    names = []
+    for jid in range(1, model.njoints):
+        n, nv = model.names[jid], model.joints[jid].nv
+        names += [n] if nv == 1 else [f"{n}[{k}]" for k in range(nv)]
+    return names
+
+
+def _diverging(y, nv) -> bool:
+    return not np.all(np.isfinite(y)) or np.abs(y[nv:2 * nv]).max() > MAX_SPEED
+
+
+def _offending(model, delta, v):
+    """(names, text) of the velocity coordinates whose chart step or velocity is non-finite or whose
+    speed exceeds MAX_SPEED; the three fastest when none is (a collapse without a blow-up)."""
+    names = velocity_names(model)
+    bad = ~np.isfinite(delta) | ~np.isfinite(v) | (np.abs(np.nan_to_num(v, nan=np.inf)) > MAX_SPEED)
+    idx = np.flatnonzero(bad)
+    if idx.size == 0:
+        idx = np.argsort(-np.abs(np.nan_to_num(v)))[:3]
+    return [names[i] for i in idx], ", ".join(f"{names[i]} (v = {v[i]:.3g})" for i in idx)
+
+
+def _stopped(plant, box, exc, keep_partial):
+    """A diverged run: the partial result (keep_partial), or DivergenceError carrying it."""
+    record, state = box["record"], box["state"]
+    t, step = state.get("t", 0.0), state.get("step", 0)
+    if isinstance(exc, _Stop):
+        t, what, names, remedy = exc.t, exc.what, exc.names, _REMEDY
+    else:  # LinAlgError / LinAlgWarning from the constraint solve
+        names = _singular_coordinates(plant, state["q"])
+        what = (f"the constrained dynamics are singular: the motion of {', '.join(names)} meets no inertia "
+                "within the constraints (the KKT matrix [[M, A^T], [A, 0]] has a null vector there)")
+        remedy = "give the bodies these coordinates move a mass and an inertia, or constrain them"
+    partial = _finish(plant, record) if len(record["t"]) else None
+    if partial is not None:
+        found = _breach(plant, partial)  # the samples before the blow-up may already be garbage
+        if found is not None:
+            partial = _head(partial, max(found[0], 1))
+    kept = partial["t"][-1] if partial is not None else None
+    message = (f"simulation diverged at t = {t:.6g} s (step {step}): {what}; {remedy}"
+               + (f"; keep_partial=True (--keep-partial) keeps the trajectory up to t = {kept:.6g} s"
+                  if kept is not None and not keep_partial else ""))
+    if partial is not None:
+        partial["diverged"] = message
+    if keep_partial and partial is not None:
+        return partial
+    raise DivergenceError(message, t=t, step=step, coordinates=names, partial=partial)
+
+
+def _singular_coordinates(plant, q) -> list[str]:
+    """The velocity coordinates that the null vector of the KKT matrix moves (components above 10 %
+    of its largest); the constrained ones if it lies in the multipliers alone."""
+    names = velocity_names(plant.model)
+    M = dynamics.mass_matrix(plant.model, plant.data, q)
+    A = plant.constraint_matrix(q)
+    n, m = M.shape[0], A.shape[0]
+    K = np.block([[M, A.T], [A, np.zeros((m, m))]])
+    null = np.abs(np.linalg.svd(K)[2][-1, :n])
+    if null.max() > 1e-8:
+        return [x for x, c in zip(names, null) if c > 0.1 * null.max()]
+    return [x for x, col in zip(names, A.T) if np.any(col)] or names
+
+
+class _Record:
+    """The recorded samples, in arrays allocated once for the recording grid (doubled should a run
+    record more): a long run holds its trajectory and nothing per step beyond it (a list of small
+    arrays per sample would cost ~5x the samples' bytes in object headers)."""
+
+    FIELDS = ("t", "q", "v", "u", "work")
+
+    def __init__(self, n, nq, nv, nu):
+        self.n = 0
+        self.data = {"t": np.empty(n), "q": np.empty((n, nq)), "v": np.empty((n, nv)), "u": np.empty((n, nu)),
+                     "work": np.empty((n, 3))}
+
+    def push(self, t, q, v, u, W):
+        if self.n == len(self.data["t"]):
+            self.data = {k: np.concatenate([a, np.empty_like(a)]) for k, a in self.data.items()}
+        i = self.n
+        self.data["t"][i], self.data["q"][i], self.data["v"][i], self.data["u"][i], self.data["work"][i] = t, q, v, u, W
+        self.n += 1
+
+    def __getitem__(self, key):
+        return self.data[key][:self.n]
+
+    def arrays(self) -> dict:
+        """The filled rows: the buffers themselves when full, else copies (a view would keep them)."""
+        full = self.n == len(self.data["t"])
+        return {k: (a if full else a[:self.n].copy()) for k, a in self.data.items()}
+
+
+def _finish(plant, record) -> dict:
+    """The result dict of the recorded samples."""
+    out = record.arrays()
+    out["tau"] = out["u"] @ plant.B.T
+    out["energy"] = np.array([plant.energy(q, v) for q, v in zip(out["q"], out["v"])])
+    out["work_input"] = out["work"][:, 0]
+    out["work_friction"] = out["work"][:, 1]
+    out["work_external"] = out["work"][:, 2]
+    del out["work"]
+    return out
 
 
 # a mode switching this many times at one instant without time advancing is a Zeno point
@@ -252,15 +449,17 @@ def _check_rk4_stiffness(plant, q0, dt):
                        f"or a larger Coulomb width v_eps")
 
 
-def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step, input_breaks, step_breaks):
+def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step, input_breaks, step_breaks,
+               box=None):
     grid, steps, on_grid = _time_grid(t_final, dt, step_breaks)
     # index of the input segment (held value) each step starts in
     segment = np.searchsorted(np.array([0.0] + input_breaks), steps + TIME_EPS, side="right") - 1
 
     rhs = _RHS(plant)
     nv = plant.nv
-    record = {"t": [], "q": [], "v": [], "u": [], "work": []}
-    state = {"q": q0.copy(), "v": v0.copy(), "W": np.zeros(3)}
+    box = {} if box is None else box
+    record = box["record"] = _Record(len(grid), plant.nq, nv, plant.nu)
+    state = box["state"] = {"q": q0.copy(), "v": v0.copy(), "W": np.zeros(3)}
     u_held = None
 
     def u_of(t, q, v):
@@ -268,17 +467,13 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
         try:
             return plant.check_input(u)
         except StateError:
-            if np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.max(np.abs(v)) < 1e6:
+            if np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.max(np.abs(v)) < MAX_SPEED:
                 raise
-            raise ZooError(f"simulation diverged at t = {t:.6g} s (|v| = {np.max(np.abs(v)):.3g}, inputs "
-                           f"not finite); reduce dt or check the initial state") from None
+            names, shown = _offending(plant.model, np.zeros(plant.nv), v)
+            raise _Stop(t, f"the inputs are not finite; {shown}", names) from None
 
     def push(t, q, v, W, u):
-        record["t"].append(t)
-        record["q"].append(q.copy())
-        record["v"].append(v.copy())
-        record["u"].append(u.copy())
-        record["work"].append(W.copy())
+        record.push(t, q, v, u, W)
 
     def current_u(t, q, v):
         if inputs.hold:
@@ -289,6 +484,7 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
         current_seg = -1
         for k in range(len(steps)):
             t = steps[k]
+            state["t"], state["step"] = t, k
             q, v, W = state["q"], state["v"], state["W"]
             if inputs.hold and segment[k] != current_seg:
                 u_held = u_of(t, q, v)
@@ -303,13 +499,17 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
             k1 = f(t, y)
             k2 = f(t + h / 2, y + h / 2 * k1)
             k3 = f(t + h / 2, y + h / 2 * k2)
-            k4 = f(t + h, y + h * k3)
+            # the last stage at the step's end, seen from inside the step: a force element that
+            # switches there (a push starting at a breakpoint) must not act on the step before it
+            k4 = f(np.nextafter(t + h, t), y + h * k3)
             y1 = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            if _diverging(y1, nv):  # the state stays the one before this step
+                names, shown = _offending(plant.model, y1[:nv], y1[nv:2 * nv])
+                raise _Stop(t, f"the step of h = {h:.3g} s from t = {t:.6g} s ends not finite or faster "
+                            f"than {MAX_SPEED:g} rad/s or m/s: {shown}", names)
             state["q"] = pin.integrate(plant.model, q, y1[:nv])
             state["v"] = y1[nv:2 * nv]
             state["W"] = y1[2 * nv:]
-            if not np.all(np.isfinite(y1)):
-                raise ZooError(f"simulation diverged at t = {t:.6g} s (non-finite state); reduce dt")
     else:
         exact = getattr(plant, "exact_coulomb", False)
         mode = np.sign(v0) if exact else None  # stuck (0) where v0 = 0: decided at the first restart
@@ -330,6 +530,7 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
             t = ta
             released = ()
             while True:
+                state["t"], state["step"] = t, len(record["t"])
                 if exact:  # (re)decide the stick-slip mode: stuck joints re-checked at every restart
                     stuck = [i for i in plant.coulomb_index if mode[i] == 0 and i not in released]
                     state["v"][stuck] = 0.0
@@ -348,11 +549,12 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                 if exact:
                     events += _stick_slip_events(plant, rhs, q_a, mode, current_u)
                 m = mode if exact else None
-                sol = solve_ivp(lambda tt, yy: rhs(tt, yy, q_a, current_u, m), (t, tb), y0, method="DOP853",
-                                rtol=rtol, atol=atol, dense_output=True, events=events or None,
+                inside = np.nextafter(tb, ta)  # stages at tb are the left limit (see the RK4 step)
+                sol = solve_ivp(lambda tt, yy: rhs(min(tt, inside), yy, q_a, current_u, m), (t, tb), y0,
+                                method="DOP853", rtol=rtol, atol=atol, dense_output=True, events=events or None,
                                 max_step=max_step)
-                if sol.status < 0:
-                    raise ZooError(f"adaptive integration failed at t = {sol.t[-1]:.6g} s: {sol.message}")
+                yend = sol.y[:, -1]
+                failed = sol.status < 0 or _diverging(yend, nv)
                 t_end = sol.t[-1]
                 if exact and sol.status == 1:
                     fired = [k - n_chart for k in range(n_chart, len(events)) if len(sol.t_events[k])]
@@ -366,25 +568,25 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                     else:
                         n_same = 0
                 for tr in rec[(rec >= t - TIME_EPS) & (rec <= t_end + TIME_EPS)]:
-                    if record["t"] and tr <= record["t"][-1] + TIME_EPS:
+                    if len(record["t"]) and tr <= record["t"][-1] + TIME_EPS:
                         continue
                     yy = sol.sol(tr)
+                    if failed and _diverging(yy, nv):  # a failed solve: keep its good samples only
+                        break
                     qq = pin.integrate(plant.model, q_a, yy[:nv])
                     push(tr, qq, yy[nv:2 * nv], yy[2 * nv:], current_u(tr, qq, yy[nv:2 * nv]))
-                yend = sol.y[:, -1]
+                if failed:
+                    state["step"] = len(record["t"])
+                    names, shown = _offending(plant.model, yend[:nv], yend[nv:2 * nv])
+                    why = sol.message if sol.status < 0 else f"not finite or faster than {MAX_SPEED:g} rad/s or m/s"
+                    raise _Stop(t_end, f"the adaptive integration failed ({why}); {shown}", names)
                 state["q"] = pin.integrate(plant.model, q_a, yend[:nv])
                 state["v"] = yend[nv:2 * nv]
                 state["W"] = yend[2 * nv:]
                 t = t_end
                 if t >= tb - TIME_EPS:
                     break
-    out = {k: np.array(val) for k, val in record.items()}
+    out = _finish(plant, record)
     if integrator != "rk4" and getattr(plant, "exact_coulomb", False):
         out["stick_slip_events"] = n_events
-    out["tau"] = out["u"] @ plant.B.T
-    out["energy"] = np.array([plant.energy(q, v) for q, v in zip(out["q"], out["v"])])
-    out["work_input"] = out["work"][:, 0]
-    out["work_friction"] = out["work"][:, 1]
-    out["work_external"] = out["work"][:, 2]
-    del out["work"]
     return out

@@ -344,7 +344,8 @@ class SweepResult:
         from .cli.common import writable_output
         path = writable_output(path, "results table")
         cols = self.columns
-        with open(path, "w", newline="") as fh:
+        from .atomic import atomic_output
+        with atomic_output(path, "w", encoding="utf-8") as fh:  # whole or not at all
             w = csv.writer(fh)
             w.writerow(cols)
             for r in self.rows:
@@ -397,8 +398,12 @@ class SweepResult:
             ax.set_xlabel(self.keys[0])
             ax.set_ylabel(self.keys[1])
         ax.set_title(f"{self.name} / {self.scenario}")
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        from .atomic import atomic_output
+        try:
+            with atomic_output(path) as f:  # whole or not at all
+                fig.savefig(f, format=Path(path).suffix[1:] or "png", dpi=110)
+        finally:
+            plt.close(fig)
         return path
 
 

@@ -5,7 +5,8 @@ tau (N, nv) applied generalised input forces B u; energy (N,) [J]; work_input, w
 work_external (N,) [J] (integrated with the state: inputs, joint friction, non-conservative force
 elements such as dampers and pushes; E(t) - E(0) equals their sum); p, pd (N, n_p) the paper's
 coordinates and velocities; joint_names, coordinate_names, input_names; mechanism, variant,
-scenario, integrator; dt; params (JSON of the SI parameter values); format_version.
+scenario, integrator; dt; params (JSON of the SI parameter values); diverged (empty, or why a run
+kept with ``keep_partial`` stopped early); format_version.
 
 A file may lack the optional fields (everything but ``REQUIRED``). Those are loaded as absent, never
 as zeros: ``Trajectory.absent`` names them, the arrays are NaN (u, work_*) or empty (p, pd), and what
@@ -21,11 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
+from .atomic import atomic_output
 from .errors import TrajectoryFileError
 
 FORMAT_VERSION = 1
 ARRAY_FIELDS = ("t", "q", "v", "u", "tau", "energy", "work_input", "work_friction", "work_external", "p", "pd")
-TEXT_FIELDS = ("mechanism", "variant", "scenario", "integrator")
+TEXT_FIELDS = ("mechanism", "variant", "scenario", "integrator", "diverged")
 LIST_FIELDS = ("joint_names", "coordinate_names", "input_names")
 REQUIRED = ("t", "q", "v", "tau", "energy", "joint_names", "mechanism", "params")
 WORK_FIELDS = ("work_input", "work_friction", "work_external")
@@ -54,6 +56,7 @@ class Trajectory:
     dt: float
     params: dict = field(default_factory=dict)
     absent: tuple = ()      # optional fields the file did not have (their arrays are NaN or empty)
+    diverged: str = ""  # empty for a complete run; else why it stopped early (simulate's keep_partial)
 
     def __len__(self):
         return len(self.t)
@@ -85,8 +88,9 @@ class Trajectory:
             fields = {k: np.asarray(getattr(self, k), dtype=float) for k in ARRAY_FIELDS if k not in self.absent}
             fields.update({k: np.array(getattr(self, k), dtype=str) for k in TEXT_FIELDS + LIST_FIELDS
                            if k not in self.absent})
-            np.savez_compressed(path, dt=np.float64(self.dt), params=np.array(json.dumps(self.params)),
-                                format_version=np.int64(FORMAT_VERSION), **fields)
+            with atomic_output(path) as f:  # whole or not at all (see lagrangian_zoo.atomic)
+                np.savez_compressed(f, dt=np.float64(self.dt), params=np.array(json.dumps(self.params)),
+                                    format_version=np.int64(FORMAT_VERSION), **fields)
         except OSError as exc:
             raise TrajectoryFileError(f"cannot write trajectory {path}: {exc.strerror or exc}") from None
         return path
@@ -128,8 +132,11 @@ class Trajectory:
         if not isinstance(params, dict):
             raise TrajectoryFileError(f"{path}: field 'params' is not a JSON object of parameter values")
         n = _check_arrays(path, data)
+        _check_text(path, data)
         get = lambda k, default: data[k] if k in data else default  # noqa: E731
-        absent = tuple(k for k in ARRAY_FIELDS + TEXT_FIELDS + LIST_FIELDS + ("dt",) if k not in data)
+        # (diverged is new: files without it are complete runs, not ones that lack a field)
+        absent = tuple(k for k in ARRAY_FIELDS + TEXT_FIELDS + LIST_FIELDS + ("dt",)
+                       if k not in data and k != "diverged")
         nu = data["u"].shape[1] if "u" in data else len(data.get("input_names", ()))
         nan = np.full(n, np.nan)
         return cls(
@@ -143,7 +150,26 @@ class Trajectory:
             input_names=[str(x) for x in get("input_names", [])],
             mechanism=str(data["mechanism"]), variant=str(get("variant", "consistent")),
             scenario=str(get("scenario", "")), integrator=str(get("integrator", "")),
-            dt=float(get("dt", np.nan)), params=params, absent=absent)
+            dt=float(get("dt", np.nan)), params=params, absent=absent, diverged=str(get("diverged", "")))
+
+
+def _check_text(path, data) -> None:
+    """Text fields are single strings, name lists are 1-D arrays of strings (no numbers or nested
+    arrays that str() would turn into something else)."""
+    for k in TEXT_FIELDS + ("params",):
+        if k in data and not (data[k].ndim == 0 and data[k].dtype.kind in "US"):
+            raise TrajectoryFileError(f"{path}: field {k!r} must be one string, got shape {data[k].shape} "
+                                      f"of {data[k].dtype}")
+    for k in LIST_FIELDS:
+        if k in data and not (data[k].ndim == 1 and data[k].dtype.kind in "US"):
+            raise TrajectoryFileError(f"{path}: field {k!r} must be a 1-D array of strings, got shape "
+                                      f"{data[k].shape} of {data[k].dtype}")
+    if "dt" in data and not (data["dt"].ndim == 0 and data["dt"].dtype.kind in "fiu"):
+        raise TrajectoryFileError(f"{path}: field 'dt' must be one number of seconds, got shape {data['dt'].shape} "
+                                  f"of {data['dt'].dtype}")
+    if "q" in data and len(data["joint_names"]) > data["q"].shape[1]:
+        raise TrajectoryFileError(f"{path}: {len(data['joint_names'])} joint names for {data['q'].shape[1]} "
+                                  "configuration columns")
 
 
 # (number of dimensions, fields whose width it must equal) of each array field; one row per sample
@@ -159,7 +185,7 @@ def _check_arrays(path, data) -> int:
         if k not in data:
             continue
         a = data[k]
-        if not np.issubdtype(a.dtype, np.number) or a.ndim != ndim:
+        if a.dtype.kind not in "fiu" or a.ndim != ndim:  # real numbers (complex would pass np.number)
             raise TrajectoryFileError(f"{path}: field {k!r} must be a {ndim}-D numeric array, "
                                       f"got shape {a.shape} of {a.dtype}")
         if len(a) != len(data["t"]):

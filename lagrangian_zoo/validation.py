@@ -33,6 +33,32 @@ def validate_urdf_text(urdf: str, name: str = "model") -> None:
         raise ModelError(f"URDF of {name} is invalid: {errors}")
 
 
+def validate_finite_numbers(urdf: str, name: str = "model") -> None:
+    """Every numeric attribute of the URDF is finite: parameters that overflow in xacro's
+    expressions (a length of 1e308 squared) would give 'inf'/'nan' text, which Pinocchio rejects
+    with messages of its own on stderr, or accepts as garbage."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.fromstring(urdf)
+    except ET.ParseError as exc:
+        raise ModelError(f"URDF of {name} does not parse: {exc}") from None
+    parents = {child: parent for parent in root.iter() for child in parent}
+    for elem in root.iter():
+        for attr, text in elem.attrib.items():
+            for token in text.split():
+                try:
+                    x = float(token)
+                except ValueError:
+                    continue
+                if not np.isfinite(x):
+                    where, up = [], elem
+                    while up is not None and up is not root:
+                        where.append(up.get("name") or up.tag)
+                        up = parents.get(up)
+                    raise ModelError(f"URDF of {name}: {'/'.join(reversed(where))} {attr}={text!r} is not finite")
+
+
 def check_inertia(link: str, mass: float, inertia: np.ndarray, semidefinite_ok: bool = False) -> None:
     """Raise ModelError if (mass, rotational inertia about the COM) is not physical."""
     if not np.isfinite(mass) or mass <= 0.0:
@@ -71,3 +97,35 @@ def validate_inertias(model: pin.Model, allow: frozenset[str] = frozenset()) -> 
         link = next((f.name for f in model.frames if f.parentJoint == jid and f.type == pin.FrameType.BODY),
                     model.names[jid])
         check_inertia(link, float(inertia.mass), np.array(inertia.inertia), semidefinite_ok=link in allow)
+
+
+# A mass matrix whose smallest eigenvalue is below this fraction of its largest is singular to
+# working precision: its inverse (ABA) amplifies round-off by more than 1e12.
+MASS_MATRIX_RCOND = 1e-12
+
+
+def validate_mass_matrix(model: pin.Model, n_random: int = 3, seed: int = 0) -> None:
+    """Refuse a model whose mass matrix M(q) is singular at the neutral configuration or at a few
+    seeded random ones: some motion would then meet no inertia (a joint moving only bodies with no
+    mass or no inertia about its axis) and every integrator would return inf or garbage.
+
+    The ModelError names the joints that the null motion moves (components of its eigenvector
+    above 10 % of the largest) and the configuration."""
+    from .simulate import velocity_names
+
+    data = model.createData()
+    rng = np.random.default_rng(seed)  # a local generator: no global state touched
+    configs = [pin.neutral(model)] + [pin.integrate(model, pin.neutral(model), rng.uniform(-np.pi, np.pi, model.nv))
+                                      for _ in range(n_random)]
+    for q in configs:
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        if not np.all(np.isfinite(M)):
+            raise ModelError(f"mass matrix has non-finite entries at q = {np.round(q, 4).tolist()}")
+        eig, vec = np.linalg.eigh(M)
+        if eig[0] <= MASS_MATRIX_RCOND * max(eig[-1], np.finfo(float).tiny):
+            null = np.abs(vec[:, 0])
+            joints = [n for n, x in zip(velocity_names(model), null) if x > 0.1 * null.max()]
+            raise ModelError(f"the mass matrix is singular at q = {np.round(q, 4).tolist()} (smallest eigenvalue "
+                             f"{eig[0]:.3g}, largest {eig[-1]:.3g}): motion of {', '.join(joints)} meets no inertia; "
+                             "give the bodies these joints move a mass and an inertia about their axes")
