@@ -69,7 +69,9 @@ def run(args):
         ax.set_title(f"{mech.name}, conicity {lam:g}")
         ax.grid(True)
         fig.tight_layout()
-        fig.savefig(path, dpi=100)
+        from ..atomic import atomic_output
+        with atomic_output(path) as fh:  # whole or not at all
+            fig.savefig(fh, dpi=100, format=path.suffix.lstrip(".") or "png")
         plt.close(fig)
     if args.json:
         print(json.dumps(result, indent=1))
