@@ -34,3 +34,7 @@ def unknown(kind: str, name: object, allowed) -> UnknownNameError:
     """Build the standard "unknown X 'name'; allowed: a, b, c" error."""
     allowed = sorted(allowed)
     return UnknownNameError(f"unknown {kind} {name!r}; allowed: {', '.join(map(str, allowed)) or '(none)'}")
+
+
+class BackendError(ZooError):
+    """An optional backend (MuJoCo, ...) that is not installed; the message names the install command."""

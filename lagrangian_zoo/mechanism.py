@@ -63,6 +63,28 @@ class Mechanism:
 
     _overrides: tuple = ()
 
+    # loaders for other tools, one signature (lagrangian_zoo.backends); optional ones raise
+    # BackendError naming the install command
+    def robot_wrapper(self):
+        """pinocchio.RobotWrapper: model (root joint, gravity), visual and collision geometry models."""
+        from .backends import robot_wrapper
+        return robot_wrapper(self)
+
+    def yourdfpy(self):
+        """yourdfpy.URDF with its scene graph (``.scene`` is a trimesh scene)."""
+        from .backends import yourdfpy_urdf
+        return yourdfpy_urdf(self)
+
+    def mujoco(self):
+        """mujoco.MjModel of the exported MJCF (needs the ``mujoco`` extra)."""
+        from .backends import mujoco_model
+        return mujoco_model(self)
+
+    def mjcf(self, **kwargs):
+        """The MJCF export (``lagrangian_zoo.mjcf.MjcfExport``: .xml, .omitted, .approximated)."""
+        from .mjcf import export_mjcf
+        return export_mjcf(self, **kwargs)
+
 
 def build_mechanism_urdf(spec: MechanismSpec, params: dict, variant: str) -> str:
     if variant not in spec.variants:

@@ -1,0 +1,676 @@
+"""MJCF export: a mechanism's URDF, root joint, actuators, floor and gravity as a MuJoCo model file.
+
+The MJCF is written here from the URDF (not by MuJoCo's own URDF importer, whose writer rounds every
+number to 6 significant digits), so that every mass, length and inertia keeps full precision
+(``repr`` of the float). Writing needs no MuJoCo; compiling it (``mujoco_model``) does.
+
+What the file carries:
+  - every URDF link as a body (nothing fused), at the URDF joint's origin; the link's inertial as
+    ``fullinertia`` in the body frame (the URDF's inertial rotation applied), mass as in the URDF;
+  - joints: ``revolute``/``continuous`` -> hinge, ``prismatic`` -> slide, ``fixed`` -> none (welded);
+    URDF ``<dynamics damping friction>`` -> ``damping`` and ``frictionloss``; URDF limits -> ``range``;
+  - the spec's root joint: ``free_flyer`` -> ``<freejoint name="root_joint">``; ``planar`` ->
+    slide x, slide y, hinge z (Pinocchio's planar joint), and when the mechanism stands on a floor a
+    vertical slide too, so that its weight bears on the floor (a planar joint holds the height);
+  - a motor (gear 1) per actuated joint, in ``spec.actuated`` order (ctrl[k] = u[k]), with
+    ``ctrlrange`` = the spec's input limits (``extras["control"]["input_limits"]``) or else the
+    URDF's effort limit; unlimited when neither says;
+  - the model's gravity; a floor (plane) where the mechanism stands on one; geoms: URDF visuals
+    (group 1, no contact) and collisions (group 0); with a floor, the mechanism's geoms touch the
+    floor but not each other (lagrangian-zoo models no self-collision), and a link without
+    ``<collision>`` touches the floor by its visual shapes;
+  - force elements of ``spec.plant_extras`` that MJCF says exactly: ``SpringDamper`` -> spatial
+    tendon (stiffness, damping, springlength) between sites at its frames; ``JointSpring`` -> joint
+    stiffness, springref and damping.
+Everything else (velocity constraints such as rolling without slipping, creep laws, external forces,
+prescribed motions, ...) is left out and listed, with the differences in what is said (Coulomb
+friction law, contact), in a comment at the top of the file (``MjcfExport.omitted`` and ``.approximated``).
+
+Declarations a mechanism may make in ``spec.extras["mjcf"]`` (all optional):
+  ``floor``: bool (default: True for a floating root joint, planar or free-flyer, else False);
+  ``floor_z``: floor height [m] (default: the lowest point of the mechanism's shapes at the initial
+  state of its default scenario, i.e. it stands on the floor there);
+  ``omitted``: sentences naming what else MJCF cannot say for it (appended to the list);
+  ``friction``: sliding friction coefficient of the floor contact (default MuJoCo's 1).
+"""
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import ModelError, ZooError
+
+FORMAT_VERSION = 1
+ROOT = "root_joint"
+# MuJoCo joint names of each root joint kind, in the order of Pinocchio's velocity coordinates
+PLANAR_JOINTS = (f"{ROOT}_x", f"{ROOT}_y", f"{ROOT}_yaw")
+PLANAR_Z = f"{ROOT}_z"            # added under a planar root when the mechanism stands on a floor
+
+
+def _f(x) -> str:
+    """A number at full precision (round-trips exactly), ints without a trailing .0."""
+    x = float(x)
+    return str(int(x)) if x.is_integer() and abs(x) < 1e15 else repr(x)
+
+
+def _vec(v) -> str:
+    return " ".join(_f(x) for x in np.asarray(v, dtype=float).reshape(-1))
+
+
+def _floats(text, n, default) -> np.ndarray:
+    if text is None:
+        return np.array(default, dtype=float)
+    vals = np.array([float(x) for x in text.split()])
+    if vals.size != n:
+        raise ModelError(f"URDF attribute {text!r}: expected {n} numbers")
+    return vals
+
+
+def _origin(el) -> pin.SE3:
+    o = el.find("origin") if el is not None else None
+    xyz = _floats(o.get("xyz") if o is not None else None, 3, [0, 0, 0])
+    rpy = _floats(o.get("rpy") if o is not None else None, 3, [0, 0, 0])
+    return pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
+
+
+def _quat(R) -> np.ndarray:
+    """MuJoCo's (w, x, y, z) of a rotation matrix."""
+    x, y, z, w = pin.Quaternion(np.asarray(R)).normalized().coeffs()
+    q = np.array([w, x, y, z])
+    return -q if q[0] < 0 else q
+
+
+def _placement(attrs: dict, M: pin.SE3):
+    if np.any(M.translation != 0):
+        attrs["pos"] = _vec(M.translation)
+    if not np.allclose(M.rotation, np.eye(3), rtol=0, atol=0):
+        attrs["quat"] = _vec(_quat(M.rotation))
+
+
+@dataclass
+class MjcfExport:
+    """An MJCF model as text, with what it leaves out and what it says differently."""
+    name: str
+    xml: str
+    omitted: list[str] = field(default_factory=list)       # not in the file at all
+    approximated: list[str] = field(default_factory=list)  # in the file, said differently
+    floor: bool = False
+    floor_z: float = 0.0
+    exact: bool = True      # nothing omitted or approximated: MuJoCo integrates the same equations
+    joint_map: dict = field(default_factory=dict)           # Pinocchio joint -> MuJoCo joint names
+    timestep: float = 1e-3
+    integrator: str = "RK4"
+    variant: str = "consistent"
+    parameters: str = ""    # the overrides it was built with, "k = v, ..."
+
+    def header(self) -> str:
+        return comment_text(self)
+
+
+def comment_text(exp: MjcfExport) -> str:
+    lines = [f"MJCF of lagrangian-zoo mechanism '{exp.name}' ({exp.variant} variant), written by "
+             "lagrangian_zoo.mjcf.export_mjcf (command line: lagrangian-zoo export); numbers at full precision.",
+             f"Parameters: {exp.parameters}." if exp.parameters else "Parameters: the defaults.",
+             "Carried: bodies, inertias, joints with their damping and friction (frictionloss) and limits, "
+             "the root joint, a motor per actuated joint (ctrl[k] = input u[k], gear 1), gravity"
+             + (", a floor" if exp.floor else "") + "."]
+    if exp.omitted:
+        lines.append("LEFT OUT (MJCF cannot say it; add it in your MuJoCo code if you need it):")
+        lines += [f"  - {s}" for s in exp.omitted]
+    if exp.approximated:
+        lines.append("SAID DIFFERENTLY from lagrangian-zoo's model:")
+        lines += [f"  - {s}" for s in exp.approximated]
+    if not exp.omitted and not exp.approximated:
+        lines.append("Nothing is left out: MuJoCo integrates the same equations of motion as lagrangian-zoo.")
+    return "\n".join(lines)
+
+
+# -------------------------------------------------------------------------------------------------
+# what the spec declares
+# -------------------------------------------------------------------------------------------------
+
+def declarations(spec) -> dict:
+    return dict(spec.extras.get("mjcf", {}) or {})
+
+
+def stands_on_floor(spec) -> bool:
+    decl = declarations(spec)
+    if "floor" in decl:
+        return bool(decl["floor"])
+    return spec.root_joint is not None
+
+
+def input_limits(mech, urdf_joints: dict) -> list:
+    """Per actuated joint: the limit |u_k| <= L_k [N m or N], or None (unlimited)."""
+    control = mech.spec.extras.get("control", {}) or {}
+    limits = control.get("input_limits")
+    if limits is not None:
+        limits = list(np.broadcast_to(np.asarray(limits, dtype=float), (len(mech.spec.actuated),)))
+        return [float(x) for x in limits]
+    out = []
+    for j in mech.spec.actuated:
+        lim = urdf_joints[j].find("limit")
+        effort = float(lim.get("effort", 0)) if lim is not None else 0.0
+        out.append(effort if effort > 0 else None)
+    return out
+
+
+def _describe(obj) -> str:
+    note = getattr(obj, "mjcf_note", None)
+    if note:
+        return str(note)
+    doc = (type(obj).__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
+    return f"{type(obj).__name__}" + (f" ({doc})" if doc else "")
+
+
+# -------------------------------------------------------------------------------------------------
+# geometry
+# -------------------------------------------------------------------------------------------------
+
+def _geom_attrs(el, materials) -> tuple[dict | None, str | None]:
+    """MJCF geom attributes of a URDF <visual> or <collision>; (None, why) if it cannot be said."""
+    g = el.find("geometry")
+    if g is None or len(g) == 0:
+        return None, "an empty <geometry>"
+    shape = g[0]
+    attrs: dict = {}
+    if shape.tag == "box":
+        attrs.update(type="box", size=_vec(_floats(shape.get("size"), 3, [0, 0, 0]) / 2))
+    elif shape.tag == "cylinder":
+        attrs.update(type="cylinder", size=_vec([float(shape.get("radius")), float(shape.get("length")) / 2]))
+    elif shape.tag == "sphere":
+        attrs.update(type="sphere", size=_f(float(shape.get("radius"))))
+    elif shape.tag == "capsule":  # not URDF 1.0, but some tools write it
+        attrs.update(type="capsule", size=_vec([float(shape.get("radius")), float(shape.get("length")) / 2]))
+    else:
+        return None, f"<{shape.tag}> geometry (only box, cylinder, sphere are exported)"
+    _placement(attrs, _origin(el))
+    mat = el.find("material")
+    rgba = None
+    if mat is not None:
+        c = mat.find("color")
+        rgba = c.get("rgba") if c is not None else materials.get(mat.get("name"))
+    if rgba:
+        attrs["rgba"] = _vec(_floats(rgba, 4, [0.5, 0.5, 0.5, 1]))
+    return attrs, None
+
+
+def lowest_point(mech, q) -> float:
+    """Lowest world z [m] of the mechanism's visual and collision shapes at configuration q."""
+    import coal  # Pinocchio's collision library, a dependency of pin
+
+    model = mech.model
+    data = model.createData()
+    low = math.inf
+    for kind in (pin.GeometryType.VISUAL, pin.GeometryType.COLLISION):
+        gmodel = pin.buildGeomFromUrdfString(model, mech.urdf, kind)
+        gdata = gmodel.createData()
+        pin.updateGeometryPlacements(model, data, gmodel, gdata, q)
+        for go, M in zip(gmodel.geometryObjects, gdata.oMg):
+            g, R, c = go.geometry, M.rotation, M.translation
+            if isinstance(g, coal.Sphere):
+                low = min(low, c[2] - g.radius)
+            elif isinstance(g, (coal.Cylinder, coal.Capsule)):
+                az = abs(R[2, 2])
+                extra = g.radius if isinstance(g, coal.Capsule) else g.radius * math.sqrt(max(0.0, 1 - az * az))
+                low = min(low, c[2] - g.halfLength * az - extra)
+            elif isinstance(g, coal.Box):
+                low = min(low, c[2] - float(np.abs(R[2]) @ np.asarray(g.halfSide)))
+    return low
+
+
+def default_floor_z(mech) -> float:
+    decl = declarations(mech.spec)
+    if "floor_z" in decl:
+        return float(decl["floor_z"])
+    sc = mech.spec.scenario(mech.spec.default_scenario, mech)
+    q0, _ = mech.to_model(sc.p0, sc.pd0)
+    low = lowest_point(mech, q0)
+    if not math.isfinite(low):
+        raise ModelError(f"{mech.name} stands on a floor but has no shapes to stand with; declare "
+                         f"extras['mjcf']['floor_z']")
+    return float(low)
+
+
+# -------------------------------------------------------------------------------------------------
+# the writer
+# -------------------------------------------------------------------------------------------------
+
+def export_mjcf(mech, floor: bool | None = None, timestep: float | None = None) -> MjcfExport:
+    """The MJCF of a loaded mechanism (see the module docstring for what it carries)."""
+    spec = mech.spec
+    try:
+        robot = ET.fromstring(mech.urdf)
+    except ET.ParseError as exc:  # load() validated it; only a hand-made Mechanism gets here
+        raise ModelError(f"URDF of {mech.name} does not parse: {exc}") from None
+    materials = {}
+    for m in robot.findall("material"):
+        c = m.find("color")
+        if c is not None:
+            materials[m.get("name")] = c.get("rgba")
+    links = {link.get("name"): link for link in robot.findall("link")}
+    joints = {j.get("name"): j for j in robot.findall("joint")}
+    children: dict[str, list] = {}
+    child_of = set()
+    for j in joints.values():
+        children.setdefault(j.find("parent").get("link"), []).append(j)
+        child_of.add(j.find("child").get("link"))
+    roots = [name for name in links if name not in child_of]
+    if len(roots) != 1:
+        raise ModelError(f"URDF of {mech.name} has {len(roots)} root links ({roots}); MJCF export needs one")
+    on_floor = stands_on_floor(spec) if floor is None else bool(floor)
+    floor_z = default_floor_z(mech) if on_floor else 0.0
+    sc = spec.scenarios.get(spec.default_scenario)
+    dt = timestep or (spec.scenario(spec.default_scenario, mech).dt if sc else 1e-3)
+    omitted: list[str] = []
+    approximated: list[str] = []
+    joint_map: dict[str, list[str]] = {}
+
+    # force elements and constraints of the spec
+    extras = spec.plant_extras(mech) if spec.plant_extras else {}
+    tendons, joint_springs, sites = [], {}, set()
+    from .forces import JointSpring, SpringDamper
+    for el in extras.get("elements", ()):
+        if isinstance(el, SpringDamper):
+            tendons.append(el)
+            sites.update((el.frame_a, el.frame_b))
+        elif isinstance(el, JointSpring) and el.joint in joints:
+            joint_springs[el.joint] = el
+        else:
+            omitted.append(f"force element {_describe(el)}")
+    for c in extras.get("constraints", ()):
+        omitted.append(f"velocity constraint {_describe(c)}: MJCF has no velocity (nonholonomic) constraints"
+                       + ("; here the floor contact's friction stands in for it" if on_floor else ""))
+    omitted += [str(s) for s in declarations(spec).get("omitted", ())]
+    for name in joint_springs:
+        if joints[name].get("type") == "continuous":
+            approximated.append(f"JointSpring on continuous joint {name}: MuJoCo's spring acts on the unwrapped "
+                                f"angle, lagrangian-zoo's on the deflection wrapped to (-pi, pi]")
+    for f in sites:
+        if f not in links:
+            raise ModelError(f"{mech.name}: spring frame {f!r} is not a URDF link; MJCF export places sites at links")
+
+    limits = input_limits(mech, joints)
+    any_friction = any(float((j.find("dynamics").get("friction", 0) if j.find("dynamics") is not None else 0))
+                       > 0 for j in joints.values())
+    if any_friction:
+        approximated.append("Coulomb joint friction: MuJoCo's frictionloss is the exact (set-valued, soft-constraint) "
+                            "law; lagrangian-zoo uses -mu tanh(v / v_eps), v_eps = 1e-3 by default")
+    if any(j.find("limit") is not None and j.get("type") in ("revolute", "prismatic") for j in joints.values()):
+        approximated.append("joint limits: MuJoCo enforces the URDF ranges by soft constraints; Pinocchio's dynamics "
+                            "ignores them (only the end stops the mechanism declares act in lagrangian-zoo)")
+    if on_floor:
+        approximated.append(f"floor contact at z = {_f(floor_z)} m: MuJoCo's soft contact with Coulomb friction "
+                            f"(sliding coefficient {_f(declarations(spec).get('friction', 1.0))}, the mechanism's "
+                            "shapes against the floor only), which can slip and penetrate slightly")
+    if spec.root_joint == "planar" and on_floor:
+        approximated.append(f"planar root joint: slide x, slide y, hinge z as in Pinocchio, plus a vertical slide "
+                            f"{PLANAR_Z} so that the weight bears on the floor (Pinocchio's planar joint holds "
+                            "the height)")
+    allow = spec.variant_allow.get(mech.variant, frozenset())
+    if allow:
+        approximated.append(f"variant {mech.variant}: the inertias of {', '.join(sorted(allow))} violate the triangle "
+                            "inequality on purpose; MuJoCo balances them (compiler balanceinertia)")
+
+    # document
+    root = ET.Element("mujoco", model=mech.name)
+    comp = ET.SubElement(root, "compiler", angle="radian", inertiafromgeom="false", autolimits="true")
+    if allow:
+        comp.set("balanceinertia", "true")
+    g = mech.model.gravity.linear
+    integrator = "implicitfast" if on_floor else "RK4"
+    ET.SubElement(root, "option", gravity=_vec(g), timestep=_f(dt), integrator=integrator)
+    if on_floor:
+        ET.SubElement(ET.SubElement(root, "default"), "geom", condim="3")
+    world = ET.SubElement(root, "worldbody")
+    if on_floor:
+        ET.SubElement(world, "light", pos=_vec([0, 0, floor_z + 3]), dir="0 0 -1", directional="true")
+        fl = {"name": "floor", "type": "plane", "size": "0 0 0.05", "pos": _vec([0, 0, floor_z]),
+              "rgba": "0.8 0.8 0.8 1", "contype": "0", "conaffinity": "1"}
+        if "friction" in declarations(spec):
+            fl["friction"] = _vec([declarations(spec)["friction"], 0.005, 0.0001])
+        ET.SubElement(world, "geom", fl)
+
+    def add_geoms(body, link):
+        collisions = link.findall("collision")
+        for el in link.findall("visual"):
+            attrs, why = _geom_attrs(el, materials)
+            if attrs is None:
+                omitted.append(f"visual of link {link.get('name')}: {why}")
+                continue
+            touches = on_floor and not collisions
+            attrs.update(group="1", contype="1" if touches else "0", conaffinity="0")
+            ET.SubElement(body, "geom", attrs)
+        for el in collisions:
+            attrs, why = _geom_attrs(el, materials)
+            if attrs is None:
+                omitted.append(f"collision of link {link.get('name')}: {why}")
+                continue
+            attrs.pop("rgba", None)
+            attrs.update(group="0", contype="1" if on_floor else "0", conaffinity="0", rgba="0.5 0.5 0.5 0.3")
+            ET.SubElement(body, "geom", attrs)
+
+    def add_inertial(body, link):
+        inertial = link.find("inertial")
+        if inertial is None:
+            return
+        M = _origin(inertial)
+        mass = float(inertial.find("mass").get("value"))
+        i = inertial.find("inertia")
+        I = np.array([[float(i.get(k, 0)) for k in row] for row in
+                      (("ixx", "ixy", "ixz"), ("ixy", "iyy", "iyz"), ("ixz", "iyz", "izz"))])
+        attrs = {"pos": _vec(M.translation), "mass": _f(mass)}
+        if np.array_equal(M.rotation, np.eye(3)) and not np.any(I - np.diag(np.diag(I))):
+            attrs["diaginertia"] = _vec(np.diag(I))       # as written in the URDF, digit for digit
+        else:
+            Ib = M.rotation @ I @ M.rotation.T           # in the body (link) frame
+            if np.linalg.eigvalsh(Ib).min() > 0:
+                attrs["fullinertia"] = _vec([Ib[0, 0], Ib[1, 1], Ib[2, 2], Ib[0, 1], Ib[0, 2], Ib[1, 2]])
+            else:  # semi-definite (a named paper variant): principal axes, which MuJoCo accepts
+                d, R = np.linalg.eigh(Ib)
+                if np.linalg.det(R) < 0:
+                    R[:, 0] = -R[:, 0]
+                attrs.update(quat=_vec(_quat(R)), diaginertia=_vec(np.clip(d, 0.0, None)))
+        ET.SubElement(body, "inertial", attrs)
+
+    def add_link(parent, link_name, joint=None):
+        link = links[link_name]
+        body = ET.SubElement(parent, "body", name=link_name)
+        if joint is not None:
+            attrs = {}
+            _placement(attrs, _origin(joint))
+            for k, v in attrs.items():
+                body.set(k, v)
+        add_inertial(body, link)
+        if joint is None:   # the root link: the spec's root joint
+            if spec.root_joint == "free_flyer":
+                ET.SubElement(body, "freejoint", name=ROOT)
+                joint_map[ROOT] = [ROOT]
+            elif spec.root_joint == "planar":
+                names = [PLANAR_JOINTS[0], PLANAR_JOINTS[1]] + ([PLANAR_Z] if on_floor else []) + [PLANAR_JOINTS[2]]
+                axes = {PLANAR_JOINTS[0]: "1 0 0", PLANAR_JOINTS[1]: "0 1 0", PLANAR_Z: "0 0 1"}
+                for n in names:
+                    ET.SubElement(body, "joint", name=n, type="hinge" if n == PLANAR_JOINTS[2] else "slide",
+                                  axis=axes.get(n, "0 0 1"), limited="false")
+                joint_map[ROOT] = names
+        else:
+            kind = joint.get("type")
+            jname = joint.get("name")
+            if kind in ("revolute", "continuous", "prismatic"):
+                axis = _floats(joint.find("axis").get("xyz") if joint.find("axis") is not None else None, 3, [1, 0, 0])
+                attrs = {"name": jname, "type": "slide" if kind == "prismatic" else "hinge", "axis": _vec(axis)}
+                dyn = joint.find("dynamics")
+                damping = float(dyn.get("damping", 0)) if dyn is not None else 0.0
+                friction = float(dyn.get("friction", 0)) if dyn is not None else 0.0
+                if jname in joint_springs:
+                    js = joint_springs[jname]
+                    damping += js.c
+                    attrs.update(stiffness=_f(js.k), springref=_f(js.theta0))
+                if damping:
+                    attrs["damping"] = _f(damping)
+                if friction:
+                    attrs["frictionloss"] = _f(friction)
+                lim = joint.find("limit")
+                if kind != "continuous" and lim is not None and "lower" in lim.attrib and "upper" in lim.attrib:
+                    attrs.update(range=_vec([float(lim.get("lower")), float(lim.get("upper"))]), limited="true")
+                else:
+                    attrs["limited"] = "false"
+                ET.SubElement(body, "joint", attrs)
+                joint_map[jname] = [jname]
+            elif kind != "fixed":
+                omitted.append(f"URDF joint {jname} of type {kind} (exported as fixed)")
+            if joint.find("mimic") is not None:
+                omitted.append(f"mimic of joint {jname}")
+        if link_name in sites:
+            ET.SubElement(body, "site", name=f"frame_{link_name}", size="0.005")
+        add_geoms(body, link)
+        for j in children.get(link_name, ()):
+            add_link(body, j.find("child").get("link"), j)
+
+    add_link(world, roots[0])
+    if tendons:
+        ten = ET.SubElement(root, "tendon")
+        for k, el in enumerate(tendons):
+            attrs = {"name": f"spring{k}_{el.frame_a}_{el.frame_b}", "stiffness": _f(el.k),
+                     "springlength": _f(el.l0), "damping": _f(el.c)}
+            sp = ET.SubElement(ten, "spatial", attrs)
+            ET.SubElement(sp, "site", site=f"frame_{el.frame_a}")
+            ET.SubElement(sp, "site", site=f"frame_{el.frame_b}")
+            if el.l0 == 0:
+                approximated.append(f"spring {el.frame_a}-{el.frame_b} has rest length 0: its direction is undefined "
+                                    "where the sites meet (both models)")
+    if spec.actuated:
+        act = ET.SubElement(root, "actuator")
+        for joint_name, lim in zip(spec.actuated, limits):
+            attrs = {"name": joint_name, "joint": joint_name, "gear": "1"}
+            if lim is not None:
+                attrs.update(ctrllimited="true", ctrlrange=_vec([-lim, lim]))
+            else:
+                attrs["ctrllimited"] = "false"
+            ET.SubElement(act, "motor", attrs)
+    exp = MjcfExport(name=mech.name, xml="", omitted=omitted, approximated=approximated, floor=on_floor,
+                     floor_z=floor_z, exact=not omitted and not approximated, joint_map=joint_map,
+                     timestep=dt, integrator=integrator, variant=mech.variant,
+                     parameters=", ".join(f"{k} = {mech.params[k]!r}" for k in mech._overrides))
+    # joints in Pinocchio's order, for the state maps
+    exp.joint_map = {name: joint_map[name] for name in mech.model.names[1:] if name in joint_map}
+    ET.indent(root, "  ")
+    body = ET.tostring(root, encoding="unicode")
+    comment = comment_text(exp).replace("--", "- -")   # "--" may not appear inside an XML comment
+    exp.xml = f"<!--\n{comment}\n-->\n{body}\n"
+    return exp
+
+
+# -------------------------------------------------------------------------------------------------
+# MuJoCo: compile, state maps, simulation
+# -------------------------------------------------------------------------------------------------
+
+def compile_mjcf(xml: str, name: str = "model"):
+    """(mujoco.MjModel, warnings): the model MuJoCo compiles from ``xml`` and every warning it
+    raised while compiling (MuJoCo reports them through its user-warning hook)."""
+    from .backends import require
+    mujoco = require("mujoco")
+    warnings: list[str] = []
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(warnings.append)
+    try:
+        model = mujoco.MjModel.from_xml_string(xml)
+    except ValueError as exc:
+        raise ModelError(f"MuJoCo cannot compile the MJCF of {name}: {exc}") from None
+    finally:
+        mujoco.set_mju_user_warning(previous)
+    return model, warnings
+
+
+class StateMap:
+    """Pinocchio (q, v) <-> MuJoCo (qpos, qvel) for one exported mechanism.
+
+    Continuous joints: Pinocchio (cos, sin) <-> MuJoCo angle. Free-flyer: Pinocchio (x, y, z, qx, qy,
+    qz, qw) and (v, w) in the body frame <-> MuJoCo (x, y, z, qw, qx, qy, qz) and (world linear
+    velocity, body angular velocity). Planar: Pinocchio (x, y, cos, sin) and (vx, vy) in the body
+    frame <-> MuJoCo slides (x, y, [z]) and hinge yaw with world rates; z is held at ``z0``.
+    """
+
+    def __init__(self, mech, mj_model, exp: MjcfExport):
+        import mujoco
+        self.mech, self.m, self.exp = mech, mj_model, exp
+        self.slots = []
+        for jid in range(1, mech.model.njoints):
+            jm = mech.model.joints[jid]
+            name = mech.model.names[jid]
+            ids = [mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in exp.joint_map[name]]
+            if min(ids) < 0:
+                raise ModelError(f"MuJoCo model has no joint for {name}")
+            kind = {(7, 6): "free", (4, 3): "planar", (2, 1): "continuous"}.get((jm.nq, jm.nv), "scalar")
+            self.slots.append((kind, jm.idx_q, jm.idx_v, [(int(mj_model.jnt_qposadr[i]),
+                                                                     int(mj_model.jnt_dofadr[i])) for i in ids],
+                               exp.joint_map[name]))
+        self.z0 = 0.0
+
+    def to_mujoco(self, q, v):
+        qpos, qvel = np.array(self.m.qpos0, dtype=float), np.zeros(self.m.nv)
+        for kind, iq, iv, adr, names in self.slots:
+            if kind == "free":
+                (a, d), = adr
+                qpos[a:a + 3] = q[iq:iq + 3]
+                x, y, z, w = q[iq + 3:iq + 7]
+                qpos[a + 3:a + 7] = [w, x, y, z]
+                R = pin.Quaternion(w, x, y, z).toRotationMatrix()
+                qvel[d:d + 3] = R @ v[iv:iv + 3]
+                qvel[d + 3:d + 6] = v[iv + 3:iv + 6]
+            elif kind == "planar":
+                th = math.atan2(q[iq + 3], q[iq + 2])
+                R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+                world = R @ v[iv:iv + 2]
+                values = {PLANAR_JOINTS[0]: (q[iq], world[0]), PLANAR_JOINTS[1]: (q[iq + 1], world[1]),
+                          PLANAR_Z: (self.z0, 0.0), PLANAR_JOINTS[2]: (th, v[iv + 2])}
+                for (a, d), n in zip(adr, names):
+                    qpos[a], qvel[d] = values[n]
+            elif kind == "continuous":
+                (a, d), = adr
+                qpos[a], qvel[d] = math.atan2(q[iq + 1], q[iq]), v[iv]
+            else:                      # revolute, prismatic (1 coordinate each)
+                (a, d), = adr
+                qpos[a], qvel[d] = q[iq], v[iv]
+        return qpos, qvel
+
+    def from_mujoco(self, qpos, qvel):
+        q, v = pin.neutral(self.mech.model), np.zeros(self.mech.model.nv)
+        for kind, iq, iv, adr, names in self.slots:
+            if kind == "free":
+                (a, d), = adr
+                w, x, y, z = qpos[a + 3:a + 7]
+                n = math.sqrt(w * w + x * x + y * y + z * z)
+                q[iq:iq + 3] = qpos[a:a + 3]
+                q[iq + 3:iq + 7] = np.array([x, y, z, w]) / n
+                R = pin.Quaternion(w / n, x / n, y / n, z / n).toRotationMatrix()
+                v[iv:iv + 3] = R.T @ qvel[d:d + 3]
+                v[iv + 3:iv + 6] = qvel[d + 3:d + 6]
+            elif kind == "planar":
+                vals = {n: (qpos[a], qvel[d]) for (a, d), n in zip(adr, names)}
+                th, w = vals[PLANAR_JOINTS[2]]
+                R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+                q[iq:iq + 4] = [vals[PLANAR_JOINTS[0]][0], vals[PLANAR_JOINTS[1]][0], math.cos(th), math.sin(th)]
+                v[iv:iv + 2] = R.T @ np.array([vals[PLANAR_JOINTS[0]][1], vals[PLANAR_JOINTS[1]][1]])
+                v[iv + 2] = w
+            elif kind == "continuous":
+                (a, d), = adr
+                q[iq:iq + 2] = [math.cos(qpos[a]), math.sin(qpos[a])]
+                v[iv] = qvel[d]
+            else:
+                (a, d), = adr
+                q[iq], v[iv] = qpos[a], qvel[d]
+        return q, v
+
+
+def run_mujoco(mech, scenario=None, t_final=None, timestep=None, integrator=None, friction=None):
+    """Simulate a scenario of ``mech`` in MuJoCo on its exported MJCF.
+
+    The scenario's inputs are evaluated at the start of every MuJoCo step from the state mapped back
+    to Pinocchio's (q, v), and held over the step (exact for piecewise-constant schedules whose
+    breakpoints fall on steps). ``friction=False`` (or a scenario's ``friction=False``) zeroes the
+    joints' damping and frictionloss, as the Plant does. Scenario force elements (pushes) are not
+    applied: a ZooError says so. Returns dict t, q, v (Pinocchio's layout), qpos, qvel, model, data,
+    map, export.
+    """
+    from .backends import require
+    from .simulate import as_inputs
+    mujoco = require("mujoco")
+    sc = mech.spec.scenario(scenario or mech.spec.default_scenario, mech)
+    if sc.elements:
+        raise ZooError(f"scenario {sc.name} of {mech.name} has force elements (pushes); run_mujoco does not apply them")
+    exp = export_mjcf(mech)
+    model, _ = compile_mjcf(exp.xml, mech.name)
+    if timestep is not None:
+        model.opt.timestep = timestep
+    if integrator is not None:
+        model.opt.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{integrator.upper()}")
+    if friction is False or not sc.friction:
+        model.dof_damping[:] = 0.0
+        model.dof_frictionloss[:] = 0.0
+    data = mujoco.MjData(model)
+    smap = StateMap(mech, model, exp)
+    smap.z0 = 0.0
+    q0, v0 = mech.to_model(sc.p0, sc.pd0)
+    data.qpos[:], data.qvel[:] = smap.to_mujoco(q0, v0)
+    mujoco.mj_forward(model, data)
+    inputs = as_inputs(sc.inputs, len(mech.spec.actuated))
+    if hasattr(inputs, "reset"):
+        inputs.reset()
+    t_final = sc.t_final if t_final is None else t_final
+    n = int(round(t_final / model.opt.timestep))
+    T, Qp, Qv = [0.0], [data.qpos.copy()], [data.qvel.copy()]
+    for k in range(n):
+        t = k * model.opt.timestep
+        if model.nu:
+            q, v = smap.from_mujoco(data.qpos, data.qvel)
+            data.ctrl[:] = inputs(t, q, v)
+        mujoco.mj_step(model, data)
+        T.append((k + 1) * model.opt.timestep)
+        Qp.append(data.qpos.copy())
+        Qv.append(data.qvel.copy())
+    pairs = [smap.from_mujoco(a, b) for a, b in zip(Qp, Qv)]
+    return {"t": np.array(T), "q": np.array([p[0] for p in pairs]), "v": np.array([p[1] for p in pairs]),
+            "qpos": np.array(Qp), "qvel": np.array(Qv), "model": model, "data": data, "map": smap, "export": exp}
+
+
+def body_positions(mech, Q) -> np.ndarray:
+    """World positions [m] of every Pinocchio joint frame along configurations Q: (len(Q), njoints-1, 3)."""
+    data = mech.model.createData()
+    out = np.empty((len(Q), mech.model.njoints - 1, 3))
+    for k, q in enumerate(Q):
+        pin.forwardKinematics(mech.model, data, q)
+        out[k] = [data.oMi[j].translation for j in range(1, mech.model.njoints)]
+    return out
+
+
+def contact_slip(mech, scenario=None, t_final=0.3):
+    """MuJoCo's floor contact against lagrangian-zoo's constrained (no-slip) run of a scenario.
+
+    Both start from the scenario's initial state; MuJoCo integrates the exported MJCF (its
+    integrator and step), lagrangian-zoo the Plant with its velocity constraints (RK4 at the
+    scenario's step). Returns
+      distance: largest distance [m] between the same body frame in the two runs, over [0, t_final];
+      slip_speed: largest tangential speed [m/s] of the mechanism's material points at their floor
+                  contacts in MuJoCo (0 for rolling without slipping);
+      slip_distance: the integral over time of the largest contact slip speed [m];
+      contacts: the largest number of simultaneous floor contacts.
+    """
+    import mujoco
+
+    from .run import run_scenario
+    sc_name = scenario or mech.spec.default_scenario
+    lib = run_scenario(mech, sc_name, t_final=t_final, integrator="rk4")
+    r = run_mujoco(mech, sc_name, t_final=t_final)
+    m, exp = r["model"], r["export"]
+    floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+    d = mujoco.MjData(m)
+    jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    slip_max, slip_int, ncon_max = 0.0, 0.0, 0
+    for qpos, qvel in zip(r["qpos"], r["qvel"]):
+        d.qpos[:], d.qvel[:] = qpos, qvel
+        mujoco.mj_forward(m, d)
+        worst, n = 0.0, 0
+        for c in d.contact[:d.ncon]:
+            if floor not in (c.geom1, c.geom2):
+                continue
+            n += 1
+            other = c.geom2 if c.geom1 == floor else c.geom1
+            mujoco.mj_jac(m, d, jacp, jacr, c.pos, m.geom_bodyid[other])
+            vel = jacp @ d.qvel
+            normal = c.frame[:3]
+            worst = max(worst, float(np.linalg.norm(vel - (vel @ normal) * normal)))
+        slip_max, ncon_max = max(slip_max, worst), max(ncon_max, n)
+        slip_int += worst * m.opt.timestep
+    # the library records every scenario dt; MuJoCo every timestep: compare at the common times
+    k = int(round(lib.dt / m.opt.timestep))
+    P_mj = body_positions(mech, r["q"][::k][:len(lib.t)])
+    P_lib = body_positions(mech, lib.q[:len(P_mj)])
+    distance = float(np.linalg.norm(P_mj - P_lib, axis=2).max())
+    return {"distance": distance, "slip_speed": slip_max, "slip_distance": slip_int, "contacts": ncon_max,
+            "t_final": t_final, "scenario": sc_name, "timestep": float(m.opt.timestep),
+            "integrator": exp.integrator}
