@@ -163,8 +163,10 @@ def _describe(obj) -> str:
     note = getattr(obj, "mjcf_note", None)
     if note:
         return str(note)
-    doc = (type(obj).__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
-    return f"{type(obj).__name__}" + (f" ({doc})" if doc else "")
+    what = [f"{k} {getattr(obj, k)!r}" for k in ("joint", "frame", "frame_a", "frame_b", "radius")
+            if isinstance(getattr(obj, k, None), (str, float, int))]
+    doc = (type(obj).__doc__ or "").strip().replace("\n", " ").split(". ")[0].rstrip(".")
+    return f"{type(obj).__name__}" + (f" on {', '.join(what)}" if what else "") + (f": {doc}" if doc else "")
 
 
 # -------------------------------------------------------------------------------------------------

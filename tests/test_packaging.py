@@ -3,6 +3,8 @@ import shutil
 import subprocess
 import sys
 import zipfile
+
+import pytest
 from pathlib import Path
 
 from lagrangian_zoo import list_mechanisms, paths
@@ -33,3 +35,85 @@ def test_robots_dir_falls_back_to_the_installed_copy(tmp_path, monkeypatch):
     assert paths.robots_dir() == paths.installed_robots_dir()
     monkeypatch.setenv("LAGRANGIAN_ZOO_ROBOTS", str(tmp_path))
     assert paths.robots_dir() == tmp_path
+
+
+def _venv_python(tmp_path, name):
+    """A virtual environment that sees the installed dependencies (system site-packages) but not this
+    checkout: lagrangian_zoo comes only from what is installed into it."""
+    env_dir = tmp_path / name
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(env_dir)], check=True)
+    return env_dir / "bin" / "python"
+
+
+SMOKE = ("import lagrangian_zoo as lz, importlib.metadata as md, pathlib, sys; "
+         "assert pathlib.Path(lz.__file__).is_relative_to(sys.prefix), lz.__file__; "
+         "assert md.version('lagrangian-zoo') == lz.__version__; "
+         "m = lz.load('rotary_pendulum'); t = lz.run_scenario(m, t_final=0.05); "
+         "print(lz.__version__, len(t), m.mjcf().exact)")
+
+
+def _clean_env():
+    import os
+    env = dict(os.environ)
+    env.pop("PYTHONPATH", None)        # the tests run with PYTHONPATH=<checkout>: not for the installed copy
+    env.pop("LAGRANGIAN_ZOO_ROBOTS", None)
+    return env
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("how", ["wheel", "pip install ."])
+def test_installed_copy_works_from_any_folder(tmp_path, how):
+    """A built wheel, and `pip install .` (non-editable), each into a fresh virtual environment, import,
+    load a model and run a scenario from an unrelated folder, the CLI included; the installed
+    metadata's version is lagrangian_zoo.__version__ (the version's one place)."""
+    src = tmp_path / "src"
+    shutil.copytree(REPO, src, ignore=shutil.ignore_patterns(".git", "build", "*.egg-info", "__pycache__", "demo_out",
+                                                              "notebook_out", ".*_cache", "site"))
+    python = _venv_python(tmp_path, "venv")
+    if how == "wheel":
+        subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(tmp_path), str(src)],
+                       check=True, capture_output=True)
+        (target,) = tmp_path.glob("lagrangian_zoo-*.whl")
+        import lagrangian_zoo
+        assert target.name.startswith(f"lagrangian_zoo-{lagrangian_zoo.__version__}-")
+    else:
+        target = src
+    res = subprocess.run([str(python), "-m", "pip", "install", "--no-deps", "-q", str(target)],
+                         capture_output=True, text=True, env=_clean_env())
+    assert res.returncode == 0, res.stderr[-2000:]
+    shutil.rmtree(src)                       # nothing may depend on the source tree
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    res = subprocess.run([str(python), "-c", SMOKE], cwd=elsewhere, capture_output=True, text=True, env=_clean_env())
+    assert res.returncode == 0, res.stderr[-2000:]
+    cli = python.parent / "lagrangian-zoo"
+    res = subprocess.run([str(cli), "export", "rotary_pendulum", "-f", "mjcf", "-o", "r.xml"], cwd=elsewhere,
+                         capture_output=True, text=True, env=_clean_env())
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert (elsewhere / "r.xml").is_file()
+
+
+def test_version_has_one_place():
+    """pyproject.toml reads the version from lagrangian_zoo.__version__; CITATION.cff and the
+    changelog's latest release repeat it."""
+    import re
+
+    import lagrangian_zoo
+    pyproject = (REPO / "pyproject.toml").read_text()
+    assert 'dynamic = ["version"]' in pyproject
+    assert 'version = { attr = "lagrangian_zoo.__version__" }' in pyproject
+    assert not re.search(r'^version\s*=', pyproject.split("[project.optional-dependencies]")[0], re.M)
+    cff = (REPO / "CITATION.cff").read_text()
+    assert re.search(r'^version:\s*"?([^"\n]+)"?$', cff, re.M).group(1) == lagrangian_zoo.__version__
+    for key in ("cff-version:", "message:", "title:", "authors:", "license:"):
+        assert re.search(rf"^{key}", cff, re.M), key
+    releases = re.findall(r"^## \[(\d[^\]]*)\]", (REPO / "CHANGELOG.md").read_text(), re.M)
+    assert releases and releases[0] == lagrangian_zoo.__version__
+
+
+def test_every_model_card_states_the_licence_of_its_sources():
+    for name in list_mechanisms():
+        card = (REPO / "robots" / name / "README.md").read_text()
+        assert "## Licences" in card, name
+        section = card.split("## Licences", 1)[1].split("\n## ", 1)[0]
+        assert "| what | source | licence |" in section and section.count("\n|") >= 3, name
