@@ -1,0 +1,115 @@
+"""The documentation site (scripts/build_docs.py) builds in mkdocs' strict mode (any warning fails),
+with a page per mechanism, the notebooks executed, the CLI and API references, an embedded replay,
+and no link or resource that leaves the site (it opens from the disk, offline)."""
+import re
+import tomllib
+from html.parser import HTMLParser
+from pathlib import Path
+from urllib.parse import unquote, urlparse
+
+import pytest
+
+import lagrangian_zoo as lz
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+class _Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.links = []
+
+    def handle_starttag(self, tag, attrs):
+        for key, value in attrs:
+            if key in ("href", "src") and value:
+                self.links.append((tag, key, value))
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    from scripts.build_docs import build
+    out = tmp_path_factory.mktemp("docs") / "site"
+    info = build(out, execute=True, quiet=True)
+    print(f"docs: {len(info['pages'])} pages, timings {info['timings']}")
+    return info
+
+
+@pytest.mark.slow
+def test_site_builds_strict_with_every_page(site):
+    out = site["site"]
+    pages = set(site["pages"])
+    for name in lz.list_mechanisms():
+        assert f"mechanisms/{name}.html" in pages
+        html = (out / "mechanisms" / f"{name}.html").read_text()
+        card = (REPO / "robots" / name / "README.md").read_text()
+        for heading in re.findall(r"^## (.+)$", card, re.M):          # every section of the card
+            assert _text(heading) in _text(html), (name, heading)
+        assert f'src="../replays/{name}.html"' in html                 # the replay, embedded
+        assert (out / "replays" / f"{name}.html").read_text().count("MeshCat.Viewer") >= 1
+        assert (out / "img" / f"{name}.png").stat().st_size > 1000
+        assert f"mechanisms/{name}.html" in (out / "index.html").read_text()
+        assert f"img/{name}.png" in (out / "index.html").read_text()
+    for nb in sorted((REPO / "notebooks").glob("*.ipynb")):
+        html = (out / "notebooks" / f"{nb.stem}.html").read_text()
+        assert "data:image/png;base64" in html, f"{nb.stem}: no executed output (plots) in the page"
+    cli = (out / "cli.html").read_text()
+    from lagrangian_zoo.cli import COMMANDS, build_parser
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
+    assert len(sub.choices) == len(COMMANDS)
+    for command in sub.choices:
+        assert f'id="{command}"' in cli or f">{command}<" in cli, command
+    assert (out / "api" / "lagrangian_zoo.mjcf.html").is_file()
+    assert "export_mjcf" in (out / "api" / "lagrangian_zoo.mjcf.html").read_text()
+
+
+@pytest.mark.slow
+def test_no_link_leaves_the_site(site):
+    """Every href/src of every page is relative, stays inside the site and names a file that exists;
+    no web address, absolute path or file: URL (the repository's pages link only to themselves)."""
+    out = site["site"].resolve()
+    bad = []
+    for page in out.rglob("*.html"):
+        parser = _Links()
+        parser.feed(page.read_text(encoding="utf-8"))
+        for _tag, _key, value in parser.links:
+            url = urlparse(value)
+            if url.scheme == "data" or value.startswith("#"):
+                continue
+            if url.scheme or url.netloc or value.startswith("/"):
+                bad.append((page.relative_to(out), value))
+                continue
+            target = (page.parent / unquote(url.path)).resolve()
+            if not target.is_relative_to(out) or not target.exists():
+                bad.append((page.relative_to(out), value))
+    assert bad == [], sorted(set(v for _, v in bad))[:20]
+
+
+def test_docs_tools_are_an_extra_not_runtime_dependencies():
+    project = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
+    runtime = " ".join(project["dependencies"]).lower()
+    docs = project["optional-dependencies"]["docs"]
+    assert {re.split(r"[<>=\[]", d)[0] for d in docs} >= {"mkdocs", "mkdocs-material", "mkdocstrings",
+                                                         "mkdocs-jupyter"}
+    for d in docs:
+        assert re.split(r"[<>=\[]", d)[0] not in runtime
+
+
+def test_docstring_escaping_keeps_text_as_written():
+    """The API pages' docstring filter (scripts/docs_griffe.py): Markdown's special characters are
+    escaped outside code, indented blocks become code."""
+    import markdown
+
+    from scripts.docs_griffe import plain_text_markdown
+    text = "M a = tau - h + A^T lambda, [a][b] 2*m3*l3*x <prefix>/share `keep *this*`\n\n    [M  A^T] [a]"
+    html = markdown.markdown(plain_text_markdown(text), extensions=["fenced_code"])
+    assert "[a][b] 2*m3*l3*x &lt;prefix&gt;/share" in html
+    assert "<code>keep *this*</code>" in html
+    assert "<pre><code" in html and "[M  A^T] [a]" in html
+
+
+def _text(s: str) -> str:
+    """Words only (HTML tags, entities and Markdown marks removed), for "this heading is on the page"."""
+    s = re.sub(r"<[^>]+>", " ", s)
+    s = re.sub(r"&[a-z#0-9]+;", " ", s)
+    return " ".join(re.findall(r"[A-Za-z0-9]+", s))
