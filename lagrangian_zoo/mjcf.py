@@ -36,6 +36,7 @@ Declarations a mechanism may make in ``spec.extras["mjcf"]`` (all optional):
 from __future__ import annotations
 
 import math
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
@@ -49,6 +50,9 @@ ROOT = "root_joint"
 # MuJoCo joint names of each root joint kind, in the order of Pinocchio's velocity coordinates
 PLANAR_JOINTS = (f"{ROOT}_x", f"{ROOT}_y", f"{ROOT}_yaw")
 PLANAR_Z = f"{ROOT}_z"            # added under a planar root when the mechanism stands on a floor
+# half-thickness of the ellipsoid standing in for a rolling disc, relative to its radius: thin, so that
+# it touches the floor at one point of its rim as the disc of the rolling constraint does
+WHEEL_THICKNESS = 0.1
 
 
 def _f(x) -> str:
@@ -164,9 +168,12 @@ def _describe(obj) -> str:
     if note:
         return str(note)
     what = [f"{k} {getattr(obj, k)!r}" for k in ("joint", "frame", "frame_a", "frame_b", "radius")
-            if isinstance(getattr(obj, k, None), (str, float, int))]
-    doc = (type(obj).__doc__ or "").strip().replace("\n", " ").split(". ")[0].rstrip(".")
-    return f"{type(obj).__name__}" + (f" on {', '.join(what)}" if what else "") + (f": {doc}" if doc else "")
+            if isinstance(getattr(obj, k, None), (str, float, int)) and not isinstance(getattr(obj, k), bool)]
+    doc = " ".join((type(obj).__doc__ or "").replace("``", "").split())
+    doc = re.split(r"(?<=[a-z)])[.:;] ", doc)[0].rstrip(".")
+    if len(doc) > 110:
+        doc = doc[:107].rsplit(" ", 1)[0] + " ..."
+    return f"{type(obj).__name__}" + (f" ({', '.join(what)})" if what else "") + (f": {doc}" if doc else "")
 
 
 # -------------------------------------------------------------------------------------------------
@@ -283,8 +290,21 @@ def export_mjcf(mech, floor: bool | None = None, timestep: float | None = None) 
         elif isinstance(el, JointSpring) and el.joint in joints:
             joint_springs[el.joint] = el
         else:
-            omitted.append(f"force element {_describe(el)}")
+            note = ""
+            joint = getattr(el, "joint", None)
+            if isinstance(joint, str) and joint in joints and joints[joint].find("limit") is not None \
+                    and joints[joint].get("type") in ("revolute", "prismatic"):
+                note = f"; MuJoCo's joint range on {joint} (the URDF limits, a soft constraint) stands in for it"
+            omitted.append(f"force element {_describe(el)}{note}")
+    wheels = {}   # wheel link -> (joint, radius, axis in the joint frame) of a rolling constraint
     for c in extras.get("constraints", ()):
+        joint, radius = getattr(c, "joint", None), getattr(c, "radius", None)
+        if isinstance(joint, str) and joint in joints and isinstance(radius, (int, float)) and radius > 0:
+            axis = getattr(c, "axis_local", None)
+            if axis is None:
+                ax = joints[joint].find("axis")
+                axis = _floats(ax.get("xyz") if ax is not None else None, 3, [1, 0, 0])
+            wheels[joints[joint].find("child").get("link")] = (joint, float(radius), np.asarray(axis, dtype=float))
         omitted.append(f"velocity constraint {_describe(c)}: MJCF has no velocity (nonholonomic) constraints"
                        + ("; here the floor contact's friction stands in for it" if on_floor else ""))
     omitted += [str(s) for s in declarations(spec).get("omitted", ())]
@@ -309,6 +329,10 @@ def export_mjcf(mech, floor: bool | None = None, timestep: float | None = None) 
         approximated.append(f"floor contact at z = {_f(floor_z)} m: MuJoCo's soft contact with Coulomb friction "
                             f"(sliding coefficient {_f(declarations(spec).get('friction', 1.0))}, the mechanism's "
                             "shapes against the floor only), which can slip and penetrate slightly")
+    if wheels and on_floor:
+        approximated.append("wheels (" + ", ".join(f"{j}: radius {_f(r)} m" for j, r, _ in wheels.values())
+                            + ") touch the floor by a thin ellipsoid of the rolling constraint's radius (one contact "
+                            "point, as the rolling disc has); their own shapes are for display")
     if spec.root_joint == "planar" and on_floor:
         approximated.append(f"planar root joint: slide x, slide y, hinge z as in Pinocchio, plus a vertical slide "
                             f"{PLANAR_Z} so that the weight bears on the floor (Pinocchio's planar joint holds "
@@ -338,13 +362,23 @@ def export_mjcf(mech, floor: bool | None = None, timestep: float | None = None) 
         ET.SubElement(world, "geom", fl)
 
     def add_geoms(body, link):
-        collisions = link.findall("collision")
+        name = link.get("name")
+        wheel = wheels.get(name) if on_floor else None
+        if wheel is not None:   # the disc of the rolling constraint is what touches the floor
+            _, radius, axis = wheel
+            q = pin.Quaternion.FromTwoVectors(np.array([0.0, 0.0, 1.0]), axis / np.linalg.norm(axis))
+            attrs = {"name": f"{name}_rolling_disc", "type": "ellipsoid",
+                     "size": _vec([radius, radius, WHEEL_THICKNESS * radius]),
+                     "group": "3", "contype": "1", "conaffinity": "0", "rgba": "0.2 0.2 0.2 0.2"}
+            _placement(attrs, pin.SE3(q.toRotationMatrix(), np.zeros(3)))
+            ET.SubElement(body, "geom", attrs)
+        collisions = [] if wheel is not None else link.findall("collision")
         for el in link.findall("visual"):
             attrs, why = _geom_attrs(el, materials)
             if attrs is None:
                 omitted.append(f"visual of link {link.get('name')}: {why}")
                 continue
-            touches = on_floor and not collisions
+            touches = on_floor and not collisions and wheel is None
             attrs.update(group="1", contype="1" if touches else "0", conaffinity="0")
             ET.SubElement(body, "geom", attrs)
         for el in collisions:
@@ -634,12 +668,15 @@ def contact_slip(mech, scenario=None, t_final=0.3):
     """MuJoCo's floor contact against lagrangian-zoo's constrained (no-slip) run of a scenario.
 
     Both start from the scenario's initial state; MuJoCo integrates the exported MJCF (its
-    integrator and step), lagrangian-zoo the Plant with its velocity constraints (RK4 at the
-    scenario's step). Returns
-      distance: largest distance [m] between the same body frame in the two runs, over [0, t_final];
-      slip_speed: largest tangential speed [m/s] of the mechanism's material points at their floor
-                  contacts in MuJoCo (0 for rolling without slipping);
-      slip_distance: the integral over time of the largest contact slip speed [m];
+    integrator, at the scenario's step), lagrangian-zoo the Plant with its velocity constraints
+    (RK4). The comparison ends at ``t_final`` [s] or where MuJoCo first has a floor contact other
+    than a rolling disc's (e.g. the body falling onto the floor, which lagrangian-zoo does not model),
+    whichever comes first. Returns
+      horizon: the time compared [s];
+      distance: largest distance [m] between the same body frame in the two runs over the horizon;
+      slip_speed: largest tangential speed [m/s] of a wheel's material point at its floor contact in
+                  MuJoCo (0 for rolling without slipping);
+      slip_distance: the integral over the horizon of the largest contact slip speed [m];
       contacts: the largest number of simultaneous floor contacts.
     """
     import mujoco
@@ -647,32 +684,37 @@ def contact_slip(mech, scenario=None, t_final=0.3):
     from .run import run_scenario
     sc_name = scenario or mech.spec.default_scenario
     lib = run_scenario(mech, sc_name, t_final=t_final, integrator="rk4")
-    r = run_mujoco(mech, sc_name, t_final=t_final)
+    r = run_mujoco(mech, sc_name, t_final=t_final, timestep=lib.dt)   # MuJoCo's integrator, the scenario's step
     m, exp = r["model"], r["export"]
     floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+    discs = {i for i in range(m.ngeom) if m.geom(i).name.endswith("_rolling_disc")}
     d = mujoco.MjData(m)
     jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
     slip_max, slip_int, ncon_max = 0.0, 0.0, 0
-    for qpos, qvel in zip(r["qpos"], r["qvel"]):
-        d.qpos[:], d.qvel[:] = qpos, qvel
+    n = min(len(r["q"]), len(lib.q))
+    for k in range(n):
+        d.qpos[:], d.qvel[:] = r["qpos"][k], r["qvel"][k]
         mujoco.mj_forward(m, d)
-        worst, n = 0.0, 0
+        worst, count, other_contact = 0.0, 0, False
         for c in d.contact[:d.ncon]:
             if floor not in (c.geom1, c.geom2):
                 continue
-            n += 1
             other = c.geom2 if c.geom1 == floor else c.geom1
+            if discs and other not in discs:
+                other_contact = True
+                break
+            count += 1
             mujoco.mj_jac(m, d, jacp, jacr, c.pos, m.geom_bodyid[other])
             vel = jacp @ d.qvel
             normal = c.frame[:3]
             worst = max(worst, float(np.linalg.norm(vel - (vel @ normal) * normal)))
-        slip_max, ncon_max = max(slip_max, worst), max(ncon_max, n)
+        if other_contact:
+            n = k
+            break
+        slip_max, ncon_max = max(slip_max, worst), max(ncon_max, count)
         slip_int += worst * m.opt.timestep
-    # the library records every scenario dt; MuJoCo every timestep: compare at the common times
-    k = int(round(lib.dt / m.opt.timestep))
-    P_mj = body_positions(mech, r["q"][::k][:len(lib.t)])
-    P_lib = body_positions(mech, lib.q[:len(P_mj)])
-    distance = float(np.linalg.norm(P_mj - P_lib, axis=2).max())
-    return {"distance": distance, "slip_speed": slip_max, "slip_distance": slip_int, "contacts": ncon_max,
-            "t_final": t_final, "scenario": sc_name, "timestep": float(m.opt.timestep),
-            "integrator": exp.integrator}
+    P_mj, P_lib = body_positions(mech, r["q"][:n]), body_positions(mech, lib.q[:n])
+    distance = float(np.linalg.norm(P_mj - P_lib, axis=2).max()) if n else 0.0
+    return {"horizon": float(r["t"][max(n - 1, 0)]), "distance": distance, "slip_speed": slip_max,
+            "slip_distance": slip_int, "contacts": ncon_max, "scenario": sc_name,
+            "timestep": float(m.opt.timestep), "integrator": exp.integrator}

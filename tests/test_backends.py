@@ -45,7 +45,8 @@ def test_robot_wrapper(mech):
     assert isinstance(rw, pin.RobotWrapper)
     moving, masses, parent, kind = urdf_facts(mech.urdf)
     root = ["root_joint"] if mech.spec.root_joint else []
-    assert list(rw.model.names[1:]) == root + moving
+    assert list(rw.model.names[1:1 + len(root)]) == root             # the root joint first
+    assert sorted(rw.model.names[1 + len(root):]) == sorted(moving)   # (Pinocchio's order: depth first)
     kinds = {None: None, "free_flyer": "JointModelFreeFlyer", "planar": "JointModelPlanar"}
     expected_root = kinds[mech.spec.root_joint]
     if expected_root:
@@ -73,7 +74,7 @@ def test_robot_wrapper(mech):
 def test_yourdfpy(mech):
     robot = mech.yourdfpy()
     moving, masses, _, _ = urdf_facts(mech.urdf)
-    assert [j.name for j in robot.robot.joints if j.type != "fixed"] == moving
+    assert sorted(j.name for j in robot.robot.joints if j.type != "fixed") == sorted(moving)
     assert {link.name: (link.inertial.mass if link.inertial is not None else 0.0)
             for link in robot.robot.links} == masses
     assert len(robot.scene.geometry) == len(ET.fromstring(mech.urdf).findall("link/visual"))
@@ -85,7 +86,7 @@ def test_mujoco(mech):
     assert isinstance(m, mujoco.MjModel)
     moving, masses, _, _ = urdf_facts(mech.urdf)
     mj_joints = [m.joint(i).name for i in range(m.njnt)]
-    assert [n for n in mj_joints if not n.startswith("root_joint")] == moving
+    assert sorted(n for n in mj_joints if not n.startswith("root_joint")) == sorted(moving)
     for link, mass in masses.items():                       # one body per URDF link, exact digits
         assert m.body(link).mass[0] == mass, link
     assert sum(masses.values()) == pytest.approx(

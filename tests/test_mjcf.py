@@ -28,9 +28,18 @@ from lagrangian_zoo.mjcf import body_positions, compile_mjcf, contact_slip, expo
 
 NAMES = lz.list_mechanisms()
 AGREE_RAD = 1e-8          # see the module docstring
-# wheeled mechanisms: the MuJoCo contact run within this distance of the no-slip run over the horizon
+# Wheeled mechanisms (on a floor, with rolling constraints): MuJoCo rolls the wheels by soft contact
+# with Coulomb friction (default solref/solimp, friction 1, implicitfast at the scenario's step), which
+# creeps a little where lagrangian-zoo's constraint cannot slip at all. Compared over SLIP_HORIZON_S or
+# until something other than a wheel touches the floor in MuJoCo (a falling body, which lagrangian-zoo
+# does not model). Measured on twip's passive scenario (rolling at 0.3 m/s, turning at 0.5 rad/s, the
+# body falling from 0.1 rad): body frames within 0.27 mm over 0.26 s (the body reaches the floor then),
+# contact slip at most 1.5 mm/s, 0.2 mm in all. Asserted: within 2 mm, slip below 1 cm/s, over at
+# least 0.1 s (a longer fall shows more; both bounds are ~7x the measured values).
 SLIP_HORIZON_S = 0.3
-SLIP_DISTANCE_M = 0.01
+SLIP_DISTANCE_M = 2e-3
+SLIP_SPEED_M_S = 1e-2
+MIN_HORIZON_S = 0.1
 
 
 @pytest.fixture(scope="module", params=NAMES)
@@ -128,7 +137,9 @@ def test_mujoco_and_zoo_per_mechanism(mech):
         res = contact_slip(mech, "passive" if "passive" in mech.spec.scenarios else None, t_final=SLIP_HORIZON_S)
         print(f"{mech.name}: {res}")
         assert res["contacts"] > 0, "MuJoCo run never touches the floor"
+        assert res["horizon"] >= MIN_HORIZON_S, res
         assert res["distance"] < SLIP_DISTANCE_M, res
+        assert res["slip_speed"] < SLIP_SPEED_M_S, res
     else:
         assert exp.omitted or exp.approximated, f"{mech.name}: no exact scenario yet nothing listed as left out"
 
