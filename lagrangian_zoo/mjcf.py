@@ -163,6 +163,22 @@ def input_limits(mech, urdf_joints: dict) -> list:
     return out
 
 
+def _grouped(items: list[str]) -> list[str]:
+    """Lines that differ only in their parenthesised names, as one line with a count and every name."""
+    groups: dict[str, list] = {}
+    for item in items:
+        m = re.match(r"^(.*?) \((.*?)\)(:.*)?$", item)
+        key = (m.group(1), m.group(3) or "") if m else (item, None)
+        groups.setdefault(key, []).append((m.group(2) if m else None, item))
+    out = []
+    for (head, tail), members in groups.items():
+        if len(members) == 1 or tail is None:
+            out += [item for _, item in members]
+        else:
+            out.append(f"{len(members)} x {head} ({'; '.join(n for n, _ in members)}){tail}")
+    return out
+
+
 def _describe(obj) -> str:
     note = getattr(obj, "mjcf_note", None)
     if note:
@@ -233,10 +249,20 @@ def lowest_point(mech, q) -> float:
 
 
 def default_floor_z(mech) -> float:
+    """The floor's height [m]: declared (extras["mjcf"]["floor_z"]), else the height of a ground
+    contact element of the mechanism or of its default scenario (an element with a frame and a
+    ``height``, e.g. GroundContact), else the lowest point of its shapes at the default scenario's
+    initial state (it stands there)."""
     decl = declarations(mech.spec)
     if "floor_z" in decl:
         return float(decl["floor_z"])
     sc = mech.spec.scenario(mech.spec.default_scenario, mech)
+    extras = mech.spec.plant_extras(mech) if mech.spec.plant_extras else {}
+    for el in [*extras.get("elements", ()), *sc.elements]:
+        height = getattr(el, "height", None)
+        if isinstance(getattr(el, "frame", None), str) and isinstance(height, (int, float)) \
+                and not isinstance(height, bool):
+            return float(height)
     q0, _ = mech.to_model(sc.p0, sc.pd0)
     low = lowest_point(mech, q0)
     if not math.isfinite(low):
@@ -307,6 +333,7 @@ def export_mjcf(mech, floor: bool | None = None, timestep: float | None = None) 
             wheels[joints[joint].find("child").get("link")] = (joint, float(radius), np.asarray(axis, dtype=float))
         omitted.append(f"velocity constraint {_describe(c)}: MJCF has no velocity (nonholonomic) constraints"
                        + ("; here the floor contact's friction stands in for it" if on_floor else ""))
+    omitted[:] = _grouped(omitted)
     omitted += [str(s) for s in declarations(spec).get("omitted", ())]
     for name in joint_springs:
         if joints[name].get("type") == "continuous":

@@ -99,11 +99,13 @@ def mechanism_picture(mech, q, path, size=(4.0, 3.2)):
         ax.set_xlim(mid[0] - span[0] / 2, mid[0] + span[0] / 2)
         ax.set_ylim(mid[1] - span[1] / 2, mid[1] + span[1] / 2)
         ax.set_zlim(mid[2] - span[2] / 2, mid[2] + span[2] / 2)
-        ax.set_box_aspect(span, zoom=1.25)
-    ax.view_init(elev=25, azim=-50)
+        ax.set_box_aspect(span, zoom=0.95)
+    ax.view_init(elev=20, azim=-55)
+    ax.set_proj_type("ortho")
     ax.set_axis_off()
     fig.subplots_adjust(0, 0, 1, 1)
-    fig.savefig(path, dpi=110, transparent=False, facecolor="white")
+    with np.errstate(over="ignore", invalid="ignore"):   # mplot3d's projection of far-off axis ticks
+        fig.savefig(path, dpi=110, transparent=False, facecolor="white")
     plt.close(fig)
 
 
@@ -320,7 +322,9 @@ def _build(tmp: Path, out: Path, execute: bool, quiet: bool) -> dict:
         traj = lz.run_scenario(mech, spec.default_scenario)
         write_replay(traj, src / "replays" / f"{name}.html", fps=25, mech=mech)
         exp = export_mjcf(mech)
-        card = (ROOT / "robots" / name / "README.md").read_text()
+        card_path = ROOT / "robots" / name / "README.md"
+        card = card_path.read_text() if card_path.is_file() else \
+            f"# {name}\n\n(No model card yet: robots/{name}/README.md is missing.)\n"
         page = mechanism_page(name, mech, exp, local_links(card, allowed), name in notebooks)
         (src / "mechanisms" / f"{name}.md").write_text(page)
         rows.append((name, spec.title, mech))

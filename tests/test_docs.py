@@ -41,7 +41,7 @@ def test_site_builds_strict_with_every_page(site):
     for name in lz.list_mechanisms():
         assert f"mechanisms/{name}.html" in pages
         html = (out / "mechanisms" / f"{name}.html").read_text()
-        card = (REPO / "robots" / name / "README.md").read_text()
+        card = (REPO / "robots" / name / "README.md").read_text()     # the conformance suite requires it
         for heading in re.findall(r"^## (.+)$", card, re.M):          # every section of the card
             assert _text(heading) in _text(html), (name, heading)
         assert f'src="../replays/{name}.html"' in html                 # the replay, embedded
