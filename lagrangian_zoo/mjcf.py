@@ -45,7 +45,6 @@ import pinocchio as pin
 
 from .errors import ModelError, ZooError
 
-FORMAT_VERSION = 1
 ROOT = "root_joint"
 # MuJoCo joint names of each root joint kind, in the order of Pinocchio's velocity coordinates
 PLANAR_JOINTS = (f"{ROOT}_x", f"{ROOT}_y", f"{ROOT}_yaw")
@@ -515,12 +514,12 @@ def export_mjcf(mech, floor: bool | None = None, timestep: float | None = None) 
             else:
                 attrs["ctrllimited"] = "false"
             ET.SubElement(act, "motor", attrs)
+    # joints in Pinocchio's order, for the state maps
+    joint_map = {name: joint_map[name] for name in mech.model.names[1:] if name in joint_map}
     exp = MjcfExport(name=mech.name, xml="", omitted=omitted, approximated=approximated, floor=on_floor,
                      floor_z=floor_z, exact=not omitted and not approximated, joint_map=joint_map,
                      timestep=dt, integrator=integrator, variant=mech.variant,
                      parameters=", ".join(f"{k} = {mech.params[k]!r}" for k in mech._overrides))
-    # joints in Pinocchio's order, for the state maps
-    exp.joint_map = {name: joint_map[name] for name in mech.model.names[1:] if name in joint_map}
     ET.indent(root, "  ")
     body = ET.tostring(root, encoding="unicode")
     comment = comment_text(exp).replace("--", "- -")   # "--" may not appear inside an XML comment
@@ -646,6 +645,8 @@ def run_mujoco(mech, scenario=None, t_final=None, timestep=None, integrator=None
     sc = mech.spec.scenario(scenario or mech.spec.default_scenario, mech)
     if sc.elements:
         raise ZooError(f"scenario {sc.name} of {mech.name} has force elements (pushes); run_mujoco does not apply them")
+    if getattr(sc, "prescribed", None) is not None:
+        raise ZooError(f"scenario {sc.name} of {mech.name} prescribes a motion; run_mujoco cannot")
     exp = export_mjcf(mech)
     model, _ = compile_mjcf(exp.xml, mech.name)
     if timestep is not None:

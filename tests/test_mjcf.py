@@ -12,6 +12,7 @@ passive swing, asserted at 1e-8 rad. An error in any mass, inertia, axis, offset
 actuator sign shows at 1e-3 or more (a 1e-6 relative change of one inertia moves the torque test by
 > 1e-6 rad).
 """
+import functools
 import math
 import sys
 import xml.etree.ElementTree as ET
@@ -106,6 +107,7 @@ def _open_loop(inputs) -> bool:
     return inputs is None or isinstance(inputs, (PiecewiseConstant, Constant))
 
 
+@functools.lru_cache(maxsize=None)
 def agreement_cases():
     """(mechanism, scenario) pairs whose model MJCF expresses exactly: nothing left out, no floor
     contact, open-loop inputs, no scenario force elements, no Coulomb friction acting."""
@@ -119,9 +121,10 @@ def agreement_cases():
         for sc_name in mech.spec.scenarios:
             sc = mech.spec.scenario(sc_name, mech)
             if _open_loop(sc.inputs) and not sc.elements and not (sc.friction and has_coulomb) \
+                    and getattr(sc, "prescribed", None) is None \
                     and (sc.variant in (None, mech.variant)):
                 cases.append((name, sc_name))
-    return cases
+    return tuple(cases)
 
 
 def test_mujoco_and_zoo_per_mechanism(mech):
