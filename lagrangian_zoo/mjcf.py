@@ -429,14 +429,13 @@ def export_mjcf(mech, floor: bool | None = None, timestep: float | None = None) 
         if np.array_equal(M.rotation, np.eye(3)) and not np.any(I - np.diag(np.diag(I))):
             attrs["diaginertia"] = _vec(np.diag(I))       # as written in the URDF, digit for digit
         else:
-            Ib = M.rotation @ I @ M.rotation.T           # in the body (link) frame
-            if np.linalg.eigvalsh(Ib).min() > 0:
-                attrs["fullinertia"] = _vec([Ib[0, 0], Ib[1, 1], Ib[2, 2], Ib[0, 1], Ib[0, 2], Ib[1, 2]])
-            else:  # semi-definite (a named paper variant): principal axes, which MuJoCo accepts
-                d, R = np.linalg.eigh(Ib)
-                if np.linalg.det(R) < 0:
-                    R[:, 0] = -R[:, 0]
-                attrs.update(quat=_vec(_quat(R)), diaginertia=_vec(np.clip(d, 0.0, None)))
+            # principal axes in the body (link) frame, computed here (LAPACK, round-off): MuJoCo's own
+            # decomposition of a fullinertia is iterative and changed a leg's motion by 1e-8 in 1 s;
+            # it also accepts a semi-definite inertia this way (a named paper variant)
+            d, R = np.linalg.eigh(M.rotation @ I @ M.rotation.T)
+            if np.linalg.det(R) < 0:
+                R[:, 0] = -R[:, 0]
+            attrs.update(quat=_vec(_quat(R)), diaginertia=_vec(np.clip(d, 0.0, None)))
         ET.SubElement(body, "inertial", attrs)
 
     def add_link(parent, link_name, joint=None):
@@ -629,15 +628,17 @@ class StateMap:
         return q, v
 
 
-def run_mujoco(mech, scenario=None, t_final=None, timestep=None, integrator=None, friction=None):
+def run_mujoco(mech, scenario=None, t_final=None, timestep=None, integrator=None, friction=None, floor=None):
     """Simulate a scenario of ``mech`` in MuJoCo on its exported MJCF.
 
     The scenario's inputs are evaluated at the start of every MuJoCo step from the state mapped back
     to Pinocchio's (q, v), and held over the step (exact for piecewise-constant schedules whose
     breakpoints fall on steps). ``friction=False`` (or a scenario's ``friction=False``) zeroes the
     joints' damping and frictionloss, as the Plant does. Scenario force elements (pushes) are not
-    applied: a ZooError says so. Returns dict t, q, v (Pinocchio's layout), qpos, qvel, model, data,
-    map, export.
+    applied: a ZooError says so. A scenario's variant and parameters (e.g. zero gravity) are applied as
+    ``run_scenario`` applies them. ``floor``: as ``export_mjcf`` (None: where the mechanism stands on
+    one). Returns dict t, q, v (Pinocchio's layout), qpos, qvel, model, data, map, export, mech (the
+    mechanism as simulated).
     """
     from .backends import require
     from .simulate import as_inputs
@@ -647,7 +648,12 @@ def run_mujoco(mech, scenario=None, t_final=None, timestep=None, integrator=None
         raise ZooError(f"scenario {sc.name} of {mech.name} has force elements (pushes); run_mujoco does not apply them")
     if getattr(sc, "prescribed", None) is not None:
         raise ZooError(f"scenario {sc.name} of {mech.name} prescribes a motion; run_mujoco cannot")
-    exp = export_mjcf(mech)
+    if sc.variant and sc.variant != mech.variant:
+        mech = mech.with_variant(sc.variant)
+    if getattr(sc, "params", None):   # the scenario's own parameter values, as run_scenario applies them
+        from .mechanism import load
+        mech = load(mech.spec, variant=mech.variant, **{**{k: mech.params[k] for k in mech._overrides}, **sc.params})
+    exp = export_mjcf(mech, floor=floor)
     model, _ = compile_mjcf(exp.xml, mech.name)
     if timestep is not None:
         model.opt.timestep = timestep
@@ -679,7 +685,8 @@ def run_mujoco(mech, scenario=None, t_final=None, timestep=None, integrator=None
         Qv.append(data.qvel.copy())
     pairs = [smap.from_mujoco(a, b) for a, b in zip(Qp, Qv)]
     return {"t": np.array(T), "q": np.array([p[0] for p in pairs]), "v": np.array([p[1] for p in pairs]),
-            "qpos": np.array(Qp), "qvel": np.array(Qv), "model": model, "data": data, "map": smap, "export": exp}
+            "qpos": np.array(Qp), "qvel": np.array(Qv), "model": model, "data": data, "map": smap, "export": exp,
+            "mech": mech}
 
 
 def body_positions(mech, Q) -> np.ndarray:

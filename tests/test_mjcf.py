@@ -10,7 +10,13 @@ two runs use the same scheme on the same ODE and differ by round-off amplified b
 (rotary_pendulum, default parameters) 1e-13 rad over the 2 s torque test and 2e-10 rad over the 5 s
 passive swing, asserted at 1e-8 rad. An error in any mass, inertia, axis, offset, damping, gravity or
 actuator sign shows at 1e-3 or more (a 1e-6 relative change of one inertia moves the torque test by
-> 1e-6 rad).
+> 1e-6 rad). A chaotic motion (a free-flyer tumbling for seconds) amplifies round-off: there the bound
+adds what a 1e-12 change of the initial rates does to the library's own run (walking_leg's passive
+tumble: 2e-12), still far below what a 1e-6 modelling error does. A floating root (free-flyer,
+planar) is stepped by MuJoCo's RK4 in R^3 x SO(3) and by the library's in SE(3): the base translation
+then differs by the integrators' error, which falls as dt^4 (walking_leg's passive tumble over 1 s:
+7.5e-10 m at 0.2 ms, 4.8e-11 m at 0.1 ms; joints and orientation agree to 1e-13), so those runs are
+compared at a quarter of the scenario's step over 0.5 s (walking_leg: 4.4e-10 m).
 """
 import functools
 import math
@@ -29,6 +35,8 @@ from lagrangian_zoo.mjcf import body_positions, compile_mjcf, contact_slip, expo
 
 NAMES = lz.list_mechanisms()
 AGREE_RAD = 1e-8          # see the module docstring
+PERTURB = 1e-12           # [rad/s or m/s] a change of the initial rates ~100x round-off, for chaotic motions
+FLOATING_HORIZON_S = 0.5  # floating roots: compared over this long at a quarter of the scenario's step
 # Wheeled mechanisms (on a floor, with rolling constraints): MuJoCo rolls the wheels by soft contact
 # with Coulomb friction (default solref/solimp, friction 1, implicitfast at the scenario's step), which
 # creeps a little where lagrangian-zoo's constraint cannot slip at all. Compared over SLIP_HORIZON_S or
@@ -109,13 +117,14 @@ def _open_loop(inputs) -> bool:
 
 @functools.lru_cache(maxsize=None)
 def agreement_cases():
-    """(mechanism, scenario) pairs whose model MJCF expresses exactly: nothing left out, no floor
-    contact, open-loop inputs, no scenario force elements, no Coulomb friction acting."""
+    """(mechanism, scenario) pairs whose model MJCF expresses exactly: nothing left out, open-loop
+    inputs, no scenario force elements or prescribed motion, no Coulomb friction acting. They are
+    compared without the floor (lagrangian-zoo's Plant has none; contact is compared for wheels below)."""
     cases = []
     for name in NAMES:
         mech = lz.load(name)
         exp = export_mjcf(mech)
-        if exp.omitted or exp.floor:
+        if exp.omitted or mech.spec.variant_allow.get(mech.variant):
             continue
         has_coulomb = bool(np.any(mech.model.friction))
         for sc_name in mech.spec.scenarios:
@@ -148,16 +157,31 @@ def test_mujoco_and_zoo_per_mechanism(mech):
 
 
 def _assert_agreement(mech, sc_name):
-    lib = lz.run_scenario(mech, sc_name, integrator="rk4")
+    """MuJoCo's run within AGREE_RAD of the library's, plus what a change of PERTURB in the initial
+    rates does to the library's own run (a chaotic motion amplifies round-off as it amplifies any
+    perturbation). A floating root is stepped by MuJoCo's RK4 in R^3 x SO(3) and by the library's in
+    SE(3): the two discrete maps differ in the base translation by RK4's error (measured to fall as
+    dt^4), so those runs are compared at a quarter of the step over at most FLOATING_HORIZON_S."""
+    sc = mech.spec.scenario(sc_name, mech)
+    dt, t_final = sc.dt, sc.t_final
+    if mech.spec.root_joint is not None:
+        dt, t_final = sc.dt / 4, min(sc.t_final, FLOATING_HORIZON_S)
+    lib = lz.run_scenario(mech, sc_name, integrator="rk4", dt=dt, t_final=t_final)
+    nudged = lz.run_scenario(mech, replace(sc, pd0=np.asarray(sc.pd0, dtype=float) + PERTURB), integrator="rk4",
+                             dt=dt, t_final=t_final)
+    sensitivity = np.abs(nudged.p - lib.p).max()
     assert joint_limit_violations(mech.model, lib.q) == []   # MuJoCo would enforce the limits, Pinocchio not
-    r = run_mujoco(mech, sc_name, timestep=lib.dt, integrator="RK4")
+    r = run_mujoco(mech, sc_name, timestep=dt, integrator="RK4", floor=False, t_final=t_final)
+    m2 = r["mech"]                                            # with the scenario's parameters
     assert len(r["t"]) == len(lib.t)
-    err = np.abs(body_positions(mech, r["q"]) - body_positions(mech, lib.q)).max()
-    p_mj, _ = mech.coordinates.from_trajectory(mech.model, r["q"], r["v"], r["t"])
+    err = np.abs(body_positions(m2, r["q"]) - body_positions(m2, lib.q)).max()
+    p_mj, _ = m2.coordinates.from_trajectory(m2.model, r["q"], r["v"], r["t"])
     err_p = np.abs(p_mj - lib.p).max()
-    print(f"{mech.name}/{sc_name}: max |p_mujoco - p_zoo| = {err_p:.2e}, body frames {err:.2e} m")
-    assert err_p < AGREE_RAD
-    assert np.abs(r["v"] - lib.v).max() < 1e3 * AGREE_RAD      # rates: the same bound per second of motion
+    print(f"{mech.name}/{sc_name} ({t_final:g} s, RK4 {dt:g} s): max |p_mujoco - p_zoo| = {err_p:.2e}, body frames "
+          f"{err:.2e} m; a {PERTURB:g} change of the initial rates moves the zoo's run by {sensitivity:.2e}")
+    assert err_p < AGREE_RAD + sensitivity
+    assert err < AGREE_RAD + sensitivity
+    assert np.abs(r["v"] - lib.v).max() < 1e3 * (AGREE_RAD + sensitivity)   # rates: the same bound per second
 
 
 def test_rotary_pendulum_paper_torque_test_in_mujoco(rotary, torque_test):
