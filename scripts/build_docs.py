@@ -226,9 +226,15 @@ def api_pages(src: Path) -> list:
 
 def citing_page() -> str:
     cff = (ROOT / "CITATION.cff").read_text()
-    return ("# Citing\n\nThe citation metadata is `CITATION.cff` at the top of the repository:\n\n```yaml\n"
-            + cff.rstrip() + "\n```\n\nCite also the paper and the parameter set of each mechanism you use; each "
-            "model card lists them with their licences.\n")
+    lines = ["# Citing", "", "The citation metadata of lagrangian-zoo is `CITATION.cff` at the top of the repository:",
+             "", "```yaml", cff.rstrip(), "```", "",
+             "Cite also the paper and the parameter set of each mechanism you use (their licences are in each "
+             "model card):", ""]
+    for name in lz.list_mechanisms():
+        citation = getattr(get(name), "citation", None)
+        text = citation.text() if citation is not None and hasattr(citation, "text") else get(name).paper
+        lines.append(f"- [{name}](mechanisms/{name}.md): {text}")
+    return "\n".join(lines) + "\n"
 
 
 # -------------------------------------------------------------------------------------------------
