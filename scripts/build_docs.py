@@ -39,6 +39,7 @@ from lagrangian_zoo.mechanisms import get  # noqa: E402
 # modules documented in the API reference: every public module of the package except the CLI
 # (its own page) and the mechanism modules (their model cards)
 SKIP_MODULES = ("lagrangian_zoo.cli", "lagrangian_zoo.mechanisms", "lagrangian_zoo.__main__")
+REPLAY_MAX_S = 10.0   # the embedded replays show at most this much of the default scenario [s]
 
 
 # -------------------------------------------------------------------------------------------------
@@ -148,7 +149,8 @@ def mechanism_page(name, mech, exp, card_text, has_notebook) -> str:
         lines += [f"    - left out: {s}" for s in exp.omitted] + [f"    - differently: {s}" for s in exp.approximated]
     else:
         lines += ["", "Its MJCF says the whole model: MuJoCo integrates the same equations."]
-    lines += ["", f"**Replay** of the default scenario `{spec.default_scenario}` (an offline page; "
+    lines += ["", f"**Replay** of the default scenario `{spec.default_scenario}` (at most {REPLAY_MAX_S:g} s; "
+              "an offline page; "
               f"[open it alone](../replays/{name}.html)):", "",
               f'<iframe src="../replays/{name}.html" width="100%" height="420" style="border:1px solid #ddd"></iframe>',
               ""]
@@ -325,7 +327,8 @@ def _build(tmp: Path, out: Path, execute: bool, quiet: bool) -> dict:
         mech = lz.load(name)
         spec = get(name)
         mechanism_picture(mech, initial_configuration(mech), src / "img" / f"{name}.png")
-        traj = lz.run_scenario(mech, spec.default_scenario)
+        horizon = min(spec.scenario(spec.default_scenario, mech).t_final, REPLAY_MAX_S)
+        traj = lz.run_scenario(mech, spec.default_scenario, t_final=horizon)
         write_replay(traj, src / "replays" / f"{name}.html", fps=25, mech=mech)
         exp = export_mjcf(mech)
         card_path = ROOT / "robots" / name / "README.md"
