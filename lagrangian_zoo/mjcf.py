@@ -309,10 +309,10 @@ def export_mjcf(mech, floor: bool | None = None, timestep: float | None = None) 
     tendons, joint_springs, sites = [], {}, set()
     from .forces import JointSpring, SpringDamper
     for el in extras.get("elements", ()):
-        if isinstance(el, SpringDamper):
+        if isinstance(el, SpringDamper) and el.frame_a in links and el.frame_b in links:
             tendons.append(el)
             sites.update((el.frame_a, el.frame_b))
-        elif isinstance(el, JointSpring) and el.joint in joints:
+        elif isinstance(el, JointSpring) and el.joint in joints and el.joint not in joint_springs:
             joint_springs[el.joint] = el
         else:
             note = ""
@@ -338,9 +338,6 @@ def export_mjcf(mech, floor: bool | None = None, timestep: float | None = None) 
         if joints[name].get("type") == "continuous":
             approximated.append(f"JointSpring on continuous joint {name}: MuJoCo's spring acts on the unwrapped "
                                 f"angle, lagrangian-zoo's on the deflection wrapped to (-pi, pi]")
-    for f in sites:
-        if f not in links:
-            raise ModelError(f"{mech.name}: spring frame {f!r} is not a URDF link; MJCF export places sites at links")
 
     limits = input_limits(mech, joints)
     any_friction = any(float((j.find("dynamics").get("friction", 0) if j.find("dynamics") is not None else 0))
