@@ -115,6 +115,7 @@ def mechanism_picture(mech, q, path, size=(4.0, 3.2)):
 # -------------------------------------------------------------------------------------------------
 
 LINK = re.compile(r"(?<!!)\[([^\]]+)\]\(([^)\s]+)\)")
+IMAGE = re.compile(r"!\[([^\]]*)\]\(([^)\s]+)\)")
 
 
 def local_links(text: str, allowed: set[str]) -> str:
@@ -126,6 +127,20 @@ def local_links(text: str, allowed: set[str]) -> str:
             return m.group(0)
         return f"{label} (`{target}`)"
     return LINK.sub(fix, text)
+
+
+def card_images(text: str, folder: Path, dest: Path, prefix: str) -> str:
+    """Images of a model card that are files of its robots/<name>/ folder: copied beside the page
+    (``dest``, linked as ``prefix/<file>``); any other image is written as its caption and target."""
+    def fix(m):
+        caption, target = m.group(1), m.group(2)
+        source = (folder / target).resolve()
+        if "://" not in target and source.is_file() and source.is_relative_to(folder.resolve()):
+            dest.mkdir(parents=True, exist_ok=True)
+            shutil.copy(source, dest / source.name)
+            return f"![{caption}]({prefix}/{source.name})"
+        return f"{caption or 'image'} (`{target}`)"
+    return IMAGE.sub(fix, text)
 
 
 def initial_configuration(mech):
@@ -334,6 +349,7 @@ def _build(tmp: Path, out: Path, execute: bool, quiet: bool) -> dict:
         card_path = ROOT / "robots" / name / "README.md"
         card = card_path.read_text() if card_path.is_file() else \
             f"# {name}\n\n(No model card yet: robots/{name}/README.md is missing.)\n"
+        card = card_images(card, card_path.parent, src / "mechanisms" / f"{name}_files", f"{name}_files")
         page = mechanism_page(name, mech, exp, local_links(card, allowed), name in notebooks)
         (src / "mechanisms" / f"{name}.md").write_text(page)
         rows.append((name, spec.title, mech))

@@ -113,3 +113,17 @@ def _text(s: str) -> str:
     s = re.sub(r"<[^>]+>", " ", s)
     s = re.sub(r"&[a-z#0-9]+;", " ", s)
     return " ".join(re.findall(r"[A-Za-z0-9]+", s))
+
+
+def test_card_links_and_images_stay_in_the_site(tmp_path):
+    """A model card's web links become text; its images of its own folder are copied beside the page;
+    other images become text (scripts/build_docs.py)."""
+    from scripts.build_docs import card_images, local_links
+    folder = tmp_path / "robots" / "toy"
+    folder.mkdir(parents=True)
+    (folder / "plot.png").write_bytes(b"\x89PNG")
+    text = "[paper](http://example.org/x) [here](#licences) ![study](plot.png) ![gone](../other.png)"
+    out = card_images(text, folder, tmp_path / "site" / "toy_files", "toy_files")
+    out = local_links(out, set())
+    assert out == "paper (`http://example.org/x`) [here](#licences) ![study](toy_files/plot.png) gone (`../other.png`)"
+    assert (tmp_path / "site" / "toy_files" / "plot.png").read_bytes() == b"\x89PNG"
