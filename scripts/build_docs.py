@@ -39,7 +39,22 @@ from lagrangian_zoo.mechanisms import get  # noqa: E402
 # modules documented in the API reference: every public module of the package except the CLI
 # (its own page) and the mechanism modules (their model cards)
 SKIP_MODULES = ("lagrangian_zoo.cli", "lagrangian_zoo.mechanisms", "lagrangian_zoo.__main__")
-REPLAY_MAX_S = 10.0   # the embedded replays show at most this much of the default scenario [s]
+REPLAY_MAX_S = 10.0   # the embedded replays show at most this much of the scenario [s]
+REPLAY_MAX_STEPS = 5_000   # a scenario needing more steps than this is not replayed in the docs (build time)
+
+
+def replay_choice(mech):
+    """(scenario, horizon [s]) of a mechanism's replay in the docs: the default scenario, else the
+    passive one, a demo scenario or any other that takes at most REPLAY_MAX_STEPS steps."""
+    spec = mech.spec
+    names = [spec.default_scenario, "passive", *spec.demo_scenarios, *spec.scenarios]
+    for name in dict.fromkeys(n for n in names if n in spec.scenarios):
+        sc = spec.scenario(name, mech)
+        horizon = min(sc.t_final, REPLAY_MAX_S)
+        if horizon / sc.dt <= REPLAY_MAX_STEPS:
+            return name, horizon
+    sc = spec.scenario(spec.default_scenario, mech)
+    return spec.default_scenario, min(sc.t_final, REPLAY_MAX_STEPS * sc.dt)
 
 
 # -------------------------------------------------------------------------------------------------
@@ -129,6 +144,20 @@ def local_links(text: str, allowed: set[str]) -> str:
     return LINK.sub(fix, text)
 
 
+def plain_brackets(text: str) -> str:
+    """``[a][b]`` in a card's prose is notation (matrices, products of rotations), not a reference
+    link: escaped outside code so that Markdown and mkdocs-autorefs leave it as written."""
+    out, fenced = [], False
+    for line in text.split("\n"):
+        if line.lstrip().startswith("```"):
+            fenced = not fenced
+        if not fenced and "][" in line:
+            parts = re.split(r"(`[^`]*`|!?\[[^\]]+\]\([^)\s]+\))", line)   # code spans and real links kept
+            line = "".join(p if i % 2 else p.replace("[", "\\[").replace("]", "\\]") for i, p in enumerate(parts))
+        out.append(line)
+    return "\n".join(out)
+
+
 def card_images(text: str, folder: Path, dest: Path, prefix: str) -> str:
     """Images of a model card that are files of its robots/<name>/ folder: copied beside the page
     (``dest``, linked as ``prefix/<file>``); any other image is written as its caption and target."""
@@ -148,7 +177,7 @@ def initial_configuration(mech):
     return mech.to_model(sc.p0, sc.pd0)[0]
 
 
-def mechanism_page(name, mech, exp, card_text, has_notebook) -> str:
+def mechanism_page(name, mech, exp, card_text, has_notebook, replay_scenario) -> str:
     spec = mech.spec
     lines = [f"**{spec.title}** · `{name}` · nq = {mech.model.nq}, nv = {mech.model.nv} · root joint: "
              f"{spec.root_joint or 'fixed base'} · actuated: {', '.join(f'`{j}`' for j in spec.actuated) or 'none'}",
@@ -164,8 +193,8 @@ def mechanism_page(name, mech, exp, card_text, has_notebook) -> str:
         lines += [f"    - left out: {s}" for s in exp.omitted] + [f"    - differently: {s}" for s in exp.approximated]
     else:
         lines += ["", "Its MJCF says the whole model: MuJoCo integrates the same equations."]
-    lines += ["", f"**Replay** of the default scenario `{spec.default_scenario}` (at most {REPLAY_MAX_S:g} s; "
-              "an offline page; "
+    which = "the default scenario" if replay_scenario == spec.default_scenario else "the scenario"
+    lines += ["", f"**Replay** of {which} `{replay_scenario}` (at most {REPLAY_MAX_S:g} s; an offline page; "
               f"[open it alone](../replays/{name}.html)):", "",
               f'<iframe src="../replays/{name}.html" width="100%" height="420" style="border:1px solid #ddd"></iframe>',
               ""]
@@ -342,15 +371,16 @@ def _build(tmp: Path, out: Path, execute: bool, quiet: bool) -> dict:
         mech = lz.load(name)
         spec = get(name)
         mechanism_picture(mech, initial_configuration(mech), src / "img" / f"{name}.png")
-        horizon = min(spec.scenario(spec.default_scenario, mech).t_final, REPLAY_MAX_S)
-        traj = lz.run_scenario(mech, spec.default_scenario, t_final=horizon)
+        replay_scenario, horizon = replay_choice(mech)
+        traj = lz.run_scenario(mech, replay_scenario, t_final=horizon)
         write_replay(traj, src / "replays" / f"{name}.html", fps=25, mech=mech)
         exp = export_mjcf(mech)
         card_path = ROOT / "robots" / name / "README.md"
         card = card_path.read_text() if card_path.is_file() else \
             f"# {name}\n\n(No model card yet: robots/{name}/README.md is missing.)\n"
         card = card_images(card, card_path.parent, src / "mechanisms" / f"{name}_files", f"{name}_files")
-        page = mechanism_page(name, mech, exp, local_links(card, allowed), name in notebooks)
+        page = mechanism_page(name, mech, exp, plain_brackets(local_links(card, allowed)), name in notebooks,
+                              replay_scenario)
         (src / "mechanisms" / f"{name}.md").write_text(page)
         rows.append((name, spec.title, mech))
     timings["mechanisms"] = time.perf_counter() - t0

@@ -127,3 +127,12 @@ def test_card_links_and_images_stay_in_the_site(tmp_path):
     out = local_links(out, set())
     assert out == "paper (`http://example.org/x`) [here](#licences) ![study](toy_files/plot.png) gone (`../other.png`)"
     assert (tmp_path / "site" / "toy_files" / "plot.png").read_bytes() == b"\x89PNG"
+
+
+def test_bracket_notation_in_cards_is_not_a_link():
+    """[theta][phi][psi] (a product of rotations in a card) renders as written, not as a reference."""
+    import markdown
+
+    from scripts.build_docs import plain_brackets
+    html = markdown.markdown(plain_brackets("eq. 7: [θ][φ][ψ], `[a][b]`, [a link](x.md)"))
+    assert "[θ][φ][ψ]" in html and "<code>[a][b]</code>" in html and '<a href="x.md">a link</a>' in html
