@@ -39,19 +39,20 @@ def test_robots_dir_falls_back_to_the_installed_copy(tmp_path, monkeypatch):
 
 def _venv_python(tmp_path, name):
     """A fresh virtual environment that sees this interpreter's installed packages (the dependencies)
-    through a .pth of their folders, but not this checkout: lagrangian_zoo comes only from what is
-    installed into it. (Not --system-site-packages: when the tests run in a virtual environment, as
-    .ci/run does, that would be the base interpreter's packages, without the dependencies.) A .pth
-    line adds a folder without running the .pth files in it, so an editable install of the checkout
-    there stays out."""
+    through a .pth that adds their folders after its own: lagrangian_zoo comes from what is installed
+    into it. (Not --system-site-packages: when the tests run in a virtual environment, as .ci/run
+    does, that would be the base interpreter's packages, without the dependencies.)"""
     import site
     env_dir = tmp_path / name
     subprocess.run([sys.executable, "-m", "venv", str(env_dir)], check=True)
     python = env_dir / "bin" / "python"
     purelib = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
                              check=True, capture_output=True, text=True).stdout.strip()
-    folders = [*site.getsitepackages(), site.getusersitepackages()]
-    Path(purelib, "_zoo_test_dependencies.pth").write_text("\n".join(f for f in folders if Path(f).is_dir()) + "\n")
+    folders = [f for f in [*site.getsitepackages(), site.getusersitepackages()] if Path(f).is_dir()]
+    # addsitedir also runs their .pth files (cmeel's, which puts Pinocchio on the path); they come after
+    # the venv's own site-packages, so the copy installed there is the one imported (asserted)
+    Path(purelib, "_zoo_test_dependencies.pth").write_text(
+        "".join(f"import site; site.addsitedir({f!r})\n" for f in folders))
     return python
 
 
