@@ -129,6 +129,9 @@ def comment_text(exp: MjcfExport) -> str:
         lines += [f"  - {s}" for s in exp.approximated]
     if not exp.omitted and not exp.approximated:
         lines.append("Nothing is left out: MuJoCo integrates the same equations of motion as lagrangian-zoo.")
+    lines.append("Scenarios are not part of the model: their inputs (schedules, controllers), force elements "
+                 "(pushes, a scenario's ground contact) and prescribed motions are applied by your code "
+                 "(lagrangian_zoo.mjcf.run_mujoco applies open-loop inputs).")
     return "\n".join(lines)
 
 
