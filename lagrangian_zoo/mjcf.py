@@ -628,6 +628,32 @@ class StateMap:
         return q, v
 
 
+def settle_vertical_slide(model, data, steps: int = 5000, tol: float = 1e-9) -> float:
+    """Start a planar root's vertical slide (PLANAR_Z) at rest on the floor: soft contact holds the
+    weight only at some penetration, so from the touching height the base would first drop into the
+    floor (0.6 mm for twip_extender) and the jolt would disturb the run. The slide is stepped alone
+    (every other coordinate held at its initial value, its rate damped) until it rests; returns the
+    height [m] it settles at (0 without such a slide)."""
+    import mujoco
+    jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, PLANAR_Z)
+    if jid < 0:
+        return 0.0
+    iz, vz = int(model.jnt_qposadr[jid]), int(model.jnt_dofadr[jid])
+    qpos, qvel = data.qpos.copy(), data.qvel.copy()
+    for _ in range(steps):
+        z, w = data.qpos[iz], data.qvel[vz] * 0.9
+        data.qpos[:], data.qvel[:] = qpos, qvel
+        data.qpos[iz], data.qvel[vz] = z, w
+        mujoco.mj_step(model, data)
+        if abs(data.qvel[vz]) < tol and abs(w) < tol:
+            break
+    z = float(data.qpos[iz])
+    data.qpos[:], data.qvel[:] = qpos, qvel
+    data.qpos[iz], data.qvel[vz] = z, 0.0
+    data.time = 0.0
+    return z
+
+
 def run_mujoco(mech, scenario=None, t_final=None, timestep=None, integrator=None, friction=None, floor=None):
     """Simulate a scenario of ``mech`` in MuJoCo on its exported MJCF.
 
@@ -664,9 +690,9 @@ def run_mujoco(mech, scenario=None, t_final=None, timestep=None, integrator=None
         model.dof_frictionloss[:] = 0.0
     data = mujoco.MjData(model)
     smap = StateMap(mech, model, exp)
-    smap.z0 = 0.0
     q0, v0 = mech.to_model(sc.p0, sc.pd0)
     data.qpos[:], data.qvel[:] = smap.to_mujoco(q0, v0)
+    settle_vertical_slide(model, data)
     mujoco.mj_forward(model, data)
     inputs = as_inputs(sc.inputs, len(mech.spec.actuated))
     if hasattr(inputs, "reset"):
@@ -704,7 +730,8 @@ def contact_slip(mech, scenario=None, t_final=0.3):
 
     Both start from the scenario's initial state; MuJoCo integrates the exported MJCF (its
     integrator, at the scenario's step), lagrangian-zoo the Plant with its velocity constraints
-    (RK4). The comparison ends at ``t_final`` [s] or where MuJoCo first has a floor contact other
+    (RK4); a planar root's vertical slide starts at rest on the floor (settle_vertical_slide). The
+    comparison ends at ``t_final`` [s] (at most the scenario's) or where MuJoCo first has a floor contact other
     than a rolling disc's (e.g. the body falling onto the floor, which lagrangian-zoo does not model),
     whichever comes first. Returns
       horizon: the time compared [s];
@@ -718,6 +745,8 @@ def contact_slip(mech, scenario=None, t_final=0.3):
 
     from .run import run_scenario
     sc_name = scenario or mech.spec.default_scenario
+    sc_t = mech.spec.scenario(sc_name, mech).t_final
+    t_final = sc_t if t_final is None else min(t_final, sc_t)   # beyond it the scenario promises nothing
     lib = run_scenario(mech, sc_name, t_final=t_final, integrator="rk4")
     r = run_mujoco(mech, sc_name, t_final=t_final, timestep=lib.dt)   # MuJoCo's integrator, the scenario's step
     m, exp = r["model"], r["export"]

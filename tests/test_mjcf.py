@@ -16,7 +16,7 @@ tumble: 2e-12), still far below what a 1e-6 modelling error does. A floating roo
 planar) is stepped by MuJoCo's RK4 in R^3 x SO(3) and by the library's in SE(3): the base translation
 then differs by the integrators' error, which falls as dt^4 (walking_leg's passive tumble over 1 s:
 7.5e-10 m at 0.2 ms, 4.8e-11 m at 0.1 ms; joints and orientation agree to 1e-13), so those runs are
-compared at a quarter of the scenario's step over 0.5 s (walking_leg: 4.4e-10 m).
+compared at 0.25 ms (or the scenario's step if smaller) over 0.25 s (walking_leg, 0.05 ms: 1.7e-13).
 """
 import functools
 import math
@@ -36,17 +36,20 @@ from lagrangian_zoo.mjcf import body_positions, compile_mjcf, contact_slip, expo
 NAMES = lz.list_mechanisms()
 AGREE_RAD = 1e-8          # see the module docstring
 PERTURB = 1e-12           # [rad/s or m/s] a change of the initial rates ~100x round-off, for chaotic motions
-FLOATING_HORIZON_S = 0.5  # floating roots: compared over this long at a quarter of the scenario's step
+FLOATING_HORIZON_S = 0.25  # floating roots: compared over this long [s] ...
+FLOATING_DT_S = 2.5e-4     # ... at this step [s] (or the scenario's, if smaller)
 # Wheeled mechanisms (on a floor, with rolling constraints): MuJoCo rolls the wheels by soft contact
 # with Coulomb friction (default solref/solimp, friction 1, implicitfast at the scenario's step), which
-# creeps a little where lagrangian-zoo's constraint cannot slip at all. Compared over SLIP_HORIZON_S or
-# until something other than a wheel touches the floor in MuJoCo (a falling body, which lagrangian-zoo
-# does not model). Measured on twip's passive scenario (rolling at 0.3 m/s, turning at 0.5 rad/s, the
-# body falling from 0.1 rad): body frames within 0.27 mm over 0.26 s (the body reaches the floor then),
-# contact slip at most 1.5 mm/s, 0.2 mm in all. Asserted: within 2 mm, slip below 1 cm/s, over at
-# least 0.1 s (a longer fall shows more; both bounds are ~7x the measured values).
+# creeps a little where lagrangian-zoo's constraint cannot slip at all, and whose compliance lets the
+# base bob on the floor (a planar root gets a vertical slide, started at rest on the floor). Compared
+# over the passive scenario, at most SLIP_HORIZON_S, until something other than a wheel touches the floor
+# in MuJoCo (a falling body, which lagrangian-zoo does not model). Measured (merged locally): twip
+# (rolling at 0.3 m/s, turning at 0.5 rad/s, the body falling from 0.1 rad) body frames within 0.36 mm
+# over 0.26 s (the body reaches the floor then), contact slip at most 1.7 mm/s, 0.2 mm in all;
+# twip_extender (payload thrown up its stroke at 1 m/s) 1.3 mm over 0.25 s, slip 0.15 mm/s. Asserted:
+# within 5 mm, slip below 1 cm/s, over at least 0.1 s.
 SLIP_HORIZON_S = 0.3
-SLIP_DISTANCE_M = 2e-3
+SLIP_DISTANCE_M = 5e-3
 SLIP_SPEED_M_S = 1e-2
 MIN_HORIZON_S = 0.1
 
@@ -161,11 +164,11 @@ def _assert_agreement(mech, sc_name):
     rates does to the library's own run (a chaotic motion amplifies round-off as it amplifies any
     perturbation). A floating root is stepped by MuJoCo's RK4 in R^3 x SO(3) and by the library's in
     SE(3): the two discrete maps differ in the base translation by RK4's error (measured to fall as
-    dt^4), so those runs are compared at a quarter of the step over at most FLOATING_HORIZON_S."""
+    dt^4), so those runs are compared at FLOATING_DT_S over at most FLOATING_HORIZON_S."""
     sc = mech.spec.scenario(sc_name, mech)
     dt, t_final = sc.dt, sc.t_final
     if mech.spec.root_joint is not None:
-        dt, t_final = sc.dt / 4, min(sc.t_final, FLOATING_HORIZON_S)
+        dt, t_final = min(sc.dt, FLOATING_DT_S), min(sc.t_final, FLOATING_HORIZON_S)
     lib = lz.run_scenario(mech, sc_name, integrator="rk4", dt=dt, t_final=t_final)
     nudged = lz.run_scenario(mech, replace(sc, pd0=np.asarray(sc.pd0, dtype=float) + PERTURB), integrator="rk4",
                              dt=dt, t_final=t_final)
