@@ -123,8 +123,12 @@ def test_version_has_one_place():
 
 
 def test_every_model_card_states_the_licence_of_its_sources():
+    """Each card has a '## Licences' table: what (parameter values, model files...), its source,
+    that source's licence (or that none is stated), as robots/rotary_pendulum/README.md does."""
     for name in list_mechanisms():
         card = (REPO / "robots" / name / "README.md").read_text()
-        assert "## Licences" in card, name
-        section = card.split("## Licences", 1)[1].split("\n## ", 1)[0]
-        assert "| what | source | licence |" in section and section.count("\n|") >= 3, name
+        hint = (f"robots/{name}/README.md: add a '## Licences' section, a table | what | source | licence | "
+                f"with a row per parameter set (see robots/rotary_pendulum/README.md)")
+        assert "\n## Licences\n" in card, hint
+        section = card.split("\n## Licences\n", 1)[1].split("\n## ", 1)[0]
+        assert "| what | source | licence |" in section and section.count("\n|") >= 3, hint
