@@ -44,3 +44,7 @@ class DivergenceError(ZooError):
     def __init__(self, message: str, t: float = float("nan"), step: int = -1, coordinates=(), partial=None):
         super().__init__(message)
         self.t, self.step, self.coordinates, self.partial = t, step, tuple(coordinates), partial
+
+
+class BackendError(ZooError):
+    """An optional backend (MuJoCo, ...) that is not installed; the message names the install command."""
