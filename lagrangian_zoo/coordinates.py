@@ -143,3 +143,156 @@ def joint_limit_violations(model: pin.Model, Q, tol: float = 0.0) -> list[dict]:
                 out.append({"joint": model.names[jid], "side": side, "limit": float(limit),
                             "worst": float(worst), "first": int(np.argmax(bad))})
     return out
+
+
+def _rx(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def _ry(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def _rz(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _drot(f, a):
+    """d/da of the elementary rotation f at a: f(a + pi/2) with the axis' 1 on the diagonal zeroed."""
+    D = f(a + np.pi / 2)
+    axis = {_rx: 0, _ry: 1, _rz: 2}[f]
+    D[axis, axis] = 0.0
+    return D
+
+
+class FloatingBaseMap:
+    """Paper coordinates of a free-floating base (free-flyer root joint) followed by 1-dof joints.
+
+    p = (position of the base origin in the paper's inertial frame [m] (3), Euler angles
+    (roll phi, pitch theta, yaw psi) [rad] (3), then the coordinates of ``joints``), with the yaw-
+    pitch-roll (z-y'-x'') sequence: the base axes in the paper's inertial axes are
+    R_paper = Rz(psi) Ry(theta) Rx(phi). Two constant rotations relate the paper's axes to the
+    model's: ``world`` (paper inertial axes in Pinocchio world axes, so r_world = world @ r_paper)
+    and ``body`` (paper body axes in the URDF base link's axes). Hence R_wb = world R_paper body^T.
+
+    Velocities: the free-flyer's v = (base-frame linear velocity, base-frame angular velocity);
+    omega_paper_body = W(phi, theta) (phi', theta', psi') with W the body-rate matrix of this
+    sequence, rows (1, 0, -s_theta), (0, c_phi, s_phi c_theta), (0, -s_phi, c_phi c_theta).
+    Euler angles are read back in (-pi, pi] x [-pi/2, pi/2] x (-pi, pi] (unwrapped in time along
+    trajectories); W is singular at theta = +-pi/2 (gimbal lock).
+    """
+
+    def __init__(self, names, joints: JointCoordinateMap, root: str = "root_joint", world=None, body=None):
+        self.joints = joints
+        self.names = tuple(names) + joints.names
+        if len(self.names) != 6 + joints.size:
+            raise ValueError("a floating base needs 6 names (3 positions, roll, pitch, yaw)")
+        self.root = root
+        self.world = np.eye(3) if world is None else np.asarray(world, dtype=float)
+        self.body = np.eye(3) if body is None else np.asarray(body, dtype=float)
+        self.units = ("m",) * 3 + ("rad",) * 3 + joints.units
+
+    @property
+    def size(self) -> int:
+        return len(self.names)
+
+    # --- rotations -------------------------------------------------------------------------
+    @staticmethod
+    def paper_rotation(angles) -> np.ndarray:
+        """R_paper = Rz(psi) Ry(theta) Rx(phi): the base's axes in the paper's inertial axes."""
+        phi, theta, psi = angles
+        return _rz(psi) @ _ry(theta) @ _rx(phi)
+
+    @staticmethod
+    def rate_matrix(angles) -> np.ndarray:
+        """W with omega (paper body axes) = W (phi', theta', psi')."""
+        phi, theta, _ = angles
+        cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+        return np.array([[1.0, 0.0, -st], [0.0, cf, sf * ct], [0.0, -sf, cf * ct]])
+
+    def _root(self, model):
+        if not model.existJointName(self.root) or model.joints[model.getJointId(self.root)].nv != 6:
+            from .errors import ModelError
+            raise ModelError(f"FloatingBaseMap needs a free-flyer root joint {self.root!r}; the model's "
+                             f"joints are {list(model.names[1:])}")
+        j = model.joints[model.getJointId(self.root)]
+        return j.idx_q, j.idx_v
+
+    def base_rotation(self, angles) -> np.ndarray:
+        """R_wb, the URDF base link's axes in world axes."""
+        return self.world @ self.paper_rotation(angles) @ self.body.T
+
+    # --- maps ------------------------------------------------------------------------------
+    def to_model(self, model: pin.Model, p, pd=None, q_rest=None):
+        p = as_vector(p, self.size, "paper coordinates " + ",".join(self.names))
+        pd = np.zeros(self.size) if pd is None else as_vector(pd, self.size, "paper velocities")
+        q, v = self.joints.to_model(model, p[6:], pd[6:], q_rest)
+        iq, iv = self._root(model)
+        R = self.base_rotation(p[3:6])
+        q[iq:iq + 3] = self.world @ p[:3]
+        q[iq + 3:iq + 7] = pin.Quaternion(R).coeffs()
+        J = self.jacobian(model, p)
+        v[iv:iv + 6] = J[iv:iv + 6, :6] @ pd[:6]
+        return q, v
+
+    def from_model(self, model: pin.Model, q, v=None):
+        iq, iv = self._root(model)
+        pj, pdj = self.joints.from_model(model, q, v)
+        quat = np.asarray(q[iq + 3:iq + 7], dtype=float)
+        R = pin.Quaternion(quat / np.linalg.norm(quat)).matrix()
+        angles = pin.rpy.matrixToRpy(self.world.T @ R @ self.body)
+        p = np.concatenate([self.world.T @ q[iq:iq + 3], angles, pj])
+        pd = np.zeros(self.size)
+        if v is not None:
+            J = self.jacobian(model, p)[iv:iv + 6, :6]
+            pd[:6] = np.linalg.solve(J, v[iv:iv + 6])
+            pd[6:] = pdj
+        return p, pd
+
+    def from_trajectory(self, model: pin.Model, Q, V, t=None):
+        P = np.empty((len(Q), self.size))
+        PD = np.empty((len(Q), self.size))
+        for k in range(len(Q)):
+            P[k], PD[k] = self.from_model(model, Q[k], V[k])
+        P[:, 3:6] = np.array([_unwrap(P[:, i], PD[:, i], t) for i in (3, 4, 5)]).T
+        P[:, 6:], PD[:, 6:] = self.joints.from_trajectory(model, Q, V, t)
+        return P, PD
+
+    def jacobian(self, model: pin.Model, p=None) -> np.ndarray:
+        """J (nv x n_p), v = J(p) p_dot: base rows depend on the Euler angles."""
+        p = as_vector(p, self.size, "paper coordinates")
+        J = self.joints.jacobian(model)
+        J = np.hstack([np.zeros((model.nv, 6)), J])
+        _, iv = self._root(model)
+        Rp = self.paper_rotation(p[3:6])
+        J[iv:iv + 3, 0:3] = self.body @ Rp.T          # R_wb^T world = body R_paper^T
+        J[iv + 3:iv + 6, 3:6] = self.body @ self.rate_matrix(p[3:6])
+        return J
+
+    def jacobian_derivatives(self, model: pin.Model, p) -> np.ndarray:
+        """dJ/dp (nv, n_p, n_p): [:, :, k] = dJ/dp_k (only the Euler angles enter J)."""
+        p = as_vector(p, self.size, "paper coordinates")
+        out = np.zeros((model.nv, self.size, self.size))
+        _, iv = self._root(model)
+        phi, theta, psi = p[3:6]
+        Rz, Ry, Rx = _rz(psi), _ry(theta), _rx(phi)
+        dR = {3: Rz @ Ry @ _drot(_rx, phi), 4: Rz @ _drot(_ry, theta) @ Rx, 5: _drot(_rz, psi) @ Ry @ Rx}
+        cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+        dW = {3: np.array([[0, 0, 0], [0, -sf, cf * ct], [0, -cf, -sf * ct]]),
+              4: np.array([[0, 0, -ct], [0, 0, -sf * st], [0, 0, -cf * st]]),
+              5: np.zeros((3, 3))}
+        for k in (3, 4, 5):
+            out[iv:iv + 3, 0:3, k] = self.body @ dR[k].T
+            out[iv + 3:iv + 6, 3:6, k] = self.body @ dW[k]
+        return out
+
+    def acceleration_to_model(self, model: pin.Model, p, pd, pdd) -> np.ndarray:
+        """a = J(p) p'' + J'(p, p') p' (the free-flyer's a is the time derivative of its v)."""
+        p = as_vector(p, self.size, "paper coordinates")
+        pd = as_vector(pd, self.size, "paper velocities")
+        pdd = as_vector(pdd, self.size, "paper accelerations")
+        Jdot = self.jacobian_derivatives(model, p) @ pd
+        return self.jacobian(model, p) @ pdd + Jdot @ pd

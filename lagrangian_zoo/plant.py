@@ -25,7 +25,8 @@ class Plant:
     elements: force elements (``lagrangian_zoo.forces``); constraints: velocity constraints.
     """
 
-    def __init__(self, model, B=None, friction=True, elements=(), constraints=(), v_eps=dynamics.COULOMB_V_EPS):
+    def __init__(self, model, B=None, friction=True, elements=(), constraints=(), v_eps=dynamics.COULOMB_V_EPS,
+                 prescribed=None):
         self.model = model
         self.data = model.createData()
         self.B = np.eye(model.nv) if B is None else np.asarray(B, dtype=float)
@@ -37,6 +38,10 @@ class Plant:
         # snapshot of the URDF's coefficients: reading model.damping converts from Eigen each time
         self._damping = np.array(model.damping)
         self._coulomb = np.array(model.friction) if np.any(model.friction) else None
+        self.prescribed = None if prescribed is None else prescribed.bind(model)
+        if self.prescribed is not None and self.constraints:
+            from .errors import ZooError
+            raise ZooError("a plant with prescribed coordinates cannot also have velocity constraints")
 
     @property
     def nq(self):
@@ -97,6 +102,8 @@ class Plant:
         Friction and element forces are computed once and serve both the dynamics and the powers
         (the work integrals), so the bookkeeping costs no second evaluation.
         """
+        if self.prescribed is not None:
+            return self._evaluate_prescribed(q, v, u, t)
         tau_in = self.B @ u
         tau_fr = self.friction_force(v)
         tau = tau_in + tau_fr
@@ -113,6 +120,43 @@ class Plant:
             drift = np.concatenate([c.drift(self.model, self.data, q, v) for c in self.constraints])
             a, _ = constrained_acceleration(M, tau - h, A, drift)
         return a, float(tau_in @ v), float(tau_fr @ v), p_ext
+
+    def _evaluate_prescribed(self, q, v, u, t):
+        """``evaluate`` with prescribed coordinates b: their (q, v, a) are the given functions of t
+        (the integrated state's b part is replaced by them, so round-off cannot drift), and the
+        others l obey M_ll a_l = tau_l - h_l - M_lb a_b. The drive's force f_b = (M a + h - tau)_b
+        does work f_b . v_b, counted as input power so that the energy balance holds."""
+        pm = self.prescribed
+        qb, vb, ab = pm.motion(t)
+        q, v = q.copy(), v.copy()
+        q[pm.idx_q], v[pm.idx_v] = qb, vb
+        tau_in = self.B @ u
+        tau_fr = self.friction_force(v)
+        tau = tau_in + tau_fr
+        p_ext = 0.0
+        if self.elements:
+            f_el, p_ext = self._elements(q, v, t)
+            tau = tau + f_el
+        M = dynamics.mass_matrix(self.model, self.data, q)
+        h = dynamics.nonlinear_effects(self.model, self.data, q, v)
+        b, free = pm.idx_v, pm.free
+        a = np.empty(self.nv)
+        a[b] = ab
+        a[free] = np.linalg.solve(M[np.ix_(free, free)], tau[free] - h[free] - M[np.ix_(free, b)] @ ab)
+        f_b = M[b] @ a + h[b] - tau[b]
+        return a, float(tau_in @ v + f_b @ v[b]), float(tau_fr @ v), p_ext
+
+    def drive_force(self, q, v, u, t=0.0) -> np.ndarray:
+        """The generalised force (len idx_v) the drive of the prescribed coordinates exerts [N, N m]."""
+        pm = self.prescribed
+        a = self.evaluate(q, v, u, t)[0]
+        qb, vb, _ = pm.motion(t)
+        q, v = np.array(q, dtype=float), np.array(v, dtype=float)
+        q[pm.idx_q], v[pm.idx_v] = qb, vb
+        tau = self.B @ u + self.friction_force(v) + (self._elements(q, v, t)[0] if self.elements else 0.0)
+        M = dynamics.mass_matrix(self.model, self.data, q)
+        h = dynamics.nonlinear_effects(self.model, self.data, q, v)
+        return M[pm.idx_v] @ a + h[pm.idx_v] - tau[pm.idx_v]
 
     def breakpoints(self, t0, t1) -> list:
         """Times in (t0, t1) where a force element switches (e.g. a timed push): the integrators
@@ -175,3 +219,46 @@ class Plant:
 def _conservative_part(element, model, data, q, t):
     """The force at zero velocity of an element with ``stores_energy``: -dV/dq of its potential."""
     return element.generalized_force(model, data, q, np.zeros(model.nv), t)
+
+
+class PrescribedMotion:
+    """Joints whose motion is a given function of time (a rheonomic drive), e.g. a vehicle body's
+    6 DOF on its free-flyer root joint, or a cart pushed along a rail.
+
+    joints: joint names (any kind: free-flyer, revolute, ...); motion(t [s]) -> (q_b, v_b, a_b), the
+    joints' configuration entries (their nq, in model order), velocities and accelerations (their nv;
+    for a free-flyer the time derivative of its body-frame twist). The initial state's b part should
+    equal motion(0); the dynamics use motion(t) whatever the integrated b part is.
+    """
+
+    def __init__(self, joints, motion):
+        self.joints = tuple([joints] if isinstance(joints, str) else joints)
+        self.motion_fn = motion
+
+    def bind(self, model):
+        from .errors import unknown
+        iq, iv = [], []
+        for name in self.joints:
+            if not model.existJointName(name):
+                raise unknown("joint", name, list(model.names[1:]))
+            j = model.joints[model.getJointId(name)]
+            iq += range(j.idx_q, j.idx_q + j.nq)
+            iv += range(j.idx_v, j.idx_v + j.nv)
+        self.idx_q, self.idx_v = np.array(iq), np.array(iv)
+        self.free = np.setdiff1d(np.arange(model.nv), self.idx_v)
+        self._nq, self._nv = len(iq), len(iv)
+        return self
+
+    def motion(self, t):
+        qb, vb, ab = (np.asarray(x, dtype=float).reshape(-1) for x in self.motion_fn(t))
+        if qb.size != self._nq or vb.size != self._nv or ab.size != self._nv:
+            raise StateError(f"prescribed motion of {', '.join(self.joints)} must give {self._nq} positions and "
+                             f"{self._nv} velocities and accelerations; got {qb.size}, {vb.size}, {ab.size}")
+        return qb, vb, ab
+
+    def apply(self, q, v, t=0.0):
+        """(q, v) with the prescribed joints' entries set to their values at t."""
+        qb, vb, _ = self.motion(t)
+        q, v = np.array(q, dtype=float), np.array(v, dtype=float)
+        q[self.idx_q], v[self.idx_v] = qb, vb
+        return q, v

@@ -36,9 +36,13 @@ def run_scenario(mech: Mechanism | str, scenario: "str | Scenario | None" = None
         sc = mech.spec.scenario(scenario or mech.spec.default_scenario, mech, **(options or {}))
     if sc.variant and sc.variant != mech.variant:
         mech = mech.with_variant(sc.variant)
+    if sc.params:  # the scenario's own parameter values (e.g. zero gravity) on top of the user's
+        mech = load(mech.spec, variant=mech.variant,
+                    **{**{k: mech.params[k] for k in mech._overrides}, **sc.params})
     dt = sc.dt if dt is None else dt
     t_final = sc.t_final if t_final is None else t_final
-    plant = mech.plant(friction=sc.friction, elements=sc.elements)  # the scenario's on top of the mechanism's
+    plant = mech.plant(friction=sc.friction, elements=sc.elements,  # the scenario's on top of the mechanism's
+                       **({"prescribed": sc.prescribed} if sc.prescribed is not None else {}))
     q0, v0 = mech.to_model(sc.p0, sc.pd0)
     result = simulate(plant, q0, v0, t_final, inputs=sc.inputs, dt=dt, integrator=integrator, **sim_kwargs)
     return trajectory_from_result(mech, result, sc.name, integrator, dt)

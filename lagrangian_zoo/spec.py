@@ -27,7 +27,8 @@ class Parameter:
     default: a number, or a function of the other (resolved) parameters, e.g. ``l1 = L1/2``.
     source: where the default comes from (paper table, reference set, or "chosen: <why>").
     target: "xacro" (passed as a xacro argument) or "model" (applied to the Pinocchio model by the
-    loader; the only one it knows is "g", gravity [m/s^2] along -z).
+    loader; the only one it knows is "g", gravity [m/s^2] along -z) or "extras" (used only by the
+    mechanism module, e.g. a spring element of plant_extras).
     """
     name: str
     default: float | Callable[[dict], float]
@@ -69,6 +70,8 @@ class Scenario:
     friction: bool = True         # False: the URDF's damping/friction is switched off
     variant: str | None = None    # None: the variant the mechanism was loaded with
     elements: tuple = ()          # extra force elements for this scenario only (e.g. a disturbance push)
+    params: dict = field(default_factory=dict)  # parameter overrides for this scenario (e.g. {"g": 0.0})
+    prescribed: Any = None        # a plant.PrescribedMotion: coordinates driven as given functions of time
 
 
 @dataclass
@@ -97,6 +100,9 @@ class MechanismSpec:
     relations: tuple = ()
     # equilibrium name -> paper coordinates (at rest), e.g. {"upright": [0, 0, 0]}; lagrangian_zoo.control
     equilibria: dict = field(default_factory=dict)
+    # inverse kinematics for `lagrangian-zoo ik`: an object with solve(mech, target, **options) -> dict
+    # (see lagrangian_zoo.cli.ik), or None
+    ik: Any = None
 
     def parameter(self, name: str) -> Parameter:
         for p in self.parameters:

@@ -15,10 +15,11 @@ from .switching import NearEquilibrium, Outside, Switching
 from .disturbance import JointTorquePulse
 from .pfl import CollocatedPFL
 from .recipes import balance_controller, bryson_weights, default_weights, swing_up_and_balance
+from .joint_pd import JointPD
 
 __all__ = ["Linearization", "controllability_rank", "count_unstable", "equilibrium_configuration",
            "equilibrium_names", "linearize", "linearize_mechanism", "state_deviation", "LQRDesign",
            "StateFeedback", "check_weights", "lqr", "lqr_controller", "PID", "PIDLoop", "Saturated",
            "check_limits", "saturate", "EnergySwingUp", "PassiveEnergy", "NearEquilibrium", "Outside", "Switching",
            "JointTorquePulse", "CollocatedPFL", "balance_controller", "bryson_weights", "default_weights",
-           "swing_up_and_balance"]
+           "swing_up_and_balance", "JointPD"]

@@ -1,0 +1,365 @@
+"""Four-link walking leg on a moving vehicle body (free-flyer root), with a sprung foot.
+
+Paper: "Derivation of Equations of Motion for a Four Link Robotic Leg for a Walking Vehicle",
+Journal of the Arkansas Academy of Science 53 (1999) (Newton-Euler equations with base motion,
+eqs. 1-39; inverse kinematics, eqs. 40-43). Parameters: the Solo-12 front leg (F. Grimminger et
+al., "An Open Torque-Controlled Modular Robot Architecture for Legged Locomotion Research", IEEE
+RA-L 5(2), 2020; URDF of example-robot-data); mapping in robots/walking_leg/README.md.
+
+Axes (settled from the equations, model card): the paper's inertial frame E and body frame e0 have
+E3 / e03 pointing DOWN, along gravity (E1 forward, E2 to the right): eq. 11 is the aerospace
+yaw-pitch-roll sequence, eq. 13 puts the shoulder axis e11 on e03 with the hip/knee/foot axes
+e_i3 perpendicular to it, and eq. 43's n_d3 = cos(q2+q3+q4) is the foot's cosine to e03. The
+text's "E2 aligned with gravity" contradicts them and is not used. Pinocchio's world is z up:
+r_world = P r_E with P = diag(1, -1, -1); the URDF body link is x forward, y left, z up, and
+e0 = (x, -y, -z) of it.
+
+Paper coordinates: R01, R02, R03 (vehicle COM in E [m]), phi, theta, psi (roll, pitch, yaw
+[rad], eq. 11), q1 shoulder, q2 hip, q3 knee, q4 foot [rad] (= the URDF joint angles).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..coordinates import FloatingBaseMap, JointCoordinateMap
+from ..errors import ZooError
+from ..forces import GroundContact, JointSpring
+from ..paths import robots_dir
+from ..spec import MechanismSpec, Parameter, Scenario
+
+SOLO = "Solo-12 (example-robot-data solo12.urdf)"
+CHOSEN = "chosen"
+PARAMETERS = (
+    Parameter("m0", 1.63315091, "kg", "positive", f"{SOLO} base_link mass", "vehicle body mass"),
+    Parameter("I0xx", 0.00578574, "kg m^2", "positive", f"{SOLO} base_link ixx", "body inertia, forward axis"),
+    Parameter("I0yy", 0.01938108, "kg m^2", "positive", f"{SOLO} base_link iyy", "body inertia, lateral axis"),
+    Parameter("I0zz", 0.02476124, "kg m^2", "positive", f"{SOLO} base_link izz", "body inertia, vertical axis"),
+    Parameter("X01", 0.19, "m", "any", f"{SOLO} FR_HAA origin x", "shoulder from body COM, e01 (forward)"),
+    Parameter("X02", 0.1046, "m", "any", f"{SOLO} FR_HAA origin -y", "shoulder from body COM, e02 (right)"),
+    Parameter("X03", 0.0, "m", "any", f"{SOLO} FR_HAA origin -z", "shoulder from body COM, e03 (down)"),
+    Parameter("L1", 0.03, "m", "positive", f"{CHOSEN}: Solo's HAA-HFE offset is 0; a short shoulder shaft",
+              "link 1 length (shoulder to hip, along the shoulder axis)"),
+    Parameter("L2", 0.16, "m", "positive", f"{SOLO} FL_KFE origin z = -0.16", "link 2 (thigh) length"),
+    Parameter("L3", 0.16, "m", "positive", f"{SOLO} foot origin z = -0.16", "link 3 (shank) length"),
+    Parameter("L4", 0.04, "m", "positive", f"{CHOSEN}: Solo's foot is fixed (the paper's sprung foot)",
+              "link 4 (foot) length, ankle to contact point"),
+    Parameter("xC1", lambda p: p["L1"] / 2, "m", "positive", f"{CHOSEN}: L1/2", "link 1 COM from the shoulder"),
+    Parameter("xC2", 0.078707, "m", "positive", f"{SOLO} FL_UPPER_LEG COM z", "link 2 COM from the hip"),
+    Parameter("xC3", 0.08928215, "m", "positive", f"{SOLO} FL_LOWER_LEG COM z", "link 3 COM from the knee"),
+    Parameter("xC4", lambda p: p["L4"] / 2, "m", "positive", f"{CHOSEN}: L4/2", "link 4 COM from the ankle"),
+    Parameter("m1", 0.15, "kg", "positive", f"{SOLO} FL_SHOULDER mass", "link 1 mass"),
+    Parameter("m2", 0.14853845, "kg", "positive", f"{SOLO} FL_UPPER_LEG mass", "link 2 mass"),
+    Parameter("m3", 0.03070001, "kg", "positive", f"{SOLO} FL_LOWER_LEG mass", "link 3 mass"),
+    Parameter("m4", 0.00693606, "kg", "positive", f"{SOLO} FL_FOOT mass", "link 4 (foot) mass"),
+    Parameter("I1_11", 1e-8, "kg m^2", "positive", f"{SOLO} FL_SHOULDER (1e-8 diag)", "link 1, along the link"),
+    Parameter("I1_22", 1e-8, "kg m^2", "positive", f"{SOLO} FL_SHOULDER", "link 1, e12"),
+    Parameter("I1_33", 1e-8, "kg m^2", "positive", f"{SOLO} FL_SHOULDER", "link 1, e13"),
+    Parameter("I2_11", 3.024e-5, "kg m^2", "positive", f"{SOLO} FL_UPPER_LEG izz (along the leg)", "link 2, along"),
+    Parameter("I2_22", 4.1107e-4, "kg m^2", "positive", f"{SOLO} FL_UPPER_LEG ixx", "link 2, in-plane normal"),
+    Parameter("I2_33", 4.1193e-4, "kg m^2", "positive", f"{SOLO} FL_UPPER_LEG iyy (about HFE)", "link 2, joint axis"),
+    Parameter("I3_11", 2.16e-6, "kg m^2", "positive", f"{SOLO} FL_LOWER_LEG izz", "link 3, along"),
+    Parameter("I3_22", 1.2024e-4, "kg m^2", "positive", f"{SOLO} FL_LOWER_LEG ixx", "link 3, in-plane normal"),
+    Parameter("I3_33", 1.2029e-4, "kg m^2", "positive", f"{SOLO} FL_LOWER_LEG iyy (about KFE)", "link 3, joint axis"),
+    Parameter("I4_11", 5.3e-7, "kg m^2", "positive", f"{SOLO} FL_FOOT izz", "link 4, along"),
+    Parameter("I4_22", 5.7e-7, "kg m^2", "positive", f"{SOLO} FL_FOOT ixx", "link 4, in-plane normal"),
+    Parameter("I4_33", 8.4e-7, "kg m^2", "positive", f"{SOLO} FL_FOOT iyy", "link 4, joint axis"),
+    Parameter("k4", 2.0, "N m/rad", "nonnegative", f"{CHOSEN}: ~0.15 rad deflection under the stance load",
+              "foot spring stiffness", target="extras"),
+    Parameter("q40", 0.0, "rad", "any", f"{CHOSEN}: foot in line with the shank at rest", "foot spring rest angle",
+              target="extras"),
+    Parameter("c4", 0.002, "N m s/rad", "nonnegative", f"{CHOSEN}: damping ratio ~0.4 of the free foot",
+              "foot spring damping (URDF joint damping of the foot)"),
+    Parameter("g", 9.81, "m/s^2", "nonnegative", "standard gravity", "gravity, along E3 (down)", target="model"),
+)
+
+# Pinocchio world (z up) <-> the paper's E (E3 down), and the URDF body link <-> e0: the same flip
+P = np.diag([1.0, -1.0, -1.0])
+LEG_JOINTS = ("shoulder", "hip", "knee", "foot")
+COORDINATES = FloatingBaseMap(("R01", "R02", "R03", "phi", "theta", "psi"),
+                              JointCoordinateMap(names=("q1", "q2", "q3", "q4"), joints=LEG_JOINTS),
+                              world=P, body=P)
+FOOT_FRAME = "foot_tip"
+
+
+def plant_extras(mech) -> dict:
+    """The foot spring (stiffness k4, rest angle q40); its damper c4 is the foot joint's URDF damping,
+    applied by the Plant with the joint friction (off in friction=False scenarios such as passive)."""
+    return {"elements": [JointSpring("foot", k=mech.params["k4"], theta0=mech.params["q40"])]}
+
+
+# ================================ kinematics of the paper =====================================
+
+def A01(phi, theta, psi) -> np.ndarray:
+    """Eq. 11: components in e0 = A01 @ components in E."""
+    cf, sf, ct, st, cp, sp = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi)
+    return (np.array([[1, 0, 0], [0, cf, sf], [0, -sf, cf]]) @ np.array([[ct, 0, -st], [0, 1, 0], [st, 0, ct]])
+            @ np.array([[cp, sp, 0], [-sp, cp, 0], [0, 0, 1]]))
+
+
+def omega0_matrix(phi, theta) -> np.ndarray:
+    """Eq. 12: omega0 (e0 components) = W @ (phi', theta', psi')."""
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    return np.array([[1, 0, -st], [0, cf, sf * ct], [0, -sf, cf * ct]])
+
+
+def A10(q1) -> np.ndarray:
+    """Eq. 13 (row 3 reconstructed as e11 x e12; the transcription merges two of its entries)."""
+    c, s = math.cos(q1), math.sin(q1)
+    return np.array([[0, 0, 1], [-s, c, 0], [-c, -s, 0]])
+
+
+def A_joint(qi) -> np.ndarray:
+    """Eq. 15: [A]_{i,i-1}, i = 2, 3, 4 (a rotation by q_i about the third axis)."""
+    c, s = math.cos(qi), math.sin(qi)
+    return np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]])
+
+
+def foot_position(params, q) -> np.ndarray:
+    """X_d of eqs. 40-42: foot contact point from the shoulder, e0 components [m] (eq. 42's sum)."""
+    L1, L2, L3, L4 = (params[k] for k in ("L1", "L2", "L3", "L4"))
+    q1, q2, q3, q4 = q
+    h = L2 * math.sin(q2) + L3 * math.sin(q2 + q3) + L4 * math.sin(q2 + q3 + q4)
+    z = L1 + L2 * math.cos(q2) + L3 * math.cos(q2 + q3) + L4 * math.cos(q2 + q3 + q4)
+    return np.array([-math.sin(q1) * h, math.cos(q1) * h, z])
+
+
+# ===================================== inverse kinematics =====================================
+
+class IKError(ZooError):
+    """An IK target outside the leg's workspace, or a foot angle outside [-1, 1]."""
+
+
+@dataclass(frozen=True)
+class Branch:
+    """Signs that pick one of eq. 43's solutions: shoulder = sign of the horizontal reach along e12
+    (+1: q1 = atan2(-X1, X2), the paper's tan q1 = -X1/X2; -1: q1 + pi), knee = sign of sin q3,
+    foot = sign of sin(q2 + q3 + q4)."""
+    shoulder: int = 1
+    knee: int = -1
+    foot: int = 1
+
+    @classmethod
+    def parse(cls, text) -> "Branch":
+        """'shoulder=+,knee=-,foot=+' (any subset; defaults +, -, +), or a Branch."""
+        if isinstance(text, Branch):
+            return text
+        if text is None or str(text).strip() == "":
+            return cls()
+        values = {}
+        for item in str(text).split(","):
+            key, sep, val = item.strip().partition("=")
+            if not sep or key not in ("shoulder", "knee", "foot") or val.strip() not in ("+", "-", "+1", "-1", "1"):
+                raise IKError(f"IK branch {text!r} not understood; write e.g. shoulder=+,knee=-,foot=+ "
+                              f"(keys shoulder, knee, foot; values + or -)")
+            values[key] = -1 if val.strip().startswith("-") else 1
+        return cls(**values)
+
+    def __str__(self):
+        return ",".join(f"{k}={'+' if getattr(self, k) > 0 else '-'}" for k in ("shoulder", "knee", "foot"))
+
+
+BRANCHES = tuple(Branch(s, k, f) for s in (1, -1) for k in (1, -1) for f in (1, -1))
+
+
+def ik_closed_form(params, target, foot_angle: float = 1.0, branch=None) -> np.ndarray:
+    """Eq. 43: joint angles (q1, q2, q3, q4) [rad] putting the foot at ``target`` = X_d (e0
+    components from the shoulder [m]) with n_d3 = cos(q2 + q3 + q4) = ``foot_angle``.
+
+    Raises IKError for |n_d3| > 1 and for a target outside the workspace (|cos q3| > 1), naming
+    the target and the reach of the hip-knee pair.
+    """
+    br = Branch.parse(branch)
+    X = np.asarray(target, dtype=float).reshape(-1)
+    if X.size != 3 or not np.all(np.isfinite(X)):
+        raise IKError(f"IK target {target!r} must be three finite numbers X,Y,Z [m]")
+    n = float(foot_angle)
+    if not (math.isfinite(n) and -1.0 <= n <= 1.0):
+        raise IKError(f"foot angle n_d3 = {foot_angle!r} is the cosine of the foot's angle to the body's "
+                      f"vertical e03; allowed: [-1, 1]")
+    L1, L2, L3, L4 = (params[k] for k in ("L1", "L2", "L3", "L4"))
+    r = math.hypot(X[0], X[1])
+    q1 = math.atan2(-X[0], X[1]) if br.shoulder > 0 else math.atan2(X[0], -X[1])
+    h = br.shoulder * r
+    q234 = br.foot * math.acos(n)
+    rho1 = X[2] - L1 - L4 * n
+    rho2 = h - L4 * math.sin(q234)
+    d2 = rho1 ** 2 + rho2 ** 2
+    c3 = (d2 - L2 ** 2 - L3 ** 2) / (2 * L2 * L3)
+    if abs(c3) > 1.0:
+        shown = ", ".join(f"{x:.6g}" for x in X)
+        raise IKError(f"IK target X_d = ({shown}) m with n_d3 = {n:g} ({br}) is out of reach: the hip-to-ankle "
+                      f"distance {math.sqrt(d2):.6g} m is outside [|L2 - L3|, L2 + L3] = [{abs(L2 - L3):.6g}, "
+                      f"{L2 + L3:.6g}] m (cos q3 = {c3:.6g}); the foot reaches at most "
+                      f"{L1 + L2 + L3 + L4:.6g} m from the shoulder")
+    q3 = br.knee * math.acos(c3)
+    a, b = L3 * math.cos(q3) + L2, L3 * math.sin(q3)
+    q2 = math.atan2(a * rho2 - b * rho1, a * rho1 + b * rho2)
+    q4 = q234 - q2 - q3
+    return np.array([q1, q2, q3, (q4 + math.pi) % (2 * math.pi) - math.pi])
+
+
+def _leg_kinematics(mech, qleg):
+    """(foot position from the shoulder in e0 [m], n_d3, 4 x 4 Jacobian of (X_d, n_d3)) from Pinocchio
+    with the body at the origin, level."""
+    model, data = mech.model, mech.data
+    q = pin.neutral(model)
+    q[7:11] = qleg
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    fid = model.getFrameId(FOOT_FRAME)
+    M = data.oMf[fid]
+    shoulder = P @ np.array([mech.params["X01"], mech.params["X02"], mech.params["X03"]])
+    X = P @ (M.translation - shoulder)
+    J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, 6:10]
+    e41 = M.rotation[:, 0]
+    e03 = P[:, 2]
+    Jn = np.array([np.cross(J[3:, k], e41) @ e03 for k in range(4)])
+    return X, float(e41 @ e03), np.vstack([P @ J[:3], Jn])
+
+
+def ik_numerical(mech, target, foot_angle: float = 1.0, q_start=None, damping: float = 1e-3,
+                 tol: float = 1e-12, max_iter: int = 200) -> np.ndarray:
+    """Damped least squares on (X_d, n_d3) with Pinocchio's frame Jacobian of the foot tip:
+    dq = J^T (J J^T + damping^2 I)^-1 e, from q_start (default: a standing posture)."""
+    X = np.asarray(target, dtype=float).reshape(3)
+    goal = np.append(X, float(foot_angle))
+    q = np.array([0.0, 1.2, -1.6, 0.4]) if q_start is None else np.array(q_start, dtype=float)
+    for _ in range(max_iter):
+        Xq, n, J = _leg_kinematics(mech, q)
+        e = goal - np.append(Xq, n)
+        if np.abs(e).max() < tol:
+            return q
+        q = q + J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(4), e)
+    raise IKError(f"numerical IK did not converge to X_d = {X.tolist()} m, n_d3 = {foot_angle} "
+                  f"(residual {np.abs(e).max():.3g}) in {max_iter} iterations")
+
+
+class LegIK:
+    """What `lagrangian-zoo ik walking_leg` calls: eq. 43 (closed form) checked by Pinocchio's FK."""
+    target_doc = ("X_d: foot contact point from the shoulder, paper body axes e0 (forward, right, down) [m]; "
+                  "foot angle n_d3 = cos(q2+q3+q4), the foot's cosine to e03")
+    options = ("foot_angle", "branch")
+
+    def solve(self, mech, target, foot_angle=1.0, branch=None) -> dict:
+        q = ik_closed_form(mech.params, target, foot_angle, branch)
+        X, n, _ = _leg_kinematics(mech, q)
+        return {"joints": dict(zip(LEG_JOINTS, q.tolist())),
+                "coordinates": dict(zip(("q1", "q2", "q3", "q4"), q.tolist())),
+                "branch": str(Branch.parse(branch)), "target": [float(x) for x in target],
+                "foot_angle": float(foot_angle),
+                "fk_error_m": float(np.linalg.norm(X - np.asarray(target, dtype=float))),
+                "foot_angle_error": abs(n - float(foot_angle))}
+
+
+# ======================== Newton-Euler recursion of the paper (eqs. 5-17) =======================
+
+def newton_euler(params, p, pd, pdd, F_G=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Joint torques (tau1..tau4) [N m] from eqs. 5-8, written from the paper's definitions alone
+    (no Pinocchio): frames of eqs. 11, 13, 15, angular velocities of eqs. 12, 14, 16, 17, centre-of-mass
+    positions of eq. 9 differentiated twice, gravity G_i = m_i g E3, ground force F_G at the foot tip
+    (E components [N]). p, pd, pdd: paper coordinates and their first and second time derivatives.
+    tau1 is the e11 component of eq. 8's vector, tau_i (i = 2, 3, 4) the e_i3 components of eqs. 7, 6, 5.
+    """
+    p, pd, pdd = (np.asarray(x, dtype=float) for x in (p, pd, pdd))
+    F_G = np.asarray(F_G, dtype=float)
+    g = params["g"]
+    phi, theta, _ = p[3:6]
+    dphi, dtheta, _ = pd[3:6]
+    A0 = A01(*p[3:6])
+    W = omega0_matrix(phi, theta)
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    Wdot = (np.array([[0, 0, 0], [0, -sf, cf * ct], [0, -cf, -sf * ct]]) * dphi
+            + np.array([[0, 0, -ct], [0, 0, -sf * st], [0, 0, -cf * st]]) * dtheta)
+    # body: omega0 and alpha0 = d omega0/dt (eq. 25) in E components
+    w = A0.T @ W @ pd[3:6]
+    alpha = A0.T @ (W @ pdd[3:6] + Wdot @ pd[3:6])
+    # rows of A_{i,E}: the unit vectors of frame i in E components
+    frames = []
+    A = A10(p[6]) @ A0
+    frames.append(A)
+    for i in (7, 8, 9):
+        A = A_joint(p[i]) @ A
+        frames.append(A)
+    axes = [frames[0][0]] + [frames[k][2] for k in (1, 2, 3)]          # e11, e23, e33, e43
+    L = [params["L1"], params["L2"], params["L3"], params["L4"]]
+    xC = [params["xC1"], params["xC2"], params["xC3"], params["xC4"]]
+    m = [params["m1"], params["m2"], params["m3"], params["m4"]]
+    Idiag = [np.array([params[f"I{i}_11"], params[f"I{i}_22"], params[f"I{i}_33"]]) for i in (1, 2, 3, 4)]
+    X0 = A0.T @ np.array([params["X01"], params["X02"], params["X03"]])
+    # acceleration of the shoulder point (eq. 26): R0'' + alpha0 x X0 + omega0 x (omega0 x X0)
+    a_joint = pdd[:3] + np.cross(alpha, X0) + np.cross(w, np.cross(w, X0))
+    omegas, alphas, a_com, x, xc = [], [], [], [], []
+    for i in range(4):
+        e1 = frames[i][0]
+        Omega = pd[6 + i] * axes[i]
+        alpha = alpha + pdd[6 + i] * axes[i] + np.cross(w, Omega)      # d/dt of eq. 17
+        w = w + Omega                                                  # eq. 17
+        xi, xci = L[i] * e1, xC[i] * e1
+        a_com.append(a_joint + np.cross(alpha, xci) + np.cross(w, np.cross(w, xci)))
+        a_joint = a_joint + np.cross(alpha, xi) + np.cross(w, np.cross(w, xi))
+        omegas.append(w.copy())
+        alphas.append(alpha.copy())
+        x.append(xi)
+        xc.append(xci)
+    tau = np.zeros(4)
+    E3 = np.array([0.0, 0.0, 1.0])
+    for i in range(4):        # eq. 8 (i = 0), 7, 6, 5: links i..4 about joint i
+        total = np.zeros(3)
+        for j in range(i, 4):
+            Ij = frames[j].T @ np.diag(Idiag[j]) @ frames[j]           # inertia tensor in E
+            dH = Ij @ alphas[j] + np.cross(omegas[j], Ij @ omegas[j])  # d(I_j . omega_j)/dt
+            r = sum(x[i:j], np.zeros(3)) + xc[j]                        # x_i + ... + x_{j-1} + x_Cj
+            total += dH + np.cross(r, m[j] * a_com[j] - m[j] * g * E3)
+        total -= np.cross(sum(x[i:], np.zeros(3)), F_G)
+        tau[i] = total @ axes[i]
+    return tau
+
+
+def pinocchio_torques(mech, p, pd, pdd, F_G=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Pinocchio's rnea (free-flyer base acceleration included) with the ground force F_G (E
+    components [N]) at the foot tip, joint rows only."""
+    model, data = mech.model, mech.data
+    q, v = COORDINATES.to_model(model, p, pd)
+    a = COORDINATES.acceleration_to_model(model, p, pd, pdd)
+    pin.forwardKinematics(model, data, q)
+    pin.updateFramePlacements(model, data)
+    fid = model.getFrameId(FOOT_FRAME)
+    jid = model.frames[fid].parentJoint
+    R = data.oMi[jid].rotation
+    f_local = R.T @ (P @ np.asarray(F_G, dtype=float))
+    r_local = model.frames[fid].placement.translation
+    fext = [pin.Force.Zero() for _ in range(model.njoints)]
+    fext[jid] = pin.Force(f_local, np.cross(r_local, f_local))
+    return pin.rnea(model, data, q, v, a, fext)[6:10]
+
+
+# ========================================= scenarios ==========================================
+
+def passive(mech) -> Scenario:
+    """Free-floating in zero gravity, no contact, no damping; released tumbling (body rates ~1 rad/s,
+    joint rates ~2 rad/s): momentum about the COM and energy are conserved."""
+    p0 = [0.0, 0.0, -0.5, 0.1, -0.05, 0.2, 0.3, 1.2, -1.5, 0.3]
+    pd0 = [0.2, -0.1, 0.3, 0.8, -0.6, 1.0, 1.5, -2.0, 2.5, -3.0]
+    return Scenario("passive", passive.__doc__, p0=p0, pd0=pd0, t_final=2.0, friction=False,
+                    params={"g": 0.0})
+
+
+SPEC = MechanismSpec(
+    name="walking_leg",
+    title="Four-link walking leg on a moving body (free-flyer base, sprung foot, 10 DOF)",
+    paper='"Derivation of Equations of Motion for a Four Link Robotic Leg for a Walking Vehicle", '
+          "Journal of the Arkansas Academy of Science 53 (1999)",
+    xacro=robots_dir() / "walking_leg" / "walking_leg.urdf.xacro",
+    parameters=PARAMETERS,
+    coordinates=COORDINATES,
+    actuated=("shoulder", "hip", "knee"),
+    scenarios={"passive": passive},
+    default_scenario="passive",
+    root_joint="free_flyer",
+    plant_extras=plant_extras,
+    ik=LegIK(),
+)

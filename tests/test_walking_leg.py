@@ -1,0 +1,121 @@
+"""walking_leg: model, free-floating passive motion, coordinate map, IK, Newton-Euler of the paper,
+prescribed base motion, ground contact, statics (issue 10)."""
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import lagrangian_zoo as lz
+from lagrangian_zoo.errors import ParameterError, StateError, ZooError
+from lagrangian_zoo.mechanisms import walking_leg as W
+
+EPS = np.finfo(float).eps
+
+
+@pytest.fixture(scope="module")
+def mech():
+    return lz.load("walking_leg")
+
+
+def test_structure_axes_follow_eqs_13_and_15(mech):
+    """Free-flyer root (nq 7 / nv 6) + four revolute joints; at q = 0 and a level body, the shoulder
+    axis is e11 = e03 (down, world -z), the hip/knee/foot axes are e13 = -e01 (world -x), and the
+    leg hangs straight down from the shoulder: foot at X0 + (L1+L2+L3+L4) e03."""
+    model, data = mech.model, mech.data
+    assert (model.nq, model.nv) == (11, 10)
+    assert list(model.names[1:]) == ["root_joint", "shoulder", "hip", "knee", "foot"]
+    q = pin.neutral(model)
+    pin.forwardKinematics(model, data, q)
+    pin.updateFramePlacements(model, data)
+    prm = mech.params
+    pin.computeJointJacobians(model, data, q)
+    S = {n: pin.getJointJacobian(model, data, model.getJointId(n), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[3:, 6 + k]
+         for k, n in enumerate(W.LEG_JOINTS)}
+    np.testing.assert_allclose(S["shoulder"], [0, 0, -1], atol=1e-15)
+    for n in ("hip", "knee", "foot"):
+        np.testing.assert_allclose(S[n], [-1, 0, 0], atol=1e-15)
+    tip = data.oMf[model.getFrameId("foot_tip")].translation
+    reach = prm["L1"] + prm["L2"] + prm["L3"] + prm["L4"]
+    np.testing.assert_allclose(tip, W.P @ [prm["X01"], prm["X02"], prm["X03"] + reach], atol=1e-15)
+
+
+def test_committed_urdf_is_current(mech):
+    from lagrangian_zoo.paths import robots_dir
+    assert (robots_dir() / "walking_leg" / "walking_leg.urdf").read_text() == mech.urdf
+
+
+def test_coordinate_map_round_trip_and_jacobian_derivatives(mech):
+    """to_model/from_model invert each other (1e-13: atan2/asin of round-off rotations);
+    dJ/dp equals central differences of J (step 1e-6: truncation ~1e-12, round-off ~1e-10)."""
+    rng = np.random.default_rng(3)
+    cmap = mech.coordinates
+    for _ in range(20):
+        p = np.concatenate([rng.uniform(-1, 1, 3), rng.uniform(-3, 3, 1), rng.uniform(-1.4, 1.4, 1),
+                            rng.uniform(-3, 3, 1), rng.uniform(-3, 3, 4)])
+        pd = rng.uniform(-3, 3, 10)
+        q, v = mech.to_model(p, pd)
+        assert abs(np.linalg.norm(q[3:7]) - 1) < 1e-15
+        p2, pd2 = mech.from_model(q, v)
+        np.testing.assert_allclose(p2, p, atol=1e-13)
+        np.testing.assert_allclose(pd2, pd, atol=1e-12)
+        dJ = cmap.jacobian_derivatives(mech.model, p)
+        h = 1e-6
+        for k in range(10):
+            e = np.zeros(10)
+            e[k] = h
+            fd = (cmap.jacobian(mech.model, p + e) - cmap.jacobian(mech.model, p - e)) / (2 * h)
+            np.testing.assert_allclose(dJ[:, :, k], fd, atol=1e-9)
+
+
+def test_base_acceleration_map_against_pinocchio_differences(mech):
+    """a = J p'' + J' p' (acceleration_to_model) is the derivative of v along a smooth path p(t):
+    compare with a central difference of v(t) (h = 1e-5 s: error ~1e-9 of |a| ~ 10)."""
+    cmap = mech.coordinates
+    c = np.linspace(0.3, 1.2, 10)
+
+    def path(t):
+        return c * np.sin(t + c), c * np.cos(t + c), -c * np.sin(t + c)
+
+    t, h = 0.4, 1e-5
+    p, pd, pdd = path(t)
+    a = cmap.acceleration_to_model(mech.model, p, pd, pdd)
+    v_plus = mech.to_model(*path(t + h)[:2])[1]
+    v_minus = mech.to_model(*path(t - h)[:2])[1]
+    np.testing.assert_allclose(a, (v_plus - v_minus) / (2 * h), atol=1e-8 * np.abs(a).max())
+
+
+def test_passive_conserves_momentum_about_com_and_energy():
+    """Zero gravity, free-floating, no contact, no damping; 1 s of tumbling with every joint moving.
+    Centroidal momentum (linear, angular about the COM): relative drift max|h(t) - h(0)| / |h(0)|
+    per part < 1e-9 (measured ~4e-11 linear, ~1e-10 angular, adaptive rtol 1e-10); energy
+    < 1e-8 (measured ~2e-9). Nothing trivial: |h_lin(0)| = 0.79 N s, |h_ang(0)| = 0.057 N m s."""
+    tr = lz.run_scenario("walking_leg", "passive", integrator="adaptive", t_final=1.0)
+    mech0 = lz.load("walking_leg", g=0.0)
+    m, d = mech0.model, mech0.data
+    assert np.all(m.gravity.linear == 0)
+    H = np.array([pin.computeCentroidalMomentum(m, d, q, v).vector.copy() for q, v in zip(tr.q, tr.v)])
+    lin, ang = H[:, :3], H[:, 3:]
+    assert np.linalg.norm(lin[0]) > 0.5 and np.linalg.norm(ang[0]) > 0.05
+    assert np.abs(lin - lin[0]).max() / np.linalg.norm(lin[0]) < 1e-9
+    assert np.abs(ang - ang[0]).max() / np.linalg.norm(ang[0]) < 1e-9
+    E = tr.energy
+    assert np.abs(E - E[0]).max() / E[0] < 1e-8
+    assert np.ptp(tr.p[:, 6:], axis=0).min() > 0.3        # every joint really moved
+    assert np.abs(tr.p[-1, 3:6] - tr.p[0, 3:6]).max() > 0.3  # and the body turned
+
+
+def test_bad_input(mech):
+    with pytest.raises(ParameterError, match="k4"):
+        lz.load("walking_leg", k4=-1.0)
+    q, v = mech.to_model(np.zeros(10))
+    q[3:7] = [0.0, 0.0, 0.0, 2.0]                       # a quaternion of norm 2
+    with pytest.raises(StateError, match="manifold"):
+        mech.plant().acceleration(q, v, np.zeros(3))
+    with pytest.raises(W.IKError, match=r"n_d3 = 1.5.*\[-1, 1\]"):
+        W.ik_closed_form(mech.params, [0.0, 0.1, 0.3], foot_angle=1.5)
+    with pytest.raises(W.IKError, match=r"X_d = \(0, 0.1, 0.9\).*out of reach.*\[0, 0.32\]"):
+        W.ik_closed_form(mech.params, [0.0, 0.1, 0.9], foot_angle=1.0)
+    with pytest.raises(W.IKError, match="branch"):
+        W.Branch.parse("knee=up")
+    assert isinstance(W.IKError("x"), ZooError)
