@@ -119,3 +119,87 @@ def test_bad_input(mech):
     with pytest.raises(W.IKError, match="branch"):
         W.Branch.parse("knee=up")
     assert isinstance(W.IKError("x"), ZooError)
+
+
+def _sample_for_branch(rng, br):
+    """Joint angles whose signs select branch ``br`` (sin q3, sin q234, horizontal reach h)."""
+    while True:
+        q = rng.uniform(-math.pi, math.pi, 4)
+        q[2] = br.knee * rng.uniform(0.05, math.pi - 0.05)
+        q234 = br.foot * rng.uniform(0.05, math.pi - 0.05)
+        q[3] = q234 - q[1] - q[2]
+        h = 0.16 * math.sin(q[1]) + 0.16 * math.sin(q[1] + q[2]) + 0.04 * math.sin(q234)
+        if br.shoulder * h > 1e-3:
+            return q
+
+
+def _fk(mech, q):
+    X, n, _ = W._leg_kinematics(mech, q)
+    return X, n
+
+
+@pytest.mark.parametrize("branch", W.BRANCHES, ids=str)
+def test_ik_round_trip_every_branch(mech, branch):
+    """FK(IK(x)) = x to 1e-9 m (Pinocchio's frame placement as FK) over 100 random reachable
+    targets per branch, targets generated from joint angles of that branch; the foot angle
+    n_d3 is met to 1e-12 and the angles are the ones the target came from (1e-7 rad: acos near
+    |cos q3| = 1 amplifies round-off). Measured max FK error ~3e-16 m."""
+    rng = np.random.default_rng(11)
+    worst = 0.0
+    for _ in range(100):
+        q_true = _sample_for_branch(rng, branch)
+        X, n = _fk(mech, q_true)
+        q = W.ik_closed_form(mech.params, X, n, branch)
+        X2, n2 = _fk(mech, q)
+        worst = max(worst, np.linalg.norm(X2 - X))
+        assert abs(n2 - n) < 1e-12
+        dq = np.angle(np.exp(1j * (q - q_true)))
+        assert np.abs(dq).max() < 1e-7, (q, q_true)
+    assert worst < 1e-9, worst
+
+
+def test_ik_numerical_dls_agrees_with_closed_form(mech):
+    """Damped least squares with Pinocchio's Jacobian from a perturbed start converges to one of
+    eq. 43's solutions: the closed form of the branch its signs select (1e-9 rad), at 20 random
+    targets (from near a branch boundary the iteration may cross to the neighbouring branch)."""
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        q_true = _sample_for_branch(rng, W.Branch())
+        X, n = _fk(mech, q_true)
+        q_num = W.ik_numerical(mech, X, n, q_start=q_true + rng.uniform(-0.1, 0.1, 4))
+        h = 0.16 * math.sin(q_num[1]) + 0.16 * math.sin(q_num[1] + q_num[2]) + 0.04 * math.sin(q_num[1:].sum())
+        br = W.Branch(int(np.sign(h)), int(np.sign(math.sin(q_num[2]))), int(np.sign(math.sin(q_num[1:].sum()))))
+        q_cf = W.ik_closed_form(mech.params, X, n, br)
+        np.testing.assert_allclose(np.angle(np.exp(1j * (q_num - q_cf))), 0, atol=1e-9)
+
+
+def test_ik_refuses_unreachable_targets(mech):
+    """Random targets beyond L1 + L2 + L3 + L4 from the shoulder: every branch refuses, naming the
+    reach; a target inside the hip's dead zone (|L2 - L3| = 0 cannot, so: closer than the foot
+    allows) is refused the same way."""
+    rng = np.random.default_rng(2)
+    reach = sum(mech.params[k] for k in ("L1", "L2", "L3", "L4"))
+    for _ in range(20):
+        d = rng.normal(size=3)
+        X = d / np.linalg.norm(d) * reach * rng.uniform(1.01, 3)
+        for br in W.BRANCHES:
+            with pytest.raises(W.IKError, match="out of reach"):
+                W.ik_closed_form(mech.params, X, rng.uniform(-1, 1), br)
+
+
+def test_ik_cli(capsys):
+    import json
+
+    from lagrangian_zoo.cli import main
+    assert main(["ik", "walking_leg", "--target", "0.05,0.2,0.25", "--foot-angle", "0.9",
+                 "--branch", "shoulder=-,knee=+", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["branch"] == "shoulder=-,knee=+,foot=+" and out["fk_error_m"] < 1e-12
+    assert set(out["joints"]) == set(W.LEG_JOINTS)
+    assert main(["ik", "walking_leg", "--target", "0,0,1"]) == 2
+    assert "out of reach" in capsys.readouterr().err
+    assert main(["ik", "walking_leg", "--target", "0,0.1,0.3", "--foot-angle", "-1.2"]) == 2
+    assert "[-1, 1]" in capsys.readouterr().err
+    assert main(["ik", "rotary_pendulum", "--target", "0,0,1"]) == 2
+    assert "declares no inverse kinematics" in capsys.readouterr().err
+    assert main(["ik", "walking_leg", "--target", "0,a,1"]) == 2

@@ -9,7 +9,7 @@ import sys
 from ..errors import ZooError
 
 # subcommand modules, in the order --help lists them
-COMMANDS = ("list_cmd", "urdf", "simulate_cmd", "replay_cmd", "demo", "check", "linearize")
+COMMANDS = ("list_cmd", "urdf", "simulate_cmd", "replay_cmd", "demo", "check", "linearize", "ik")
 
 
 def build_parser() -> argparse.ArgumentParser:
