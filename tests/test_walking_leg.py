@@ -203,3 +203,63 @@ def test_ik_cli(capsys):
     assert main(["ik", "rotary_pendulum", "--target", "0,0,1"]) == 2
     assert "declares no inverse kinematics" in capsys.readouterr().err
     assert main(["ik", "walking_leg", "--target", "0,a,1"]) == 2
+
+
+def test_newton_euler_of_the_paper_equals_rnea_with_base_motion_and_ground_force(mech):
+    """Eqs. 5-8 evaluated by an independent recursion (frames of eqs. 11, 13, 15, rates of eqs. 12,
+    17, COM of eq. 9; no Pinocchio) equal Pinocchio's rnea with the free-flyer's acceleration and
+    the ground force as an external force, at 100 random states, base motions (position, Euler
+    angles and their first two derivatives) and ground forces. Round-off: 1e-12 of the torque
+    scale (measured ~1e-15 relative)."""
+    rng = np.random.default_rng(21)
+    for _ in range(100):
+        p = np.concatenate([rng.uniform(-1, 1, 3), rng.uniform(-3, 3, 1), rng.uniform(-1.3, 1.3, 1),
+                            rng.uniform(-3, 3, 5)])
+        pd, pdd = rng.uniform(-3, 3, 10), rng.uniform(-20, 20, 10)
+        F = rng.uniform(-30, 30, 3)
+        tau_ne = W.newton_euler(mech.params, p, pd, pdd, F)
+        tau_pin = W.pinocchio_torques(mech, p, pd, pdd, F)
+        scale = max(1.0, np.abs(tau_pin).max())
+        np.testing.assert_allclose(tau_ne, tau_pin, rtol=0, atol=1e-12 * scale)
+
+
+def _static_stance(mech, R0, angles, iterations=60):
+    """Body at rest at R0 (E) with Euler angles; leg posture (IK, default branch, foot vertical)
+    putting the foot tip on the ground (E3 = 0) under the whole robot's COM."""
+    model, data = mech.model, mech.data
+    X0 = np.array([mech.params[k] for k in ("X01", "X02", "X03")])
+    A0 = W.A01(*angles)
+    qleg = np.array([0.0, 0.5, -1.0, 0.5])
+    for _ in range(iterations):
+        p = np.concatenate([R0, angles, qleg])
+        q, _ = mech.to_model(p)
+        com = W.P @ pin.centerOfMass(model, data, q)          # E components
+        foot = np.array([com[0], com[1], 0.0])
+        qleg = W.ik_closed_form(mech.params, A0 @ (foot - R0) - X0, 1.0)
+    return np.concatenate([R0, angles, qleg])
+
+
+def test_static_stance_torques_are_gravity_minus_JT_F_and_F_balances_the_weight(mech):
+    """Foot on the ground under the COM, body held at rest (level and tilted): with the ground
+    force F_G = the whole weight, upwards, (i) the joint torques of the paper's recursion at rest
+    equal Pinocchio's gravity terms minus J^T F_G (Jacobian of the foot tip), and (ii) the body
+    rows of g - J^T F_G vanish: F_G balances the supported weight (force and moment), so the body
+    needs no holding force. Round-off 1e-12 of m g (the COM-under-foot iteration converges to 1e-16)."""
+    model, data = mech.model, mech.data
+    mass = sum(model.inertias[j].mass for j in range(1, model.njoints))
+    weight = mass * mech.params["g"]
+    for angles in ([0.0, 0.0, 0.0], [0.1, -0.15, 0.7]):
+        p = _static_stance(mech, np.array([0.3, -0.2, -0.22]), np.array(angles))
+        q, v = mech.to_model(p)
+        F_E = np.array([0.0, 0.0, -weight])                    # up = -E3
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        fid = model.getFrameId(W.FOOT_FRAME)
+        assert abs(data.oMf[fid].translation[2]) < 1e-12      # on the ground
+        J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
+        g = pin.computeGeneralizedGravity(model, data, q)
+        rhs = g - J.T @ (W.P @ F_E)
+        tau = W.newton_euler(mech.params, p, np.zeros(10), np.zeros(10), F_E)
+        np.testing.assert_allclose(tau, rhs[6:10], rtol=0, atol=1e-12 * weight)
+        np.testing.assert_allclose(rhs[:6], 0, atol=1e-12 * weight)
+        assert np.abs(tau[1:3]).max() > 0.1                    # the leg really carries load
