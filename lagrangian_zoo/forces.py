@@ -156,8 +156,11 @@ class ExternalForce:
 class GroundContact:
     """Compliant point contact of a frame's origin with a flat ground (world plane z = height).
 
-    Penetration d = height - z [m] (> 0 in contact). Normal force F_n = max(0, k d - c z') [N]
-    (a spring-damper that can only push: lift-off when it would pull); tangential force
+    Penetration d = height - z [m] (> 0 in contact). Normal force F_n = max(0, k d - c min(1, d/d_c) z')
+    [N]: a spring-damper that can only push (lift-off when it would pull), its damping faded in over
+    the first d_c [m] of penetration so that the force is continuous at touchdown (as in K. H. Hunt
+    and F. R. E. Crossley, "Coefficient of restitution interpreted as damping in vibroimpact",
+    J. Applied Mechanics 42, 1975, where damping grows with penetration); tangential force
     F_t = -mu F_n v_t / sqrt(|v_t|^2 + v_eps^2) [N], regularised Coulomb friction, always inside
     the friction cone |F_t| <= mu F_n. k [N/m], c [N s/m], mu [-], v_eps [m/s].
     V = k d^2 / 2 in contact [J]; the damper, the lift-off clipping and friction are dissipative.
@@ -169,14 +172,17 @@ class GroundContact:
     mu: float = 1.0
     v_eps: float = 1e-3
     height: float = 0.0
+    d_c: float = 1e-3
     stores_energy = True
 
     def bind(self, model):
         from .errors import ParameterError
-        for name, value in (("k", self.k), ("c", self.c), ("mu", self.mu), ("v_eps", self.v_eps)):
-            if not (np.isfinite(value) and value >= 0) or (name in ("k", "v_eps") and value == 0):
+        for name, value in (("k", self.k), ("c", self.c), ("mu", self.mu), ("v_eps", self.v_eps),
+                            ("d_c", self.d_c)):
+            positive = name in ("k", "v_eps", "d_c")
+            if not (np.isfinite(value) and value >= 0) or (positive and value == 0):
                 raise ParameterError(f"ground contact {name} = {value!r} is not allowed; it must be "
-                                     f"{'> 0' if name in ('k', 'v_eps') else '>= 0'}")
+                                     f"{'> 0' if positive else '>= 0'}")
         self._f = _frame_id(model, self.frame)
         return self
 
@@ -187,7 +193,7 @@ class GroundContact:
         if depth <= 0.0:
             return np.zeros(3), np.zeros(3), J
         vel = J @ v
-        fn = max(0.0, self.k * depth - self.c * vel[2])
+        fn = max(0.0, self.k * depth - self.c * min(1.0, depth / self.d_c) * vel[2])
         vt = vel[:2]
         ft = -self.mu * fn * vt / np.sqrt(vt @ vt + self.v_eps ** 2)
         return np.array([ft[0], ft[1], fn]), np.array([0.0, 0.0, self.k * depth]), J

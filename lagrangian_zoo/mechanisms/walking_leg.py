@@ -339,6 +339,198 @@ def pinocchio_torques(mech, p, pd, pdd, F_G=(0.0, 0.0, 0.0)) -> np.ndarray:
 
 # ========================================= scenarios ==========================================
 
+def smooth_step(t, t0, t1):
+    """Minimum-jerk 0 -> 1 over [t0, t1] and its first two derivatives [1, 1/s, 1/s^2]."""
+    if t <= t0:
+        return 0.0, 0.0, 0.0
+    if t >= t1:
+        return 1.0, 0.0, 0.0
+    T = t1 - t0
+    x = (t - t0) / T
+    return (10 * x ** 3 - 15 * x ** 4 + 6 * x ** 5, (30 * x ** 2 - 60 * x ** 3 + 30 * x ** 4) / T,
+            (60 * x - 180 * x ** 2 + 120 * x ** 3) / T ** 2)
+
+
+def base_motion(mech, fn):
+    """A PrescribedMotion of the free-flyer root from fn(t) -> (p, p', p'') of the paper's six base
+    coordinates (R01, R02, R03 [m], phi, theta, psi [rad]) and their derivatives."""
+    from ..plant import PrescribedMotion
+    model = mech.model
+
+    def motion(t):
+        p6, pd6, pdd6 = (np.asarray(x, dtype=float) for x in fn(t))
+        p, pd, pdd = (np.concatenate([x, np.zeros(4)]) for x in (p6, pd6, pdd6))
+        q, v = COORDINATES.to_model(model, p, pd)
+        a = COORDINATES.acceleration_to_model(model, p, pd, pdd)
+        return q[:7], v[:6], a[:6]
+
+    return PrescribedMotion("root_joint", motion)
+
+
+def body_relative_target(params, p6, foothold):
+    """X_d (e0, from the shoulder, eq. 40) of a foothold R_d (E) for the body at p6."""
+    X0 = np.array([params["X01"], params["X02"], params["X03"]])
+    return A01(*p6[3:6]) @ (np.asarray(foothold) - np.asarray(p6[:3])) - X0
+
+
+# Ground contact (stance): compliant, chosen because (1) the Plant's force-element path and both
+# integrators take it as it is, with lift-off and touchdown happening by themselves (a rigid
+# constraint would need a switched constraint set and impact maps), (2) its energy is a potential
+# and its losses are counted, so the energy balance check covers the contact, and (3) the foot
+# spring it loads is itself compliant. k: 1 mm of penetration under 20 N; c: about critical for
+# the foot's effective mass (~0.05 kg); mu 0.8 (rubber foot on a hard floor, a typical value);
+# v_eps 0.01 m/s: regularised Coulomb, a planted foot creeps at most ~v_eps |F_t| / (mu F_n).
+CONTACT = {"k": 2.0e4, "c": 10.0, "mu": 0.8, "v_eps": 0.05}
+# stance posture (rad): thigh up and out, shank down, the foot inclined 0.6 rad from the vertical
+# with the spring at its rest angle (q4 = q40): the ground force then has a lever about the ankle
+STANCE_POSTURE = (0.0, 2.0, -2.6)
+
+
+def ik_free_foot(params, target, branch=None, q4=None, tol=1e-13, max_iter=100) -> np.ndarray:
+    """Eq. 43 with the foot angle that leaves the foot joint at ``q4`` (default: the spring's rest
+    angle q40, all an unloaded passive foot can hold): n_d3 = cos(q2 + q3 + q4), solved by
+    fixed-point iteration on n_d3 (each step one closed form; converges linearly)."""
+    q4 = params["q40"] if q4 is None else q4
+    q = ik_closed_form(params, target, 1.0, branch)
+    for _ in range(max_iter):
+        q_new = ik_closed_form(params, target, math.cos(q[1] + q[2] + q4), branch)
+        if np.abs(np.angle(np.exp(1j * (q_new - q)))).max() < tol:
+            return q_new
+        q = q_new
+    raise IKError(f"no foot angle keeps the foot at q4 = {q4:g} rad for X_d = {np.round(target, 6).tolist()} m "
+                  f"(the iteration on n_d3 did not converge)")
+
+
+def _ik_reference(params, target_fn, branch, h=1e-6):
+    """r(t), r'(t) of the actuated joints from eq. 43 (free foot at its rest angle) along a
+    body-relative target X_d(t) (derivative by central difference: error ~h^2 times the third
+    derivative, ~1e-10 rad/s)."""
+    def ref(t):
+        q = ik_free_foot(params, target_fn(t), branch)
+        qp = ik_free_foot(params, target_fn(t + h), branch)
+        qm = ik_free_foot(params, target_fn(t - h), branch)
+        dq = np.angle(np.exp(1j * (qp - qm))) / (2 * h)
+        return q[:3], dq[:3]
+    return ref
+
+
+def loaded_posture(mech, p6, foothold, force, q_start, branch, iterations=50):
+    """Leg angles in static equilibrium with the foot tip at ``foothold`` (E [m]) pressed into the
+    compliant ground by ``force`` (E components [N], on the foot): the foot spring deflected by the
+    ankle moment, q4 = q40 + ((J^T F)_4 - g_4) / k4, and eq. 43 for the rest with the foot angle
+    that this q4 gives. Fixed-point iteration from q_start (converges in a few steps: the spring is
+    stiff against the ankle moment)."""
+    prm, model, data = mech.params, mech.model, mech.data
+    fid = model.getFrameId(FOOT_FRAME)
+    force = np.asarray(force, dtype=float)
+    # the tip sits F_n / k below the ground (E3 down: +)
+    target_point = np.asarray(foothold, dtype=float) + np.array([0.0, 0.0, -force[2] / CONTACT["k"]])
+    X = body_relative_target(prm, p6, target_point)
+    q = np.array(q_start, dtype=float)
+    for _ in range(iterations):
+        qm, _ = COORDINATES.to_model(model, np.concatenate([p6, q]))
+        pin.computeJointJacobians(model, data, qm)
+        J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3, 9]
+        g4 = pin.computeGeneralizedGravity(model, data, qm)[9]
+        q4 = prm["q40"] + (J @ (P @ force) - g4) / prm["k4"]
+        q = ik_closed_form(prm, X, math.cos(q[1] + q[2] + q4), branch)
+    return q
+
+
+def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20.0, kd: float = 0.3,
+           t_final: float = 1.0, dt: float = 5e-5) -> Scenario:
+    """The body, prescribed, descends `drop` [m] in 0.3 s and plants the foot at an IK foothold; the leg
+    (PD + gravity compensation, kp [N m/rad], kd [N m s/rad]) then presses with a feedforward -J^T F_des
+    ramped in over 0.35-0.55 s, F_des = the leg's weight + `load_fraction` of the body's (Solo stands on
+    four legs: 0.25), carried through the sprung foot (compliant ground contact with friction cone)."""
+    from ..control import JointPD
+    prm = mech.params
+    if not (0 <= load_fraction <= 1 and drop > 0):
+        raise ZooError(f"stance: load_fraction {load_fraction!r} must be in [0, 1] and drop {drop!r} m > 0")
+    qleg = np.array([*STANCE_POSTURE, prm["q40"]])
+    X = foot_position(prm, qleg)
+    n = math.cos(qleg[1:].sum())
+    branch = Branch(shoulder=1 if X[1] * math.cos(qleg[0]) - X[0] * math.sin(qleg[0]) >= 0 else -1,
+                    knee=int(np.sign(math.sin(qleg[2]))) or 1, foot=int(np.sign(math.sin(qleg[1:].sum()))) or 1)
+    height = X[2] + prm["X03"]          # body COM above the ground when the foot just touches
+    R0_end = np.array([0.0, 0.0, -height])
+    foothold = R0_end + np.array([prm["X01"], prm["X02"], prm["X03"]]) + X
+    foothold[2] = 0.0
+
+    def body(t):
+        s, sd, sdd = smooth_step(t, 0.0, 0.3)
+        return (np.array([0.0, 0.0, -height - drop * (1 - s), 0.0, 0.0, 0.0]),
+                np.array([0.0, 0.0, drop * sd, 0, 0, 0]), np.array([0.0, 0.0, drop * sdd, 0, 0, 0]))
+
+    p_end = body(1.0)[0]
+    q_free = ik_closed_form(prm, body_relative_target(prm, p_end, foothold), n, branch)
+    model = mech.model
+    data = model.createData()
+    fid = model.getFrameId(FOOT_FRAME)
+    leg_mass = sum(prm[f"m{i}"] for i in (1, 2, 3, 4))
+    F_des = (leg_mass + load_fraction * prm["m0"]) * prm["g"]
+    # the PD setpoint moves from the free posture (foot touching, spring at rest) to the loaded one
+    # (spring deflected, foot pressed in) as the load comes on, so that the joints end on target
+    q_load = loaded_posture(mech, p_end, foothold, [0.0, 0.0, -F_des], q_free, branch)
+
+    def reference(t):
+        s, sd, _ = smooth_step(t, 0.35, 0.55)
+        return q_free[:3] + s * (q_load[:3] - q_free[:3]), sd * (q_load[:3] - q_free[:3])
+
+    def feedforward(t, q, v):
+        ramp = smooth_step(t, 0.35, 0.55)[0]
+        if ramp == 0.0:
+            return np.zeros(3)
+        pin.computeJointJacobians(model, data, q)
+        J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3, 6:9]
+        return -J.T @ np.array([0.0, 0.0, ramp * F_des])
+
+    ctrl = JointPD(mech, reference, kp=kp, kd=kd, feedforward=feedforward)
+    p0 = np.concatenate([body(0.0)[0], q_free])
+    sc = Scenario("stance", stance.__doc__, p0=p0.tolist(), pd0=[0.0] * 10, t_final=t_final, dt=dt,
+                  inputs=ctrl, elements=(GroundContact(FOOT_FRAME, **CONTACT),),
+                  prescribed=base_motion(mech, body))
+    sc.extras = {"foothold": foothold, "foot_angle": n, "supported_force": F_des, "branch": str(branch),
+                 "q_free": q_free, "q_loaded": q_load}
+    return sc
+
+
+def swing(mech, duration: float = 0.6, step: float = 0.12, lift: float = 0.05, accel: float = 1.0,
+          yaw: float = 0.3, roll: float = 0.1, kp: float = 20.0, kd: float = 0.3,
+          dt: float = 2.5e-4) -> Scenario:
+    """Swing phase: the body (prescribed) accelerates forward at `accel` [m/s^2] and yaws/rolls
+    (amplitudes `yaw`, `roll` [rad], one period over the swing) while the leg, by joint-space PD with
+    gravity compensation (kp [N m/rad], kd [N m s/rad]), tracks the IK (eq. 43) of a swing path:
+    the foot moves `step` [m] from behind to ahead of its mid point and lifts `lift` [m]
+    (minimum-jerk in time, over `duration` [s]); the passive foot is held at its spring's rest angle,
+    so n_d3 is the one that gives q4 = q40 (``ik_free_foot``). dt: RK4 step [s] (the knee's PD and the
+    foot spring are stiff: the energy balance error falls as dt^4, 4e-5 J at 2.5e-4 s)."""
+    from ..control import JointPD
+    prm = mech.params
+    branch = Branch()
+    mid = np.array([0.0, 0.12, 0.28])
+    w = 2 * math.pi / duration
+
+    def target(t):
+        s = smooth_step(t, 0.0, duration)[0]
+        return mid + np.array([step * (s - 0.5), 0.0, -lift * math.sin(math.pi * s)])
+
+    def body(t):
+        return (np.array([0.5 * accel * t * t, 0.0, -0.6, roll * math.sin(w * t), 0.0, yaw * math.sin(w * t)]),
+                np.array([accel * t, 0.0, 0.0, roll * w * math.cos(w * t), 0.0, yaw * w * math.cos(w * t)]),
+                np.array([accel, 0.0, 0.0, -roll * w * w * math.sin(w * t), 0.0, -yaw * w * w * math.sin(w * t)]))
+
+    ref = _ik_reference(prm, target, branch)
+    ctrl = JointPD(mech, ref, kp=kp, kd=kd)
+    q0 = ik_free_foot(prm, target(0.0), branch)
+    p0 = np.concatenate([body(0.0)[0], q0])
+    pd0 = np.concatenate([body(0.0)[1], np.zeros(4)])
+    sc = Scenario("swing", swing.__doc__, p0=p0.tolist(), pd0=pd0.tolist(), t_final=duration, dt=dt,
+                  inputs=ctrl, prescribed=base_motion(mech, body))
+    sc.extras = {"target": target, "reference": ref}
+    return sc
+
+
 def passive(mech) -> Scenario:
     """Free-floating in zero gravity, no contact, no damping; released tumbling (body rates ~1 rad/s,
     joint rates ~2 rad/s): momentum about the COM and energy are conserved."""
@@ -357,8 +549,9 @@ SPEC = MechanismSpec(
     parameters=PARAMETERS,
     coordinates=COORDINATES,
     actuated=("shoulder", "hip", "knee"),
-    scenarios={"passive": passive},
-    default_scenario="passive",
+    scenarios={"passive": passive, "stance": stance, "swing": swing},
+    default_scenario="stance",
+    demo_scenarios=("stance", "swing"),
     root_joint="free_flyer",
     plant_extras=plant_extras,
     ik=LegIK(),
