@@ -263,3 +263,66 @@ def test_static_stance_torques_are_gravity_minus_JT_F_and_F_balances_the_weight(
         np.testing.assert_allclose(tau, rhs[6:10], rtol=0, atol=1e-12 * weight)
         np.testing.assert_allclose(rhs[:6], 0, atol=1e-12 * weight)
         assert np.abs(tau[1:3]).max() > 0.1                    # the leg really carries load
+
+
+def _contact_forces(mech, tr, element):
+    model, data = mech.model, mech.model.createData()
+    el = element.bind(model)
+    out = []
+    for q, v in zip(tr.q, tr.v):
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        out.append(el.force(model, data, v))
+    return np.array(out)
+
+
+def test_swing_tracks_the_ik_path_while_the_body_accelerates_and_turns(mech):
+    """Swing phase under a prescribed body motion (1 m/s^2 forward, yaw and roll oscillating): the
+    PD + gravity compensation (JointPD, joints named shoulder/hip/knee) keeps the actuated joints
+    within 0.015 rad of the IK reference (measured 0.0088) and the foot within 3 mm of the swing
+    path (measured 1.2 mm), the body follows its prescribed motion (1e-9), and the energy balance
+    with the drive's work holds (1e-7 of the energy range: RK4 1 ms, measured 7e-9 J)."""
+    sc = mech.spec.scenario("swing", mech)
+    tr = lz.run_scenario(mech, sc)
+    ref, target = sc.extras["reference"], sc.extras["target"]
+    err = np.array([tr.p[k, 6:9] - ref(t)[0] for k, t in enumerate(tr.t)])
+    assert np.abs(err).max() < 0.015
+    foot = np.array([np.linalg.norm(W.foot_position(mech.params, tr.p[k, 6:10]) - target(t))
+                     for k, t in enumerate(tr.t)])
+    assert foot.max() < 3e-3
+    path = np.array([target(t) for t in tr.t])
+    assert np.ptp(path[:, 0]) > 0.1 and np.ptp(path[:, 2]) > 0.04   # the foot really swung
+    body = np.array([sc.prescribed.motion(t)[0] for t in tr.t])
+    np.testing.assert_allclose(tr.q[:, :7], body, atol=1e-9)
+    assert tr.p[-1, 0] > 0.15 and np.abs(tr.p[:, 5]).max() > 0.25  # moved forward and yawed
+    assert tr.energy_balance_error() < 1e-7 * np.ptp(tr.energy)
+
+
+@pytest.mark.slow
+def test_stance_carries_the_supported_weight_through_the_sprung_foot(mech):
+    """Stance: the body's prescribed descent plants the foot at the IK foothold; the leg presses with
+    F_des = leg weight + a quarter of the body's (7.30 N). At the end the ground force's normal
+    part equals F_des to 0.5 % (measured 0.06 %: the regularised friction lets the foot creep
+    while it relaxes), stays inside the friction cone throughout, the foot spring's deflection equals
+    the static prediction (loaded_posture) to 2e-3 rad (measured ~1e-5 of 0.091 rad), the foot
+    stays within 1 mm of the foothold after touchdown, and the energy balance holds (1e-9 J)."""
+    sc = mech.spec.scenario("stance", mech, t_final=0.7)
+    tr = lz.run_scenario(mech, sc)
+    F = _contact_forces(mech, tr, sc.elements[0])
+    F_des = sc.extras["supported_force"]
+    assert abs(F_des - 7.303) < 1e-3
+    assert abs(F[-1, 2] - F_des) < 5e-3 * F_des
+    assert np.all(np.hypot(F[:, 0], F[:, 1]) <= W.CONTACT["mu"] * F[:, 2] + 1e-12)
+    assert np.all(F[tr.t < 0.2] == 0) and F[-1, 2] > 0              # in the air before touchdown
+    deflection = tr.p[-1, 9] - mech.params["q40"]
+    assert abs(deflection - (sc.extras["q_loaded"][3] - mech.params["q40"])) < 2e-3
+    assert abs(deflection) > 0.05
+    model, data = mech.model, mech.model.createData()
+    tips = []
+    for q in tr.q[tr.t > 0.35]:
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+        tips.append(W.P @ data.oMf[model.getFrameId(W.FOOT_FRAME)].translation)
+    tips = np.array(tips)
+    assert np.abs(tips[:, :2] - sc.extras["foothold"][:2]).max() < 1e-3
+    assert tr.energy_balance_error() < 1e-9

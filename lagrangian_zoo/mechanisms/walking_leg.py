@@ -391,26 +391,35 @@ def ik_free_foot(params, target, branch=None, q4=None, tol=1e-13, max_iter=100) 
     angle q40, all an unloaded passive foot can hold): n_d3 = cos(q2 + q3 + q4), solved by
     fixed-point iteration on n_d3 (each step one closed form; converges linearly)."""
     q4 = params["q40"] if q4 is None else q4
-    q = ik_closed_form(params, target, 1.0, branch)
-    for _ in range(max_iter):
-        q_new = ik_closed_form(params, target, math.cos(q[1] + q[2] + q4), branch)
-        if np.abs(np.angle(np.exp(1j * (q_new - q)))).max() < tol:
+    br = Branch.parse(branch)
+    for foot in (br.foot, -br.foot):  # the foot sign is the one q2 + q3 + q4 turns out to have
+        b = Branch(br.shoulder, br.knee, foot)
+        q = ik_closed_form(params, target, 1.0, b)
+        for _ in range(max_iter):
+            q_new = ik_closed_form(params, target, math.cos(q[1] + q[2] + q4), b)
+            if np.abs(np.angle(np.exp(1j * (q_new - q)))).max() < tol:
+                break
+            q = q_new
+        if abs(np.angle(np.exp(1j * (q_new[3] - q4)))) < 1e-9:
             return q_new
-        q = q_new
     raise IKError(f"no foot angle keeps the foot at q4 = {q4:g} rad for X_d = {np.round(target, 6).tolist()} m "
                   f"(the iteration on n_d3 did not converge)")
 
 
-def _ik_reference(params, target_fn, branch, h=1e-6):
+def _ik_reference(params, target_fn, branch, t_end, samples=1201):
     """r(t), r'(t) of the actuated joints from eq. 43 (free foot at its rest angle) along a
-    body-relative target X_d(t) (derivative by central difference: error ~h^2 times the third
-    derivative, ~1e-10 rad/s)."""
+    body-relative target X_d(t), t in [0, t_end]: the IK solved at ``samples`` times and
+    interpolated by a cubic spline (r' its derivative; interpolation error ~(t_end/samples)^4 times the fourth derivative,
+    below 1e-9 rad here), so that the controller does not iterate eq. 43 at every integrator stage."""
+    from scipy.interpolate import CubicSpline
+    ts = np.linspace(0.0, t_end, samples)
+    Q = np.unwrap(np.array([ik_free_foot(params, target_fn(t), branch)[:3] for t in ts]), axis=0)
+    spline = CubicSpline(ts, Q, axis=0)
+    dspline = spline.derivative()
+
     def ref(t):
-        q = ik_free_foot(params, target_fn(t), branch)
-        qp = ik_free_foot(params, target_fn(t + h), branch)
-        qm = ik_free_foot(params, target_fn(t - h), branch)
-        dq = np.angle(np.exp(1j * (qp - qm))) / (2 * h)
-        return q[:3], dq[:3]
+        t = min(max(t, 0.0), t_end)
+        return spline(t), dspline(t)
     return ref
 
 
@@ -497,14 +506,13 @@ def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20
 
 def swing(mech, duration: float = 0.6, step: float = 0.12, lift: float = 0.05, accel: float = 1.0,
           yaw: float = 0.3, roll: float = 0.1, kp: float = 20.0, kd: float = 0.3,
-          dt: float = 2.5e-4) -> Scenario:
+          dt: float = 1e-3) -> Scenario:
     """Swing phase: the body (prescribed) accelerates forward at `accel` [m/s^2] and yaws/rolls
     (amplitudes `yaw`, `roll` [rad], one period over the swing) while the leg, by joint-space PD with
     gravity compensation (kp [N m/rad], kd [N m s/rad]), tracks the IK (eq. 43) of a swing path:
     the foot moves `step` [m] from behind to ahead of its mid point and lifts `lift` [m]
     (minimum-jerk in time, over `duration` [s]); the passive foot is held at its spring's rest angle,
-    so n_d3 is the one that gives q4 = q40 (``ik_free_foot``). dt: RK4 step [s] (the knee's PD and the
-    foot spring are stiff: the energy balance error falls as dt^4, 4e-5 J at 2.5e-4 s)."""
+    so n_d3 is the one that gives q4 = q40 (``ik_free_foot``). dt: RK4 step [s]."""
     from ..control import JointPD
     prm = mech.params
     branch = Branch()
@@ -520,7 +528,7 @@ def swing(mech, duration: float = 0.6, step: float = 0.12, lift: float = 0.05, a
                 np.array([accel * t, 0.0, 0.0, roll * w * math.cos(w * t), 0.0, yaw * w * math.cos(w * t)]),
                 np.array([accel, 0.0, 0.0, -roll * w * w * math.sin(w * t), 0.0, -yaw * w * w * math.sin(w * t)]))
 
-    ref = _ik_reference(prm, target, branch)
+    ref = _ik_reference(prm, target, branch, duration)
     ctrl = JointPD(mech, ref, kp=kp, kd=kd)
     q0 = ik_free_foot(prm, target(0.0), branch)
     p0 = np.concatenate([body(0.0)[0], q0])
@@ -540,6 +548,331 @@ def passive(mech) -> Scenario:
                     params={"g": 0.0})
 
 
+# ==============================================================================================
+# Printed terms of the paper, for the cross-check (kind "quantity"; lagrangian_zoo.crosscheck)
+#
+# Transcribed from the paper's eqs. 9, 11-17 and 20-24 in sympy syntax over the paper coordinates
+# (R01 R02 R03 phi theta psi q1..q4), their rates (d + name) and the parameters above. Each term
+# is compared with a reference computed from Pinocchio on the URDF (frames, velocities, CRBA, RNEA,
+# the foot's frame Jacobian), never from these formulas. Where the transcription is garbled, the
+# term is "unreadable" (what can be read is kept) and reconstructed from the paper's own
+# definitions (eqs. 19-20: alpha, beta, J, K); where it is legible but wrong, a correction says why.
+#
+# Readings (stated in the model card): beta13 = L4 S234 and beta23 = L4 C234 follow the printed
+# pattern of eq. 19 (their definitions are lost in the transcription); the ground force F_G of
+# eq. 23 is resolved on (e11, e12, e13) (the only basis in which row 1 has its one entry in column
+# 3); the gravity vector of eq. 24 is the gravity acceleration resolved on (e13, e11, e12), the
+# order that puts row 1's one entry in column 1 and rows 2-4's in columns 2-3.
+# ==============================================================================================
+
+_S = {"S2": "sin(q2)", "C2": "cos(q2)", "S23": "sin(q2 + q3)", "C23": "cos(q2 + q3)",
+      "S234": "sin(q2 + q3 + q4)", "C234": "cos(q2 + q3 + q4)"}
+_DEF = {  # eq. 19 (and the pattern for beta13, beta23)
+    "alpha11": "xC2*S2", "alpha21": "xC2*C2", "alpha12": "xC3*S23", "alpha22": "xC3*C23",
+    "alpha13": "xC4*S234", "alpha23": "xC4*C234", "beta11": "L2*S2", "beta21": "L2*C2",
+    "beta12": "L3*S23", "beta22": "L3*C23", "beta13": "L4*S234", "beta23": "L4*C234",
+    # eq. 20
+    "J1": "(I4_33 + m4*xC4**2)", "J2": "(I4_33 + m4*xC4**2 + I3_33 + m3*xC3**2)",
+    "J3": "(I4_33 + m4*xC4**2 + I3_33 + m3*xC3**2 + I2_33 + m2*xC2**2)",
+}
+
+
+def _expand(text: str) -> str:
+    """The paper's abbreviations (eqs. 19-20) written out, so every term is over coordinates and
+    parameters only."""
+    import re
+    for key in sorted(_DEF, key=len, reverse=True):
+        text = re.sub(rf"\b{key}\b", f"({_DEF[key]})", text)
+    for key in sorted(_S, key=len, reverse=True):
+        text = re.sub(rf"\b{key}\b", _S[key], text)
+    return text
+
+
+def _matrix_entries(rows):
+    return {f"{i + 1}{j + 1}": rows[i][j] for i in range(3) for j in range(3)}
+
+
+_A01_FACTORS = ("Matrix([[1, 0, 0], [0, cos(phi), sin(phi)], [0, -sin(phi), cos(phi)]])",
+                "Matrix([[cos(theta), 0, -sin(theta)], [0, 1, 0], [sin(theta), 0, cos(theta)]])",
+                "Matrix([[cos(psi), sin(psi), 0], [-sin(psi), cos(psi), 0], [0, 0, 1]])")
+
+
+def _sym_matrix_terms():
+    """A01 (eq. 11, the printed product multiplied out), A10 (eq. 13), A_{i,i-1} (eq. 15) as strings."""
+    import sympy as sp
+    ns = {"Matrix": sp.Matrix, "cos": sp.cos, "sin": sp.sin}
+    A = sp.eye(3)
+    for f in _A01_FACTORS:
+        A = A * sp.sympify(f, locals=ns)
+    a01 = {k: str(v) for k, v in _matrix_entries(A.tolist()).items()}
+    return a01
+
+
+_OMEGA0 = ("dphi - dpsi*sin(theta)", "dtheta*cos(phi) + dpsi*sin(phi)*cos(theta)",
+           "dpsi*cos(phi)*cos(theta) - dtheta*sin(phi)")                  # eq. 12
+_A10 = {"11": "0", "12": "0", "13": "1", "21": "-sin(q1)", "22": "cos(q1)", "23": "0"}  # eq. 13, rows 1-2
+_A10_ROW3 = ("-cos(q1)", "-sin(q1)", "0")   # reconstructed: e13 = e11 x e12
+_AJ = {"11": "cos({q})", "12": "sin({q})", "13": "0", "21": "-sin({q})", "22": "cos({q})", "23": "0",
+       "31": "0", "32": "0", "33": "1"}                                      # eq. 15
+
+
+def _omega_chain():
+    """Eq. 17 with eqs. 12, 14, 16: omega_i in e0 components (e11 = e03; e_i3 = e13 = (-c1, -s1, 0))."""
+    out = {}
+    for i in (1, 2, 3, 4):
+        rates = " + ".join(f"dq{k}" for k in range(2, i + 1))
+        w = list(_OMEGA0)
+        w[2] = f"{w[2]} + dq1"
+        if i > 1:
+            w[0] = f"{w[0]} - ({rates})*cos(q1)"
+            w[1] = f"{w[1]} - ({rates})*sin(q1)"
+        for k in range(3):
+            out[f"omega{i}_{k + 1}"] = w[k]
+    return out
+
+
+def _com_terms():
+    """Eq. 9, R_Ci = R0 + X0 + sum x_j + x_Ci, E components: x_1 = L1 e11, x_i = L_i e_i1 with
+    e_i1 = C e11 + S e12 from eqs. 13, 15 (rows 1-2 of eq. 13 only), e0 -> E by eq. 11 (A01^T)."""
+    import sympy as sp
+    ns = {"Matrix": sp.Matrix, "cos": sp.cos, "sin": sp.sin}
+    A = sp.eye(3)
+    for f in _A01_FACTORS:
+        A = A * sp.sympify(f, locals=ns)
+    q1, q2, q3, q4 = sp.symbols("q1 q2 q3 q4")
+    e11 = sp.Matrix([0, 0, 1])
+    e12 = sp.Matrix([-sp.sin(q1), sp.cos(q1), 0])
+    ang = [None, q2, q2 + q3, q2 + q3 + q4]
+    e = [e11] + [sp.cos(a) * e11 + sp.sin(a) * e12 for a in ang[1:]]
+    L = sp.symbols("L1 L2 L3 L4")
+    xC = sp.symbols("xC1 xC2 xC3 xC4")
+    R0 = sp.Matrix(sp.symbols("R01 R02 R03"))
+    X0 = sp.Matrix(sp.symbols("X01 X02 X03"))
+    out = {}
+    for i in range(4):
+        r = X0 + sum((L[j] * e[j] for j in range(i)), sp.zeros(3, 1)) + xC[i] * e[i]
+        R = R0 + A.T * r
+        for k in range(3):
+            out[f"RC{i + 1}_{k + 1}"] = str(R[k])
+    return out
+
+
+# eq. 21: H; eq. 20 K's enter B only
+_H = {
+    "11": None, "12": "0", "13": "0", "14": "0",
+    "22": None, "23": None, "24": None, "33": None, "34": None, "44": "I4_33 + m4*xC4**2",
+}
+_H_UNREADABLE = {
+    "11": "b11 = I1,11 + I2,11 C1^2 + I3,12 S2^2 + m1 s11^2 + I3,11 C11^2 + I3,12 S21^2 + m2(t11 + t12 + t13 + t14)^2",
+    "22": "J3 + m3(L1^2 + 2 xCI tII) + m4[L1^2 + L3^2 + 2(L3 tII + xC4(t24 + tII))] (the gamma/tau are never defined)",
+    "23": "J1 + m4 L3^2 + (m1 xC1 + m4 L2) g23 + m4 xC4(2 g11 + g22) (printed as h12; gammas undefined)",
+    "24": "J1 + m4 xC4(g21 + g21) (printed as h42 = h14)",
+    "33": "J1 + m4(L3^2 + 2 xC4 g11) (printed as h13)",
+    "34": "I1 + m4 xC4 g21 (printed as n43 h34)",
+}
+_H_RECON = {   # from eqs. 19-20 and the links of eq. 9 (the shoulder axis e11, the planar hip-knee-foot)
+    "11": "I1_11 + I2_11*C2**2 + I2_22*S2**2 + I3_11*C23**2 + I3_22*S23**2 + I4_11*C234**2 + I4_22*S234**2"
+          " + m2*alpha11**2 + m3*(beta11 + alpha12)**2 + m4*(beta11 + beta12 + alpha13)**2",
+    "22": "J3 + m3*(L2**2 + 2*L2*xC3*cos(q3)) + m4*(L2**2 + L3**2 + 2*(L2*L3*cos(q3) + xC4*(L2*cos(q3 + q4)"
+          " + L3*cos(q4))))",
+    "23": "J2 + m4*L3**2 + (m3*xC3 + m4*L3)*L2*cos(q3) + m4*xC4*(2*L3*cos(q4) + L2*cos(q3 + q4))",
+    "24": "J1 + m4*xC4*(L2*cos(q3 + q4) + L3*cos(q4))",
+    "33": "J2 + m4*(L3**2 + 2*xC4*L3*cos(q4))",
+    "34": "J1 + m4*xC4*L3*cos(q4)",
+}
+# eq. 23: F_G on (e11, e12, e13); tau = ... + A F_G
+_A = {"11": "0", "12": "0", "13": "-beta11 - beta12 - beta13", "21": None, "22": None, "23": "0",
+      "31": None, "32": None, "33": "0", "41": "0", "42": None, "43": "0"}
+_A_UNREADABLE = {"21": "a2 = g11 + g12 (gamma undefined)", "22": "a3 = g21 + g22 + g14",
+                 "31": "a4 = g11", "32": "a5 = g21 + g14", "42": "a6 = g14"}
+_A_RECON = {"21": "beta11 + beta12 + beta13", "22": "-(beta21 + beta22 + beta23)",
+            "31": "beta12 + beta13", "32": "-(beta22 + beta23)", "42": "-beta23"}
+# eq. 24: gravity acceleration on (e13, e11, e12); tau = ... + G g
+_G = {"11": "m2*alpha11 + m2*(beta11 + alpha12) + m4*(beta11 + beta12 + alpha13)",
+      "12": "0", "13": "0", "21": "0", "22": "g1", "23": None, "31": "0", "32": None,
+      "33": "-m3*alpha22 - m4*(beta22 + alpha23)", "41": "0", "42": None, "43": None}
+_G_UNREADABLE = {"23": "g2 = -m1 a21 - m2(b21 + a22) - m4(b12 + b22 + a23)",
+                 "32": "g3 = m3 a12 + m4(b12 + a12)", "42": "g5 = -m4 a21 - m4 a22",
+                 "43": "u_n = -m_n n_23 (g6)"}
+_G1 = "m2*alpha11 + m3*(beta11 + alpha12) + m4*(beta11 + beta12 + alpha13)"
+_G_RECON = {"23": "-m2*alpha21 - m3*(beta21 + alpha22) - m4*(beta21 + beta22 + alpha23)",
+            "32": "m3*alpha12 + m4*(beta12 + alpha13)", "42": "m4*alpha13", "43": "-m4*alpha23"}
+
+
+def _pin_state(mech, values, acc=False):
+    """Pinocchio model and data at the sampled state, built without the paper's formulas: the
+    base rotation R_wb = P rpyToMatrix(phi, theta, psi) P and its angular velocity from Pinocchio's
+    own rpy Jacobian (pin.rpy.computeRpyJacobian), not from eq. 12."""
+    model = mech.model
+    data = model.createData()
+    names = COORDINATES.names
+    p = np.array([values[n] for n in names])
+    pd = np.array([values.get("d" + n, 0.0) for n in names])
+    q = pin.neutral(model)
+    R = P @ pin.rpy.rpyToMatrix(*p[3:6]) @ P
+    q[:3] = P @ p[:3]
+    q[3:7] = pin.Quaternion(R).coeffs()
+    q[7:11] = p[6:]
+    v = np.zeros(model.nv)
+    v[:3] = R.T @ (P @ pd[:3])
+    v[3:6] = P @ (pin.rpy.computeRpyJacobian(p[3:6], pin.ReferenceFrame.LOCAL) @ pd[3:6])
+    v[6:] = pd[6:]
+    pin.forwardKinematics(model, data, q, v)
+    pin.updateFramePlacements(model, data)
+    return model, data, q, v
+
+
+def _frame_R(model, data, name):
+    if model.existJointName(name):
+        return data.oMi[model.getJointId(name)].rotation
+    return data.oMf[model.getFrameId(name)].rotation
+
+
+def _ref_rotation(parent, child, i, j):
+    """[A]_{child,parent}[i, j] = e_child_i . e_parent_j from Pinocchio's placements."""
+    def fn(mech, values):
+        model, data, _, _ = _pin_state(mech, values)
+        Rp = P if parent == "E" else _frame_R(model, data, parent)
+        return float((Rp.T @ _frame_R(model, data, child)).T[i, j])
+    return fn
+
+
+def _ref_omega(link, k):
+    """omega of `link` (body_e0 or a joint's link) in e0 components, from Pinocchio's velocities."""
+    def fn(mech, values):
+        model, data, _, _ = _pin_state(mech, values)
+        jid = model.getJointId(link)
+        w_world = data.oMi[jid].rotation @ data.v[jid].angular
+        return float((_frame_R(model, data, "body_e0").T @ w_world)[k])
+    return fn
+
+
+def _ref_com(link_joint, k):
+    def fn(mech, values):
+        model, data, _, _ = _pin_state(mech, values)
+        jid = model.getJointId(link_joint)
+        return float((P @ data.oMi[jid].act(model.inertias[jid].lever))[k])
+    return fn
+
+
+def _ref_H(i, j):
+    def fn(mech, values):
+        model, data, q, _ = _pin_state(mech, values)
+        return float(pin.crba(model, data, q)[5 + i, 5 + j])
+    return fn
+
+
+def _ref_A(i, j):
+    """-(J^T e1j)_i: the joint torque per unit ground force along e1j at the foot tip."""
+    def fn(mech, values):
+        model, data, q, _ = _pin_state(mech, values)
+        pin.computeJointJacobians(model, data, q)
+        Jf = pin.getFrameJacobian(model, data, model.getFrameId(FOOT_FRAME), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        e1 = data.oMi[model.getJointId("shoulder")].rotation[:, j]
+        return float(-(Jf[:3, 5 + i] @ e1))
+    return fn
+
+
+def _ref_G(i, j):
+    """d tau_i / d g_k: the generalised gravity per unit gravity acceleration along (e13, e11, e12)[j]."""
+    def fn(mech, values):
+        model, data, q, _ = _pin_state(mech, values)
+        e1 = data.oMi[model.getJointId("shoulder")].rotation
+        axis = e1[:, (2, 0, 1)[j]]
+        saved = model.gravity.linear.copy()
+        try:
+            model.gravity.linear = axis
+            return float(pin.computeGeneralizedGravity(model, data, q)[5 + i])
+        finally:
+            model.gravity.linear = saved
+    return fn
+
+
+def printed_term_data():
+    """The terms as plain data: (name, printed or None, equation, reference key, unreadable text,
+    correction expression or None, correction reason), and the reference functions."""
+    rows, refs = [], {}
+
+    def add(name, printed, eq, ref_fn, unreadable="", corrected=None, reason=""):
+        refs[name] = ref_fn
+        rows.append((name, None if printed is None else _expand(printed), eq, name, unreadable,
+                     None if corrected is None else _expand(corrected), reason))
+
+    for ij, text in _sym_matrix_terms().items():
+        add(f"A01_{ij}", text, "eq. 11", _ref_rotation("E", "body_e0", int(ij[0]) - 1, int(ij[1]) - 1))
+    for k, text in enumerate(_OMEGA0):
+        add(f"omega0_{k + 1}", text, "eq. 12", _ref_omega("root_joint", k))
+    for ij, text in _A10.items():
+        add(f"A10_{ij}", text, "eq. 13", _ref_rotation("body_e0", "shoulder", int(ij[0]) - 1, int(ij[1]) - 1))
+    for k, text in enumerate(_A10_ROW3):
+        add(f"A10_3{k + 1}", None, "eq. 13", _ref_rotation("body_e0", "shoulder", 2, k),
+            unreadable="row 3 prints two entries, '-cos q1 - sin q1' and '0', for three columns",
+            corrected=text, reason="row 3 is e13 = e11 x e12 of rows 1-2 (a right-handed frame)")
+    for i, (joint, parent) in enumerate((("hip", "shoulder"), ("knee", "hip"), ("foot", "knee")), start=2):
+        for ij, text in _AJ.items():
+            add(f"A{i}{i - 1}_{ij}", text.format(q=f"q{i}"), "eq. 15",
+                _ref_rotation(parent, joint, int(ij[0]) - 1, int(ij[1]) - 1))
+    for name, text in _omega_chain().items():
+        i, k = int(name[5]), int(name[7]) - 1
+        add(name, text, "eqs. 12, 14, 16, 17", _ref_omega(LEG_JOINTS[i - 1], k))
+    for name, text in _com_terms().items():
+        i, k = int(name[2]), int(name[4]) - 1
+        add(name, text, "eq. 9 (with eqs. 11, 13, 15)", _ref_com(LEG_JOINTS[i - 1], k))
+    for ij, text in _H.items():
+        i, j = int(ij[0]), int(ij[1])
+        if text is None:
+            add(f"h{ij}", None, "eq. 21", _ref_H(i, j), unreadable=_H_UNREADABLE[ij], corrected=_H_RECON[ij],
+                reason="the leg's inertia about the joint axes, from eqs. 19-20 and the link geometry of eq. 9")
+        else:
+            add(f"h{ij}", text, "eq. 21", _ref_H(i, j))
+    for ij, text in _A.items():
+        i, j = int(ij[0]), int(ij[1]) - 1
+        if text is None:
+            add(f"A_{ij}", None, "eq. 23", _ref_A(i, j), unreadable=_A_UNREADABLE[ij], corrected=_A_RECON[ij],
+                reason="-(s_i + ... + s_4) x F_G of eqs. 5-8 along the joint axis, with eq. 19's beta")
+        elif ij == "41":
+            add(f"A_{ij}", text, "eq. 23", _ref_A(i, j), corrected="beta13",
+                reason="printed 0, but a force along e11 has the lever L4 S234 about the ankle (eq. 5: "
+                       "-s_4 x F_G), as row 3's entry a4 does about the knee")
+        else:
+            add(f"A_{ij}", text, "eq. 23", _ref_A(i, j))
+    for ij, text in _G.items():
+        i, j = int(ij[0]), int(ij[1]) - 1
+        if ij == "11":
+            add(f"G_{ij}", text, "eq. 24", _ref_G(i, j), corrected=f"-({_G1})",
+                reason="g1 prints m2 for m3 (a5, read as alpha13, likewise; g3 and g2 show the pattern), "
+                       "and row 1 needs the opposite sign of row 2's g1: the shoulder torque is "
+                       "-sum m_k (s x g) . e11 = -g1 g_e13, the hip's +g1 g_e11")
+        elif ij == "22":
+            add(f"G_{ij}", text.replace("g1", f"({_G['11']})"), "eq. 24", _ref_G(i, j),
+                corrected=f"{_G1}", reason="row 2's g1 is row 1's: m2 printed for m3 in its second term")
+        elif text is None:
+            add(f"G_{ij}", None, "eq. 24", _ref_G(i, j), unreadable=_G_UNREADABLE[ij], corrected=_G_RECON[ij],
+                reason="-(s_i + ... + x_Ck) x m_k g of eqs. 5-8 along the joint axis, with eq. 19's alpha, beta")
+        else:
+            add(f"G_{ij}", text, "eq. 24", _ref_G(i, j))
+    return rows, refs
+
+
+TERM_RANGES = {"theta": (-1.3, 1.3)}   # away from the Euler angles' gimbal lock at theta = +-pi/2
+
+
+def build_printed_terms():
+    """A crosscheck.PrintedTerms of the data above when the cross-check knows the "quantity" kind
+    (branch i7), else None (the terms are then tested directly: tests/test_walking_leg_terms.py)."""
+    from .. import crosscheck
+    if "reference" not in getattr(crosscheck.Term, "__dataclass_fields__", {}):
+        return None
+    rows, refs = printed_term_data()
+    terms = tuple(crosscheck.Term(name, "quantity", printed=printed, equation=eq, reference=ref,
+                                  unreadable=unreadable) for name, printed, eq, ref, unreadable, _, _ in rows)
+    corrections = tuple(crosscheck.Correction(name, reason, expr=corr)
+                        for name, _, _, _, _, corr, reason in rows if corr is not None)
+    return crosscheck.PrintedTerms(source="eqs. 9, 11-17, 19-24 of the paper", terms=terms,
+                                   corrections=corrections, references=refs, ranges=TERM_RANGES)
+# ================================ end of the printed terms ====================================
+
+
 SPEC = MechanismSpec(
     name="walking_leg",
     title="Four-link walking leg on a moving body (free-flyer base, sprung foot, 10 DOF)",
@@ -555,4 +888,5 @@ SPEC = MechanismSpec(
     root_joint="free_flyer",
     plant_extras=plant_extras,
     ik=LegIK(),
+    printed_terms=build_printed_terms(),
 )
