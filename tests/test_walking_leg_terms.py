@@ -66,9 +66,10 @@ def table():
 
 
 EXPECTED = {
-    "paper typo": {"A_41", "G_11", "G_22"},
+    "paper typo": {"A_41", "G_11", "G_22", "b12", "b13", "b14", "b31", "b41", "b25", "b36", "b37"},
     "unreadable": {"A10_31", "A10_32", "A10_33", "h11", "h22", "h23", "h24", "h33", "h34",
-                   "A_21", "A_22", "A_31", "A_32", "A_42", "G_23", "G_32", "G_42", "G_43"},
+                   "A_21", "A_22", "A_31", "A_32", "A_42", "G_23", "G_32", "G_42", "G_43",
+                   "b26", "b27", "b35", "b45", "b46", "b47"},
 }
 
 
@@ -77,7 +78,7 @@ def test_every_term_is_explained(table):
     assert "unexplained" not in statuses.values(), {k: v for k, v in table.items() if v[0] == "unexplained"}
     for status, names in EXPECTED.items():
         assert {k for k, s in statuses.items() if s == status} == names, status
-    assert len(table) == 9 + 3 + 9 + 27 + 12 + 12 + 10 + 12 + 12
+    assert len(table) == 9 + 3 + 9 + 27 + 12 + 12 + 10 + 12 + 12 + 28
     print("\n".join(f"{k:10s} {v[0]:12s} printed {v[1]:.1e} corrected {v[2]:.1e}  {v[3]}" for k, v in table.items()))
 
 

@@ -699,6 +699,92 @@ _G_RECON = {"23": "-m2*alpha21 - m3*(beta21 + alpha22) - m4*(beta21 + beta22 + a
             "32": "m3*alpha12 + m4*(beta12 + alpha13)", "42": "m4*alpha13", "43": "-m4*alpha23"}
 
 
+# eq. 22: B (4 x 7) times the velocity products; the product vector is not printed. Read as
+# (q1'^2, q1'q2', q1'q3', q1'q4', w2^2, w3^2, w4^2) with w2 = q2', w3 = q2' + q3', w4 = q2' + q3' + q4'
+# (the link rates of the hip-knee-foot plane): row 1's only entries are the q1' q_j' products of
+# d(h11 q1')/dt, rows 2-4 the centrifugal q1'^2 of -(1/2) dh11/dq_i and the planar chain's, whose
+# velocity terms are centripetal, w_k^2 only. K1..K3 of eq. 20.
+_K = {"K1": "2*(I2_11 - I2_22)*S2*C2", "K2": "2*(I3_11 - I3_22)*S23*C23", "K3": "2*(I4_11 - I4_22)*S234*C234"}
+_B = {
+    "12": "K1 + K2 + K3 + 2*m2*alpha11*alpha21 + 2*m3*(beta11 + alpha12)*(beta21 + alpha22)"
+          " + 2*m4*(beta11 + beta12 + alpha13)*(beta21 + beta22 + alpha23)",   # printed alpha32: read alpha23
+    "13": "K2 + K1 + 2*m3*(beta11 + alpha12)*alpha22 + 2*m4*(beta11 + beta12 + alpha13)*(beta22 + alpha23)",
+    "14": "K3 + 2*m4*(beta11 + beta12 + alpha12)*alpha22",
+    "21": "1/2*(K1 + K2 + K3) - m2*alpha11*alpha21 - m3*(beta11 + alpha12)*(beta21 + alpha22)"
+          " - m4*(beta11 + beta12 + alpha13)*(beta21 + beta22 + alpha23)",
+    "31": "1/2*(K1 + K3) - m3*(beta11 + alpha12)*alpha22 - m4*(beta11 + beta12 + alpha13)*(beta11 + alpha23)",
+    "41": "1/2*K3 - m4*(beta11 + beta12 + alpha13)*alpha22",
+    "11": "0", "15": "0", "16": "0", "17": "0", "22": "0", "23": "0", "24": "0", "25": "0", "26": None,
+    "27": None, "32": "0", "33": "0", "34": "0", "35": None, "36": "0", "37": "0", "42": "0", "43": "0",
+    "44": "0", "45": None, "46": None, "47": None,
+}
+_B_CORR = {
+    "12": ("-(K1 + K2 + K3) + 2*m2*alpha11*alpha21 + 2*m3*(beta11 + alpha12)*(beta21 + alpha22)"
+           " + 2*m4*(beta11 + beta12 + alpha13)*(beta21 + beta22 + alpha23)",
+           "b12 = dh11/dq2: the K's enter with the sign of b21 = -(1/2) dh11/dq2 (eq. 20's K_i = "
+           "-d(I_i,11 C^2 + I_i,22 S^2)/dq2)"),
+    "13": ("-(K2 + K3) + 2*m3*(beta11 + alpha12)*alpha22 + 2*m4*(beta11 + beta12 + alpha13)*(beta22 + alpha23)",
+           "b13 = dh11/dq3: K3 (link 4 turns with q3), not K1, with the K's sign as in b12"),
+    "14": ("-K3 + 2*m4*(beta11 + beta12 + alpha13)*alpha23",
+           "b14 = dh11/dq4: alpha13 and alpha23 (link 4's COM), the K sign as in b12"),
+    "31": ("1/2*(K2 + K3) - m3*(beta11 + alpha12)*alpha22 - m4*(beta11 + beta12 + alpha13)*(beta22 + alpha23)",
+           "b31 = -(1/2) dh11/dq3 = -b13/2: K2 + K3 and beta22 (printed K1, beta11)"),
+    "41": ("1/2*K3 - m4*(beta11 + beta12 + alpha13)*alpha23", "b41 = -b14/2: alpha23, not alpha22"),
+    "25": (None, "printed 0, but the hip's centripetal acceleration L2 w2^2 carried by links 3 and 4 has "
+           "the levers xC3 S3, L3 S3 + xC4 S34 about the hip (eq. 7)"),
+    "36": (None, "printed 0, but link 4's COM is off the shank's line by xC4 S4: the shank's centripetal "
+           "acceleration L3 w3^2 has a lever about the knee (eq. 6)"),
+    "37": (None, "printed 0, but the foot's own centripetal acceleration xC4 w4^2 has the lever L3 S4 "
+           "about the knee (eq. 6)"),
+}
+_B_UNREADABLE = {"26": "b28 = -2(m3 xC3 T13 + m4 xC4 T12)", "27": "b27 = -(m3 xC3 T13 + m4 xC4 T12)",
+                 "35": "b35 = (m3 xC3 + m4 L3) g11 + m4 xC4 g12", "45": "b42 = m4 xC4(g11 + g12 + xC4)",
+                 "46": "b46 = 2 m4 xC4(g11 + g12 + xC4)", "47": "b_st = m4 x_cs(g11 + g12 + x_cd)"}
+
+
+def _centripetal(i, k):
+    """Coefficient of w_k^2 in tau_i (i, k = 2..4) from eqs. 5-8: sum over links j >= i of
+    m_j (s_i + ... + x_Cj) x (centripetal acceleration of C_j), the acceleration's w_k^2 part being
+    -L_k e_k1 (k < j) or -x_Cj e_j1 (k = j); (e_l1 x e_k1) . e3 = sin(theta_k - theta_l)."""
+    def angle(a, b):   # theta_b - theta_a of the links' absolute angles in the leg plane: (sign, sin)
+        lo, hi = min(a, b), max(a, b)
+        return (1 if b > a else -1), "sin(" + " + ".join(f"q{n}" for n in range(lo + 1, hi + 1)) + ")"
+    text = ""
+    for j in range(max(i, k), 5):
+        acc = f"L{k}" if k < j else f"xC{j}"
+        for l_ in range(i, j + 1):
+            if l_ == k:
+                continue
+            lever = f"L{l_}" if l_ < j else f"xC{j}"
+            sign, sn = angle(l_, k)
+            text += (" - " if sign > 0 else " + ") + f"m{j}*{lever}*{acc}*{sn}"
+    text = text.strip()
+    return ("-" + text[2:] if text.startswith("- ") else text[2:]) if text else "0"
+
+
+_B_RECON = {f"{i}{k + 3}": _centripetal(i, k) for i in (2, 3, 4) for k in (2, 3, 4)}
+# the velocities that pick one column of the product vector (q1', q2', q3', q4')
+_B_COLUMNS = {1: (1, 0, 0, 0), 5: (0, 1, -1, 0), 6: (0, 0, 1, -1), 7: (0, 0, 0, 1)}
+
+
+def _ref_B(i, j):
+    """Coefficient of product j in row i of the leg's velocity torques (fixed body, Pinocchio's
+    rnea at zero acceleration minus gravity), by polarisation of the quadratic form."""
+    def fn(mech, values):
+        model, data, q, _ = _pin_state(mech, values)
+
+        def tau(qd):
+            v = np.zeros(model.nv)
+            v[6:] = qd
+            return (pin.rnea(model, data, q, v, np.zeros(model.nv))
+                    - pin.computeGeneralizedGravity(model, data, q))[5 + i]
+        if j in _B_COLUMNS:
+            return float(tau(np.array(_B_COLUMNS[j], dtype=float)))
+        e1, ek = np.eye(4)[0], np.eye(4)[j - 1]
+        return float(tau(e1 + ek) - tau(e1) - tau(ek))
+    return fn
+
+
 def _pin_state(mech, values, acc=False):
     """Pinocchio model and data at the sampled state, built without the paper's formulas: the
     base rotation R_wb = P rpyToMatrix(phi, theta, psi) P and its angular velocity from Pinocchio's
@@ -851,6 +937,20 @@ def printed_term_data():
                 reason="-(s_i + ... + x_Ck) x m_k g of eqs. 5-8 along the joint axis, with eq. 19's alpha, beta")
         else:
             add(f"G_{ij}", text, "eq. 24", _ref_G(i, j))
+    for ij, text in _B.items():
+        i, j = int(ij[0]), int(ij[1])
+        for key, val in _K.items():
+            text = None if text is None else text.replace(key, f"({val})")
+        if text is None:
+            add(f"b{ij}", None, "eq. 22", _ref_B(i, j), unreadable=_B_UNREADABLE[ij], corrected=_B_RECON[ij],
+                reason="the centripetal torques of eqs. 5-8 (link rates w_k^2) with eq. 19's lengths")
+        elif ij in _B_CORR:
+            corr = _B_CORR[ij][0] or _B_RECON[ij]
+            for key, val in _K.items():
+                corr = corr.replace(key, f"({val})")
+            add(f"b{ij}", text, "eq. 22", _ref_B(i, j), corrected=corr, reason=_B_CORR[ij][1])
+        else:
+            add(f"b{ij}", text, "eq. 22", _ref_B(i, j))
     return rows, refs
 
 
