@@ -15,7 +15,8 @@ URDF = f"""<?xml version="1.0"?>
   <link name="rail"/>
   <joint name="cart" type="prismatic"><parent link="rail"/><child link="cart_link"/>
     <axis xyz="1 0 0"/><limit lower="-10" upper="10" effort="100" velocity="100"/></joint>
-  <link name="cart_link"><inertial><mass value="{MC}"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <link name="cart_link"><inertial><mass value="{MC}"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <joint name="pivot" type="revolute"><parent link="cart_link"/><child link="pendulum"/>
     <axis xyz="0 1 0"/><limit lower="-10" upper="10" effort="100" velocity="100"/>
     <dynamics damping="{B}" friction="0"/></joint>

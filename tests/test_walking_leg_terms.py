@@ -34,7 +34,7 @@ def _classify():
         states.append(values)
     params = {k: float(v) for k, v in mech.params.items()}
     out = {}
-    for name, printed, eq, ref, unreadable, corrected, reason in rows:
+    for name, printed, eq, ref, unreadable, corrected, _reason in rows:
         reference = np.array([refs[ref](mech, v) for v in states])
         scale = max(np.abs(reference).max(), 1e-3)
 

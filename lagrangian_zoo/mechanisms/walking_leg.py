@@ -95,7 +95,8 @@ def plant_extras(mech) -> dict:
 
 def A01(phi, theta, psi) -> np.ndarray:
     """Eq. 11: components in e0 = A01 @ components in E."""
-    cf, sf, ct, st, cp, sp = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi)
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
     return (np.array([[1, 0, 0], [0, cf, sf], [0, -sf, cf]]) @ np.array([[ct, 0, -st], [0, 1, 0], [st, 0, ct]])
             @ np.array([[cp, sp, 0], [-sp, cp, 0], [0, 0, 1]]))
 
@@ -409,7 +410,8 @@ def ik_free_foot(params, target, branch=None, q4=None, tol=1e-13, max_iter=100) 
 def _ik_reference(params, target_fn, branch, t_end, samples=1201):
     """r(t), r'(t) of the actuated joints from eq. 43 (free foot at its rest angle) along a
     body-relative target X_d(t), t in [0, t_end]: the IK solved at ``samples`` times and
-    interpolated by a cubic spline (r' its derivative; interpolation error ~(t_end/samples)^4 times the fourth derivative,
+    interpolated by a cubic spline (r' its derivative; interpolation error ~(t_end/samples)^4 times the
+    fourth derivative,
     below 1e-9 rad here), so that the controller does not iterate eq. 43 at every integrator stage."""
     from scipy.interpolate import CubicSpline
     ts = np.linspace(0.0, t_end, samples)
