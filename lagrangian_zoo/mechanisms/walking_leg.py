@@ -449,7 +449,7 @@ def loaded_posture(mech, p6, foothold, force, q_start, branch, iterations=50):
 
 
 def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20.0, kd: float = 0.3,
-           t_final: float = 1.0, dt: float = 5e-5) -> Scenario:
+           t_final: float = 0.7, dt: float = 5e-5) -> Scenario:
     """The body, prescribed, descends `drop` [m] in 0.3 s and plants the foot at an IK foothold; the leg
     (PD + gravity compensation, kp [N m/rad], kd [N m s/rad]) then presses with a feedforward -J^T F_des
     ramped in over 0.35-0.55 s, F_des = the leg's weight + `load_fraction` of the body's (Solo stands on
