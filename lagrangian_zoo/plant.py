@@ -125,7 +125,8 @@ class Plant:
         """``evaluate`` with prescribed coordinates b: their (q, v, a) are the given functions of t
         (the integrated state's b part is replaced by them, so round-off cannot drift), and the
         others l obey M_ll a_l = tau_l - h_l - M_lb a_b. The drive's force f_b = (M a + h - tau)_b
-        does work f_b . v_b, counted as input power so that the energy balance holds."""
+        does work f_b . v_b, counted as external work (work_external: the drive is an agent outside
+        the model, like a push) so that the energy balance holds."""
         pm = self.prescribed
         qb, vb, ab = pm.motion(t)
         q, v = q.copy(), v.copy()
@@ -144,7 +145,7 @@ class Plant:
         a[b] = ab
         a[free] = np.linalg.solve(M[np.ix_(free, free)], tau[free] - h[free] - M[np.ix_(free, b)] @ ab)
         f_b = M[b] @ a + h[b] - tau[b]
-        return a, float(tau_in @ v + f_b @ v[b]), float(tau_fr @ v), p_ext
+        return a, float(tau_in @ v), float(tau_fr @ v), p_ext + float(f_b @ v[b])
 
     def drive_force(self, q, v, u, t=0.0) -> np.ndarray:
         """The generalised force (len idx_v) the drive of the prescribed coordinates exerts [N, N m]."""

@@ -112,6 +112,8 @@ def numeric(expr, args):
     f = sp.lambdify(args, expr, modules="numpy", cse=True)
 
     def evaluate(*values):
-        shape = np.broadcast(*values).shape if values else ()
+        # broadcast_shapes, not np.broadcast: the latter takes at most 64 arrays (a mechanism with
+        # many parameters and coordinates has more)
+        shape = np.broadcast_shapes(*(np.shape(v) for v in values)) if values else ()
         return np.broadcast_to(np.asarray(f(*values), dtype=float), shape)
     return evaluate

@@ -1,7 +1,7 @@
 """Prescribed coordinates (plant.PrescribedMotion): a cart driven along a rail as a given function
 of time carries a pendulum; the pendulum obeys the hand-derived equation of a pendulum on an
 accelerating support, the drive's force is the hand-derived one, and the energy balance holds
-with the drive's work counted as input."""
+with the drive's work counted as external work."""
 import numpy as np
 import pinocchio as pin
 from scipy.integrate import solve_ivp

@@ -29,8 +29,14 @@ from ..coordinates import FloatingBaseMap, JointCoordinateMap
 from ..errors import ZooError
 from ..forces import GroundContact, JointSpring
 from ..paths import robots_dir
-from ..spec import MechanismSpec, Parameter, Scenario
+from ..spec import Citation, MechanismSpec, Parameter, Scenario
 
+CITATION = Citation(
+    title="Derivation of Equations of Motion for a Four Link Robotic Leg for a Walking Vehicle",
+    kind="journal article", venue="Journal of the Arkansas Academy of Science 53", year=1999,
+    url="http://scholarworks.uark.edu/jaas/vol53/iss1/24",
+    note="the authors are not given in the transcription the model was built from; the URL is the one "
+         "printed in it; no DOI is known")
 SOLO = "Solo-12 (example-robot-data solo12.urdf)"
 CHOSEN = "chosen"
 PARAMETERS = (
@@ -1009,7 +1015,8 @@ def build_printed_terms():
     corrections = tuple(crosscheck.Correction(name, reason, expr=corr)
                         for name, _, _, _, _, corr, reason in rows if corr is not None)
     return crosscheck.PrintedTerms(source="eqs. 9, 11-17, 19-24 of the paper", terms=terms,
-                                   corrections=corrections, references=refs, ranges=TERM_RANGES)
+                                   corrections=corrections, references=refs, ranges=TERM_RANGES,
+                                   inputs=("tau1", "tau2", "tau3"))
 # ================================ end of the printed terms ====================================
 
 
@@ -1029,4 +1036,5 @@ SPEC = MechanismSpec(
     plant_extras=plant_extras,
     ik=LegIK(),
     printed_terms=build_printed_terms(),
+    citation=CITATION,
 )
