@@ -326,3 +326,22 @@ def test_stance_carries_the_supported_weight_through_the_sprung_foot(mech):
     tips = np.array(tips)
     assert np.abs(tips[:, :2] - sc.extras["foothold"][:2]).max() < 1e-3
     assert tr.energy_balance_error() < 1e-9
+
+
+def test_joint_pd_law_by_joint_name(mech):
+    """JointPD: u = kp (r - q) + kd (r' - q') + g(q) on the named actuated joints, in the order of
+    spec.actuated (hand evaluation with Pinocchio's generalised gravity); a passive joint is refused."""
+    from lagrangian_zoo.control import JointPD
+    rng = np.random.default_rng(4)
+    p, pd = rng.uniform(-1, 1, 10), rng.uniform(-1, 1, 10)
+    q, v = mech.to_model(p, pd)
+    r, rd = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
+    ctrl = JointPD(mech, lambda t: (r, rd), kp=[3.0, 5.0], kd=[0.1, 0.2], joints=("knee", "shoulder"))
+    u = ctrl(0.0, q, v)
+    g = pin.computeGeneralizedGravity(mech.model, mech.model.createData(), q)
+    expected = np.zeros(3)
+    expected[2] = 3.0 * (r[0] - p[8]) + 0.1 * (rd[0] - pd[8]) + g[8]
+    expected[0] = 5.0 * (r[1] - p[6]) + 0.2 * (rd[1] - pd[6]) + g[6]
+    np.testing.assert_allclose(u, expected, rtol=1e-14, atol=1e-15)
+    with pytest.raises(ZooError, match="not actuated"):
+        JointPD(mech, lambda t: (r, rd), kp=1.0, kd=0.1, joints=("foot",))

@@ -596,24 +596,12 @@ def _expand(text: str) -> str:
     return text
 
 
-def _matrix_entries(rows):
-    return {f"{i + 1}{j + 1}": rows[i][j] for i in range(3) for j in range(3)}
-
-
-_A01_FACTORS = ("Matrix([[1, 0, 0], [0, cos(phi), sin(phi)], [0, -sin(phi), cos(phi)]])",
-                "Matrix([[cos(theta), 0, -sin(theta)], [0, 1, 0], [sin(theta), 0, cos(theta)]])",
-                "Matrix([[cos(psi), sin(psi), 0], [-sin(psi), cos(psi), 0], [0, 0, 1]])")
-
-
-def _sym_matrix_terms():
-    """A01 (eq. 11, the printed product multiplied out), A10 (eq. 13), A_{i,i-1} (eq. 15) as strings."""
-    import sympy as sp
-    ns = {"Matrix": sp.Matrix, "cos": sp.cos, "sin": sp.sin}
-    A = sp.eye(3)
-    for f in _A01_FACTORS:
-        A = A * sp.sympify(f, locals=ns)
-    a01 = {k: str(v) for k, v in _matrix_entries(A.tolist()).items()}
-    return a01
+# eq. 11's three printed factors multiplied out (by hand; the check compares each entry)
+_A01 = (("cos(theta)*cos(psi)", "cos(theta)*sin(psi)", "-sin(theta)"),
+        ("sin(phi)*sin(theta)*cos(psi) - cos(phi)*sin(psi)", "sin(phi)*sin(theta)*sin(psi) + cos(phi)*cos(psi)",
+         "sin(phi)*cos(theta)"),
+        ("cos(phi)*sin(theta)*cos(psi) + sin(phi)*sin(psi)", "cos(phi)*sin(theta)*sin(psi) - sin(phi)*cos(psi)",
+         "cos(phi)*cos(theta)"))
 
 
 _OMEGA0 = ("dphi - dpsi*sin(theta)", "dtheta*cos(phi) + dpsi*sin(phi)*cos(theta)",
@@ -642,26 +630,20 @@ def _omega_chain():
 def _com_terms():
     """Eq. 9, R_Ci = R0 + X0 + sum x_j + x_Ci, E components: x_1 = L1 e11, x_i = L_i e_i1 with
     e_i1 = C e11 + S e12 from eqs. 13, 15 (rows 1-2 of eq. 13 only), e0 -> E by eq. 11 (A01^T)."""
-    import sympy as sp
-    ns = {"Matrix": sp.Matrix, "cos": sp.cos, "sin": sp.sin}
-    A = sp.eye(3)
-    for f in _A01_FACTORS:
-        A = A * sp.sympify(f, locals=ns)
-    q1, q2, q3, q4 = sp.symbols("q1 q2 q3 q4")
-    e11 = sp.Matrix([0, 0, 1])
-    e12 = sp.Matrix([-sp.sin(q1), sp.cos(q1), 0])
-    ang = [None, q2, q2 + q3, q2 + q3 + q4]
-    e = [e11] + [sp.cos(a) * e11 + sp.sin(a) * e12 for a in ang[1:]]
-    L = sp.symbols("L1 L2 L3 L4")
-    xC = sp.symbols("xC1 xC2 xC3 xC4")
-    R0 = sp.Matrix(sp.symbols("R01 R02 R03"))
-    X0 = sp.Matrix(sp.symbols("X01 X02 X03"))
+    angles = ("", "q2", "q2 + q3", "q2 + q3 + q4")
     out = {}
     for i in range(4):
-        r = X0 + sum((L[j] * e[j] for j in range(i)), sp.zeros(3, 1)) + xC[i] * e[i]
-        R = R0 + A.T * r
+        # the point in e0 components: along e11 = e03 (vertical) and e12 = (-s1, c1, 0) (horizontal)
+        vert = [f"L{j + 1}*cos({angles[j]})" if j else "L1" for j in range(i)]
+        horiz = [f"L{j + 1}*sin({angles[j]})" for j in range(1, i)]
+        vert.append(f"xC{i + 1}*cos({angles[i]})" if i else "xC1")
+        if i:
+            horiz.append(f"xC{i + 1}*sin({angles[i]})")
+        h = "(" + " + ".join(horiz) + ")" if horiz else "0"
+        r = (f"(X01 - sin(q1)*{h})", f"(X02 + cos(q1)*{h})", f"(X03 + {' + '.join(vert)})")
         for k in range(3):
-            out[f"RC{i + 1}_{k + 1}"] = str(R[k])
+            terms = " + ".join(f"({_A01[j][k]})*{r[j]}" for j in range(3))
+            out[f"RC{i + 1}_{k + 1}"] = f"R0{k + 1} + {terms}"
     return out
 
 
@@ -889,11 +871,13 @@ def printed_term_data():
 
     def add(name, printed, eq, ref_fn, unreadable="", corrected=None, reason=""):
         refs[name] = ref_fn
+        reason = reason + "." if reason and not reason.endswith(".") else reason
         rows.append((name, None if printed is None else _expand(printed), eq, name, unreadable,
                      None if corrected is None else _expand(corrected), reason))
 
-    for ij, text in _sym_matrix_terms().items():
-        add(f"A01_{ij}", text, "eq. 11", _ref_rotation("E", "body_e0", int(ij[0]) - 1, int(ij[1]) - 1))
+    for i in range(3):
+        for j in range(3):
+            add(f"A01_{i + 1}{j + 1}", _A01[i][j], "eq. 11", _ref_rotation("E", "body_e0", i, j))
     for k, text in enumerate(_OMEGA0):
         add(f"omega0_{k + 1}", text, "eq. 12", _ref_omega("root_joint", k))
     for ij, text in _A10.items():
