@@ -90,7 +90,7 @@ def test_passive_conserves_momentum_about_com_and_energy():
     Centroidal momentum (linear, angular about the COM): relative drift max|h(t) - h(0)| / |h(0)|
     per part < 1e-9 (measured ~4e-11 linear, ~1e-10 angular, adaptive rtol 1e-10); energy
     < 1e-8 (measured ~2e-9). Nothing trivial: |h_lin(0)| = 0.79 N s, |h_ang(0)| = 0.057 N m s."""
-    tr = lz.run_scenario("walking_leg", "passive", integrator="adaptive", t_final=1.0)
+    tr = lz.run_scenario("walking_leg", "passive", integrator="adaptive", t_final=1.0, dt=1e-3)
     mech0 = lz.load("walking_leg", g=0.0)
     m, d = mech0.model, mech0.data
     assert np.all(m.gravity.linear == 0)
@@ -281,7 +281,7 @@ def test_swing_tracks_the_ik_path_while_the_body_accelerates_and_turns(mech):
     PD + gravity compensation (JointPD, joints named shoulder/hip/knee) keeps the actuated joints
     within 0.015 rad of the IK reference (measured 0.0088) and the foot within 3 mm of the swing
     path (measured 1.2 mm), the body follows its prescribed motion (1e-9), and the energy balance
-    with the drive's work holds (1e-7 of the energy range: RK4 1 ms, measured 7e-9 J)."""
+    with the drive's work holds (1e-7 of the energy range: RK4 1 ms, measured 8e-10 J)."""
     sc = mech.spec.scenario("swing", mech)
     tr = lz.run_scenario(mech, sc)
     ref, target = sc.extras["reference"], sc.extras["target"]

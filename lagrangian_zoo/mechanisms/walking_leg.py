@@ -454,12 +454,19 @@ def loaded_posture(mech, p6, foothold, force, q_start, branch, iterations=50):
     return q
 
 
+def _control_period(rate):
+    if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not (math.isfinite(rate) and rate > 0):
+        raise ZooError(f"control rate {rate!r} Hz is not allowed; it must be a number > 0")
+    return 1.0 / float(rate)
+
+
 def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20.0, kd: float = 0.3,
-           t_final: float = 0.7, dt: float = 5e-5) -> Scenario:
+           t_final: float = 0.7, dt: float = 5e-5, rate: float = 1000.0) -> Scenario:
     """The body, prescribed, descends `drop` [m] in 0.3 s and plants the foot at an IK foothold; the leg
     (PD + gravity compensation, kp [N m/rad], kd [N m s/rad]) then presses with a feedforward -J^T F_des
     ramped in over 0.35-0.55 s, F_des = the leg's weight + `load_fraction` of the body's (Solo stands on
-    four legs: 0.25), carried through the sprung foot (compliant ground contact with friction cone)."""
+    four legs: 0.25), carried through the sprung foot (compliant ground contact with friction cone).
+    rate: control rate [Hz] (zero-order hold; 1 kHz, the usual torque-loop rate of legged robots)."""
     from ..control import JointPD
     prm = mech.params
     if not (0 <= load_fraction <= 1 and drop > 0):
@@ -504,8 +511,9 @@ def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20
 
     ctrl = JointPD(mech, reference, kp=kp, kd=kd, feedforward=feedforward)
     p0 = np.concatenate([body(0.0)[0], q_free])
+    from ..inputs import ZeroOrderHold
     sc = Scenario("stance", stance.__doc__, p0=p0.tolist(), pd0=[0.0] * 10, t_final=t_final, dt=dt,
-                  inputs=ctrl, elements=(GroundContact(FOOT_FRAME, **CONTACT),),
+                  inputs=ZeroOrderHold(ctrl, _control_period(rate)), elements=(GroundContact(FOOT_FRAME, **CONTACT),),
                   prescribed=base_motion(mech, body))
     sc.extras = {"foothold": foothold, "foot_angle": n, "supported_force": F_des, "branch": str(branch),
                  "q_free": q_free, "q_loaded": q_load}
@@ -514,13 +522,14 @@ def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20
 
 def swing(mech, duration: float = 0.6, step: float = 0.12, lift: float = 0.05, accel: float = 1.0,
           yaw: float = 0.3, roll: float = 0.1, kp: float = 20.0, kd: float = 0.3,
-          dt: float = 1e-3) -> Scenario:
+          dt: float = 1e-3, rate: float = 1000.0) -> Scenario:
     """Swing phase: the body (prescribed) accelerates forward at `accel` [m/s^2] and yaws/rolls
     (amplitudes `yaw`, `roll` [rad], one period over the swing) while the leg, by joint-space PD with
     gravity compensation (kp [N m/rad], kd [N m s/rad]), tracks the IK (eq. 43) of a swing path:
     the foot moves `step` [m] from behind to ahead of its mid point and lifts `lift` [m]
     (minimum-jerk in time, over `duration` [s]); the passive foot is held at its spring's rest angle,
-    so n_d3 is the one that gives q4 = q40 (``ik_free_foot``). dt: RK4 step [s]."""
+    so n_d3 is the one that gives q4 = q40 (``ik_free_foot``). dt: RK4 step [s]; rate: control
+    rate [Hz] (zero-order hold)."""
     from ..control import JointPD
     prm = mech.params
     branch = Branch()
@@ -541,18 +550,20 @@ def swing(mech, duration: float = 0.6, step: float = 0.12, lift: float = 0.05, a
     q0 = ik_free_foot(prm, target(0.0), branch)
     p0 = np.concatenate([body(0.0)[0], q0])
     pd0 = np.concatenate([body(0.0)[1], np.zeros(4)])
+    from ..inputs import ZeroOrderHold
     sc = Scenario("swing", swing.__doc__, p0=p0.tolist(), pd0=pd0.tolist(), t_final=duration, dt=dt,
-                  inputs=ctrl, prescribed=base_motion(mech, body))
+                  inputs=ZeroOrderHold(ctrl, _control_period(rate)), prescribed=base_motion(mech, body))
     sc.extras = {"target": target, "reference": ref}
     return sc
 
 
 def passive(mech) -> Scenario:
     """Free-floating in zero gravity, no contact, no damping; released tumbling (body rates ~1 rad/s,
-    joint rates ~2 rad/s): momentum about the COM and energy are conserved."""
+    joint rates ~2 rad/s): momentum about the COM and energy are conserved. RK4 step 5e-5 s: the
+    7 g foot on its spring is a fast mode (energy drift 1.3e-7 in 0.2 s; 0.22 at 1 ms)."""
     p0 = [0.0, 0.0, -0.5, 0.1, -0.05, 0.2, 0.3, 1.2, -1.5, 0.3]
     pd0 = [0.2, -0.1, 0.3, 0.8, -0.6, 1.0, 1.5, -2.0, 2.5, -3.0]
-    return Scenario("passive", passive.__doc__, p0=p0, pd0=pd0, t_final=2.0, friction=False,
+    return Scenario("passive", passive.__doc__, p0=p0, pd0=pd0, t_final=2.0, dt=5e-5, friction=False,
                     params={"g": 0.0})
 
 

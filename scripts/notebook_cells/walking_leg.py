@@ -24,7 +24,7 @@ print(mech.coordinates.names)'''),
                       "centre of mass stay constant while the body tumbles and the joints swing."),
     new_code_cell('''import pinocchio as pin
 
-tr = lz.run_scenario(mech, "passive", integrator="adaptive", t_final=1.0)
+tr = lz.run_scenario(mech, "passive", integrator="adaptive", t_final=1.0, dt=1e-3)
 m0 = lz.load("walking_leg", g=0.0)
 H = np.array([pin.computeCentroidalMomentum(m0.model, m0.data, q, v).vector.copy() for q, v in zip(tr.q, tr.v)])
 drift = np.abs(H - H[0]).max(axis=0)
