@@ -8,8 +8,12 @@ their defect (``test_broken_toys_fail_the_right_check``).
 Checks (the functions ``check_*``):
   committed_urdf   robots/<name>/<name>.urdf equals the xacro built by ``load`` (defaults);
   xacro_defaults   every xacro argument's default equals the parameter table;
-  model_card       the card's generated sections (citation, results, errata) are current;
+  model_card       the card's generated sections citation and errata are current;
+  model_card_results  and its results section (the demo scenarios run in full: marked slow);
   readme_table     the README's mechanism table has the generated row;
+  citation         the paper's reference (spec.citation, else spec.paper) is what the card and
+                   `lagrangian-zoo list NAME` show, and neither they nor the notebook point to
+                   shared/seeds/ (a folder users do not have);
   inertias         every link of the URDF (yourdfpy) and every Pinocchio body is physical;
   loaders          yourdfpy, MuJoCo (same joints, types, damping; same M(q) on fixed bases) and
                    Pinocchio with the spec's root joint;
@@ -163,13 +167,40 @@ def check_xacro_defaults(name):
 
 
 def check_model_card(name):
-    assert card_path(name).read_text() == generated_card(name, _report(name) if _has_terms(name) else None), \
-        f"{card_path(name)}: generated sections are stale: run scripts/regenerate.py"
+    generated = generated_card(name, _report(name) if _has_terms(name) else None, results=False)
+    assert card_path(name).read_text() == generated, f"{card_path(name)}: generated sections are stale: " \
+                                                     "run scripts/regenerate.py"
+
+
+def check_model_card_results(name):
+    from lagrangian_zoo.model_card import scenario_results_markdown
+    assert read_section(card_path(name).read_text(), "results") == scenario_results_markdown(name), \
+        f"{card_path(name)}: the results section is stale: run scripts/regenerate.py"
 
 
 def check_readme_table(name):
     table = read_section(readme_path().read_text(), "mechanisms")
     assert mechanism_row(name) in table.splitlines(), f"README table lacks the current row of {name}: regenerate"
+
+
+def check_citation(name):
+    import contextlib
+
+    from lagrangian_zoo.cli import main
+    s = mechanisms.get(name)
+    reference = s.reference()
+    card = card_path(name).read_text()
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(["list", name]) == 0
+    assert f"paper: {reference}" in out.getvalue().splitlines(), f"{name}: `list {name}` does not show the reference"
+    assert s.reference_markdown() in read_section(card, "citation"), f"{name}: the card's citation is stale"
+    row = mechanism_row(name)
+    nb = notebooks_dir() / f"{name}.ipynb"
+    notebook = nb.read_text() if nb.is_file() else ""
+    for where, text in (("model card", card), (f"list {name}", out.getvalue()), ("README row", row),
+                        ("notebook", notebook)):
+        assert "shared/seeds" not in text, f"{name}: the {where} cites a seed file, which users do not have"
 
 
 def check_inertias(name):
@@ -186,6 +217,16 @@ def check_inertias(name):
         check_inertia(mech.model.names[jid], inertia.mass, inertia.inertia)
 
 
+def _without_geometry(urdf: str) -> str:
+    """The URDF without <visual> and <collision>: MuJoCo cannot resolve package:// meshes, and the
+    joints and inertias compared here do not depend on geometry (every link gives its <inertial>)."""
+    doc = xml.dom.minidom.parseString(urdf)
+    for tag in ("visual", "collision"):
+        for node in list(doc.getElementsByTagName(tag)):
+            node.parentNode.removeChild(node)
+    return doc.toxml()
+
+
 MJ_TYPES = {"revolute": 3, "continuous": 3, "prismatic": 2}    # mjJNT_HINGE, mjJNT_SLIDE
 
 
@@ -196,7 +237,7 @@ def check_loaders(name):
     robot = _urdf_robot(mech.urdf)
     assert robot.validate(), f"{name}: yourdfpy rejects the URDF"
     movable = _movable(robot)
-    mj = mujoco.MjModel.from_xml_string(mech.urdf)
+    mj = mujoco.MjModel.from_xml_string(_without_geometry(mech.urdf))
     mj_joints = {mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_JOINT, i): i for i in range(mj.njnt)}
     assert set(mj_joints) == set(movable), f"{name}: MuJoCo joints {sorted(mj_joints)} vs URDF {sorted(movable)}"
     for jn, j in movable.items():
@@ -234,7 +275,7 @@ def check_loaders(name):
         assert np.abs(Mmj[np.ix_(perm, perm)] - Mpin).max() <= SAME * np.abs(Mpin).max()
 
 
-def _independent_work(mech, tr, inputs_hold: bool, friction: bool):
+def _independent_work(mech, tr, inputs_hold: bool, friction: bool, scenario=None):
     """(W_in, W_friction) [J] at the samples, from the URDF (yourdfpy: damping, friction) and the
     actuated joint names, not from the plant. Only even samples are used (Simpson's rule)."""
     model = mech.model
@@ -250,8 +291,14 @@ def _independent_work(mech, tr, inputs_hold: bool, friction: bool):
         for jn, j in _movable(robot).items():
             iv = model.joints[model.getJointId(jn)].idx_v
             b[iv], mu[iv] = _dynamics(j, "damping"), _dynamics(j, "friction")
-    v_eps = mech.plant().v_eps
-    power = -(tr.v ** 2) @ b - (np.tanh(tr.v / v_eps) * tr.v) @ mu
+    plant = mech.plant()
+    # the library's Coulomb law: regularised -mu tanh(v / v_eps) (default), or exact stick-slip
+    # (-mu sign(v) sliding, no work stuck) where a plant or scenario selects it
+    if getattr(scenario, "coulomb", None) == "exact" or getattr(plant, "coulomb", "regularised") == "exact":
+        coulomb = np.abs(tr.v)
+    else:
+        coulomb = np.tanh(tr.v / plant.v_eps) * tr.v
+    power = -(tr.v ** 2) @ b - coulomb @ mu
     h = np.diff(tr.t)
     w_fr = np.zeros(len(tr.t))
     for k in range(2, len(tr.t), 2):
@@ -270,7 +317,8 @@ def check_scenarios(name):
             for field in ("q", "v", "u", "energy", "work_input", "work_friction", "work_external"):
                 assert np.all(np.isfinite(getattr(tr, field))), f"{what}: {field} has NaN/inf"
             mech = mech0 if tr.variant == mech0.variant else mech0.with_variant(tr.variant)
-            w_in, w_fr = _independent_work(mech, tr, as_inputs(sc.inputs, len(mech.spec.actuated)).hold, sc.friction)
+            w_in, w_fr = _independent_work(mech, tr, as_inputs(sc.inputs, len(mech.spec.actuated)).hold, sc.friction,
+                                           sc)
             data = mech.model.createData()
             T = max(pin.computeKineticEnergy(mech.model, data, q, v) for q, v in zip(tr.q, tr.v))
             dE = tr.energy - tr.energy[0]
@@ -334,7 +382,9 @@ def check_notebook(name, tmp_path):
 
 
 CHECKS = {"committed_urdf": check_committed_urdf, "xacro_defaults": check_xacro_defaults,
-          "model_card": check_model_card, "readme_table": check_readme_table, "inertias": check_inertias,
+          "model_card": check_model_card, "model_card_results": check_model_card_results,
+          "readme_table": check_readme_table, "citation": check_citation,
+          "inertias": check_inertias,
           "loaders": check_loaders, "scenarios": check_scenarios, "passive": check_passive,
           "printed_terms": check_printed_terms}
 
@@ -356,9 +406,20 @@ def test_model_card(name):
     check_model_card(name)
 
 
+@pytest.mark.slow
+@by_name
+def test_model_card_results(name):
+    check_model_card_results(name)
+
+
 @by_name
 def test_readme_table(name):
     check_readme_table(name)
+
+
+@by_name
+def test_citation(name):
+    check_citation(name)
 
 
 @by_name
@@ -420,3 +481,17 @@ def test_broken_toys_fail_the_right_check(name):
 def test_checks_are_the_documented_ones():
     listed = re.findall(r"^  (\w+) {2,}", __doc__, re.M)
     assert listed == [*CHECKS, "notebook"]
+    assert {f"test_{k}" for k in listed} <= set(globals())
+
+
+def test_citation_formats():
+    """The one-line reference, typed by hand for a full and for a title-only citation."""
+    from lagrangian_zoo.spec import Citation
+    full = Citation(title="A New Configuration", authors=("Goher, K.", "Tokhi, M. O.", "Third, A."),
+                    kind="journal article", venue="J. Example 3(2), 1-9", year=2010, doi="10.1000/xyz")
+    assert full.text() == ('Goher, K., Tokhi, M. O. and Third, A. (2010). "A New Configuration". '
+                           'J. Example 3(2), 1-9. Journal article. doi:10.1000/xyz.')
+    assert full.markdown().endswith("[doi:10.1000/xyz](https://doi.org/10.1000/xyz).")
+    assert full.short() == 'Goher et al. 2010: "A New Configuration"'
+    bare = Citation(title="Design of X", kind="article", note="no authors known")
+    assert bare.text() == '"Design of X". Article (no authors known).' and bare.short() == '"Design of X"'
