@@ -72,6 +72,7 @@ class Scenario:
     elements: tuple = ()          # extra force elements for this scenario only (e.g. a disturbance push)
     params: dict = field(default_factory=dict)  # parameter overrides for this scenario (e.g. {"g": 0.0})
     prescribed: Any = None        # a plant.PrescribedMotion: coordinates driven as given functions of time
+    extras: dict = field(default_factory=dict)  # data for analysing the run (e.g. a foothold, a reference)
 
 
 @dataclass(frozen=True)

@@ -514,9 +514,9 @@ def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20
     from ..inputs import ZeroOrderHold
     sc = Scenario("stance", stance.__doc__, p0=p0.tolist(), pd0=[0.0] * 10, t_final=t_final, dt=dt,
                   inputs=ZeroOrderHold(ctrl, _control_period(rate)), elements=(GroundContact(FOOT_FRAME, **CONTACT),),
-                  prescribed=base_motion(mech, body))
-    sc.extras = {"foothold": foothold, "foot_angle": n, "supported_force": F_des, "branch": str(branch),
-                 "q_free": q_free, "q_loaded": q_load}
+                  prescribed=base_motion(mech, body),
+                  extras={"foothold": foothold, "foot_angle": n, "supported_force": F_des, "branch": str(branch),
+                          "q_free": q_free, "q_loaded": q_load})
     return sc
 
 
@@ -552,8 +552,8 @@ def swing(mech, duration: float = 0.6, step: float = 0.12, lift: float = 0.05, a
     pd0 = np.concatenate([body(0.0)[1], np.zeros(4)])
     from ..inputs import ZeroOrderHold
     sc = Scenario("swing", swing.__doc__, p0=p0.tolist(), pd0=pd0.tolist(), t_final=duration, dt=dt,
-                  inputs=ZeroOrderHold(ctrl, _control_period(rate)), prescribed=base_motion(mech, body))
-    sc.extras = {"target": target, "reference": ref}
+                  inputs=ZeroOrderHold(ctrl, _control_period(rate)), prescribed=base_motion(mech, body),
+                  extras={"target": target, "reference": ref})
     return sc
 
 
