@@ -9,6 +9,11 @@ i.e. M a = tau - h + A^T lambda, A a + Adot v = 0. A constraint supplies ``matri
 (m x nv) and ``drift(model, data, q, v)`` (Adot v). The constraint holds at acceleration level only
 (no Baumgarte stabilisation): along a simulation A v keeps its initial value up to the integrator's
 error, so the initial velocity must satisfy A v = 0 (``simulate`` checks it).
+
+``RollingWheel`` is the rolling-without-slipping contact of a wheel on flat ground (A from
+Pinocchio's frame Jacobian at the moving contact point, analytic drift); stacked constraints may be
+redundant (``independent_rows``). The null-space route (v = S(q) nu, reduced dynamics) is
+``lagrangian_zoo.reduced``.
 """
 from __future__ import annotations
 
@@ -108,11 +113,13 @@ def _tangent_basis(n):
     e = np.eye(3)[int(np.argmin(np.abs(n)))]
     t1 = e - (e @ n) * n
     t1 /= np.linalg.norm(t1)
-    return np.vstack([t1, np.cross(n, t1)])
+    return np.vstack([t1, _cross(n, t1)])
 
 
-def _skew(w):
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+def _cross(a, b):
+    """a x b of two 3-vectors (np.cross is ~20 times slower on single vectors: the integrators'
+    inner loop calls this several times per evaluation)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 class RollingWheel:
@@ -232,10 +239,10 @@ class RollingWheel:
         vel, acc = data.v[self.joint_id], data.a[self.joint_id]    # spatial, joint frame; acc at a = 0
         w = R @ vel.angular
         wdot = R @ acc.angular
-        pddot = R @ (acc.linear + np.cross(vel.angular, vel.linear))  # classical acceleration of o
+        pddot = R @ (acc.linear + _cross(vel.angular, vel.linear))  # classical acceleration of o
         # the contact point slides over the rim: u' from a' = w x a
-        adot = np.cross(w, a)
+        adot = _cross(w, a)
         wv_dot = -(self.n @ adot) * a - (self.n @ a) * adot
         udot = (wv_dot - u * (u @ wv_dot)) / nw
         rdot = -self.radius * udot
-        return self.T @ (pddot + np.cross(wdot, r) + np.cross(w, rdot))
+        return self.T @ (pddot + _cross(wdot, r) + _cross(w, rdot))
