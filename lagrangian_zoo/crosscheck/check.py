@@ -91,9 +91,9 @@ def assemble(sym: PaperModel, pt: PrintedTerms, X: States, urdf: dict) -> dict:
             ref = pt.term(t.same_as).reference if t.same_as else t.reference
             entry(t, _strip(ev(sym.printed[t.name])), _strip(ev(sym.corrected[t.name])), None,
                   {v: _strip(u.quantities[ref]) for v, u in urdf_terms_.items()},
-                  # the entries of one printed equation (a matrix) share its scale, as M's entries do:
-                  # an entry that is 0 is judged against the matrix, not against its own round-off
-                  group=f"quantity {t.equation}" if t.equation else f"quantity {t.name}")
+                  # terms naming a group (the entries of one printed matrix) share its scale, as M's
+                  # entries do: an entry that is 0 is judged against the matrix, not its own round-off
+                  group=f"quantity {t.group}" if t.group else f"quantity {t.name}")
         elif t.kind == "energy":
             if t.energy not in ("kinetic", "potential", "lagrangian"):
                 raise ModelError(f"energy term {t.name}: energy must be kinetic, potential or lagrangian")

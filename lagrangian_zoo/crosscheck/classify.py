@@ -1,8 +1,8 @@
 """Comparison of the sources and the classification of each term.
 
 Errors are relative to a scale per group of terms (all entries of M; all G; all C q' rows; all
-energies; the quantities printed in one equation (``Term.equation``), or a quantity without an
-equation on its own): at each state, max(the largest magnitude of the group's
+energies; the quantities of one ``Term.group`` (e.g. the entries of a printed matrix), or a
+quantity without a group on its own): at each state, max(the largest magnitude of the group's
 reference values (energy and urdf) at that state, the median of that over the states), so that
 states where the whole group vanishes (zero velocity, upright, q = 0 for C q') compare with the
 group's typical magnitude instead of dividing round-off by ~0.

@@ -38,6 +38,8 @@ class Term:
     ``Correction(expr=...)`` must reconstruct it from the paper's definitions, and the term is
     "unreadable" (explained) when the reconstruction agrees with the references.
     reference: for kind "quantity": the key of its reference function in ``PrintedTerms.references``.
+    group: for kind "quantity": terms with the same group share one error scale (the entries of a
+    printed matrix, so that an entry that vanishes is judged against the matrix); "" = its own.
     """
     name: str
     kind: str
@@ -50,6 +52,7 @@ class Term:
     note: str = ""
     unreadable: str = ""
     reference: str | None = None
+    group: str = ""
 
 
 @dataclass(frozen=True)

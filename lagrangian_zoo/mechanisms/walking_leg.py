@@ -1006,7 +1006,8 @@ def build_printed_terms():
         return None
     rows, refs = printed_term_data()
     terms = tuple(crosscheck.Term(name, "quantity", printed=printed, equation=eq, reference=ref,
-                                  unreadable=unreadable) for name, printed, eq, ref, unreadable, _, _ in rows)
+                                  unreadable=unreadable, group=eq)   # one scale per printed matrix
+                  for name, printed, eq, ref, unreadable, _, _ in rows)
     corrections = tuple(crosscheck.Correction(name, reason, expr=corr)
                         for name, _, _, _, _, corr, reason in rows if corr is not None)
     return crosscheck.PrintedTerms(source="eqs. 9, 11-17, 19-24 of the paper", terms=terms,
