@@ -70,6 +70,8 @@ class Scenario:
     friction: bool = True         # False: the URDF's damping/friction is switched off
     variant: str | None = None    # None: the variant the mechanism was loaded with
     elements: tuple = ()          # extra force elements for this scenario only (e.g. a disturbance push)
+    # keyword arguments of the Plant for this scenario, e.g. {"coulomb": "exact"} or {"v_eps": 0.05}
+    plant_options: dict = field(default_factory=dict)
     params: dict = field(default_factory=dict)  # parameter overrides for this scenario (e.g. {"g": 0.0})
     prescribed: Any = None        # a plant.PrescribedMotion: coordinates driven as given functions of time
     extras: dict = field(default_factory=dict)  # data for analysing the run (e.g. a foothold, a reference)
@@ -169,6 +171,9 @@ class MechanismSpec:
     reduced_velocities: tuple = ()
     # Pinocchio frames whose path the replay draws as a line (e.g. a wheeled robot's footprint)
     replay_traces: tuple = ()
+    # keyword arguments of every Plant of the mechanism (``Mechanism.plant``), e.g. {"v_eps": 0.05}, a
+    # Coulomb width suited to its inertias; a scenario's ``plant_options`` and the caller's override them
+    plant_options: dict = field(default_factory=dict)
     # inverse kinematics for `lagrangian-zoo ik`: an object with solve(mech, target, **options) -> dict
     # (see lagrangian_zoo.cli.ik), or None
     ik: Any = None
