@@ -39,7 +39,7 @@ class Plant:
     """
 
     def __init__(self, model, B=None, friction=True, elements=(), constraints=(), v_eps=dynamics.COULOMB_V_EPS,
-                 coulomb: str = "regularised"):
+                 coulomb: str = "regularised", prescribed=None):
         self.model = model
         self.data = model.createData()
         self.B = np.eye(model.nv) if B is None else np.asarray(B, dtype=float)
@@ -57,6 +57,11 @@ class Plant:
         # velocity indices with Coulomb friction: the ones an exact model tracks a mode for
         self.coulomb_index = (np.flatnonzero(self._coulomb > 0) if (friction and self._coulomb is not None)
                               else np.zeros(0, dtype=int))
+        self.prescribed = None if prescribed is None else prescribed.bind(model)
+        if self.prescribed is not None and (self.constraints or self.exact_coulomb):
+            from .errors import ZooError
+            raise ZooError("a plant with prescribed coordinates cannot also have velocity constraints or exact "
+                           "Coulomb friction")
 
     @property
     def exact_coulomb(self) -> bool:
@@ -133,6 +138,8 @@ class Plant:
         (the work integrals), so the bookkeeping costs no second evaluation.
         mode: exact Coulomb model only, the stick-slip mode (see ``friction_force``).
         """
+        if self.prescribed is not None:
+            return self._evaluate_prescribed(q, v, u, t)
         return self.evaluate_stick(q, v, u, t, mode)[:4]
 
     def evaluate_stick(self, q, v, u, t=0.0, mode=None):
@@ -189,6 +196,44 @@ class Plant:
             if excess[k] <= STICK_RTOL:
                 return mode
             mode[stuck[k]] = -np.sign(hold[k])
+
+    def _evaluate_prescribed(self, q, v, u, t):
+        """``evaluate`` with prescribed coordinates b: their (q, v, a) are the given functions of t
+        (the integrated state's b part is replaced by them, so round-off cannot drift), and the
+        others l obey M_ll a_l = tau_l - h_l - M_lb a_b. The drive's force f_b = (M a + h - tau)_b
+        does work f_b . v_b, counted as external work (work_external: the drive is an agent outside
+        the model, like a push) so that the energy balance holds."""
+        pm = self.prescribed
+        qb, vb, ab = pm.motion(t)
+        q, v = q.copy(), v.copy()
+        q[pm.idx_q], v[pm.idx_v] = qb, vb
+        tau_in = self.B @ u
+        tau_fr = self.friction_force(v)
+        tau = tau_in + tau_fr
+        p_ext = 0.0
+        if self.elements:
+            f_el, p_ext = self._elements(q, v, t)
+            tau = tau + f_el
+        M = dynamics.mass_matrix(self.model, self.data, q)
+        h = dynamics.nonlinear_effects(self.model, self.data, q, v)
+        b, free = pm.idx_v, pm.free
+        a = np.empty(self.nv)
+        a[b] = ab
+        a[free] = np.linalg.solve(M[np.ix_(free, free)], tau[free] - h[free] - M[np.ix_(free, b)] @ ab)
+        f_b = M[b] @ a + h[b] - tau[b]
+        return a, float(tau_in @ v), float(tau_fr @ v), p_ext + float(f_b @ v[b])
+
+    def drive_force(self, q, v, u, t=0.0) -> np.ndarray:
+        """The generalised force (len idx_v) the drive of the prescribed coordinates exerts [N, N m]."""
+        pm = self.prescribed
+        a = self.evaluate(q, v, u, t)[0]
+        qb, vb, _ = pm.motion(t)
+        q, v = np.array(q, dtype=float), np.array(v, dtype=float)
+        q[pm.idx_q], v[pm.idx_v] = qb, vb
+        tau = self.B @ u + self.friction_force(v) + (self._elements(q, v, t)[0] if self.elements else 0.0)
+        M = dynamics.mass_matrix(self.model, self.data, q)
+        h = dynamics.nonlinear_effects(self.model, self.data, q, v)
+        return M[pm.idx_v] @ a + h[pm.idx_v] - tau[pm.idx_v]
 
     def breakpoints(self, t0, t1) -> list:
         """Times in (t0, t1) where a force element switches (e.g. a timed push): the integrators
@@ -252,3 +297,46 @@ class Plant:
 def _conservative_part(element, model, data, q, t):
     """The force at zero velocity of an element with ``stores_energy``: -dV/dq of its potential."""
     return element.generalized_force(model, data, q, np.zeros(model.nv), t)
+
+
+class PrescribedMotion:
+    """Joints whose motion is a given function of time (a rheonomic drive), e.g. a vehicle body's
+    6 DOF on its free-flyer root joint, or a cart pushed along a rail.
+
+    joints: joint names (any kind: free-flyer, revolute, ...); motion(t [s]) -> (q_b, v_b, a_b), the
+    joints' configuration entries (their nq, in model order), velocities and accelerations (their nv;
+    for a free-flyer the time derivative of its body-frame twist). The initial state's b part should
+    equal motion(0); the dynamics use motion(t) whatever the integrated b part is.
+    """
+
+    def __init__(self, joints, motion):
+        self.joints = tuple([joints] if isinstance(joints, str) else joints)
+        self.motion_fn = motion
+
+    def bind(self, model):
+        from .errors import unknown
+        iq, iv = [], []
+        for name in self.joints:
+            if not model.existJointName(name):
+                raise unknown("joint", name, list(model.names[1:]))
+            j = model.joints[model.getJointId(name)]
+            iq += range(j.idx_q, j.idx_q + j.nq)
+            iv += range(j.idx_v, j.idx_v + j.nv)
+        self.idx_q, self.idx_v = np.array(iq), np.array(iv)
+        self.free = np.setdiff1d(np.arange(model.nv), self.idx_v)
+        self._nq, self._nv = len(iq), len(iv)
+        return self
+
+    def motion(self, t):
+        qb, vb, ab = (np.asarray(x, dtype=float).reshape(-1) for x in self.motion_fn(t))
+        if qb.size != self._nq or vb.size != self._nv or ab.size != self._nv:
+            raise StateError(f"prescribed motion of {', '.join(self.joints)} must give {self._nq} positions and "
+                             f"{self._nv} velocities and accelerations; got {qb.size}, {vb.size}, {ab.size}")
+        return qb, vb, ab
+
+    def apply(self, q, v, t=0.0):
+        """(q, v) with the prescribed joints' entries set to their values at t."""
+        qb, vb, _ = self.motion(t)
+        q, v = np.array(q, dtype=float), np.array(v, dtype=float)
+        q[self.idx_q], v[self.idx_v] = qb, vb
+        return q, v

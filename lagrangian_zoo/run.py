@@ -33,7 +33,8 @@ def scenario_setup(mech: Mechanism, sc: Scenario):
     elif sc.variant and sc.variant != mech.variant:
         mech = mech.with_variant(sc.variant)
     # the scenario's elements on top of the mechanism's; its plant options (Coulomb model, v_eps)
-    plant = mech.plant(friction=sc.friction, elements=sc.elements, **getattr(sc, "plant_options", {}))
+    plant = mech.plant(friction=sc.friction, elements=sc.elements, **getattr(sc, "plant_options", {}),
+                       **({"prescribed": sc.prescribed} if sc.prescribed is not None else {}))
     q0, v0 = mech.to_model(sc.p0, sc.pd0)
     return mech, plant, q0, v0
 

@@ -28,7 +28,7 @@ class Parameter:
     source: where the default comes from (paper table, reference set, or "chosen: <why>").
     target: "xacro" (passed as a xacro argument) or "model" (applied to the Pinocchio model by the
     loader; the only one it knows is "g", gravity [m/s^2] along -z) or "plant" (used only by the
-    mechanism's ``plant_extras``: force-element stiffness, damping, speeds; not in the URDF).
+    mechanism module: force-element stiffness, damping, speeds of plant_extras; not in the URDF).
     """
     name: str
     default: float | Callable[[dict], float]
@@ -74,6 +74,8 @@ class Scenario:
     plant_options: dict = field(default_factory=dict)
     params: dict = field(default_factory=dict)  # parameter overrides for this scenario (e.g. a speed,
     #                               damping switched off); run_scenario reloads the mechanism with them
+    prescribed: Any = None        # a plant.PrescribedMotion: coordinates driven as given functions of time
+    extras: dict = field(default_factory=dict)  # data for analysing the run (e.g. a foothold, a reference)
 
 
 @dataclass(frozen=True)
@@ -177,6 +179,9 @@ class MechanismSpec:
     # "name", "box" (sizes x y z [m]), "xyz" (centre, world [m]), "rgba"; optional "velocity" (m/s,
     # world: the item moves at constant velocity) and "wrap" (m: its x position wraps modulo this)
     scene: Callable | None = None
+    # inverse kinematics for `lagrangian-zoo ik`: an object with solve(mech, target, **options) -> dict
+    # (see lagrangian_zoo.cli.ik), or None
+    ik: Any = None
 
     def reference(self) -> str:
         """The paper's bibliographic reference as one line of text."""

@@ -17,6 +17,7 @@ from .pfl import CollocatedPFL
 from .recipes import balance_controller, bryson_weights, default_weights, swing_up_and_balance
 from .reduced import (ReducedLinearization, ReducedModel, ReducedStateFeedback, coordinate_selection,
                       linearize_reduced, reduced_balance_controller, reduced_feedforward, reduced_weights)
+from .joint_pd import JointPD
 
 __all__ = ["Linearization", "controllability_rank", "count_unstable", "equilibrium_configuration",
            "equilibrium_names", "linearize", "linearize_mechanism", "state_deviation", "LQRDesign",
@@ -25,4 +26,4 @@ __all__ = ["Linearization", "controllability_rank", "count_unstable", "equilibri
            "JointTorquePulse", "CollocatedPFL", "balance_controller", "bryson_weights", "default_weights",
            "swing_up_and_balance", "ReducedLinearization", "ReducedModel", "ReducedStateFeedback",
            "coordinate_selection", "linearize_reduced", "reduced_balance_controller", "reduced_feedforward",
-           "reduced_weights"]
+           "reduced_weights", "JointPD"]
