@@ -106,6 +106,12 @@ def update_section(name: str, key: str, content: str) -> bool:
     return new != old
 
 
+def _fixed(x: float, digits: int) -> str:
+    """x to ``digits`` decimals without a sign on a zero: a coordinate at round-off level (1e-13,
+    either sign from run to run) would otherwise flip the committed card between -0.0000 and 0.0000."""
+    return f"{round(float(x), digits) + 0.0:.{digits}f}"
+
+
 def scenario_results_markdown(name: str) -> str:
     """Final state, extremes and energy balance of each demo scenario, default parameters."""
     from .mechanism import load
@@ -120,8 +126,8 @@ def scenario_results_markdown(name: str) -> str:
              "|---|---|---|---|---|"]
     for sc in spec.demo_scenarios or (spec.default_scenario,):
         tr = run_scenario(mech, sc)
-        final = ", ".join(f"{k} = {v:.4f}" for k, v in tr.final().items())
-        ext = ", ".join(f"{k}: {tr.p[:, i].min():.3f} / {tr.p[:, i].max():.3f}"
+        final = ", ".join(f"{k} = {_fixed(v, 4)}" for k, v in tr.final().items())
+        ext = ", ".join(f"{k}: {_fixed(tr.p[:, i].min(), 3)} / {_fixed(tr.p[:, i].max(), 3)}"
                         for i, k in enumerate(tr.coordinate_names))
         bal = tr.energy_balance_error()
         lines.append(f"| {sc} | {tr.t[-1]:g} | {final} | {ext} | {bal:.1e} |")
