@@ -129,9 +129,10 @@ class Citation:
             who = self.authors[0].split(",")[0] + (" et al." if len(self.authors) > 2 else
                                                    f" and {self.authors[1].split(',')[0]}" if len(self.authors) == 2
                                                    else "")
+        if not who:  # no authors known: 'Title' (year)
+            return f'"{self.title}"' + (f" ({self.year})" if self.year is not None else "")
         year = f" {self.year}" if self.year is not None else ""
-        prefix = f"{who}{year}: " if who or year else ""
-        return f'{prefix}"{self.title}"'
+        return f'{who}{year}: "{self.title}"'
 
 
 @dataclass

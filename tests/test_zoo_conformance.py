@@ -495,3 +495,5 @@ def test_citation_formats():
     assert full.short() == 'Goher et al. 2010: "A New Configuration"'
     bare = Citation(title="Design of X", kind="article", note="no authors known")
     assert bare.text() == '"Design of X". Article (no authors known).' and bare.short() == '"Design of X"'
+    dated = Citation(title="Design of Y", kind="journal article", year=1999)
+    assert dated.short() == '"Design of Y" (1999)'
