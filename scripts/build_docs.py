@@ -34,6 +34,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 import lagrangian_zoo as lz  # noqa: E402
+from lagrangian_zoo.atomic import atomic_output, write_text  # noqa: E402
 from lagrangian_zoo.mechanisms import get  # noqa: E402
 
 # modules documented in the API reference: every public module of the package except the CLI
@@ -121,7 +122,8 @@ def mechanism_picture(mech, q, path, size=(4.0, 3.2)):
     ax.set_axis_off()
     fig.subplots_adjust(0, 0, 1, 1)
     with np.errstate(over="ignore", invalid="ignore"):   # mplot3d's projection of far-off axis ticks
-        fig.savefig(path, dpi=110, transparent=False, facecolor="white")
+        with atomic_output(path) as fh:
+            fig.savefig(fh, format="png", dpi=110, transparent=False, facecolor="white")
     plt.close(fig)
 
 
@@ -263,10 +265,10 @@ def api_pages(src: Path) -> list:
     for mod in api_modules():
         importlib.import_module(mod)   # a module that does not import fails the build here, clearly
         page = f"api/{mod}.md"
-        (src / page).write_text(f"# `{mod}`\n\n::: {mod}\n")
+        write_text(src / page, f"# `{mod}`\n\n::: {mod}\n")
         index.append(f"- [`{mod}`]({mod}.md)")
         nav.append({mod: page})
-    (src / "api" / "index.md").write_text("\n".join(index) + "\n")
+    write_text(src / "api" / "index.md", "\n".join(index) + "\n")
     return [{"Overview": "api/index.md"}, *nav]
 
 
@@ -381,7 +383,7 @@ def _build(tmp: Path, out: Path, execute: bool, quiet: bool) -> dict:
         card = card_images(card, card_path.parent, src / "mechanisms" / f"{name}_files", f"{name}_files")
         page = mechanism_page(name, mech, exp, plain_brackets(local_links(card, allowed)), name in notebooks,
                               replay_scenario)
-        (src / "mechanisms" / f"{name}.md").write_text(page)
+        write_text(src / "mechanisms" / f"{name}.md", page)
         rows.append((name, spec.title, mech))
     timings["mechanisms"] = time.perf_counter() - t0
     t0 = time.perf_counter()
@@ -393,10 +395,10 @@ def _build(tmp: Path, out: Path, execute: bool, quiet: bool) -> dict:
         else:
             shutil.copy(path, src / "notebooks" / path.name)
     timings["notebooks"] = time.perf_counter() - t0
-    (src / "index.md").write_text(home_page(rows))
-    (src / "cli.md").write_text(cli_page())
-    (src / "changelog.md").write_text(local_links((ROOT / "CHANGELOG.md").read_text(), set()))
-    (src / "citing.md").write_text(citing_page())
+    write_text(src / "index.md", home_page(rows))
+    write_text(src / "cli.md", cli_page())
+    write_text(src / "changelog.md", local_links((ROOT / "CHANGELOG.md").read_text(), set()))
+    write_text(src / "citing.md", citing_page())
     nav = [{"Home": "index.md"},
            {"Mechanisms": [{n: f"mechanisms/{n}.md"} for n in names]},
            {"Notebooks": [{n: f"notebooks/{n}.ipynb"} for n in notebooks]},
@@ -404,7 +406,7 @@ def _build(tmp: Path, out: Path, execute: bool, quiet: bool) -> dict:
            {"Python API": api_pages(src)},
            {"Changelog": "changelog.md"}, {"Citing": "citing.md"}]
     config = tmp / "mkdocs.yml"
-    config.write_text(yaml.safe_dump(mkdocs_config(src, out, nav), sort_keys=False))
+    write_text(config, yaml.safe_dump(mkdocs_config(src, out, nav), sort_keys=False))
     t0 = time.perf_counter()
     env = {**os.environ, "NO_MKDOCS_2_WARNING": "1",
            "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}

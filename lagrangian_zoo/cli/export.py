@@ -2,6 +2,7 @@
 from ..errors import ZooError
 from ..mechanism import load
 from .common import add_set_option, parse_overrides, writable_output
+from ..atomic import write_text
 
 FORMATS = ("urdf", "mjcf")
 
@@ -26,12 +27,12 @@ def run(args):
     path = writable_output(args.output, f"{args.format.upper()} file")
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     if args.format == "urdf":
-        path.write_text(mech.urdf)
+        write_text(path, mech.urdf)
         print(f"wrote {path} (URDF, nq = {mech.model.nq}, nv = {mech.model.nv}"
               + (f"; add the root joint {mech.spec.root_joint} when you load it)" if mech.spec.root_joint else ")"))
         return 0
     exp = mech.mjcf()
-    path.write_text(exp.xml)
+    write_text(path, exp.xml)
     from ..backends import BACKENDS
     from ..errors import BackendError
     try:
