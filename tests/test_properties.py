@@ -158,8 +158,14 @@ MUTATIONS = ("none", "nan_q", "inf_v", "short_q", "long_v", "off_manifold", "vio
 def test_states(name, data):
     mech, pl = mechanism(name), plant(name)
     n = mech.coordinates.size
-    p = data.draw(st.lists(st.floats(-3, 3), min_size=n, max_size=n), label="p")
-    pd = data.draw(st.lists(st.floats(-5, 5), min_size=n, max_size=n), label="pd")
+    # a mechanism may declare the region where its model holds (spec.extras["valid_states"]: half-widths
+    # about its default scenario's state); otherwise +-3 (rad or m) and +-5 /s about zero
+    valid = mech.spec.extras.get("valid_states")
+    centre = (np.asarray(mech.spec.scenario(mech.spec.default_scenario, mech).p0, float) if valid
+              else np.zeros(n))
+    hp, hv = (valid["p"], valid["pd"]) if valid else (3.0, 5.0)
+    p = centre + data.draw(st.lists(st.floats(-hp, hp), min_size=n, max_size=n), label="p")
+    pd = data.draw(st.lists(st.floats(-hv, hv), min_size=n, max_size=n), label="pd")
     mutation = data.draw(st.sampled_from(MUTATIONS), label="mutation")
     q, v = mech.to_model(p, pd)
     if pl.constraints:

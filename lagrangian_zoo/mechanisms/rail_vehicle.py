@@ -498,7 +498,11 @@ SPEC = MechanismSpec(
     relations=RELATIONS,
     citation=CITATION,
     status="model, simulation, replay, modes, critical speed, cross-check (tests)",
-    extras={"directions": DIRECTIONS, "critical_speed": {"speed": "V", "conicity": "lam", "range": (5.0, 150.0)}},
+    # where the model holds (tests sample states here): the linear wheel-rail contact and creep laws are
+    # valid for displacements of millimetres to centimetres and rotations of milliradians, about the
+    # default scenario's state; a 3 m lateral offset would put a wheel off its rail
+    extras={"valid_states": {"p": 0.01, "pd": 0.05},
+            "directions": DIRECTIONS, "critical_speed": {"speed": "V", "conicity": "lam", "range": (5.0, 150.0)}},
 )
 
 
