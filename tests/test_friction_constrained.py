@@ -40,7 +40,10 @@ def test_rk4_check_uses_the_constrained_rate():
     for the constrained plant and is refused for the free one."""
     dt = dynamics.RK4_STABILITY / (0.9 * D)   # between the two bounds
     constrained = Plant(_skate(), constraints=[LinearVelocityConstraint([[1.0, -1.0, 0.0]])])
-    out = simulate(constrained, np.zeros(3), np.array([0.5, 0.5, 0.0]), 20 * dt, dt=dt)
+    # check_balance=False: at 0.9 of the stability limit RK4 is stable but chatters at ~v_eps across
+    # the stiff tanh law (see test_friction), which the energy-balance check would call a divergence;
+    # this test is about which rate the stability guard uses
+    out = simulate(constrained, np.zeros(3), np.array([0.5, 0.5, 0.0]), 20 * dt, dt=dt, check_balance=False)
     assert np.all(np.isfinite(out["v"])) and abs(out["v"][-1, 0]) < 0.5
     with pytest.raises(ZooError, match="beyond RK4's stability limit"):
         simulate(Plant(_skate()), np.zeros(3), np.array([0.5, 0.0, 0.0]), 20 * dt, dt=dt)
