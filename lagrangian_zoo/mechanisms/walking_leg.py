@@ -960,44 +960,6 @@ def printed_term_data():
 TERM_RANGES = {"theta": (-1.3, 1.3)}   # away from the Euler angles' gimbal lock at theta = +-pi/2
 
 
-def classify_printed_terms(mech, n_states: int = 12, seed: int = 0, tol: float = 1e-9) -> dict:
-    """name -> (status, printed error, corrected error, equation): each term (printed, and its
-    correction or reconstruction) against its Pinocchio reference at ``n_states`` random states,
-    errors relative to max(|reference|, 1e-3); agrees / paper typo / unreadable / unexplained. The
-    generic cross-check (``lagrangian-zoo check``, with the "quantity" kind) does the same."""
-    import sympy as sp
-    rows, refs = printed_term_data()
-    rng = np.random.default_rng(seed)
-    states = []
-    for _ in range(n_states):
-        values = {}
-        for n in COORDINATES.names:
-            lo, hi = TERM_RANGES.get(n, (-1.0, 1.0) if n.startswith("R0") else (-math.pi, math.pi))
-            values[n] = rng.uniform(lo, hi)
-            values["d" + n] = rng.uniform(-5, 5)
-        states.append({**{k: float(v) for k, v in mech.params.items()}, **values})
-    table = {}
-    for name, printed, eq, ref, unreadable, corrected, _ in rows:
-        reference = np.array([refs[ref](mech, v) for v in states])
-        scale = max(np.abs(reference).max(), 1e-3)
-
-        def err(text):
-            if text is None:
-                return math.inf
-            expr = sp.sympify(text)
-            syms = sorted(expr.free_symbols, key=str)
-            f = sp.lambdify(syms, expr, "numpy")
-            vals = np.array([float(f(*[v[str(x)] for x in syms])) for v in states])
-            return float(np.abs(vals - reference).max() / scale)
-
-        ep, ec = err(printed), err(corrected)
-        status = ("agrees" if printed is not None and ep < tol else
-                  "paper typo" if printed is not None and ec < tol else
-                  "unreadable" if printed is None and unreadable and ec < tol else "unexplained")
-        table[name] = (status, ep, ec, eq)
-    return table
-
-
 def build_printed_terms():
     """A crosscheck.PrintedTerms of the data above when the cross-check knows the "quantity" kind
     (branch i7), else None (the terms are then tested directly: tests/test_walking_leg_terms.py)."""

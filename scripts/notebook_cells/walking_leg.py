@@ -112,9 +112,11 @@ write_replay(sw, OUT / "swing.html")'''),
                       "the paper's own definitions)."),
     new_code_cell('''from collections import Counter
 
-table = W.classify_printed_terms(mech)
-print(Counter(v[0] for v in table.values()))
-for name, (status, _, _, eq) in table.items():
-    if status != "agrees":
-        print(f"{name:8s} {status:12s} {eq}")'''),
+from lagrangian_zoo import crosscheck
+
+report = crosscheck.run_check(mech, n_states=12, seed=0)   # the same table: lagrangian-zoo check walking_leg
+print(Counter(t.status for t in report.terms))
+for t in report.terms:
+    if t.status != "agrees":
+        print(f"{t.term:8s} {t.status:12s} {t.equation}")'''),
 ]
