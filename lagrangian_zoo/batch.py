@@ -598,6 +598,7 @@ class _Recorder:
         self.v = np.empty((m, B, nv))
         self.u = np.empty((m, B, nu))
         self.work = np.empty((m, B, 3))
+        self.energy = np.full((m, B), np.nan)   # [J], filled by the compiled kernel, else at the end
         self.j = 0
 
     def wants(self, t):
@@ -607,6 +608,83 @@ class _Recorder:
         j = self.j
         self.q[j], self.v[j], self.u[j], self.work[j] = Q, V, U, W
         self.j += 1
+
+
+# ------------------------------------------------------------------------------------------------
+# the compiled kernel (lagrangian_zoo.kernel): the RK4 loop without Python per step
+# ------------------------------------------------------------------------------------------------
+# traj-steps per kernel call: bounds a call to ~2 s, so progress is reported and Ctrl-C is seen
+KERNEL_CHUNK = 500_000
+
+
+def _kernel_groups(rhs, plants, u_obj):
+    """[(rows or None, kernel model)] per dynamics group when the compiled kernel can run this
+    batch (every plant eligible, inputs held over each step), else None (the Python loop)."""
+    from . import kernel
+    if not u_obj.hold or any(kernel.eligible(p) is not None for p in {id(p): p for p in plants}.values()):
+        return None
+    out = []
+    for g in rhs.groups:
+        km = kernel.for_plant(g.plants[0])
+        if km is None:
+            return None
+        out.append((None if rhs.single_group else g.rows, km))
+    return out
+
+
+def _record_steps(steps, times):
+    """Boolean mask over step starts: which ones the recorder keeps (its times, in order)."""
+    idx = np.clip(np.searchsorted(steps, times - TIME_EPS), 0, len(steps) - 1)
+    if np.any(np.abs(steps[idx] - times) > TIME_EPS):
+        raise ZooError("internal: a recording time is not a step time")
+    mask = np.zeros(len(steps), dtype=bool)
+    mask[idx] = True
+    return mask
+
+
+def _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress):
+    """The RK4 branch of ``_integrate`` in the compiled kernel: per held input segment, inputs are
+    evaluated once for the batch (as the Python loop does), then each dynamics group runs its rows'
+    steps in C++ (OpenMP over rows, ``threads``), in chunks of at most KERNEL_CHUNK traj-steps."""
+    n, B = len(steps), rhs.B
+    keep = _record_steps(steps, rec.times)
+    chunk = max(1, KERNEL_CHUNK // B)
+    k = 0
+    while k < n - 1:
+        seg_end = k + 1
+        while seg_end < n - 1 and segment[seg_end] == segment[k]:
+            seg_end += 1
+        U = state["U"] = u_of(steps[k], state["Q"], state["V"])
+        tau = np.ascontiguousarray(rhs._tau_in(U), dtype=float)
+        while k < seg_end:
+            k1 = min(seg_end, k + chunk)
+            hs = np.diff(steps[k:k1 + 1])
+            rel = np.flatnonzero(keep[k:k1])
+            j0, m = rec.j, rel.size
+            for rows, km in compiled:
+                sel = slice(None) if rows is None else rows
+                Q = np.ascontiguousarray(state["Q"][sel], dtype=float)
+                V = np.ascontiguousarray(state["V"][sel], dtype=float)
+                W = np.ascontiguousarray(state["W"][sel], dtype=float)
+                n_rows = len(Q)
+                Qr, Vr, Wr, Er, fail = km.rk4(
+                    Q, V, W, tau[sel], rhs.damping[sel], None if rhs.coulomb is None else rhs.coulomb[sel],
+                    rhs.v_eps[sel, 0], hs, rel, threads=min(rhs.threads, n_rows), energy=True, max_speed=np.inf)
+                if np.any(fail >= 0):
+                    i = int(np.argmax(fail >= 0))
+                    bad = i if rows is None else int(rows[i])
+                    raise ZooError(f"simulation of trajectory {bad} diverged at t = {steps[k + fail[i]]:.6g} s "
+                                   f"(non-finite state); reduce dt")
+                state["Q"][sel], state["V"][sel], state["W"][sel] = Q, V, W
+                rec.q[j0:j0 + m, sel], rec.v[j0:j0 + m, sel], rec.work[j0:j0 + m, sel] = Qr, Vr, Wr
+                rec.energy[j0:j0 + m, sel] = Er.sum(axis=2)
+            rec.u[j0:j0 + m] = U
+            rec.j += m
+            k = k1
+            if progress is not None:
+                progress(k / (n - 1))
+    if keep[n - 1]:
+        rec.push(state["Q"], state["V"], state["U"], state["W"])
 
 
 def _integrate(rhs, plants, Q0, V0, t_final, u_obj, dt, integrator, rtol, atol, max_step, input_breaks,
@@ -637,7 +715,11 @@ def _integrate(rhs, plants, Q0, V0, t_final, u_obj, dt, integrator, rtol, atol, 
         bad = int(np.argmax(~np.all(np.isfinite(Y), axis=1)))
         raise ZooError(f"simulation of trajectory {bad} diverged at t = {t:.6g} s (non-finite state); reduce dt")
 
-    if integrator == "rk4":
+    compiled = _kernel_groups(rhs, plants, u_obj) if integrator == "rk4" else None
+    if compiled is not None:
+        segment = np.searchsorted(breaks_arr, steps + TIME_EPS, side="right") - 1
+        _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress)
+    elif integrator == "rk4":
         segment = np.searchsorted(breaks_arr, steps + TIME_EPS, side="right") - 1
         current_seg = -1
         n_steps = len(steps)
@@ -673,10 +755,13 @@ def _integrate(rhs, plants, Q0, V0, t_final, u_obj, dt, integrator, rtol, atol, 
     tau = rec.u @ plants[0].B.T if rhs.same_B else np.einsum("bij,nbj->nbi", rhs.Bmat, rec.u)
     E = None
     if energy:
-        E = np.array([[plants[i].energy(rec.q[j, i], rec.v[j, i]) for i in range(B)] for j in range(len(rec.times))])
+        E = rec.energy
+        for j, i in zip(*np.nonzero(np.isnan(E))):     # the kernel's samples are known already
+            E[j, i] = plants[i].energy(rec.q[j, i], rec.v[j, i])
     return BatchResult(t=rec.times, q=rec.q, v=rec.v, u=rec.u, work=rec.work, energy=E, tau=tau,
                        q_final=state["Q"], v_final=state["V"],
-                       info={"paths": rhs.describe(), "threads": rhs.threads, "integrator": integrator})
+                       info={"paths": ("compiled RK4 kernel, " if compiled is not None else "") + rhs.describe(),
+                             "threads": rhs.threads, "integrator": integrator})
 
 
 # ------------------------------------------------------------------------------------------------

@@ -38,7 +38,7 @@ import pinocchio as pin
 import scipy.linalg
 from scipy.integrate import solve_ivp
 
-from . import dynamics
+from . import dynamics, kernel
 from .errors import DivergenceError, StateError, ZooError
 from .inputs import Constant, Continuous, Zero
 from .joints import IDENTITY_TANGENT_JOINTS
@@ -206,7 +206,8 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
                                 input_breaks, step_breaks, box=box)
         except (_Stop, np.linalg.LinAlgError, scipy.linalg.LinAlgWarning) as exc:
             return _stopped(plant, box, exc, keep_partial)
-    return _check_balance(plant, result, keep_partial) if check_balance else result
+    kinetic = result.pop("kinetic")
+    return _check_balance(plant, result, keep_partial, kinetic) if check_balance else result
 
 
 # A run whose energy balance |E(t) - E(0) - W(t)| exceeds this fraction of its energy scale (largest
@@ -216,12 +217,14 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
 BALANCE_LIMIT = 0.1
 
 
-def _breach(plant, res):
+def _breach(plant, res, kinetic=None):
     """(first sample whose energy balance exceeds BALANCE_LIMIT of the scale, balance, scale), or None."""
     E = res["energy"]
     works = (res["work_input"], res["work_friction"], res["work_external"])
     balance = np.abs(E - E[0] - sum(works))
-    T = np.array([dynamics.kinetic_energy(plant.model, plant.data, q, v) for q, v in zip(res["q"], res["v"])])
+    T = np.full(len(E), np.nan) if kinetic is None else np.array(kinetic, dtype=float)  # kernel: known
+    for i in np.flatnonzero(np.isnan(T)):
+        T[i] = dynamics.kinetic_energy(plant.model, plant.data, res["q"][i], res["v"][i])
     scale = (np.maximum.accumulate(T) + np.maximum.accumulate(np.abs(E - E[0]))
              + sum(np.maximum.accumulate(np.abs(w)) for w in works))
     bad = (balance > BALANCE_LIMIT * scale) & (balance > 1e-10 * (1.0 + np.abs(E).max()))
@@ -238,9 +241,9 @@ def _head(res, k):
             for key, val in res.items()}
 
 
-def _check_balance(plant, res, keep_partial):
+def _check_balance(plant, res, keep_partial, kinetic=None):
     """The result, or (from the first sample past BALANCE_LIMIT) a DivergenceError / partial result."""
-    found = _breach(plant, res)
+    found = _breach(plant, res, kinetic)
     if found is None:
         return res
     k, balance, scale = found
@@ -309,7 +312,7 @@ def _stopped(plant, box, exc, keep_partial):
         remedy = "give the bodies these coordinates move a mass and an inertia, or constrain them"
     partial = _finish(plant, record) if len(record["t"]) else None
     if partial is not None:
-        found = _breach(plant, partial)  # the samples before the blow-up may already be garbage
+        found = _breach(plant, partial, partial.pop("kinetic"))  # the samples before the blow-up may already be garbage
         if found is not None:
             partial = _head(partial, max(found[0], 1))
     kept = partial["t"][-1] if partial is not None else None
@@ -342,19 +345,34 @@ class _Record:
     record more): a long run holds its trajectory and nothing per step beyond it (a list of small
     arrays per sample would cost ~5x the samples' bytes in object headers)."""
 
-    FIELDS = ("t", "q", "v", "u", "work")
+    FIELDS = ("t", "q", "v", "u", "work", "energy", "kinetic")
 
     def __init__(self, n, nq, nv, nu):
         self.n = 0
         self.data = {"t": np.empty(n), "q": np.empty((n, nq)), "v": np.empty((n, nv)), "u": np.empty((n, nu)),
-                     "work": np.empty((n, 3))}
+                     "work": np.empty((n, 3)), "energy": np.empty(n), "kinetic": np.empty(n)}
+
+    def _room(self, m):
+        while self.n + m > len(self.data["t"]):
+            self.data = {k: np.concatenate([a, np.empty_like(a)]) for k, a in self.data.items()}
 
     def push(self, t, q, v, u, W):
-        if self.n == len(self.data["t"]):
-            self.data = {k: np.concatenate([a, np.empty_like(a)]) for k, a in self.data.items()}
+        self._room(1)
         i = self.n
         self.data["t"][i], self.data["q"][i], self.data["v"][i], self.data["u"][i], self.data["work"][i] = t, q, v, u, W
+        self.data["energy"][i] = self.data["kinetic"][i] = np.nan   # computed by _finish
         self.n += 1
+
+    def extend(self, t, q, v, u, W, energy=None, kinetic=None):
+        """m samples at once (the compiled kernel's output); energy, kinetic [J] when known."""
+        m = len(t)
+        self._room(m)
+        i, j = self.n, self.n + m
+        d = self.data
+        d["t"][i:j], d["q"][i:j], d["v"][i:j], d["u"][i:j], d["work"][i:j] = t, q, v, u, W
+        d["energy"][i:j] = np.nan if energy is None else energy
+        d["kinetic"][i:j] = np.nan if kinetic is None else kinetic
+        self.n = j
 
     def __getitem__(self, key):
         return self.data[key][:self.n]
@@ -369,7 +387,9 @@ def _finish(plant, record) -> dict:
     """The result dict of the recorded samples."""
     out = record.arrays()
     out["tau"] = out["u"] @ plant.B.T
-    out["energy"] = np.array([plant.energy(q, v) for q, v in zip(out["q"], out["v"])])
+    todo = np.flatnonzero(np.isnan(out["energy"]))
+    for i in todo:
+        out["energy"][i] = plant.energy(out["q"][i], out["v"][i])
     out["work_input"] = out["work"][:, 0]
     out["work_friction"] = out["work"][:, 1]
     out["work_external"] = out["work"][:, 2]
@@ -449,6 +469,36 @@ def _check_rk4_stiffness(plant, q0, dt):
                        f"or a larger Coulomb width v_eps")
 
 
+def _kernel_segment(compiled, plant, steps, segment, on_grid, k, u_held, state, record):
+    """RK4 steps k, k+1, ... of one held input segment in the compiled kernel (``kernel``). Records
+    the samples on the grid before each step, as the Python loop does. Returns the index of the
+    segment's last step end (the next loop index), or None when a step diverged: the state and record
+    are then those before that step (state["step"]), which the Python loop redoes to report it."""
+    n = len(steps)
+    k_end = k + 1
+    while k_end < n - 1 and segment[k_end] == segment[k]:
+        k_end += 1
+    hs = np.diff(steps[k:k_end + 1])
+    rel = np.flatnonzero(on_grid[k:k_end])
+    damping, coulomb, v_eps = kernel.friction_arrays(plant)
+    Q = np.ascontiguousarray(state["q"], dtype=float)[None].copy()
+    V = np.ascontiguousarray(state["v"], dtype=float)[None].copy()
+    W = np.ascontiguousarray(state["W"], dtype=float)[None].copy()
+    tau = (plant.B @ u_held)[None]
+    Qr, Vr, Wr, Er, fail = compiled.rk4(Q, V, W, tau, damping[None], None if coulomb is None else coulomb[None],
+                                        v_eps, hs, rel, energy=True, max_speed=MAX_SPEED)
+    bad = int(fail[0])
+    keep = slice(None) if bad < 0 else rel < bad
+    idx = rel[keep]
+    record.extend(steps[k + idx], Qr[keep, 0], Vr[keep, 0], np.broadcast_to(u_held, (idx.size, plant.nu)),
+                  Wr[keep, 0], Er[keep, 0].sum(axis=1), Er[keep, 0, 0])
+    state["q"], state["v"], state["W"] = Q[0], V[0], W[0]
+    if bad >= 0:
+        state["step"], state["t"] = k + bad, steps[k + bad]
+        return None
+    return k_end
+
+
 def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step, input_breaks, step_breaks,
                box=None):
     grid, steps, on_grid = _time_grid(t_final, dt, step_breaks)
@@ -482,13 +532,23 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
 
     if integrator == "rk4":
         current_seg = -1
-        for k in range(len(steps)):
+        compiled = kernel.for_plant(plant, inputs.hold)   # None: the Python loop below does every step
+        k = -1
+        while k < len(steps) - 1:
+            k += 1
             t = steps[k]
             state["t"], state["step"] = t, k
             q, v, W = state["q"], state["v"], state["W"]
             if inputs.hold and segment[k] != current_seg:
                 u_held = u_of(t, q, v)
                 current_seg = segment[k]
+                if compiled is not None and k < len(steps) - 1:
+                    done = _kernel_segment(compiled, plant, steps, segment, on_grid, k, u_held, state, record)
+                    if done is not None:       # else it diverged at step k: the Python step below reports it
+                        k = done - 1
+                        continue
+                    k, t = state["step"], state["t"]
+                    q, v, W = state["q"], state["v"], state["W"]
             if on_grid[k] or k == len(steps) - 1:
                 push(t, q, v, W, current_u(t, q, v))
             if k == len(steps) - 1:

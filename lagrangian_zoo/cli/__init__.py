@@ -11,7 +11,7 @@ from ..interrupts import EXIT_SIGTERM, Terminated, sigterm_raises
 
 # subcommand modules, in the order --help lists them
 COMMANDS = ("list_cmd", "urdf", "simulate_cmd", "replay_cmd", "demo", "check", "linearize", "controllability",
-            "bench_cmd", "sweep_cmd", "modes", "critical_speed", "export", "ik")
+            "bench_cmd", "sweep_cmd", "modes", "critical_speed", "export", "ik", "kernel_cmd")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,346 @@
+"""The compiled RK4 kernel: ``simulate`` and ``simulate_batch``'s fixed-step loop in C++.
+
+The Python RK4 loop spends ~10 us of interpreter and numpy overhead per stage; Pinocchio's ABA on a
+3-dof arm costs ~0.7 us. ``rk4_kernel.cpp`` runs the same Runge-Kutta-Munthe-Kaas step (the same
+chart, friction law, work integrals and divergence test as ``simulate``) with Pinocchio's C++ ABA,
+``integrate`` and ``dIntegrate``, and OpenMP over a batch's trajectories, so no Python runs per step.
+
+Build. Compiled once per machine with the system C++ compiler against the headers the ``pin`` wheel
+ships (its ``include/pinocchio``, Boost, and Eigen from ``cmeel-eigen``), linked to the wheel's
+``libpinocchio_default`` (the same compiled ABA as the Python bindings, so the two paths agree to
+round-off). The CMake config the wheel ships was tried first: its ``find_dependency(urdfdom_headers)``
+fails (the wheel does not ship urdfdom_headers), and the kernel needs none of it, so the compiler is
+called directly with the compile definitions of that config. The shared library is cached in
+``$LAGRANGIAN_ZOO_CACHE`` (default ``$XDG_CACHE_HOME/lagrangian-zoo``, else ``~/.cache/lagrangian-zoo``),
+keyed by the source, the pin version and the compiler; a build takes 1-2 min of CPU.
+
+When it is used. ``LAGRANGIAN_ZOO_KERNEL``: ``auto`` (default: build on first need, then use; on any
+failure, say why once and use the Python path), ``off`` (never), ``require`` (fail if unavailable).
+A plant is eligible when the batch engine would vectorise it and it has no force elements: a plain
+``Plant`` (ABA + viscous + regularised Coulomb friction), no velocity constraints or prescribed
+coordinates, inputs held over each step (schedules, zero-order holds). Everything else runs the
+Python path, unchanged. Before a model is used, its rebuilt C++ copy must give the Python model's
+ABA at random states to 1e-12 relative (else the Python path is used, and the reason given).
+"""
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import ZooError
+
+SOURCE = Path(__file__).with_name("rk4_kernel.cpp")
+ABI_VERSION = 1
+MODES = ("auto", "off", "require")
+
+# pinocchio's joint kinds (JointModel.shortname()) -> the kernel's codes (enum Kind in rk4_kernel.cpp)
+KIND_CODES = {name: i for i, name in enumerate((
+    "JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned",
+    "JointModelRUBX", "JointModelRUBY", "JointModelRUBZ", "JointModelRevoluteUnboundedUnaligned",
+    "JointModelPX", "JointModelPY", "JointModelPZ", "JointModelPrismaticUnaligned",
+    "JointModelFreeFlyer", "JointModelPlanar", "JointModelSpherical", "JointModelSphericalZYX",
+    "JointModelTranslation"))}
+AXIS_KINDS = {"JointModelRevoluteUnaligned", "JointModelRevoluteUnboundedUnaligned", "JointModelPrismaticUnaligned"}
+
+# the compile definitions of the pin wheel's CMake config (pinocchio::pinocchio_headers, _default)
+DEFINES = ("BOOST_MPL_LIMIT_LIST_SIZE=30", "BOOST_MPL_LIMIT_VECTOR_SIZE=30", "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+           "BOOST_FUSION_INVOKE_MAX_ARITY=12", "PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "NDEBUG")
+FLAGS = ("-O3", "-std=c++17", "-fPIC", "-shared", "-fopenmp")
+BUILD_TIMEOUT = 900  # [s] a loaded 2-core machine took 4 min; beyond this something is wrong
+
+_lock = threading.Lock()
+_state: dict = {}   # process-wide: the loaded library, or the reason it is unavailable
+
+
+def mode() -> str:
+    value = os.environ.get("LAGRANGIAN_ZOO_KERNEL", "auto").strip().lower() or "auto"
+    if value not in MODES:
+        raise ZooError(f"LAGRANGIAN_ZOO_KERNEL = {value!r} is not allowed; use one of {', '.join(MODES)}")
+    return value
+
+
+def cache_dir() -> Path:
+    if os.environ.get("LAGRANGIAN_ZOO_CACHE"):
+        return Path(os.environ["LAGRANGIAN_ZOO_CACHE"]).expanduser()
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "lagrangian-zoo"
+
+
+def pin_prefix() -> Path:
+    """The install prefix of the pin wheel (its include/pinocchio and lib/libpinocchio_default)."""
+    here = Path(pin.__file__).resolve()
+    for parent in here.parents:
+        if (parent / "include" / "pinocchio").is_dir():
+            return parent
+    raise ZooError(f"the pin installation at {here.parent} ships no C++ headers (include/pinocchio)")
+
+
+def _eigen_include(prefix: Path) -> Path:
+    for cand in (prefix / "include" / "eigen3", Path(sys.prefix) / "include" / "eigen3", Path("/usr/include/eigen3")):
+        if (cand / "Eigen" / "Core").is_file():
+            return cand
+    raise ZooError("no Eigen headers found (pip install cmeel-eigen, or apt install libeigen3-dev)")
+
+
+def compiler() -> str:
+    cxx = os.environ.get("CXX") or shutil.which("c++") or shutil.which("g++") or shutil.which("clang++")
+    if not cxx or not shutil.which(cxx):
+        raise ZooError("no C++ compiler found (CXX, c++, g++ or clang++)")
+    return cxx
+
+
+def command(output: Path) -> list[str]:
+    prefix = pin_prefix()
+    lib = prefix / "lib"
+    return ([compiler(), *FLAGS] + [f"-D{d}" for d in DEFINES]
+            + ["-I", str(prefix / "include"), "-I", str(_eigen_include(prefix)), str(SOURCE), "-o", str(output),
+               f"-L{lib}", "-lpinocchio_default", f"-Wl,-rpath,{lib}"])
+
+
+def library_path() -> Path:
+    cxx = compiler()
+    try:
+        version = subprocess.run([cxx, "--version"], capture_output=True, text=True, timeout=30).stdout
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise ZooError(f"the C++ compiler {cxx} does not run: {exc}") from None
+    key = hashlib.sha256("\n".join([SOURCE.read_text(), pin.__version__, str(pin_prefix()), version,
+                                    " ".join(FLAGS + DEFINES), sys.platform]).encode()).hexdigest()[:16]
+    return cache_dir() / f"lz_rk4_{key}.so"
+
+
+def build(force: bool = False, log=None) -> Path:
+    """Compile the kernel into the cache (once; ``force`` rebuilds). Returns the library's path."""
+    path = library_path()
+    if path.is_file() and not force:
+        return path
+    path.parent.mkdir(parents=True, exist_ok=True)
+    import fcntl
+    lock = os.open(path.parent / ".build.lock", os.O_CREAT | os.O_RDWR, 0o644)
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX)           # concurrent processes build once
+        return _build_locked(path, force, log)
+    finally:
+        os.close(lock)
+
+
+def _build_locked(path, force, log):
+    if path.is_file() and not force:
+        return path                                # another process built it meanwhile
+    if log is not None:
+        log(f"lagrangian-zoo: compiling the RK4 kernel once into {path.parent} (1-2 min of CPU; "
+            f"LAGRANGIAN_ZOO_KERNEL=off skips it)")
+    with tempfile.TemporaryDirectory(dir=path.parent) as tmp:
+        out = Path(tmp) / path.name
+        try:
+            run = subprocess.run(command(out), capture_output=True, text=True, timeout=BUILD_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            raise ZooError(f"compiling the kernel took more than {BUILD_TIMEOUT} s") from None
+        if run.returncode != 0:
+            tail = "\n".join(run.stderr.strip().splitlines()[-12:])
+            raise ZooError(f"compiling the kernel failed (exit {run.returncode}):\n{tail}")
+        os.replace(out, path)      # atomic: other processes see the whole library or none
+    return path
+
+
+def _load(path: Path):
+    lib = ctypes.CDLL(str(path))
+    if lib.lz_abi_version() != ABI_VERSION:
+        raise ZooError(f"the kernel at {path} has ABI {lib.lz_abi_version()}, expected {ABI_VERSION}")
+    P, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
+    lib.lz_new.restype = P
+    lib.lz_new.argtypes = [I] + [P] * 7 + [I, P, I]
+    lib.lz_free.argtypes = [P]
+    lib.lz_aba.argtypes = [P] * 5
+    lib.lz_rk4.restype = I
+    lib.lz_rk4.argtypes = ([P, I, I] + [P] * 4 + [I, P, I, P, I, P, I, I, P, I] + [P] * 5 + [D, P])
+    return lib
+
+
+def library():
+    """The loaded kernel library, or None (mode off, or unavailable in auto: the reason is warned once)."""
+    m = mode()
+    if m == "off":
+        return None
+    with _lock:
+        if "lib" not in _state and "error" not in _state:
+            try:
+                _state["lib"] = _load(build(log=lambda s: print(s, file=sys.stderr, flush=True)))
+            except (ZooError, OSError) as exc:
+                _state["error"] = str(exc)
+                if m == "auto":
+                    warnings.warn(f"the compiled RK4 kernel is unavailable, using the Python path: {exc}",
+                                  stacklevel=3)
+    if "error" in _state and m == "require":
+        raise ZooError(f"LAGRANGIAN_ZOO_KERNEL=require but the kernel is unavailable: {_state['error']}")
+    return _state.get("lib")
+
+
+def status() -> dict:
+    """What ``lagrangian-zoo kernel`` reports: mode, cache path, built or not, last error."""
+    out = {"mode": mode(), "cache": str(cache_dir())}
+    try:
+        path = library_path()
+        out.update(library=str(path), built=path.is_file())
+    except ZooError as exc:
+        out.update(library=None, built=False, error=str(exc))
+    if "error" in _state:
+        out["error"] = _state["error"]
+    return out
+
+
+def _ptr(a):
+    return None if a is None else a.ctypes.data_as(ctypes.c_void_p)
+
+
+class Model:
+    """A C++ copy of a pin.Model inside the kernel, checked against the Python model's ABA."""
+
+    CHECK_RTOL = 1e-12   # the same compiled ABA on the same numbers: round-off only
+
+    def __init__(self, lib, model):
+        self.lib = lib
+        self.nq, self.nv = model.nq, model.nv
+        n = model.njoints
+        kinds = [j.shortname() for j in model.joints]
+        bad = sorted({k for k in kinds[1:] if k not in KIND_CODES})
+        if bad:
+            raise ZooError(f"the kernel does not build joints of kind {', '.join(bad)}")
+        parent = np.array(model.parents, dtype=np.int32)
+        kind = np.array([0] + [KIND_CODES[k] for k in kinds[1:]], dtype=np.int32)
+        axis = np.zeros((n, 3))
+        place = np.zeros((n, 12))
+        inertia = np.zeros((n, 10))
+        for i in range(n):
+            if kinds[i] in AXIS_KINDS:
+                axis[i] = model.joints[i].extract().axis
+            M = model.jointPlacements[i]
+            place[i, :9], place[i, 9:] = M.rotation.ravel(), M.translation
+            Y = model.inertias[i]
+            C = Y.inertia
+            inertia[i] = [Y.mass, *Y.lever, C[0, 0], C[0, 1], C[0, 2], C[1, 1], C[1, 2], C[2, 2]]
+        gravity = np.array(model.gravity.linear, dtype=float)
+        armature = np.array(model.armature, dtype=float)
+        from ..simulate import needs_chart_jacobian
+        self.chart_jac = needs_chart_jacobian(model)
+        err = ctypes.create_string_buffer(512)
+        h = lib.lz_new(n, _ptr(parent), _ptr(kind), _ptr(axis), _ptr(place), _ptr(inertia), _ptr(gravity),
+                       _ptr(armature), int(self.chart_jac), err, 512)
+        if not h:
+            raise ZooError(f"the kernel could not build the model: {err.value.decode()}")
+        self.handle = ctypes.c_void_p(h)
+        sizes = (ctypes.c_int * 3)()
+        lib.lz_sizes(self.handle, sizes)
+        if tuple(sizes) != (model.nq, model.nv, model.njoints):
+            raise ZooError(f"the kernel's model has (nq, nv, njoints) = {tuple(sizes)}, Python's "
+                           f"{(model.nq, model.nv, model.njoints)}")
+        self._check(model)
+
+    def _check(self, model):
+        rng = np.random.default_rng(0)
+        data = model.createData()
+        # URDF limits, else (+-1e308 or inf) a unit box; quaternions are normalised by Pinocchio
+        lo = np.clip(np.nan_to_num(model.lowerPositionLimit), -1.0, 1.0)
+        hi = np.clip(np.nan_to_num(model.upperPositionLimit), -1.0, 1.0)
+        for _ in range(3):
+            q = pin.randomConfiguration(model, np.minimum(lo, hi), np.maximum(lo, hi))
+            v, tau = rng.normal(size=model.nv), rng.normal(size=model.nv)
+            ref = pin.aba(model, data, q, v, tau)
+            a = np.empty(model.nv)
+            self.lib.lz_aba(self.handle, _ptr(q), _ptr(v), _ptr(tau), _ptr(a))
+            if not np.allclose(a, ref, rtol=self.CHECK_RTOL, atol=self.CHECK_RTOL * np.abs(ref).max()):
+                raise ZooError(f"the kernel's copy of the model gives ABA {a.tolist()}, Python's {ref.tolist()}")
+
+    def __del__(self):
+        try:
+            self.lib.lz_free(self.handle)
+        except Exception:       # interpreter shutdown: the library may be gone already
+            pass
+
+    def rk4(self, Q, V, W, tau_in, damping, coulomb, v_eps, hs, rec_idx, threads=1, energy=False,
+            max_speed=1e6):
+        """Advance B rows (Q (B, nq), V (B, nv), W (B, 3), modified in place) by the steps ``hs``,
+        inputs held (tau_in (1 or B, nv) [N m or N]); friction -damping v - coulomb tanh(v / v_eps)
+        (damping, coulomb: (1 or B, nv), coulomb None for none; v_eps (1 or B,)). Records the state
+        after rec_idx[j] steps. Returns (Qrec, Vrec, Wrec, Erec (or None), fail (B,): the step a row
+        diverged at, before which it stopped, else -1)."""
+        B = Q.shape[0]
+        hs = np.ascontiguousarray(hs, dtype=float)
+        rec_idx = np.ascontiguousarray(rec_idx, dtype=np.int32)
+        nrec = rec_idx.size
+        Qrec = np.empty((nrec, B, self.nq))
+        Vrec = np.empty((nrec, B, self.nv))
+        Wrec = np.empty((nrec, B, 3))
+        Erec = np.empty((nrec, B, 2)) if energy else None
+        fail = np.empty(B, dtype=np.int32)
+        arrs = [np.ascontiguousarray(a, dtype=float) for a in (tau_in, damping)]
+        mu = None if coulomb is None else np.ascontiguousarray(coulomb, dtype=float)
+        eps = np.ascontiguousarray(np.atleast_1d(v_eps), dtype=float)
+        for a, name in ((Q, "Q"), (V, "V"), (W, "W")):
+            if not (a.flags.c_contiguous and a.dtype == np.float64):
+                raise ZooError(f"kernel state {name} must be a C-contiguous float64 array")
+        self.lib.lz_rk4(self.handle, B, int(threads), _ptr(Q), _ptr(V), _ptr(W), _ptr(arrs[0]), arrs[0].shape[0],
+                        _ptr(arrs[1]), arrs[1].shape[0], _ptr(mu), 0 if mu is None else mu.shape[0], _ptr(eps),
+                        eps.shape[0], hs.size, _ptr(hs), nrec, _ptr(rec_idx), _ptr(Qrec), _ptr(Vrec), _ptr(Wrec),
+                        _ptr(Erec), float(max_speed), _ptr(fail))
+        return Qrec, Vrec, Wrec, Erec, fail
+
+
+def eligible(plant) -> str | None:
+    """None when the kernel can integrate this plant, else why not (one line)."""
+    from ..plant import Plant
+    if type(plant) is not Plant:
+        return f"a {type(plant).__name__}, not a plain Plant"
+    if plant.constraints:
+        return "velocity constraints"
+    if plant.prescribed is not None:
+        return "prescribed coordinates"
+    if plant.elements:
+        return "force elements"
+    if plant.coulomb != "regularised" and plant.exact_coulomb:
+        return "exact stick-slip Coulomb friction"
+    bad = sorted({j.shortname() for j in plant.model.joints[1:]} - set(KIND_CODES))
+    if bad:
+        return f"joints of kind {', '.join(bad)}"
+    return None
+
+
+def for_plant(plant, inputs_hold: bool = True):
+    """The checked kernel model of a plant (cached on the plant), or None when the kernel is off,
+    unavailable, or the plant or inputs are not eligible (the Python path is then used)."""
+    if mode() == "off" or not inputs_hold or eligible(plant) is not None:
+        return None
+    from ..batch import dynamic_signature
+    key = dynamic_signature(plant.model)     # a model edited in place gets a new copy
+    cached = getattr(plant, "_kernel_model", None)
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    lib = library()
+    if lib is None:
+        return None
+    try:
+        km = Model(lib, plant.model)
+    except ZooError as exc:
+        if mode() == "require":
+            raise
+        warnings.warn(f"compiled RK4 kernel not used for this plant: {exc}", stacklevel=3)
+        km = None
+    plant._kernel_model = (key, km)
+    return km
+
+
+def friction_arrays(plant):
+    """(damping (nv,), coulomb (nv,) or None, v_eps) as the Plant's friction law uses them."""
+    if not plant.friction:
+        return np.zeros(plant.nv), None, plant.v_eps
+    return plant._damping, plant._coulomb, plant.v_eps

@@ -1,0 +1,215 @@
+"""The compiled RK4 kernel (lagrangian_zoo.kernel) against the Python RK4 loop it replaces.
+
+The independent reference is the Python path of the same integrator (LAGRANGIAN_ZOO_KERNEL=off):
+a separate implementation of the step (numpy stages, Python friction law, pin.integrate) that the
+rest of the suite checks against hand solutions and conservation laws. Both call the same compiled
+ABA (the kernel links the wheel's libpinocchio_default), so they differ only in the order of the
+RK4 sums; over 0.3 s that round-off stays below KERNEL_TOL.
+
+Every test here runs with LAGRANGIAN_ZOO_KERNEL=require: if the kernel cannot be built on this
+machine the tests fail with the build's reason; they never pass by silently using the Python path.
+"""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import lagrangian_zoo as lz
+from _generic_models import free_flyer, skate_planar
+from lagrangian_zoo import kernel
+from lagrangian_zoo.batch import BatchZeroOrderHold, simulate_batch
+from lagrangian_zoo.bench import Pair, comparable
+from lagrangian_zoo.errors import DivergenceError, ZooError
+from lagrangian_zoo.forces import JointSpring
+from lagrangian_zoo.inputs import PiecewiseConstant, ZeroOrderHold
+from lagrangian_zoo.mechanism import list_mechanisms
+from lagrangian_zoo.plant import Plant
+from lagrangian_zoo.simulate import simulate
+
+ROOT = Path(__file__).resolve().parent.parent
+# [rad, rad/s, m, J] round-off of two summation orders over 300 RK4 steps: measured <= 2e-12 on the
+# zoo's URDFs (states of order 1); 1e-9 leaves room for faster mechanisms, and a wrong term (a
+# missing friction term, a stage out of place) shows at 1e-4 or more.
+KERNEL_TOL = 1e-9
+FIELDS = ("q", "v", "u", "energy", "work_input", "work_friction", "work_external")
+
+
+@pytest.fixture(autouse=True)
+def require_kernel(monkeypatch):
+    monkeypatch.setenv("LAGRANGIAN_ZOO_KERNEL", "require")
+
+
+def python_path(monkeypatch, fn):
+    monkeypatch.setenv("LAGRANGIAN_ZOO_KERNEL", "off")
+    try:
+        return fn()
+    finally:
+        monkeypatch.setenv("LAGRANGIAN_ZOO_KERNEL", "require")
+
+
+def assert_close(a, b, tol=KERNEL_TOL):
+    for key in FIELDS:
+        assert a[key].shape == b[key].shape, key
+        if a[key].size == 0:         # a mechanism without inputs (rail_vehicle): u is (n, 0)
+            continue
+        err = np.abs(a[key] - b[key]).max()
+        assert err <= tol * max(1.0, np.abs(b[key]).max()), (key, err)
+    assert np.array_equal(a["t"], b["t"])
+
+
+def _schedule(nu):
+    # a switch off the 1 ms grid (0.1234 s): the step is split there, in both paths
+    return PiecewiseConstant([(0.0, 0.1234, np.full(nu, 0.05)), (0.1234, 0.3, np.full(nu, -0.03))], nu=nu)
+
+
+URDF_PLANTS = [name for name in list_mechanisms() if comparable(lz.load(name))]
+
+
+@pytest.mark.parametrize("name", URDF_PLANTS)
+def test_kernel_equals_python_rk4_on_every_fixed_base_urdf(name, monkeypatch):
+    """Every mechanism's URDF dynamics (damping from the URDF, its input map), a held schedule."""
+    pair_plant = Pair(lz.load(name)).plant
+    assert kernel.for_plant(pair_plant) is not None
+    rng = np.random.default_rng(1)
+    q0 = pin.neutral(pair_plant.model)
+    v0 = rng.uniform(-0.3, 0.3, pair_plant.nv)
+    run = lambda: simulate(pair_plant, q0, v0, 0.3, inputs=_schedule(pair_plant.nu), dt=1e-3)  # noqa: E731
+    assert_close(run(), python_path(monkeypatch, run))
+
+
+def test_kernel_with_regularised_coulomb_and_zero_order_hold(monkeypatch):
+    """The tanh Coulomb law in both regimes (a joint near rest, one sliding) and a state feedback
+    sampled every 10 ms (the kernel runs between samples)."""
+    mech = lz.load("rotary_pendulum")
+    model = mech.model.copy()
+    model.friction[:] = [5e-3, 2e-3, 1e-3]          # [N m]; with v_eps 0.05 rad/s RK4 at 1 ms is stable
+    plant = Plant(model, B=mech.input_matrix(), v_eps=0.05)
+    assert plant._coulomb is not None and kernel.for_plant(plant) is not None
+    q0, v0 = mech.to_model([0.1, -0.2, 3.0], [0.0, 1e-4, 2.0])
+
+    def make():
+        return ZeroOrderHold(lambda t, q, v: -0.05 * v[:2], 0.01)
+    run = lambda: simulate(plant, q0, v0, 0.3, inputs=make(), dt=1e-3)  # noqa: E731
+    assert_close(run(), python_path(monkeypatch, run))
+
+
+@pytest.mark.parametrize("make", [free_flyer, skate_planar], ids=["free_flyer", "planar"])
+def test_kernel_chart_jacobian_joints(make, monkeypatch):
+    """Free-flyer (quaternion) and planar roots: the chart's dIntegrate solve in the kernel."""
+    model = make()
+    plant = Plant(model)
+    assert kernel.for_plant(plant) is not None
+    rng = np.random.default_rng(2)
+    q0 = pin.neutral(model)
+    v0 = rng.uniform(-1, 1, model.nv)
+    run = lambda: simulate(plant, q0, v0, 0.3, dt=1e-3)  # noqa: E731
+    a, b = run(), python_path(monkeypatch, run)
+    assert_close(a, b)
+    unit = a["q"][:, 3:7] if make is free_flyer else a["q"][:, 2:4]      # quaternion, or (cos, sin) of yaw
+    assert np.abs(np.linalg.norm(unit, axis=1) - 1).max() <= 1e-12       # stays on the manifold (round-off)
+
+
+def test_kernel_batch_equals_python_batch_with_groups_and_holds(monkeypatch):
+    """Rows with their own masses (two ModelPool groups), their own damping, decimated recording,
+    and a batched zero-order-hold controller: kernel batch = Python batch, and = simulate per row."""
+    base = lz.load("rotary_pendulum")
+    heavy = lz.load("rotary_pendulum", **{base.spec.parameters[0].name: base.spec.parameters[0].default * 1.5})
+    plants = []
+    for i in range(6):
+        mech = heavy if i % 2 else base
+        model = mech.model.copy()
+        model.damping[:] = np.asarray(model.damping) * (1 + 0.2 * i)
+        plants.append(Plant(model, B=mech.input_matrix()))
+    rng = np.random.default_rng(3)
+    states = [base.to_model(rng.uniform(-0.4, 0.4, 3), rng.uniform(-1, 1, 3)) for _ in plants]
+    Q, V = np.array([s[0] for s in states]), np.array([s[1] for s in states])
+
+    def run():
+        ctrl = BatchZeroOrderHold(lambda t, q, v: -0.03 * v[:, :2], 0.004)
+        return simulate_batch(plants, Q, V, 0.3, inputs=ctrl, dt=1e-3, record_every=7, threads=2)
+    a = run()
+    b = python_path(monkeypatch, run)
+    assert a.info["paths"].startswith("compiled RK4 kernel") and not b.info["paths"].startswith("compiled")
+    assert "2 dynamics group(s)" in a.info["paths"]
+    for field in ("q", "v", "u", "work", "energy", "q_final", "v_final"):
+        x, y = getattr(a, field), getattr(b, field)
+        assert np.abs(x - y).max() <= KERNEL_TOL * max(1.0, np.abs(y).max()), field
+    single = simulate(plants[1], Q[1], V[1], 0.3, inputs=ZeroOrderHold(lambda t, q, v: -0.03 * v[:2], 0.004), dt=1e-3)
+    assert np.abs(single["q"][-1] - a.q_final[1]).max() <= KERNEL_TOL
+
+
+def test_kernel_divergence_reports_like_the_python_path(monkeypatch):
+    """A step past the stability limit: the kernel hands the failing step back to the Python loop,
+    so the error, its time and the partial trajectory are the Python path's."""
+    mech = lz.load("rotary_pendulum")
+    plant = mech.plant()
+    q0, v0 = mech.to_model([0.0, 0.0, 3.0], [0.0, 0.0, 1.0])
+    tau = np.array([50.0, 0.0])
+
+    def run():
+        with pytest.raises(DivergenceError) as info:
+            simulate(plant, q0, v0, 5.0, inputs=tau, dt=0.05, check_stiffness=False)
+        return info.value
+    a, b = run(), python_path(monkeypatch, run)
+    assert str(a) == str(b) and a.t == b.t and a.step == b.step
+    assert np.abs(a.partial["q"] - b.partial["q"]).max() <= KERNEL_TOL * max(1, np.abs(b.partial["q"]).max())
+
+
+def test_ineligible_plants_use_the_python_path():
+    mech = lz.load("rotary_pendulum")
+    spring = mech.plant(elements=[JointSpring(mech.model.names[1], k=1.0)])
+    assert kernel.eligible(spring) == "force elements" and kernel.for_plant(spring) is None
+    q0, v0 = mech.to_model([0.1, 0.0, 0.2], [0.0, 0.0, 0.0])
+    res = simulate(spring, q0, v0, 0.05)
+    assert np.isfinite(res["q"]).all()
+
+
+def test_the_model_check_rejects_a_different_model():
+    """The guard that every kernel model passes: its ABA must equal the Python model's."""
+    mech = lz.load("rotary_pendulum")
+    km = kernel.Model(kernel.library(), mech.model)
+    other = mech.model.copy()
+    other.inertias[2] = pin.Inertia(other.inertias[2].mass * 1.01, other.inertias[2].lever, other.inertias[2].inertia)
+    with pytest.raises(ZooError, match="kernel's copy of the model gives ABA"):
+        km._check(other)
+
+
+def _run_isolated(env, code):
+    full = dict(os.environ, PYTHONPATH=str(ROOT), **env)
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=full, timeout=300)
+
+
+SNIPPET = ("import warnings, numpy as np, lagrangian_zoo as lz\n"
+           "from lagrangian_zoo.simulate import simulate\n"
+           "m = lz.load('rotary_pendulum'); q, v = m.to_model([0.1, 0, 0.2], [0, 0, 0])\n"
+           "r = simulate(m.plant(), q, v, 0.05)\n"
+           "print('ok', r['q'].shape)\n")
+
+
+def test_without_a_compiler_auto_falls_back_and_require_fails(tmp_path):
+    """A machine with no C++ compiler: 'auto' warns once and integrates in Python; 'require' fails
+    with the reason; an unknown mode is refused by name."""
+    env = {"CXX": str(tmp_path / "no-such-compiler"), "LAGRANGIAN_ZOO_CACHE": str(tmp_path / "cache"),
+           "PATH": "/nonexistent"}
+    auto = _run_isolated(dict(env, LAGRANGIAN_ZOO_KERNEL="auto"), SNIPPET)
+    assert auto.returncode == 0 and "ok (51, 6)" in auto.stdout, auto.stderr
+    assert "compiled RK4 kernel is unavailable" in auto.stderr and "no C++ compiler" in auto.stderr
+    req = _run_isolated(dict(env, LAGRANGIAN_ZOO_KERNEL="require"), SNIPPET)
+    assert req.returncode != 0 and "LAGRANGIAN_ZOO_KERNEL=require" in req.stderr
+    bad = _run_isolated(dict(env, LAGRANGIAN_ZOO_KERNEL="fast"), SNIPPET)
+    assert bad.returncode != 0 and "LAGRANGIAN_ZOO_KERNEL = 'fast' is not allowed" in bad.stderr
+    assert not (tmp_path / "cache").exists() or not any((tmp_path / "cache").glob("*.so"))
+
+
+def test_the_cache_key_follows_the_source(tmp_path, monkeypatch):
+    """A changed kernel source (or pin version) is a new library name: a stale build is never loaded."""
+    monkeypatch.setenv("LAGRANGIAN_ZOO_CACHE", str(tmp_path))
+    first = kernel.library_path()
+    src = tmp_path / "rk4_kernel.cpp"
+    src.write_text(kernel.SOURCE.read_text() + "\n// changed\n")
+    monkeypatch.setattr(kernel, "SOURCE", src)
+    assert kernel.library_path() != first and kernel.library_path().parent == tmp_path
