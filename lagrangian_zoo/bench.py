@@ -13,6 +13,10 @@ Initial states are sampled about the mechanism's most stable equilibrium and the
 of the default scenario's open-loop schedule (``_center``, ``_open_loop_inputs``): the same for both
 engines, and regular motion, so that the agreement check can be tight.
 
+Both of this project's RK4 timings use the compiled kernel (``lagrangian_zoo.kernel``) when it is
+available, as ``simulate`` does; ``engine`` says which ran, and ``single.python_path_steps_per_s``
+times the Python loop in the same run (what a machine without a C++ compiler gets).
+
 Sections (each timing the median of ``repeats`` runs, measured in the same process):
   single          one trajectory, RK4 at 1 ms for 10 s: ``simulate`` vs a Python loop of mj_step;
   batch           1000 trajectories x 2000 steps: ``simulate_batch`` vs ``mujoco.rollout`` at equal
@@ -34,6 +38,7 @@ import time
 
 import numpy as np
 
+from . import kernel
 from .batch import simulate_batch
 from .errors import ZooError
 from .inputs import Constant, PiecewiseConstant
@@ -260,15 +265,20 @@ def bench_mechanism(mech, cfg, threads=(1, 2), log=print) -> dict:
         return qs, vs
 
     theirs = _median_time(mj_loop, reps)
+    engine = "compiled kernel" if kernel.for_plant(plant) is not None else "python"
+    with kernel.using("off"):       # the Python path, for reference (what a machine without a compiler gets)
+        python_single = _median_time(lambda: simulate(plant, q0, v0, T, inputs=inputs, dt=dt), reps)
     r_single = simulate(plant, q0, v0, T, inputs=inputs, dt=dt)
     qs, vs = mj_loop()
     th, om = pair.angles(r_single["q"], r_single["v"])
     th_mj = np.stack([qs[:, qa] for _, _, _, qa, _ in pair.slots], axis=-1)
     om_mj = np.stack([vs[:, da] for _, _, _, _, da in pair.slots], axis=-1)
     single_diff = max(_angle_diff(th, th_mj), float(np.abs(om - om_mj).max()))
-    out["single"] = {"steps": n, "ours_steps_per_s": n / ours, "mujoco_steps_per_s": n / theirs,
-                     "ratio_vs_mujoco": theirs / ours}
-    log(f"  single: {n / ours:,.0f} vs MuJoCo {n / theirs:,.0f} steps/s")
+    out["single"] = {"steps": n, "engine": engine, "ours_steps_per_s": n / ours, "mujoco_steps_per_s": n / theirs,
+                     "ratio_vs_mujoco": theirs / ours, "python_path_steps_per_s": n / python_single,
+                     "python_path_ratio_vs_mujoco": theirs / python_single}
+    log(f"  single ({engine}): {n / ours:,.0f} vs MuJoCo {n / theirs:,.0f} steps/s "
+        f"(Python path {n / python_single:,.0f})")
 
     # ---- batch -------------------------------------------------------------------------------
     B, nstep = cfg["batch_B"], cfg["batch_steps"]
@@ -295,6 +305,7 @@ def bench_mechanism(mech, cfg, threads=(1, 2), log=print) -> dict:
             return simulate_batch(plant, Q, V, Tb, inputs=inputs, dt=dt, threads=th_n, energy=False)
         t_ours = _median_time(run_ours, reps)
         res = run_ours()
+        out["batch"]["engine"] = "compiled kernel" if res.info["paths"].startswith("compiled") else "python"
         ours_rate, mj_rate = B * nstep / t_ours, B * nstep / t_mj
         out["batch"][f"threads_{th_n}"] = {"ours_traj_steps_per_s": ours_rate, "mujoco_traj_steps_per_s": mj_rate,
                                            "ratio_vs_mujoco": t_mj / t_ours}

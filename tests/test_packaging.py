@@ -59,6 +59,7 @@ def _venv_python(tmp_path, name):
 SMOKE = ("import lagrangian_zoo as lz, importlib.metadata as md, pathlib, sys; "
          "assert pathlib.Path(lz.__file__).is_relative_to(sys.prefix), lz.__file__; "
          "assert md.version('lagrangian-zoo') == lz.__version__; "
+         "from lagrangian_zoo import kernel; assert kernel.SOURCE.is_file(), 'the kernel source is not installed'; "
          "m = lz.load('rotary_pendulum'); t = lz.run_scenario(m, t_final=0.05); "
          "print(lz.__version__, len(t), m.mjcf().exact)")
 

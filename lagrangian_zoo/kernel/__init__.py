@@ -24,6 +24,7 @@ ABA at random states to 1e-12 relative (else the Python path is used, and the re
 """
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import hashlib
 import os
@@ -63,7 +64,24 @@ _lock = threading.Lock()
 _state: dict = {}   # process-wide: the loaded library, or the reason it is unavailable
 
 
+_override: list = []   # modes pushed by ``using`` (innermost last)
+
+
+@contextlib.contextmanager
+def using(value: str):
+    """Run a block with the kernel mode ``value`` (e.g. "off": time the Python path in one process)."""
+    if value not in MODES:
+        raise ZooError(f"kernel mode {value!r} is not allowed; use one of {', '.join(MODES)}")
+    _override.append(value)
+    try:
+        yield
+    finally:
+        _override.pop()
+
+
 def mode() -> str:
+    if _override:
+        return _override[-1]
     value = os.environ.get("LAGRANGIAN_ZOO_KERNEL", "auto").strip().lower() or "auto"
     if value not in MODES:
         raise ZooError(f"LAGRANGIAN_ZOO_KERNEL = {value!r} is not allowed; use one of {', '.join(MODES)}")
@@ -249,17 +267,22 @@ class Model:
     def _check(self, model):
         rng = np.random.default_rng(0)
         data = model.createData()
-        # URDF limits, else (+-1e308 or inf) a unit box; quaternions are normalised by Pinocchio
-        lo = np.clip(np.nan_to_num(model.lowerPositionLimit), -1.0, 1.0)
-        hi = np.clip(np.nan_to_num(model.upperPositionLimit), -1.0, 1.0)
-        for _ in range(3):
-            q = pin.randomConfiguration(model, np.minimum(lo, hi), np.maximum(lo, hi))
+        checked = 0
+        for _ in range(6):
+            # a state near neutral (integrate keeps quaternions and (cos, sin) pairs on the manifold)
+            q = pin.integrate(model, pin.neutral(model), rng.uniform(-1, 1, model.nv))
             v, tau = rng.normal(size=model.nv), rng.normal(size=model.nv)
             ref = pin.aba(model, data, q, v, tau)
+            if not np.all(np.isfinite(ref)):      # a model singular there (a massless chain): no test
+                continue
             a = np.empty(model.nv)
             self.lib.lz_aba(self.handle, _ptr(q), _ptr(v), _ptr(tau), _ptr(a))
             if not np.allclose(a, ref, rtol=self.CHECK_RTOL, atol=self.CHECK_RTOL * np.abs(ref).max()):
                 raise ZooError(f"the kernel's copy of the model gives ABA {a.tolist()}, Python's {ref.tolist()}")
+            checked += 1
+            if checked == 3:
+                return
+        raise ZooError("the model's ABA is not finite at states near neutral; the kernel's copy cannot be checked")
 
     def __del__(self):
         try:
