@@ -168,6 +168,9 @@ def _build_locked(path, force, log):
             tail = "\n".join(run.stderr.strip().splitlines()[-12:])
             raise ZooError(f"compiling the kernel failed (exit {run.returncode}):\n{tail}")
         os.replace(out, path)      # atomic: other processes see the whole library or none
+    for stale in path.parent.glob("lz_rk4_*.so"):   # builds of older sources or pin versions
+        if stale != path:
+            stale.unlink(missing_ok=True)
     return path
 
 

@@ -183,8 +183,11 @@ int lz_rk4(void *h, int B, int nthreads, double *Q, double *V, double *W, const 
         }
       };
       // the right-hand side at chart point delta, velocity vel: (d delta, dv, powers)
-      auto rhs = [&](const Vec &delta, const Vec &vel, Vec &ddelta, Vec &dvel, double *pw) {
-        integrate(m, qa, delta, q);
+      auto rhs = [&](const Vec &delta, const Vec &vel, Vec &ddelta, Vec &dvel, double *pw, bool at_qa) {
+        if (at_qa)
+          q = qa;  // the first stage: delta = 0 exactly (integrate would return qa itself)
+        else
+          integrate(m, qa, delta, q);
         tfr = -b.cwiseProduct(vel);
         if (has_mu) tfr -= mu.cwiseProduct((vel / eps).array().tanh().matrix());
         tau = tin + tfr;
@@ -192,7 +195,7 @@ int lz_rk4(void *h, int B, int nthreads, double *Q, double *V, double *W, const 
         pw[0] = tin.dot(vel);
         pw[1] = tfr.dot(vel);
         pw[2] = 0.0;
-        if (chart) {
+        if (chart && !at_qa) {
           dIntegrate(m, qa, delta, J, ARG1);
           ddelta = J.partialPivLu().solve(vel);
         } else {
@@ -203,16 +206,16 @@ int lz_rk4(void *h, int B, int nthreads, double *Q, double *V, double *W, const 
       for (int s = 0; s < nsteps; ++s) {
         const double hh = hs[s];
         dl.setZero();
-        rhs(dl, v, dk[0], vk[0], wk[0]);
+        rhs(dl, v, dk[0], vk[0], wk[0], true);
         dl = 0.5 * hh * dk[0];
         vv = v + 0.5 * hh * vk[0];
-        rhs(dl, vv, dk[1], vk[1], wk[1]);
+        rhs(dl, vv, dk[1], vk[1], wk[1], false);
         dl = 0.5 * hh * dk[1];
         vv = v + 0.5 * hh * vk[1];
-        rhs(dl, vv, dk[2], vk[2], wk[2]);
+        rhs(dl, vv, dk[2], vk[2], wk[2], false);
         dl = hh * dk[2];
         vv = v + hh * vk[2];
-        rhs(dl, vv, dk[3], vk[3], wk[3]);
+        rhs(dl, vv, dk[3], vk[3], wk[3], false);
         dl = hh / 6 * (dk[0] + 2 * dk[1] + 2 * dk[2] + dk[3]);
         vv = v + hh / 6 * (vk[0] + 2 * vk[1] + 2 * vk[2] + vk[3]);
         bool bad = !(dl.allFinite() && vv.allFinite()) || vv.cwiseAbs().maxCoeff() > max_speed;
