@@ -154,7 +154,8 @@ int lz_rk4(void *h, int B, int nthreads, double *Q, double *V, double *W, const 
       dk[s].resize(nv);
       vk[s].resize(nv);
     }
-    Eigen::MatrixXd J(nv, nv);
+    // dIntegrate writes each joint's diagonal block only: the rest must be zero (block-diagonal)
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nv, nv);
 #ifdef _OPENMP
 #pragma omp for schedule(static)
 #endif
