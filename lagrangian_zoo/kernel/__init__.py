@@ -132,9 +132,15 @@ def library_path() -> Path:
         version = subprocess.run([cxx, "--version"], capture_output=True, text=True, timeout=30).stdout
     except (OSError, subprocess.TimeoutExpired) as exc:
         raise ZooError(f"the C++ compiler {cxx} does not run: {exc}") from None
-    key = hashlib.sha256("\n".join([SOURCE.read_text(), pin.__version__, str(pin_prefix()), version,
+    prefix = str(pin_prefix())
+    key = hashlib.sha256("\n".join([SOURCE.read_text(), pin.__version__, prefix, version,
                                     " ".join(FLAGS + DEFINES), sys.platform]).encode()).hexdigest()[:16]
-    return cache_dir() / f"lz_rk4_{key}.so"
+    # one name per pin installation (each virtual environment links its own libpinocchio_default)
+    return cache_dir() / f"lz_rk4_{_short_hash(prefix)}_{key}.so"
+
+
+def _short_hash(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()[:8]
 
 
 def build(force: bool = False, log=None) -> Path:
@@ -168,7 +174,8 @@ def _build_locked(path, force, log):
             tail = "\n".join(run.stderr.strip().splitlines()[-12:])
             raise ZooError(f"compiling the kernel failed (exit {run.returncode}):\n{tail}")
         os.replace(out, path)      # atomic: other processes see the whole library or none
-    for stale in path.parent.glob("lz_rk4_*.so"):   # builds of older sources or pin versions
+    # older builds for this pin installation (older sources, compilers); other environments' stay
+    for stale in path.parent.glob(f"lz_rk4_{_short_hash(str(pin_prefix()))}_*.so"):
         if stale != path:
             stale.unlink(missing_ok=True)
     return path
