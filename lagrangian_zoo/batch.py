@@ -2,6 +2,12 @@
 
     res = simulate_batch(plants, Q0, V0, t_final, inputs=..., dt=1e-3, integrator="rk4", threads=2)
 
+**Compiled path.** With the compiled kernel available (``lagrangian_zoo.kernel``), fixed-step RK4 on
+plain plants (ABA + joint friction, no force elements, constraints or prescribed coordinates) with
+held inputs runs entirely in C++: inputs are evaluated once per held segment for the whole batch, as
+below, then each dynamics group advances its rows in OpenMP threads with no per-step
+synchronisation (``_rk4_kernel``). Everything below is the Python path, used for all other cases.
+
 Each stage of the integrator is one batched evaluation of the right-hand side of all B
 trajectories (rows). What runs where:
 

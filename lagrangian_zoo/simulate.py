@@ -469,6 +469,10 @@ def _check_rk4_stiffness(plant, q0, dt):
                        f"or a larger Coulomb width v_eps")
 
 
+# steps per kernel call (~2 s at the kernel's speed): Ctrl-C and SIGTERM are acted on between calls
+KERNEL_CHUNK = 500_000
+
+
 def _kernel_segment(compiled, plant, steps, segment, on_grid, k, u_held, state, record):
     """RK4 steps k, k+1, ... of one held input segment in the compiled kernel (``kernel``). Records
     the samples on the grid before each step, as the Python loop does. Returns the index of the
@@ -478,24 +482,28 @@ def _kernel_segment(compiled, plant, steps, segment, on_grid, k, u_held, state, 
     k_end = k + 1
     while k_end < n - 1 and segment[k_end] == segment[k]:
         k_end += 1
-    hs = np.diff(steps[k:k_end + 1])
-    rel = np.flatnonzero(on_grid[k:k_end])
     damping, coulomb, v_eps = kernel.friction_arrays(plant)
+    tau = (plant.B @ u_held)[None]
     Q = np.ascontiguousarray(state["q"], dtype=float)[None].copy()
     V = np.ascontiguousarray(state["v"], dtype=float)[None].copy()
     W = np.ascontiguousarray(state["W"], dtype=float)[None].copy()
-    tau = (plant.B @ u_held)[None]
-    Qr, Vr, Wr, Er, fail = compiled.rk4(Q, V, W, tau, damping[None], None if coulomb is None else coulomb[None],
-                                        v_eps, hs, rel, energy=True, max_speed=MAX_SPEED)
-    bad = int(fail[0])
-    keep = slice(None) if bad < 0 else rel < bad
-    idx = rel[keep]
-    record.extend(steps[k + idx], Qr[keep, 0], Vr[keep, 0], np.broadcast_to(u_held, (idx.size, plant.nu)),
-                  Wr[keep, 0], Er[keep, 0].sum(axis=1), Er[keep, 0, 0])
-    state["q"], state["v"], state["W"] = Q[0], V[0], W[0]
-    if bad >= 0:
-        state["step"], state["t"] = k + bad, steps[k + bad]
-        return None
+    while k < k_end:
+        k1 = min(k_end, k + KERNEL_CHUNK)
+        hs = np.diff(steps[k:k1 + 1])
+        rel = np.flatnonzero(on_grid[k:k1])
+        Qr, Vr, Wr, Er, fail = compiled.rk4(Q, V, W, tau, damping[None], None if coulomb is None else coulomb[None],
+                                            v_eps, hs, rel, energy=True, max_speed=MAX_SPEED)
+        bad = int(fail[0])
+        keep = slice(None) if bad < 0 else rel < bad
+        idx = rel[keep]
+        record.extend(steps[k + idx], Qr[keep, 0], Vr[keep, 0], np.broadcast_to(u_held, (idx.size, plant.nu)),
+                      Wr[keep, 0], Er[keep, 0].sum(axis=1), Er[keep, 0, 0])
+        state["q"], state["v"], state["W"] = Q[0].copy(), V[0].copy(), W[0].copy()
+        if bad >= 0:
+            state["step"], state["t"] = k + bad, steps[k + bad]
+            return None
+        k = k1
+        state["step"], state["t"] = k, steps[k]
     return k_end
 
 

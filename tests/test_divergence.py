@@ -72,10 +72,12 @@ def test_huge_torque_stops_and_keeps_the_good_part(rotary, tmp_path):
     scale = max(T) + np.abs(part["energy"] - part["energy"][0]).max() + np.abs(part["work_input"]).max() \
         + np.abs(part["work_friction"]).max()
     assert balance <= 0.1 * scale
-    # a smaller torque that never reaches the speed limit within 1 s but breaks the balance (RK4 at
-    # 460 rad/s and dt = 1 ms): refused too, and not silently returned
+    # a smaller torque that never reaches the speed limit within 0.8 s but breaks the balance (RK4 at
+    # 460 rad/s and dt = 1 ms): refused too, and not silently returned. (Past ~0.5 s the run is no
+    # solution and round-off decides its path: one summation order reaches the speed limit by 0.88 s,
+    # another not by 1 s; 0.8 s keeps the test on the balance check, whichever RK4 path runs.)
     with pytest.raises(DivergenceError, match=r"energy balance broke down"):
-        simulate(plant, q0, v0, 1.0, inputs=[30.0, 0.0])
+        simulate(plant, q0, v0, 0.8, inputs=[30.0, 0.0])
     ok = simulate(plant, q0, v0, 1.0, inputs=[30.0, 0.0], dt=1e-4)  # a 10x finer step resolves it:
     assert np.abs(ok["energy"] - ok["energy"][0] - ok["work_input"] - ok["work_friction"]).max() \
         < 1e-3 * np.abs(ok["work_input"]).max()  # 3e-4 of the 5e4 J of work (RK4 at ~0.05 rad per step)
