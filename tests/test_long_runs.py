@@ -1,12 +1,20 @@
-"""Long runs: 60 s at 1 kHz (60,001 samples) of every mechanism; the memory held is the stored
-trajectory and nothing that grows with the steps.
+"""Long runs at 1 kHz of every mechanism: the memory held is the stored trajectory and nothing that
+grows with the steps.
 
 Each mechanism runs in a fresh process (the test process's own memory would hide everything)
 which reports its anonymous resident memory (RssAnon, the heap; sampled every 2 ms by a thread
-for the peak): before the run, after it with the result held, its peak, and what stays once the
+for the peak): before a run, after it with the result held, its peak, and what stays once the
 result is dropped and the heap trimmed (malloc_trim). A per-step leak, in Python or in
 Pinocchio's C++, would stay; a per-step overhead in the recording would raise the peak above the
 stored arrays.
+
+The process makes two runs, SHORT then LONG = 4 SHORT (2,501 and 10,001 samples). Memory that grows
+with the number of steps shows in what changes from the short run to the long one, at any horizon,
+while the fixed costs (imports, caches, allocator slack) cancel: the checks are on those
+differences, with a slack per step, plus the absolute bounds of the long run. Until 2026-12 this
+was one 60 s run (60,001 samples) with fixed slacks of 8-16 MB: 6 min of the suite, 150 s for
+rail_vehicle alone. The per-step sensitivity kept is stated at each check; it is that of the 60 s
+run or finer.
 """
 import json
 import os
@@ -19,8 +27,9 @@ import pytest
 import lagrangian_zoo as lz
 
 ROOT = Path(__file__).resolve().parent.parent
+SHORT, LONG = 2.5, 10.0     # [s] at 1 kHz: 2,500 and 10,000 steps
 PROBE = r"""
-import gc, json, sys, threading, time
+import ctypes, gc, json, sys, threading, time
 import numpy as np
 import lagrangian_zoo as lz
 from lagrangian_zoo.simulate import simulate
@@ -49,47 +58,64 @@ def sampled(fn):
         th.join()
     return out, max(peak[0], anon())
 
-name = sys.argv[1]
+def trimmed():
+    gc.collect()
+    ctypes.CDLL("libc.so.6").malloc_trim(0)  # hand freed heap back to the system: what stays is retained
+    return anon()
+
+name, horizons = sys.argv[1], [float(a) for a in sys.argv[2:]]
 mech = lz.load(name)
 spec = mech.spec
 sc = spec.scenario("passive" if "passive" in spec.scenarios else spec.default_scenario, mech)
 plant = mech.plant(friction=sc.friction, elements=sc.elements)
 q0, v0 = mech.to_model(sc.p0, sc.pd0)
-run = lambda: simulate(plant, q0, v0, 60.0, inputs=sc.inputs, dt=1e-3)
 simulate(plant, q0, v0, 0.1, inputs=sc.inputs, dt=1e-3)  # warm-up: imports, caches, first allocations
-gc.collect()
-before = anon()
-start = time.perf_counter()
-res, peak1 = sampled(run)
-wall = time.perf_counter() - start
-held = anon()
-stored = sum(a.nbytes for a in res.values() if isinstance(a, np.ndarray))
-n = len(res["t"])
-finite = all(bool(np.all(np.isfinite(a))) for a in res.values() if isinstance(a, np.ndarray))
-del res
-gc.collect()
-import ctypes
-ctypes.CDLL("libc.so.6").malloc_trim(0)  # hand freed heap back to the system: what stays is retained
-after = anon()
-print(json.dumps({"scenario": sc.name, "samples": n, "wall_s": wall, "stored_MB": stored / 1e6,
-                  "held_MB": (held - before) / 1e6, "peak_over_start_MB": (peak1 - before) / 1e6,
-                  "retained_after_free_MB": (after - before) / 1e6, "finite": finite}))
+before = trimmed()
+runs = []
+for horizon in horizons:
+    start = time.perf_counter()
+    res, peak = sampled(lambda: simulate(plant, q0, v0, horizon, inputs=sc.inputs, dt=1e-3))
+    wall = time.perf_counter() - start
+    held = anon()
+    stored = sum(a.nbytes for a in res.values() if isinstance(a, np.ndarray))
+    n = len(res["t"])
+    finite = all(bool(np.all(np.isfinite(a))) for a in res.values() if isinstance(a, np.ndarray))
+    del res
+    after = trimmed()
+    # all relative to `before`, the trimmed heap before the first run: what a run retains accumulates
+    runs.append({"t_final": horizon, "samples": n, "wall_s": wall, "stored_MB": stored / 1e6,
+                 "held_MB": (held - before) / 1e6, "peak_over_start_MB": (peak - before) / 1e6,
+                 "retained_after_free_MB": (after - before) / 1e6, "finite": finite})
+print(json.dumps({"scenario": sc.name, "runs": runs}))
 """
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", lz.list_mechanisms())
-def test_60_s_at_1_khz_holds_only_the_trajectory(name):
-    res = subprocess.run([sys.executable, "-c", PROBE, name], env=dict(os.environ, PYTHONPATH=str(ROOT)),
-                         capture_output=True, text=True, timeout=1200)
+def test_long_run_holds_only_the_trajectory(name):
+    res = subprocess.run([sys.executable, "-c", PROBE, name, str(SHORT), str(LONG)],
+                         env=dict(os.environ, PYTHONPATH=str(ROOT)), capture_output=True, text=True, timeout=1200)
     assert res.returncode == 0, res.stderr[-2000:]
     m = json.loads(res.stdout.strip().splitlines()[-1])
     print(f"\n{name}: {json.dumps(m)}")
-    assert m["samples"] == 60001 and m["finite"]
-    # held with the result: the stored arrays (+ allocator slack of a few MB)
-    assert m["held_MB"] <= 1.25 * m["stored_MB"] + 8, m
-    # peak: the preallocated record and the result's arrays side by side at the end (<= 2x), + slack
-    assert m["peak_over_start_MB"] <= 2.0 * m["stored_MB"] + 16, m
-    # the result dropped, nothing stays but heap fragments (rotary: 2.3 MB); a leak of 140 bytes per
-    # step (one small numpy array) would keep 8 MB more
-    assert m["retained_after_free_MB"] <= 8, m
+    short, long = m["runs"]
+    assert short["samples"] == 2501 and long["samples"] == 10001 and short["finite"] and long["finite"], m
+    steps = long["samples"] - short["samples"]           # 7,500 more steps in the long run
+    d_stored = long["stored_MB"] - short["stored_MB"]
+    # held with the result: the stored arrays (+ allocator slack of a few MB) ...
+    assert long["held_MB"] <= 1.25 * long["stored_MB"] + 8, m
+    # ... and what the 7,500 more steps add is their stored samples: 25 % + 100 B per step of slack
+    # (0.75 MB; the 60 s run's fixed 8 MB allowed 133 B per step over and above the 25 %). Measured:
+    # rotary 1.83 MB held for 1.14 MB more stored (92 B per step above it; its 60 s run: 90 B)
+    assert long["held_MB"] - short["held_MB"] <= 1.25 * d_stored + 100e-6 * steps, m
+    # peak: the preallocated record and the result's arrays side by side at the end (<= 2x), + slack;
+    # again per step: 2x the added samples + 100 B per step (the 60 s run: 16 MB fixed, 267 B per step)
+    assert long["peak_over_start_MB"] <= 2.0 * long["stored_MB"] + 16, m
+    assert long["peak_over_start_MB"] - short["peak_over_start_MB"] <= 2.0 * d_stored + 100e-6 * steps, m
+    # the result dropped, nothing stays but heap fragments (rotary: 2.3 MB after 60 s) ...
+    assert long["retained_after_free_MB"] <= 8, m
+    # ... that do not grow with the steps: the long run's 10,000 steps may keep at most 100 B each
+    # (1.0 MB) more than the short run kept; a leak of one small numpy array per step (~140 B) would
+    # keep 1.4 MB (the 60 s run's bound of 8 MB was 133 B per step). Measured: 8-25 B per step
+    # (rail_vehicle 0.08 MB, the others 0.23-0.26 MB; the 60 s runs kept 2.5-3.1 MB, 42-52 B per step)
+    assert long["retained_after_free_MB"] - short["retained_after_free_MB"] <= 100e-6 * (long["samples"] - 1), m
