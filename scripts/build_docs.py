@@ -341,9 +341,11 @@ def mkdocs_config(src: Path, site: Path, nav: list) -> dict:
     }
 
 
-def build(out: Path, execute: bool = True, quiet: bool = False) -> dict:
+def build(out: Path, execute: bool = True, quiet: bool = False, executor=None) -> dict:
     """Generate the sources in a temporary folder and build the site into ``out`` (only ``out`` is
-    written); returns timings [s], the page list and mkdocs' log."""
+    written); returns timings [s], the page list and mkdocs' log. ``executor(path, dest, workdir)``
+    writes the executed notebook ``path`` to ``dest`` (default: ``execute_notebook``; the tests pass
+    one that reuses the executions the conformance suite does anyway)."""
     import tempfile
 
     out = Path(out).resolve()
@@ -352,10 +354,10 @@ def build(out: Path, execute: bool = True, quiet: bool = False) -> dict:
             raise SystemExit(f"{out} exists and is not a site built here; give another --out")
         shutil.rmtree(out)
     with tempfile.TemporaryDirectory(prefix="zoo_docs_") as tmp:
-        return _build(Path(tmp), out, execute, quiet)
+        return _build(Path(tmp), out, execute, quiet, executor or execute_notebook)
 
 
-def _build(tmp: Path, out: Path, execute: bool, quiet: bool) -> dict:
+def _build(tmp: Path, out: Path, execute: bool, quiet: bool, executor) -> dict:
     import yaml
 
     from lagrangian_zoo.mjcf import export_mjcf
@@ -391,7 +393,7 @@ def _build(tmp: Path, out: Path, execute: bool, quiet: bool) -> dict:
     work.mkdir()
     for path in notebooks.values():
         if execute:
-            execute_notebook(path, src / "notebooks" / path.name, work)
+            executor(path, src / "notebooks" / path.name, work)
         else:
             shutil.copy(path, src / "notebooks" / path.name)
     timings["notebooks"] = time.perf_counter() - t0

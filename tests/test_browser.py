@@ -65,21 +65,31 @@ class Page:
         self.page.close()
 
 
-def _moving_trajectory(name):
-    """Of the mechanism's demo scenarios (else all), the one whose first 2 s move a joint the most
-    (at least 0.05 rad or m): an animation that plays must change the picture."""
+def _moving_trajectory(name, scenario_run):
+    """Of the mechanism's demo scenarios, the one whose first 2 s move a joint the most; if none moves
+    at least 0.05 rad or m, the first of its other scenarios that does: an animation that plays must
+    change the picture. ``scenario_run``: conftest's run_scenario memoised for the session (most demo
+    scenarios last at most 2 s: their runs here are the demo command's). The other scenarios are tried
+    one at a time, not all run to take the largest motion: rail_vehicle's demo scenarios move
+    millimetres, its first other one (static: settling, 0.39 m) is the one that moved most of the
+    five, which all took 2 min to run."""
     spec = get(name)
     mech = lz.load(name)
-    groups = [list(dict.fromkeys([*spec.demo_scenarios, spec.default_scenario])), list(spec.scenarios)]
-    for names in groups:
-        runs = []
-        for sc in names:
-            t_final = min(float(spec.scenario(sc, mech).t_final), 2.0)
-            traj = lz.run_scenario(mech, sc, t_final=t_final)
-            runs.append((float(np.abs(traj.p - traj.p[0]).max()), sc, traj))
-        motion, sc, traj = max(runs, key=lambda r: r[0])
-        if motion > 0.05:
-            return mech, traj
+
+    def motion(sc):
+        t_final = min(float(spec.scenario(sc, mech).t_final), 2.0)
+        traj = scenario_run(mech, sc, t_final=t_final)
+        return float(np.abs(traj.p - traj.p[0]).max()), sc, traj
+
+    demo = list(dict.fromkeys([*spec.demo_scenarios, spec.default_scenario]))
+    best, _, traj = max((motion(sc) for sc in demo), key=lambda r: r[0])
+    if best > 0.05:
+        return mech, traj
+    for sc in spec.scenarios:
+        if sc not in demo:
+            moved, _, traj = motion(sc)
+            if moved > 0.05:
+                return mech, traj
     pytest.fail(f"no scenario of {name} moves in its first 2 s")
 
 
@@ -87,8 +97,8 @@ STATS = {}
 
 
 @pytest.mark.parametrize("name", lz.list_mechanisms())
-def test_replay_page_renders_and_plays_offline(browser, name, tmp_path):
-    mech, traj = _moving_trajectory(name)
+def test_replay_page_renders_and_plays_offline(browser, name, tmp_path, scenario_run):
+    mech, traj = _moving_trajectory(name, scenario_run)
     page_file = tmp_path / f"{name}.html"
     write_replay(traj, page_file, fps=30, mech=mech)
     page = Page(browser, page_file)

@@ -74,7 +74,10 @@ def test_output_folder_that_cannot_be_created(capsys, tmp_path):
     assert code == 2 and "cannot use output folder" in err and "afile is a file, not a folder" in err
 
 
-def test_demo_writes_every_output(capsys, tmp_path):
+def test_demo_writes_every_output(capsys, tmp_path, shared_scenario_runs):
+    # the demo's runs, run_scenario(mech, scenario) with the defaults, are shared with the model cards'
+    # results check and the browser test (conftest.scenario_run: the same computation, made once); the
+    # command, its outputs and their energy balance are what is tested here
     code, out, _ = run(capsys, "demo", "--out", str(tmp_path / "d"), "--no-progress")
     assert code == 0
     rows = json.loads((tmp_path / "d" / "summary.json").read_text())
@@ -91,10 +94,15 @@ def test_demo_writes_every_output(capsys, tmp_path):
         assert r["energy_balance_error_J"] < max(1e-5, 1e-9 * float(np.abs(energy).max()))
 
 
-def test_console_script_help():
-    for cmd in ([], ["simulate"], ["replay"], ["demo"], ["urdf"], ["list"]):
-        res = subprocess.run([sys.executable, "-m", "lagrangian_zoo", *cmd, "--help"], capture_output=True, text=True)
-        assert res.returncode == 0 and "usage: lagrangian-zoo" in res.stdout
+def test_console_script_help(capsys):
+    # the entry point as a fresh interpreter runs it, once; each subcommand's --help in-process, through the
+    # same main() and parser (an interpreter per subcommand, 5 more imports of the package, cost 7 s)
+    res = subprocess.run([sys.executable, "-m", "lagrangian_zoo", "--help"], capture_output=True, text=True)
+    assert res.returncode == 0 and "usage: lagrangian-zoo" in res.stdout
+    for cmd in (["simulate"], ["replay"], ["demo"], ["urdf"], ["list"]):
+        with pytest.raises(SystemExit) as exit_:
+            main([*cmd, "--help"])
+        assert exit_.value.code == 0 and f"usage: lagrangian-zoo {cmd[0]}" in capsys.readouterr().out
 
 
 def test_simulate_scenario_options(capsys, tmp_path):

@@ -26,10 +26,12 @@ class _Links(HTMLParser):
 
 
 @pytest.fixture(scope="module")
-def site(tmp_path_factory):
+def site(tmp_path_factory, executed_notebook):
+    """The notebooks executed by conftest's ``executed_notebook`` (the build's own ``execute_notebook``,
+    once per session: the conformance suite's notebook checks reuse the executions)."""
     from scripts.build_docs import build
     out = tmp_path_factory.mktemp("docs") / "site"
-    info = build(out, execute=True, quiet=True)
+    info = build(out, execute=True, quiet=True, executor=executed_notebook)
     print(f"docs: {len(info['pages'])} pages, timings {info['timings']}")
     return info
 

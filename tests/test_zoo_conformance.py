@@ -365,9 +365,10 @@ def check_printed_terms(name):
     assert not bad, f"{name}: unexplained terms: " + "; ".join(bad)
 
 
-def check_notebook(name, tmp_path):
+def check_notebook(name, execute):
+    """``execute(path)``: conftest's ``executed_notebook`` (nbclient, a fresh kernel; the docs build
+    reuses the execution), which raises if a cell fails."""
     import nbformat
-    from nbclient import NotebookClient
     path = notebooks_dir() / f"{name}.ipynb"
     assert path.is_file(), f"{path} is missing (scripts/notebook_cells/{name}.py + scripts/make_notebooks.py)"
     nb = nbformat.read(path, as_version=4)
@@ -377,8 +378,7 @@ def check_notebook(name, tmp_path):
         module = importlib.import_module(f"scripts.notebook_cells.{name}")
         assert [c.source for c in nb.cells] == [c.source for c in module.CELLS], \
             f"{path} differs from {cells.name}: run python scripts/make_notebooks.py {name}"
-    NotebookClient(nb, timeout=600, kernel_name="python3",
-                   resources={"metadata": {"path": str(tmp_path)}}).execute()
+    execute(path)
 
 
 CHECKS = {"committed_urdf": check_committed_urdf, "xacro_defaults": check_xacro_defaults,
@@ -408,7 +408,8 @@ def test_model_card(name):
 
 @pytest.mark.slow
 @by_name
-def test_model_card_results(name):
+def test_model_card_results(name, shared_scenario_runs):
+    # the demo scenarios' full runs, shared with the demo command's test (conftest.scenario_run)
     check_model_card_results(name)
 
 
@@ -449,10 +450,8 @@ def test_printed_terms(name):
 
 @pytest.mark.slow
 @by_name
-def test_notebook(name, tmp_path, monkeypatch):
-    monkeypatch.setenv("ZOO_NOTEBOOK_OUT", str(tmp_path))
-    monkeypatch.setenv("MPLBACKEND", "Agg")
-    check_notebook(name, tmp_path)
+def test_notebook(name, executed_notebook):
+    check_notebook(name, executed_notebook)
 
 
 def test_readme_table_is_the_registry():
