@@ -1,5 +1,6 @@
 """Parallel use: two replay, demo or live-viewer runs at once do not interfere; every server
 started is ended, also on an error, an interrupt, or the death of the process that started it."""
+import json
 import os
 import signal
 import subprocess
@@ -12,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from lagrangian_zoo import list_mechanisms
 from lagrangian_zoo.atomic import stray_temporaries
 from lagrangian_zoo.errors import ZooError
 from lagrangian_zoo.replay import replay_html
@@ -133,16 +135,38 @@ def test_two_replays_at_once_write_their_own_pages(torque_test, tmp_path):
         assert stray_temporaries(o.parent) == []
 
 
+# The demo command (lagrangian_zoo.cli.main, what `python -m lagrangian_zoo` runs) with each scenario cut to
+# its first 200 steps or 0.2 s (the conformance suite's horizon), whichever is shorter: every mechanism,
+# every demo scenario and every kind of output (URDF, .npz, PNG, replay page, summary) is still written by
+# both processes at once, and the runs still compared bit for bit; only the simulated time is shorter.
+# The full-length demo is test_cli.py's (in-process) and test_atomic_outputs.py's (this command,
+# interrupted). Two full demos took 82 s of the suite; what two processes could share (a temporary's
+# name, a folder, a cache) does not depend on how long a run is.
+SHORT_DEMO = textwrap.dedent("""
+    import sys
+    import lagrangian_zoo.cli.demo as demo
+    from lagrangian_zoo.cli import main
+    full = demo.run_scenario
+    def cut(mech, scenario):
+        sc = mech.spec.scenario(scenario, mech)
+        return full(mech, scenario, t_final=min(sc.t_final, 0.2, 200 * sc.dt))
+    demo.run_scenario = cut
+    sys.exit(main(sys.argv[1:]))
+""")
+
+
 @pytest.mark.slow
 def test_two_demos_at_once_do_not_interfere(tmp_path):
     outs = [tmp_path / f"d{k}" for k in range(2)]
-    procs = [subprocess.Popen(CLI + ["demo", "--out", str(o), "--no-progress"], env=ENV, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.PIPE, text=True) for o in outs]
+    procs = [subprocess.Popen([sys.executable, "-c", SHORT_DEMO, "demo", "--out", str(o), "--no-progress"], env=ENV,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True) for o in outs]
     for p in procs:
         assert p.wait(timeout=900) == 0, p.stderr.read()
     a = sorted(p.relative_to(outs[0]) for p in outs[0].rglob("*") if p.is_file())
     b = sorted(p.relative_to(outs[1]) for p in outs[1].rglob("*") if p.is_file())
     assert a == b and a
+    rows = json.loads((outs[0] / "summary.json").read_text())   # the runs were the cut ones, of every mechanism
+    assert {r["mechanism"] for r in rows} == set(list_mechanisms()) and max(r["t_final"] for r in rows) <= 0.2 + 1e-9
     for rel in a:
         if rel.suffix == ".npz":  # the same runs: the same numbers, bit for bit
             ta, tb = Trajectory.load(outs[0] / rel), Trajectory.load(outs[1] / rel)
