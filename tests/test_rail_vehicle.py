@@ -172,10 +172,10 @@ def test_critical_speed_cli_and_lateral_kick_bracket(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_lateral_kick_decays_below_and_grows_above_critical_speed(mech):
+def test_lateral_kick_decays_below_and_grows_above_critical_speed(mech, scenario_run):
     y6 = rv.index("y6")
     below = lz.run_scenario(mech, "lateral_kick_below")
-    above = lz.run_scenario(mech, "lateral_kick_above")
+    above = scenario_run(mech, "lateral_kick_above")   # a demo scenario: its run is shared (conftest)
     n = len(below.t) // 5
     d_below = np.abs(below.p[-n:, y6] - below.p[0, y6] + 0.002).max()
     assert np.abs(below.p[-n:, y6]).max() < 0.1 * 0.002

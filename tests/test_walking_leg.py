@@ -299,7 +299,7 @@ def test_swing_tracks_the_ik_path_while_the_body_accelerates_and_turns(mech):
 
 
 @pytest.mark.slow
-def test_stance_carries_the_supported_weight_through_the_sprung_foot(mech):
+def test_stance_carries_the_supported_weight_through_the_sprung_foot(mech, scenario_run):
     """Stance: the body's prescribed descent plants the foot at the IK foothold; the leg presses with
     F_des = leg weight + a quarter of the body's (7.30 N). At the end the ground force's normal
     part equals F_des to 0.5 % (measured 0.06 %: the regularised friction lets the foot creep
@@ -307,7 +307,9 @@ def test_stance_carries_the_supported_weight_through_the_sprung_foot(mech):
     the static prediction (loaded_posture) to 2e-3 rad (measured ~1e-5 of 0.091 rad), the foot
     stays within 1 mm of the foothold after touchdown, and the energy balance holds (1e-9 J)."""
     sc = mech.spec.scenario("stance", mech, t_final=0.7)
-    tr = lz.run_scenario(mech, sc)
+    # the scenario as the demo runs it (0.7 s is its default): its run is shared (conftest.scenario_run)
+    assert mech.spec.scenario("stance", mech).t_final == 0.7
+    tr = scenario_run(mech, "stance")
     F = _contact_forces(mech, tr, sc.elements[0])
     F_des = sc.extras["supported_force"]
     assert abs(F_des - 7.303) < 1e-3
