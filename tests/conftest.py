@@ -79,12 +79,10 @@ def scenario_run():
     return run
 
 
-@pytest.fixture
-def shared_scenario_runs(scenario_run, monkeypatch):
-    """``run_scenario`` as the library's modules call it (lagrangian_zoo.run, the demo command), with a
-    call of the defaults (a mechanism, a scenario name, nothing else) served by ``scenario_run``;
-    any other call goes to the real function."""
-    import lagrangian_zoo.cli.demo
+@pytest.fixture(scope="session")
+def memoised_run_scenario(scenario_run):
+    """``run_scenario`` with a call of the defaults (a mechanism, a scenario name and at most a horizon)
+    served by ``scenario_run``; any other call goes to the real function."""
     import lagrangian_zoo.run
     from lagrangian_zoo.mechanism import Mechanism
     real = lagrangian_zoo.run.run_scenario
@@ -94,6 +92,26 @@ def shared_scenario_runs(scenario_run, monkeypatch):
             return real(mech, scenario, t_final=t_final, **kwargs)
         return scenario_run(mech, scenario, t_final)
 
-    monkeypatch.setattr(lagrangian_zoo.run, "run_scenario", run_scenario)
-    monkeypatch.setattr(lagrangian_zoo.cli.demo, "run_scenario", run_scenario)
     return run_scenario
+
+
+def share_scenario_runs(mp, memoised):
+    """Patch (MonkeyPatch ``mp``) run_scenario where the library and its scripts look it up: the package,
+    lagrangian_zoo.run (the model cards' results), the demo command."""
+    import lagrangian_zoo.cli.demo
+    import lagrangian_zoo.run
+    for module in (lz, lagrangian_zoo.run, lagrangian_zoo.cli.demo):
+        mp.setattr(module, "run_scenario", memoised)
+
+
+@pytest.fixture
+def shared_scenario_runs(memoised_run_scenario, monkeypatch):
+    """For one test: run_scenario of the defaults memoised for the session (``share_scenario_runs``)."""
+    share_scenario_runs(monkeypatch, memoised_run_scenario)
+    return memoised_run_scenario
+
+
+@pytest.fixture(scope="session")
+def share_runs():
+    """``share_scenario_runs`` for a fixture of a wider scope (with its own pytest.MonkeyPatch)."""
+    return share_scenario_runs

@@ -26,12 +26,16 @@ class _Links(HTMLParser):
 
 
 @pytest.fixture(scope="module")
-def site(tmp_path_factory, executed_notebook):
+def site(tmp_path_factory, executed_notebook, memoised_run_scenario, share_runs):
     """The notebooks executed by conftest's ``executed_notebook`` (the build's own ``execute_notebook``,
-    once per session: the conformance suite's notebook checks reuse the executions)."""
+    once per session: the conformance suite's notebook checks reuse the executions); the replays' runs
+    (each mechanism's default or a demo scenario, whole) from conftest's memoised run_scenario, as the
+    demo command's test makes them."""
     from scripts.build_docs import build
     out = tmp_path_factory.mktemp("docs") / "site"
-    info = build(out, execute=True, quiet=True, executor=executed_notebook)
+    with pytest.MonkeyPatch.context() as mp:
+        share_runs(mp, memoised_run_scenario)
+        info = build(out, execute=True, quiet=True, executor=executed_notebook)
     print(f"docs: {len(info['pages'])} pages, timings {info['timings']}")
     return info
 
