@@ -3,7 +3,7 @@ grows with the steps.
 
 Each mechanism runs in a fresh process (the test process's own memory would hide everything)
 which reports its anonymous resident memory (RssAnon, the heap; sampled every 2 ms by a thread
-for the peak): before a run, after it with the result held, its peak, and what stays once the
+for the peak): before a run, after it with the result held (heap trimmed), its peak, and what stays once the
 result is dropped and the heap trimmed (malloc_trim). A per-step leak, in Python or in
 Pinocchio's C++, would stay; a per-step overhead in the recording would raise the peak above the
 stored arrays.
@@ -14,7 +14,7 @@ while the fixed costs (imports, caches, allocator slack) cancel: the checks are 
 differences, with a slack per step, plus the absolute bounds of the long run. Until 2026-12 this
 was one 60 s run (60,001 samples) with fixed slacks of 8-16 MB: 6 min of the suite, 150 s for
 rail_vehicle alone. The per-step sensitivity kept is stated at each check; it is that of the 60 s
-run or finer.
+run (held, peak) or finer (retained).
 """
 import json
 import os
@@ -76,7 +76,7 @@ for horizon in horizons:
     start = time.perf_counter()
     res, peak = sampled(lambda: simulate(plant, q0, v0, horizon, inputs=sc.inputs, dt=1e-3))
     wall = time.perf_counter() - start
-    held = anon()
+    held = trimmed()   # with the result alive: what it holds, without heap freed during the run and not yet trimmed
     stored = sum(a.nbytes for a in res.values() if isinstance(a, np.ndarray))
     n = len(res["t"])
     finite = all(bool(np.all(np.isfinite(a))) for a in res.values() if isinstance(a, np.ndarray))
@@ -104,18 +104,20 @@ def test_long_run_holds_only_the_trajectory(name):
     d_stored = long["stored_MB"] - short["stored_MB"]
     # held with the result: the stored arrays (+ allocator slack of a few MB) ...
     assert long["held_MB"] <= 1.25 * long["stored_MB"] + 8, m
-    # ... and what the 7,500 more steps add is their stored samples: 25 % + 100 B per step of slack
-    # (0.75 MB; the 60 s run's fixed 8 MB allowed 133 B per step over and above the 25 %). Measured:
-    # rotary 1.83 MB held for 1.14 MB more stored (92 B per step above it; its 60 s run: 90 B)
-    assert long["held_MB"] - short["held_MB"] <= 1.25 * d_stored + 100e-6 * steps, m
+    # ... and what the 7,500 more steps add is their stored samples: 25 % + 133 B per step of slack, the
+    # 60 s run's fixed 8 MB spread over its 60,000 steps (1.0 MB here). Held is taken with the heap trimmed
+    # (the result alive): arrays of 20-240 KB, about glibc's mmap threshold, freed during the run but not
+    # yet handed back made the untrimmed figure depend on the horizon (rotary: +160 B per step at 10 s,
+    # +37 B at 60 s). Measured: rotary 1.14 MB more held for 1.14 MB more stored, walking_leg 2.35 for 2.34
+    assert long["held_MB"] - short["held_MB"] <= 1.25 * d_stored + 8 / 60_000 * steps, m
     # peak: the preallocated record and the result's arrays side by side at the end (<= 2x), + slack;
-    # again per step: 2x the added samples + 100 B per step (the 60 s run: 16 MB fixed, 267 B per step)
+    # again per step: 2x the added samples + 267 B per step (the 60 s run's 16 MB over its 60,000 steps)
     assert long["peak_over_start_MB"] <= 2.0 * long["stored_MB"] + 16, m
-    assert long["peak_over_start_MB"] - short["peak_over_start_MB"] <= 2.0 * d_stored + 100e-6 * steps, m
+    assert long["peak_over_start_MB"] - short["peak_over_start_MB"] <= 2.0 * d_stored + 16 / 60_000 * steps, m
     # the result dropped, nothing stays but heap fragments (rotary: 2.3 MB after 60 s) ...
     assert long["retained_after_free_MB"] <= 8, m
     # ... that do not grow with the steps: the long run's 10,000 steps may keep at most 100 B each
-    # (1.0 MB) more than the short run kept; a leak of one small numpy array per step (~140 B) would
-    # keep 1.4 MB (the 60 s run's bound of 8 MB was 133 B per step). Measured: 8-25 B per step
-    # (rail_vehicle 0.08 MB, the others 0.23-0.26 MB; the 60 s runs kept 2.5-3.1 MB, 42-52 B per step)
+    # (1.0 MB) more than the short run kept, finer than the 60 s run's 8 MB (133 B per step); a leak of
+    # one small object per step (a 100-byte bytes object in a list: 144 B) kept 1.77 MB in a trial (rotary
+    # and walking_leg, the check failed as it should). Measured: 0-25 B per step
     assert long["retained_after_free_MB"] - short["retained_after_free_MB"] <= 100e-6 * (long["samples"] - 1), m
