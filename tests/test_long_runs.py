@@ -118,6 +118,6 @@ def test_long_run_holds_only_the_trajectory(name):
     assert long["retained_after_free_MB"] <= 8, m
     # ... that do not grow with the steps: the long run's 10,000 steps may keep at most 100 B each
     # (1.0 MB) more than the short run kept, finer than the 60 s run's 8 MB (133 B per step); a leak of
-    # one small object per step (a 100-byte bytes object in a list: 144 B) kept 1.77 MB in a trial (rotary
+    # one small object per step (a 100-byte bytes object in a list: 144 B) kept 1.53-1.77 MB in a trial (rotary
     # and walking_leg, the check failed as it should). Measured: 0-25 B per step
     assert long["retained_after_free_MB"] - short["retained_after_free_MB"] <= 100e-6 * (long["samples"] - 1), m
