@@ -648,7 +648,7 @@ def _record_steps(steps, times):
     return mask
 
 
-def _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress):
+def _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress, energy):
     """The RK4 branch of ``_integrate`` in the compiled kernel: per held input segment, inputs are
     evaluated once for the batch (as the Python loop does), then each dynamics group runs its rows'
     steps in C++ (OpenMP over rows, ``threads``), in chunks of at most KERNEL_CHUNK traj-steps."""
@@ -673,17 +673,22 @@ def _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress):
                 V = np.ascontiguousarray(state["V"][sel], dtype=float)
                 W = np.ascontiguousarray(state["W"][sel], dtype=float)
                 n_rows = len(Q)
+                # one group: the kernel writes into the recorder's buffers (no copy of the samples)
+                direct = (rec.q[j0:j0 + m], rec.v[j0:j0 + m], rec.work[j0:j0 + m]) if rows is None else None
                 Qr, Vr, Wr, Er, fail = km.rk4(
                     Q, V, W, tau[sel], rhs.damping[sel], None if rhs.coulomb is None else rhs.coulomb[sel],
-                    rhs.v_eps[sel, 0], hs, rel, threads=min(rhs.threads, n_rows), energy=True, max_speed=np.inf)
+                    rhs.v_eps[sel, 0], hs, rel, threads=min(rhs.threads, n_rows), energy=energy, max_speed=np.inf,
+                    out=direct)
                 if np.any(fail >= 0):
                     i = int(np.argmax(fail >= 0))
                     bad = i if rows is None else int(rows[i])
                     raise ZooError(f"simulation of trajectory {bad} diverged at t = {steps[k + fail[i]]:.6g} s "
                                    f"(non-finite state); reduce dt")
                 state["Q"][sel], state["V"][sel], state["W"][sel] = Q, V, W
-                rec.q[j0:j0 + m, sel], rec.v[j0:j0 + m, sel], rec.work[j0:j0 + m, sel] = Qr, Vr, Wr
-                rec.energy[j0:j0 + m, sel] = Er.sum(axis=2)
+                if direct is None:
+                    rec.q[j0:j0 + m, sel], rec.v[j0:j0 + m, sel], rec.work[j0:j0 + m, sel] = Qr, Vr, Wr
+                if energy:
+                    rec.energy[j0:j0 + m, sel] = Er.sum(axis=2)
             rec.u[j0:j0 + m] = U
             rec.j += m
             k = k1
@@ -724,7 +729,7 @@ def _integrate(rhs, plants, Q0, V0, t_final, u_obj, dt, integrator, rtol, atol, 
     compiled = _kernel_groups(rhs, plants, u_obj) if integrator == "rk4" else None
     if compiled is not None:
         segment = np.searchsorted(breaks_arr, steps + TIME_EPS, side="right") - 1
-        _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress)
+        _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress, energy)
     elif integrator == "rk4":
         segment = np.searchsorted(breaks_arr, steps + TIME_EPS, side="right") - 1
         current_seg = -1

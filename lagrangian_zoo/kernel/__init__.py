@@ -301,19 +301,24 @@ class Model:
             pass
 
     def rk4(self, Q, V, W, tau_in, damping, coulomb, v_eps, hs, rec_idx, threads=1, energy=False,
-            max_speed=1e6):
+            max_speed=1e6, out=None):
         """Advance B rows (Q (B, nq), V (B, nv), W (B, 3), modified in place) by the steps ``hs``,
         inputs held (tau_in (1 or B, nv) [N m or N]); friction -damping v - coulomb tanh(v / v_eps)
         (damping, coulomb: (1 or B, nv), coulomb None for none; v_eps (1 or B,)). Records the state
-        after rec_idx[j] steps. Returns (Qrec, Vrec, Wrec, Erec (or None), fail (B,): the step a row
-        diverged at, before which it stopped, else -1)."""
+        after rec_idx[j] steps, into ``out`` = (Qrec, Vrec, Wrec) when given (C-contiguous float64
+        arrays of shapes (nrec, B, nq), (nrec, B, nv), (nrec, B, 3): a recorder's own buffers, so
+        nothing is copied), else into new arrays. Returns (Qrec, Vrec, Wrec, Erec (or None), fail
+        (B,): the step a row diverged at, before which it stopped, else -1)."""
         B = Q.shape[0]
         hs = np.ascontiguousarray(hs, dtype=float)
         rec_idx = np.ascontiguousarray(rec_idx, dtype=np.int32)
         nrec = rec_idx.size
-        Qrec = np.empty((nrec, B, self.nq))
-        Vrec = np.empty((nrec, B, self.nv))
-        Wrec = np.empty((nrec, B, 3))
+        if out is None:
+            out = (np.empty((nrec, B, self.nq)), np.empty((nrec, B, self.nv)), np.empty((nrec, B, 3)))
+        Qrec, Vrec, Wrec = out
+        for a, shape in zip(out, ((nrec, B, self.nq), (nrec, B, self.nv), (nrec, B, 3))):
+            if a.shape != shape or not a.flags.c_contiguous or a.dtype != np.float64:
+                raise ZooError(f"kernel output of shape {a.shape} must be C-contiguous float64 of shape {shape}")
         Erec = np.empty((nrec, B, 2)) if energy else None
         fail = np.empty(B, dtype=np.int32)
         arrs = [np.ascontiguousarray(a, dtype=float) for a in (tau_in, damping)]

@@ -177,8 +177,9 @@ int lz_rk4(void *h, int B, int nthreads, double *Q, double *V, double *W, const 
           Eigen::Map<Vec>(Vrec + o * nv, nv) = v;
           Eigen::Map<Vec>(Wrec + o * 3, 3) = Wv;
           if (Erec) {
-            Erec[2 * o] = computeKineticEnergy(m, d, qa, v);
-            Erec[2 * o + 1] = computePotentialEnergy(m, d, qa);
+            computeMechanicalEnergy(m, d, qa, v);  // one kinematics pass for both
+            Erec[2 * o] = d.kinetic_energy;
+            Erec[2 * o + 1] = d.potential_energy;
           }
           ++ri;
         }
