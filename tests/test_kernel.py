@@ -168,6 +168,20 @@ def test_ineligible_plants_use_the_python_path():
     assert np.isfinite(res["q"]).all()
 
 
+def test_a_plant_run_by_the_kernel_still_pickles_and_copies():
+    """Process and Dask sweeps send plants to workers: the kernel's handle must not ride along."""
+    import copy
+    import pickle
+    mech = lz.load("rotary_pendulum")
+    plant = mech.plant()
+    q0, v0 = mech.to_model([0.1, 0.0, 0.2], [0.0, 0.0, 0.0])
+    simulate(plant, q0, v0, 0.01)
+    assert kernel.for_plant(plant) is not None
+    for twin in (pickle.loads(pickle.dumps(plant)), copy.deepcopy(plant)):
+        a, b = simulate(twin, q0, v0, 0.05), simulate(plant, q0, v0, 0.05)
+        assert np.array_equal(a["q"], b["q"])
+
+
 def test_the_model_check_rejects_a_different_model():
     """The guard that every kernel model passes: its ABA must equal the Python model's."""
     mech = lz.load("rotary_pendulum")

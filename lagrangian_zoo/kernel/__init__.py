@@ -34,6 +34,7 @@ import sys
 import tempfile
 import threading
 import warnings
+import weakref
 from pathlib import Path
 
 import numpy as np
@@ -61,6 +62,9 @@ FLAGS = ("-O3", "-std=c++17", "-fPIC", "-shared", "-fopenmp")
 BUILD_TIMEOUT = 900  # [s] a loaded 2-core machine took 4 min; beyond this something is wrong
 
 _lock = threading.Lock()
+# plant -> (dynamic signature, kernel Model): kept outside the Plant so that a Plant still pickles and
+# deep-copies (process and Dask sweeps send plants to workers); entries go with their plant
+_models: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 _state: dict = {}   # process-wide: the loaded library, or the reason it is unavailable
 
 
@@ -360,7 +364,7 @@ def for_plant(plant, inputs_hold: bool = True):
         return None
     from ..batch import dynamic_signature
     key = dynamic_signature(plant.model)     # a model edited in place gets a new copy
-    cached = getattr(plant, "_kernel_model", None)
+    cached = _models.get(plant)
     if cached is not None and cached[0] == key:
         return cached[1]
     lib = library()
@@ -373,7 +377,7 @@ def for_plant(plant, inputs_hold: bool = True):
             raise
         warnings.warn(f"compiled RK4 kernel not used for this plant: {exc}", stacklevel=3)
         km = None
-    plant._kernel_model = (key, km)
+    _models[plant] = (key, km)
     return km
 
 
