@@ -69,7 +69,7 @@ from .forces import JointSpring
 from .inputs import Constant, PiecewiseConstant
 from .plant import Plant
 from .simulate import (INTEGRATORS, TIME_EPS, _check_args, _check_constraints, _check_rk4_stiffness, _time_grid,
-                       as_inputs, needs_chart_jacobian)
+                       as_inputs, needs_chart_jacobian, segment_end)
 
 
 MIN_ROWS_PER_THREAD = 32
@@ -619,10 +619,6 @@ class _Recorder:
 # ------------------------------------------------------------------------------------------------
 # the compiled kernel (lagrangian_zoo.kernel): the RK4 loop without Python per step
 # ------------------------------------------------------------------------------------------------
-# traj-steps per kernel call: bounds a call to ~2 s, so progress is reported and Ctrl-C is seen
-KERNEL_CHUNK = 500_000
-
-
 def _kernel_groups(rhs, plants, u_obj):
     """[(rows or None, kernel model)] per dynamics group when the compiled kernel can run this
     batch (every plant eligible, inputs held over each step), else None (the Python loop)."""
@@ -651,15 +647,14 @@ def _record_steps(steps, times):
 def _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress, energy):
     """The RK4 branch of ``_integrate`` in the compiled kernel: per held input segment, inputs are
     evaluated once for the batch (as the Python loop does), then each dynamics group runs its rows'
-    steps in C++ (OpenMP over rows, ``threads``), in chunks of at most KERNEL_CHUNK traj-steps."""
+    steps in C++ (OpenMP over rows, ``threads``), in chunks of at most ``kernel.CHUNK`` traj-steps."""
+    from . import kernel
     n, B = len(steps), rhs.B
     keep = _record_steps(steps, rec.times)
-    chunk = max(1, KERNEL_CHUNK // B)
+    chunk = max(1, kernel.CHUNK // B)
     k = 0
     while k < n - 1:
-        seg_end = k + 1
-        while seg_end < n - 1 and segment[seg_end] == segment[k]:
-            seg_end += 1
+        seg_end = segment_end(segment, k)
         U = state["U"] = u_of(steps[k], state["Q"], state["V"])
         tau = np.ascontiguousarray(rhs._tau_in(U), dtype=float)
         while k < seg_end:

@@ -469,8 +469,14 @@ def _check_rk4_stiffness(plant, q0, dt):
                        f"or a larger Coulomb width v_eps")
 
 
-# steps per kernel call (~2 s at the kernel's speed): Ctrl-C and SIGTERM are acted on between calls
-KERNEL_CHUNK = 500_000
+def segment_end(segment, k) -> int:
+    """The step index where the held input segment of step k ends (the next segment's first step,
+    or the last index of the grid)."""
+    n = len(segment)
+    k_end = k + 1
+    while k_end < n - 1 and segment[k_end] == segment[k]:
+        k_end += 1
+    return k_end
 
 
 def _kernel_segment(compiled, plant, steps, segment, on_grid, k, u_held, state, record):
@@ -478,17 +484,14 @@ def _kernel_segment(compiled, plant, steps, segment, on_grid, k, u_held, state, 
     the samples on the grid before each step, as the Python loop does. Returns the index of the
     segment's last step end (the next loop index), or None when a step diverged: the state and record
     are then those before that step (state["step"]), which the Python loop redoes to report it."""
-    n = len(steps)
-    k_end = k + 1
-    while k_end < n - 1 and segment[k_end] == segment[k]:
-        k_end += 1
+    k_end = segment_end(segment, k)
     damping, coulomb, v_eps = kernel.friction_arrays(plant)
     tau = (plant.B @ u_held)[None]
     Q = np.ascontiguousarray(state["q"], dtype=float)[None].copy()
     V = np.ascontiguousarray(state["v"], dtype=float)[None].copy()
     W = np.ascontiguousarray(state["W"], dtype=float)[None].copy()
     while k < k_end:
-        k1 = min(k_end, k + KERNEL_CHUNK)
+        k1 = min(k_end, k + kernel.CHUNK)
         hs = np.diff(steps[k:k1 + 1])
         rel = np.flatnonzero(on_grid[k:k1])
         Qr, Vr, Wr, Er, fail = compiled.rk4(Q, V, W, tau, damping[None], None if coulomb is None else coulomb[None],

@@ -59,6 +59,9 @@ AXIS_KINDS = {"JointModelRevoluteUnaligned", "JointModelRevoluteUnboundedUnalign
 DEFINES = ("BOOST_MPL_LIMIT_LIST_SIZE=30", "BOOST_MPL_LIMIT_VECTOR_SIZE=30", "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
            "BOOST_FUSION_INVOKE_MAX_ARITY=12", "PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "NDEBUG")
 FLAGS = ("-O3", "-std=c++17", "-fPIC", "-shared", "-fopenmp")
+# trajectory-steps per kernel call (~2 s at the kernel's speed): simulate and the batch engine split
+# longer runs, so that Ctrl-C, SIGTERM and progress reports are acted on between calls
+CHUNK = 500_000
 BUILD_TIMEOUT = 900  # [s] a loaded 2-core machine took 4 min; beyond this something is wrong
 
 _lock = threading.Lock()
