@@ -6,6 +6,15 @@ import pytest
 import lagrangian_zoo as lz
 
 
+@pytest.fixture(scope="session", autouse=True)
+def compiled_kernel():
+    """Build the compiled RK4 kernel (once per machine and pin installation) before any test runs. A
+    first use inside a test's subprocess would put the 1-2 min build under that test's timing: the
+    interrupt tests signal a run after a second and failed in a fresh clone while it compiled."""
+    from lagrangian_zoo import kernel
+    return kernel.library()
+
+
 @pytest.fixture(scope="session")
 def rotary():
     return lz.load("rotary_pendulum")
