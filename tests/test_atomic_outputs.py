@@ -100,11 +100,18 @@ _INTERRUPT_MID_WRITE = textwrap.dedent("""
 """)
 
 
+def _sigint_default():
+    """A command started in the background of a non-interactive shell inherits SIGINT ignored
+    (and Python then keeps it ignored); the child gets the default disposition, as from a terminal."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("sig,code", [("SIGTERM", 143), ("SIGINT", 130)])
 def test_signal_in_the_middle_of_writing_a_trajectory(tmp_path, sig, code):
     out = tmp_path / "out"
     res = subprocess.run([sys.executable, "-c", _INTERRUPT_MID_WRITE, sig, "simulate", "rotary_pendulum",
-                          "--t-final", "0.3", "-o", str(out / "t.npz")], env=ENV, capture_output=True, text=True)
+                          "--t-final", "0.3", "-o", str(out / "t.npz")], env=ENV, capture_output=True, text=True,
+                         preexec_fn=_sigint_default)
     assert res.returncode == code, res.stderr
     assert "Traceback" not in res.stderr
     assert _listing(out) == []  # the folder was made, the file never appeared, no temporary
@@ -124,7 +131,8 @@ def _wait_for(predicate, timeout=60.0):
 def test_interrupted_long_simulate_leaves_no_file(tmp_path, sig, code):
     out = tmp_path / "sub" / "long.npz"
     proc = subprocess.Popen(CLI + ["simulate", "rotary_pendulum", "--scenario", "swing_up_and_balance",
-                                   "--t-final", "60", "-o", str(out)], env=ENV, stderr=subprocess.PIPE, text=True)
+                                   "--t-final", "60", "-o", str(out)], env=ENV, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_sigint_default)
     # the command makes the output folder once it runs (its signal handling in place); then it loads
     # and integrates (60 s of a 500 Hz controller takes far longer than the second waited here)
     assert _wait_for(out.parent.is_dir, timeout=120)
