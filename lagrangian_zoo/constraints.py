@@ -49,6 +49,10 @@ def constrained_acceleration(M, rhs, A, drift):
     if U is not None:
         a, lam = constrained_acceleration(M, rhs, A, drift)
         return a, U @ lam
+    try:
+        return _range_space(M, rhs, A, drift)
+    except np.linalg.LinAlgError:
+        pass  # M singular (a massless body the constraints hold): the KKT matrix may still be regular
     m = A.shape[0]
     n = M.shape[0]
     K = np.zeros((n + m, n + m))
@@ -57,6 +61,25 @@ def constrained_acceleration(M, rhs, A, drift):
     K[n:, :n] = A
     sol = scipy.linalg.solve(K, np.concatenate([rhs, -drift]), assume_a="sym")
     return sol[:n], -sol[n:]  # the unknown is -lambda (keeps K symmetric)
+
+
+def _range_space(M, rhs, A, drift):
+    """The KKT solution by the range-space method: Cholesky factors of M and of the Schur complement
+    S = A M^-1 A^T (both symmetric positive definite when M is and A has full row rank), then
+    lam = S^-1 (-drift - A M^-1 rhs), a = M^-1 (rhs + A^T lam). Each factor is conditioned like its
+    own matrix, not like the indefinite [[M, A^T], [A, 0]], whose condition is about
+    cond(M) * cond(S): a payload far out on its slider (M's largest eigenvalue 1e13 next to 1e-4)
+    made scipy's symmetric-indefinite solve of the whole matrix report rcond 4e-17 at a regular state.
+    Pinocchio's ``forwardDynamics(model, data, q, v, tau, J, gamma)`` is the same method; it is not
+    called here because it recomputes M and h (``computeAllTerms``), which the plant already has.
+    Raises LinAlgError when M or S is not positive definite."""
+    cM = scipy.linalg.cho_factor(M, check_finite=False)
+    Minv_rhs = scipy.linalg.cho_solve(cM, rhs, check_finite=False)
+    Minv_AT = scipy.linalg.cho_solve(cM, A.T, check_finite=False)
+    S = A @ Minv_AT
+    cS = scipy.linalg.cho_factor(S, check_finite=False)
+    lam = scipy.linalg.cho_solve(cS, -drift - A @ Minv_rhs, check_finite=False)
+    return Minv_rhs + Minv_AT @ lam, lam
 
 
 class LinearVelocityConstraint:

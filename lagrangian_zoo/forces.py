@@ -16,7 +16,12 @@ Element protocol (what ``Plant`` calls; forces in N m or N per velocity coordina
                                      store energy: both in one pass, conservative = the force at
                                      v = 0; without it the Plant evaluates ``generalized_force``
                                      a second time at v = 0;
-  optional ``breakpoints(t0, t1) -> list``  times in (t0, t1) where the force switches (pushes).
+  optional ``breakpoints(t0, t1) -> list``  times in (t0, t1) where the force switches (pushes);
+  optional ``switching(model, data, q, v) -> (k,)``  for a force that is not smooth in the state
+                                     (contact onset, lift-off clipping): k continuous functions whose
+                                     signs change exactly where the force law changes branch; the
+                                     adaptive integrator ends a step there (``simulate``), because
+                                     DOP853's error estimate assumes a smooth right-hand side.
 """
 from __future__ import annotations
 
@@ -214,6 +219,15 @@ class EndStop:
     def potential_energy(self, model, data, q) -> float:
         return 0.5 * self.k * self.penetration(q) ** 2
 
+    def switching(self, model, data, q, v) -> np.ndarray:
+        """[N] min(k d, k d -+ c x') at each limit: > 0 exactly where that stop pushes (in contact and
+        not clipped), so a sign change marks contact onset (a jump of c |x'| when damped) and the
+        clipping of a separating stop."""
+        x, xd = q[self._iq], v[self._iv]
+        d_lo, d_hi = self._lo - x, x - self._hi
+        return np.array([min(self.k * d_lo, self.k * d_lo - self.c * xd),
+                         min(self.k * d_hi, self.k * d_hi + self.c * xd)])
+
 
 def _skew(x) -> np.ndarray:
     return np.array([[0.0, -x[2], x[1]], [x[2], 0.0, -x[0]], [-x[1], x[0], 0.0]])
@@ -370,3 +384,13 @@ class GroundContact:
     def potential_energy(self, model, data, q) -> float:
         depth = self.height - data.oMf[self._f].translation[2]
         return 0.5 * self.k * depth ** 2 if depth > 0 else 0.0
+
+    def switching(self, model, data, q, v) -> np.ndarray:
+        """[N] min(k d, k d - c min(1, d/d_c) z'): > 0 exactly where the normal force pushes, so its sign
+        changes at touchdown and at lift-off clipping (the kinks of the normal law; the fade-in of the
+        damping at d = d_c is another)."""
+        depth = self.height - data.oMf[self._f].translation[2]
+        zd = (_point_jacobian(model, data, self._f) @ v)[2]
+        spring = self.k * depth
+        return np.array([min(spring, spring - self.c * min(1.0, depth / self.d_c) * zd),
+                         depth - self.d_c])

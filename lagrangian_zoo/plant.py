@@ -170,6 +170,7 @@ class Plant:
                 drift.append(np.zeros(stuck.size))
             a, lam = constrained_acceleration(M, tau - h, np.vstack(rows), np.concatenate(drift))
             hold = lam[lam.size - stuck.size:]
+            a[stuck] = 0.0  # the stick rows' solution exactly (the solve leaves round-off, ~1e-17)
         return a, float(tau_in @ v), float(tau_fr @ v), p_ext, hold
 
     def stick_slip_mode(self, q, v, u, t=0.0, mode=None, candidates=()):
@@ -239,6 +240,21 @@ class Plant:
         """Times in (t0, t1) where a force element switches (e.g. a timed push): the integrators
         end a step there, as they do at input switches."""
         return sorted({b for e in self.elements if hasattr(e, "breakpoints") for b in e.breakpoints(t0, t1)})
+
+    @property
+    def switching_elements(self) -> list:
+        """The force elements whose law is not smooth in the state (``switching`` in forces.py)."""
+        return [e for e in self.elements if hasattr(e, "switching")]
+
+    def switching(self, q, v) -> np.ndarray:
+        """The switching functions of all non-smooth force elements, stacked (forces.py); their sign
+        changes are where the right-hand side changes branch."""
+        els = self.switching_elements
+        if not els:
+            return np.zeros(0)
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        return np.concatenate([np.asarray(e.switching(self.model, self.data, q, v), dtype=float) for e in els])
 
     def _elements(self, q, v, t):
         """(total element force, power of its non-conservative part)."""

@@ -430,6 +430,41 @@ def _stick_slip_events(plant, rhs, q_a, mode, u_fn):
     return events
 
 
+def _surface_sides(plant, q, v, sides, crossed):
+    """The side of each switching surface at a restart: the sign of its function where that is not 0,
+    except for the surfaces just crossed (``crossed``), which keep the side they were crossed to (at
+    the event the function is zero to round-off, of either sign)."""
+    g = plant.switching(q, v)
+    new = sides.copy()
+    for i in np.flatnonzero(g != 0.0):
+        if i not in crossed:
+            new[i] = 1.0 if g[i] > 0 else -1.0
+    return new
+
+
+def _switching_events(plant, q_a, sides):
+    """Terminal events where a force element's law changes branch (``Plant.switching``): surface i
+    fires when its function leaves the side the state is on. One evaluation of all surfaces serves
+    every event function at the same state (scipy calls them one by one)."""
+    nv = plant.nv
+    memo = {}
+
+    def values(yy):
+        key = yy[:2 * nv].tobytes()
+        if key not in memo:
+            memo.clear()
+            memo[key] = plant.switching(pin.integrate(plant.model, q_a, yy[:nv]), yy[nv:2 * nv])
+        return memo[key]
+
+    events = []
+    for i, side in enumerate(sides):
+        def ev(tt, yy, i=i):
+            return values(yy)[i]
+        ev.terminal, ev.direction = True, -side
+        events.append(ev)
+    return events
+
+
 def _switch_mode(plant, mode, fired, y_end, q_a, t, u_fn, nv):
     """The mode after the events ``fired`` (positions in ``plant.coulomb_index``): a stuck joint
     whose load reached its limit slides in the load's direction (and is not re-stuck at the
@@ -587,6 +622,10 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
         if exact:
             mode[np.setdiff1d(np.arange(nv), plant.coulomb_index)] = 0.0
         n_events, n_same = 0, 0
+        n_switch = plant.switching(q0, v0).size
+        # the side (+1 / -1) of each switching surface the state is on; flipped when it is crossed
+        sides = np.where(plant.switching(q0, v0) < 0, -1.0, 1.0) if n_switch else np.zeros(0)
+        crossed = ()
         bounds = np.concatenate([[0.0], step_breaks, [t_final]])
         bound_segment = np.searchsorted(np.array([0.0] + input_breaks), bounds + TIME_EPS, side="right") - 1
         current_seg = -1
@@ -616,6 +655,9 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                         return CHART_RADIUS - np.max(np.abs(yy[:nv]))
                     leave_chart.terminal = True
                     events.append(leave_chart)
+                if n_switch:
+                    sides = _surface_sides(plant, q_a, state["v"], sides, crossed)
+                    events += _switching_events(plant, q_a, sides)
                 n_chart = len(events)
                 if exact:
                     events += _stick_slip_events(plant, rhs, q_a, mode, current_u)
@@ -627,6 +669,15 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
                 yend = sol.y[:, -1]
                 failed = sol.status < 0 or _diverging(yend, nv)
                 t_end = sol.t[-1]
+                crossed = ()
+                if n_switch and sol.status == 1:
+                    first = n_chart - n_switch
+                    crossed = tuple(k - first for k in range(first, n_chart) if len(sol.t_events[k]))
+                    sides[list(crossed)] *= -1.0
+                    n_same = n_same + 1 if crossed and t_end - t <= TIME_EPS else (0 if crossed else n_same)
+                    if n_same > MAX_EVENTS_AT_ONE_TIME:
+                        raise ZooError(f"a force element switches {n_same} times at t = {t_end:.9g} s without "
+                                       f"advancing (a Zeno point of a contact or end stop); use the RK4 integrator")
                 if exact and sol.status == 1:
                     fired = [k - n_chart for k in range(n_chart, len(events)) if len(sol.t_events[k])]
                     mode, released = _switch_mode(plant, mode, fired, sol.y[:, -1], q_a, t_end, current_u, nv)
