@@ -48,8 +48,8 @@ coordinate map (``SPEC.coordinates``) must give ``jacobian`` and, unless it is a
 
 Modules: ``terms`` (data types), ``sampling`` (states), ``paper_model`` (sources 1, 2 and
 ``paper_equations``), ``pinocchio_terms`` (source 3), ``classify`` (comparisons, statuses),
-``check`` (``run_check``), ``report`` (typed results, JSON, table), ``errata`` (model card),
-``plots``.
+``check`` (``run_check``), ``readings`` (verdict counts of a paper's readings), ``report`` (typed
+results, JSON, table), ``errata`` (model card), ``plots``.
 """
 from .check import MAX_STATES, run_check
 from .classify import SCALE_FLOOR, TOLERANCE, Comparisons, Error, VariantErrors, classify_term
@@ -57,13 +57,14 @@ from .errata import errata_markdown, update_model_card
 from .paper_model import PaperModel, paper_equations
 from .pinocchio_terms import PinocchioTerms, jacobian_derivatives, urdf_terms
 from .plots import STATUS_COLORS, plot_discrepancies
+from .readings import ReadingCount, reading_counts, readings_markdown
 from .report import AssumptionSize, CoriolisForm, CrossCheckReport, EntryForm, TermResult
 from .sampling import States, sample_states
-from .terms import DEFAULT_RANGES, KINDS, STATUSES, Assumption, Correction, PrintedTerms, Term
+from .terms import DEFAULT_RANGES, KINDS, STATUSES, Assumption, Correction, PrintedTerms, Reading, Term
 
 __all__ = ["Assumption", "AssumptionSize", "Comparisons", "CoriolisForm", "Correction", "CrossCheckReport",
            "DEFAULT_RANGES", "EntryForm", "Error", "KINDS", "MAX_STATES", "PaperModel", "PinocchioTerms",
-           "PrintedTerms", "SCALE_FLOOR", "STATUSES", "STATUS_COLORS", "States", "TOLERANCE", "Term",
-           "TermResult", "VariantErrors", "classify_term", "errata_markdown", "jacobian_derivatives",
-           "paper_equations", "plot_discrepancies", "run_check", "sample_states", "update_model_card",
-           "urdf_terms"]
+           "PrintedTerms", "Reading", "ReadingCount", "SCALE_FLOOR", "STATUSES", "STATUS_COLORS", "States",
+           "TOLERANCE", "Term", "TermResult", "VariantErrors", "classify_term", "errata_markdown",
+           "jacobian_derivatives", "paper_equations", "plot_discrepancies", "reading_counts", "readings_markdown",
+           "run_check", "sample_states", "update_model_card", "urdf_terms"]

@@ -240,13 +240,14 @@ def reference_mechanisms(mech, pt: PrintedTerms, overrides: dict) -> dict:
 
 
 def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float = TOLERANCE,
-              **overrides) -> CrossCheckReport:
+              printed_terms: PrintedTerms | None = None, **overrides) -> CrossCheckReport:
     """Cross-check a mechanism's printed terms (``SPEC.printed_terms``) at ``n_states`` seeded random
     states plus its special states; parameter ``overrides`` as for ``load``.
 
     ``mech_or_name``: a registered name or a loaded mechanism (its parameter overrides are kept,
     ``overrides`` applied on top). Whatever variant it was loaded as, the reference is always the
     consistent variant with the same parameters, and each assumption's variant is compared beside it.
+    ``printed_terms``: check these instead of ``SPEC.printed_terms`` (another reading of the paper).
     """
     from ..mechanism import load
     from ..mechanisms import get, names
@@ -261,7 +262,7 @@ def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float
         mech, overrides = load(mech_or_name, **overrides), {}
     else:
         mech = mech_or_name
-    pt = mech.spec.printed_terms
+    pt = mech.spec.printed_terms if printed_terms is None else printed_terms
     if pt is None:
         have = [n for n in names() if get(n).printed_terms is not None]
         raise ZooError(f"mechanism {mech.name!r} has no printed terms to cross-check (its SPEC.printed_terms "

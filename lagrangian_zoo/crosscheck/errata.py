@@ -29,10 +29,11 @@ def _printed_off(t) -> float:
     return (c.variant(t.variant).printed if t.variant else c.printed_urdf).max_rel
 
 
-def errata_markdown(report: CrossCheckReport) -> str:
+def errata_markdown(report: CrossCheckReport, readings=None) -> str:
     """The model card's errata section: typos (term, as printed, corrected, evidence), unreadable
     terms and their reconstructions, the modelling assumptions and the form of C. Only rounded,
-    seed-determined numbers appear, so the text is reproducible."""
+    seed-determined numbers appear, so the text is reproducible. ``readings``: the verdict counts of
+    the paper's readings (``reading_counts``), tabulated last."""
     lines = [f"Generated from `lagrangian-zoo check {report.mechanism}` ({report.n_states} random and "
              f"{report.n_special} special states, seed {report.seed}; \"agrees\" = within "
              f"{report.tolerance:g} relative to the magnitude of the term's group). Source: {report.source}.", ""]
@@ -75,6 +76,11 @@ def errata_markdown(report: CrossCheckReport) -> str:
                     if a.median_fraction_of_T is not None else "(not an energy)")
             neglected = f"`{a.neglected}`" if a.neglected else a.description
             lines.append(f"| {a.name} | {neglected} | {size} | `{a.variant}` | {', '.join(affected)} |")
+    if readings and len(readings) > 1:
+        from .readings import readings_markdown
+        lines += ["", "Readings of the ambiguous transcription, each checked in full at the same states (the "
+                  "chosen one makes the most printed terms agree with the fewest errata):", "",
+                  readings_markdown(readings).rstrip("\n")]
     return "\n".join(lines) + "\n"
 
 
@@ -82,4 +88,9 @@ def update_model_card(name: str, **kwargs) -> bool:
     """Rewrite the errata section of ``robots/<name>/README.md`` from a fresh check; True if changed."""
     from ..model_card import update_section
     from .check import run_check
-    return update_section(name, "errata", errata_markdown(run_check(name, **kwargs)))
+    from .readings import reading_counts
+    from ..mechanisms import get
+    report = run_check(name, **kwargs)
+    readings = (reading_counts(name, kwargs.get("n_states", 200), kwargs.get("seed", 0))
+                if get(name).printed_terms.readings else None)
+    return update_section(name, "errata", errata_markdown(report, readings))

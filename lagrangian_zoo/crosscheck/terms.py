@@ -96,6 +96,18 @@ class Assumption:
 
 
 @dataclass(frozen=True)
+class Reading:
+    """Another way to read an ambiguous transcription (a basis of a printed vector, a sign
+    convention, the definitions of undefined symbols): ``build()`` returns the whole PrintedTerms
+    as that reading gives them. The cross-check counts each reading's verdicts
+    (``crosscheck.reading_counts``); the mechanism keeps the reading with the most printed terms
+    agreeing and the fewest errata and lists the others with their counts in its model card."""
+    name: str
+    description: str
+    build: object = None
+
+
+@dataclass(frozen=True)
 class PrintedTerms:
     """Everything the cross-check needs from a mechanism's paper.
 
@@ -108,6 +120,8 @@ class PrintedTerms:
     ranges: symbol -> (low, high) for the random states (defaults: angles +-pi, lengths +-1 m,
     velocities +-5 /s, accelerations +-10 /s^2, inputs +-1); every free symbol that is not a
     coordinate, rate, acceleration, input or parameter must be declared here.
+    reading: what the chosen reading of an ambiguous transcription is ("" if there is no choice);
+    readings: the other readings (``Reading``), each with its own PrintedTerms.
     references: name -> fn(mech, values) -> float, the reference of each "quantity" term computed
     from Pinocchio on ``mech`` (called with the consistent model and with each assumption's
     variant); ``values`` maps every sampled symbol (coordinates, "d" + name rates, "dd" + name
@@ -127,6 +141,8 @@ class PrintedTerms:
     reference: tuple | None = None
     ranges: dict = field(default_factory=dict)
     references: dict = field(default_factory=dict)
+    reading: str = ""
+    readings: tuple = ()
 
     def term(self, name: str) -> Term:
         for t in self.terms:

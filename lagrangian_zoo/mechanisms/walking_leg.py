@@ -264,12 +264,14 @@ class LegIK:
 
 # ======================== Newton-Euler recursion of the paper (eqs. 5-17) =======================
 
-def newton_euler(params, p, pd, pdd, F_G=(0.0, 0.0, 0.0)) -> np.ndarray:
+def newton_euler(params, p, pd, pdd, F_G=(0.0, 0.0, 0.0), eq6_as_printed: bool = False) -> np.ndarray:
     """Joint torques (tau1..tau4) [N m] from eqs. 5-8, written from the paper's definitions alone
     (no Pinocchio): frames of eqs. 11, 13, 15, angular velocities of eqs. 12, 14, 16, 17, centre-of-mass
     positions of eq. 9 differentiated twice, gravity G_i = m_i g E3, ground force F_G at the foot tip
     (E components [N]). p, pd, pdd: paper coordinates and their first and second time derivatives.
     tau1 is the e11 component of eq. 8's vector, tau_i (i = 2, 3, 4) the e_i3 components of eqs. 7, 6, 5.
+    Erratum: eq. 6 (the knee) as printed drops -(x3 + x4) x F_G, which eqs. 5, 7, 8 and eq. 23's row 3
+    have; it is included unless ``eq6_as_printed`` (then tau3 lacks the ground force's moment).
     """
     p, pd, pdd = (np.asarray(x, dtype=float) for x in (p, pd, pdd))
     F_G = np.asarray(F_G, dtype=float)
@@ -321,9 +323,72 @@ def newton_euler(params, p, pd, pdd, F_G=(0.0, 0.0, 0.0)) -> np.ndarray:
             dH = Ij @ alphas[j] + np.cross(omegas[j], Ij @ omegas[j])  # d(I_j . omega_j)/dt
             r = sum(x[i:j], np.zeros(3)) + xc[j]                        # x_i + ... + x_{j-1} + x_Cj
             total += dH + np.cross(r, m[j] * a_com[j] - m[j] * g * E3)
-        total -= np.cross(sum(x[i:], np.zeros(3)), F_G)
+        if not (eq6_as_printed and i == 2):     # i = 2: eq. 6, the knee
+            total -= np.cross(sum(x[i:], np.zeros(3)), F_G)
         tau[i] = total @ axes[i]
     return tau
+
+
+def _paper_kinematics(params, p, pd, pdd):
+    """E components from the paper's definitions (eqs. 9, 11-17): body rate omega0 and its derivative
+    alpha0, the frames' unit vectors (rows of A_{i,E}, i = 1..4), the joint axes e11, e23, e33, e43,
+    the link vectors x_i = L_i e_i1 and x_Ci = x_Ci e_i1, and the relative rates Omega_i = q_i' axis_i."""
+    phi, theta, _ = p[3:6]
+    dphi, dtheta, _ = pd[3:6]
+    A0 = A01(*p[3:6])
+    W = omega0_matrix(phi, theta)
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    Wdot = (np.array([[0, 0, 0], [0, -sf, cf * ct], [0, -cf, -sf * ct]]) * dphi
+            + np.array([[0, 0, -ct], [0, 0, -sf * st], [0, 0, -cf * st]]) * dtheta)
+    frames, A = [], A10(p[6]) @ A0
+    frames.append(A)
+    for i in (7, 8, 9):
+        A = A_joint(p[i]) @ A
+        frames.append(A)
+    axes = [frames[0][0]] + [frames[k][2] for k in (1, 2, 3)]
+    L = [params[f"L{i}"] for i in (1, 2, 3, 4)]
+    xC = [params[f"xC{i}"] for i in (1, 2, 3, 4)]
+    return {"w0": A0.T @ W @ pd[3:6], "alpha0": A0.T @ (W @ pdd[3:6] + Wdot @ pd[3:6]), "A0": A0,
+            "frames": frames, "axes": axes, "x": [L[i] * frames[i][0] for i in range(4)],
+            "xc": [xC[i] * frames[i][0] for i in range(4)], "Omega": [pd[6 + i] * axes[i] for i in range(4)]}
+
+
+def base_motion_terms(params, p, pd, pdd, q4_as_printed: bool = True) -> dict:
+    """Eqs. 25-39, the leg's base-motion terms, as printed (E components; p, pd, pdd: paper coordinates
+    and their derivatives; the leg's accelerations do not enter). Keys: a0 (eq. 25), a1 (eq. 26), p1,
+    p2, p3, p4 (eqs. 27-30; eq. 28, p2, is missing from the transcription and follows the pattern of
+    eqs. 27, 29, 30), Q1..Q4 (eqs. 31-34), d1..d4 (eqs. 35-38, vectors) and d1_axis..d4_axis (eq. 39:
+    each d_i along its joint's motor axis e11, e23, e33, e43 [N m]).
+    Erratum: eq. 34's last bracket has I3 where I4 belongs; ``q4_as_printed=False`` corrects it."""
+    p, pd, pdd = (np.asarray(x, dtype=float) for x in (p, pd, pdd))
+    k = _paper_kinematics(params, p, pd, pdd)
+    w0, a0, x, xc, Om = k["w0"], k["alpha0"], k["x"], k["xc"], k["Omega"]
+    m = [params[f"m{i}"] for i in (1, 2, 3, 4)]
+    inertia = [k["frames"][i].T @ np.diag([params[f"I{i + 1}_{a}"] for a in ("11", "22", "33")]) @ k["frames"][i]
+               for i in range(4)]
+
+    def cr(u):                       # the tensor u x I as the matrix [u]x
+        return np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+    X0 = k["A0"].T @ np.array([params["X01"], params["X02"], params["X03"]])
+    out = {"a0": a0, "a1": pdd[:3] + np.cross(a0, X0) + np.cross(w0, np.cross(w0, X0))}   # eqs. 25, 26
+    for i in range(4):               # eqs. 27-30: r = x_1 + ... + x_i-1 + x_Ci, its rate relative to e0
+        r = sum(x[:i], np.zeros(3)) + xc[i]
+        rel = sum((np.cross(Om[j], sum(x[j:i], np.zeros(3)) + xc[i]) for j in range(i + 1)), np.zeros(3))
+        out[f"p{i + 1}"] = (out["a1"] + np.cross(a0, r) + np.cross(w0, np.cross(w0, r))
+                            + 2 * np.cross(w0, rel))
+    for i in range(4):               # eqs. 31-34
+        Om_sum = sum(Om[:i + 1], np.zeros(3))
+        I_i = inertia[i]
+        I_last = inertia[2] if (i == 3 and q4_as_printed) else I_i
+        out[f"Q{i + 1}"] = (I_i @ (a0 + np.cross(w0, Om_sum)) + (cr(w0) @ I_i - I_i @ cr(w0)) @ (w0 + Om_sum)
+                            + (cr(Om_sum) @ I_last - I_last @ cr(Om_sum)) @ w0)
+    for i in range(4):               # eqs. 35-38: links i..4 about joint i
+        d = np.zeros(3)
+        for j in range(i, 4):
+            d -= out[f"Q{j + 1}"] + m[j] * np.cross(sum(x[i:j], np.zeros(3)) + xc[j], out[f"p{j + 1}"])
+        out[f"d{i + 1}"] = d
+        out[f"d{i + 1}_axis"] = float(d @ k["axes"][i])      # eq. 39
+    return out
 
 
 def pinocchio_torques(mech, p, pd, pdd, F_G=(0.0, 0.0, 0.0)) -> np.ndarray:
@@ -593,6 +658,13 @@ _DEF = {  # eq. 19 (and the pattern for beta13, beta23)
     # eq. 20
     "J1": "(I4_33 + m4*xC4**2)", "J2": "(I4_33 + m4*xC4**2 + I3_33 + m3*xC3**2)",
     "J3": "(I4_33 + m4*xC4**2 + I3_33 + m3*xC3**2 + I2_33 + m2*xC2**2)",
+    # the gammas of eqs. 21-23 are never defined in the transcription (the text after eq. 19 is lost).
+    # Read from the printed entries themselves: lever arms of the links' relative angles, gamma1k the
+    # sines, gamma2k the cosines (k = 1: shank-foot, 2: thigh-foot, 3: thigh-shank), gamma14 = L4. With
+    # these, eq. 23 in the foot frame agrees entry by entry, and eq. 22's b26, b27, b35 in joint rates
+    # show the pattern of the Christoffel terms (model card, "Readings").
+    "gamma11": "L3*sin(q4)", "gamma12": "L2*sin(q3 + q4)", "gamma13": "L2*sin(q3)",
+    "gamma21": "L3*cos(q4)", "gamma22": "L2*cos(q3 + q4)", "gamma23": "L2*cos(q3)", "gamma14": "L4",
 }
 
 
@@ -681,13 +753,23 @@ _H_RECON = {   # from eqs. 19-20 and the links of eq. 9 (the shoulder axis e11, 
     "33": "J2 + m4*(L3**2 + 2*xC4*L3*cos(q4))",
     "34": "J1 + m4*xC4*L3*cos(q4)",
 }
-# eq. 23: F_G on (e11, e12, e13); tau = ... + A F_G
+# eq. 23, reading "e1 frame": F_G on (e11, e12, e13); tau = ... + A F_G
 _A = {"11": "0", "12": "0", "13": "-beta11 - beta12 - beta13", "21": None, "22": None, "23": "0",
       "31": None, "32": None, "33": "0", "41": "0", "42": None, "43": "0"}
 _A_UNREADABLE = {"21": "a2 = g11 + g12 (gamma undefined)", "22": "a3 = g21 + g22 + g14",
                  "31": "a4 = g11", "32": "a5 = g21 + g14", "42": "a6 = g14"}
 _A_RECON = {"21": "beta11 + beta12 + beta13", "22": "-(beta21 + beta22 + beta23)",
             "31": "beta12 + beta13", "32": "-(beta22 + beta23)", "42": "-beta23"}
+# eq. 23, reading "foot frame" (chosen): F_G on the foot's axes (e41, e42, e43), the frame of the foot's
+# force sensor (Fig. 1), and tau + A F_G = ... (A = J^T of the foot tip): every printed entry of rows
+# 2-4 reads with the gammas above; a force along e41 has no lever about the ankle (A_41 = 0)
+_A_FOOT = {"11": "0", "12": "0", "13": "-beta11 - beta12 - beta13", "21": "gamma11 + gamma12",
+           "22": "gamma21 + gamma22 + gamma14", "23": "0", "31": "gamma11", "32": "gamma21 + gamma14", "33": "0",
+           "41": "0", "42": "gamma14", "43": "0"}
+_A_FOOT_CORR = {"13": ("beta11 + beta12 + beta13",
+                       "row 1 of eq. 23 has the opposite sign convention from rows 2-4 (tau + A F_G = ...; with "
+                       "rows 2-4's convention the shoulder's lever is +(beta11 + beta12 + beta13)); eq. 24's row 1 "
+                       "has the same sign flip against its rows 2-4 (G_11)")}
 # eq. 24: gravity acceleration on (e13, e11, e12); tau = ... + G g
 _G = {"11": "m2*alpha11 + m2*(beta11 + alpha12) + m4*(beta11 + beta12 + alpha13)",
       "12": "0", "13": "0", "21": "0", "22": "g1", "23": None, "31": "0", "32": None,
@@ -766,6 +848,48 @@ def _centripetal(i, k):
 _B_RECON = {f"{i}{k + 3}": _centripetal(i, k) for i in (2, 3, 4) for k in (2, 3, 4)}
 # the velocities that pick one column of the product vector (q1', q2', q3', q4')
 _B_COLUMNS = {1: (1, 0, 0, 0), 5: (0, 1, -1, 0), 6: (0, 0, 1, -1), 7: (0, 0, 0, 1)}
+
+# eq. 22, reading "joint rates" (chosen): the product vector is (q1'^2, q1'q2', q1'q3', q1'q4', q2'^2,
+# q2'q3', q3'^2). Columns 1-4 read as in the link-rate reading; columns 5-7 as printed, with the gammas
+# above. The vector has no q4' products: their coefficients in rows 2 and 3 are not zero, so the reading
+# names six omitted entries b28 ... b3_10 (columns 8-10: q2'q4', q3'q4', q4'^2; row 4's are zero).
+_B_JOINT = {"25": "0", "26": "-2*(m3*xC3*gamma13 + m4*xC4*gamma12)", "27": "-(m3*xC3*gamma13 + m4*xC4*gamma12)",
+            "35": "(m3*xC3 + m4*L3)*gamma11 + m4*xC4*gamma12", "36": "0", "37": "0",
+            "45": None, "46": None, "47": None}
+_B_JOINT_CORR = {
+    "26": ("-2*(m3*xC3*gamma13 + m4*L3*gamma13 + m4*xC4*gamma12)",
+           "b26 = dh22/dq3 = 2 b27: the printed 2:1 pattern, but m4 L3 gamma13 (link 4's mass at the knee, "
+           "L3 from it) is missing"),
+    "27": ("-(m3*xC3*gamma13 + m4*L3*gamma13 + m4*xC4*gamma12)",
+           "b27 = dh23/dq3 - (1/2) dh33/dq2: m4 L3 gamma13 is missing, as in b26"),
+    "35": ("(m3*xC3 + m4*L3)*gamma13 + m4*xC4*gamma12",
+           "b35 = -(1/2) dh22/dq3 = -b26/2: gamma13 (the thigh-shank angle q3), printed gamma11"),
+}
+_B_JOINT_RECON = {"45": "m4*xC4*(gamma11 + gamma12)", "46": "2*m4*xC4*gamma11", "47": "m4*xC4*gamma11"}
+_B_JOINT_OMITTED = {"28": "-2*m4*xC4*(gamma11 + gamma12)", "29": "-2*m4*xC4*(gamma11 + gamma12)",
+                    "2_10": "-m4*xC4*(gamma11 + gamma12)", "38": "-2*m4*xC4*gamma11", "39": "-2*m4*xC4*gamma11",
+                    "3_10": "-m4*xC4*gamma11"}
+_JOINT_PRODUCTS = {5: (2, 2), 6: (2, 3), 7: (3, 3), 8: (2, 4), 9: (3, 4), 10: (4, 4)}   # (k, l): q_k' q_l'
+
+
+def _ref_B_joint(i, j):
+    """Coefficient of q_k' q_l' (``_JOINT_PRODUCTS[j]``; columns 1-4 as in ``_ref_B``) in row i of the
+    leg's velocity torques, fixed body, by polarisation of Pinocchio's rnea."""
+    if j not in _JOINT_PRODUCTS:
+        return _ref_B(i, j)
+
+    def fn(mech, values):
+        model, data, q, _ = _pin_state(mech, values)
+
+        def tau(qd):
+            v = np.zeros(model.nv)
+            v[6:] = qd
+            return (pin.rnea(model, data, q, v, np.zeros(model.nv))
+                    - pin.computeGeneralizedGravity(model, data, q))[5 + i]
+        k, l_ = _JOINT_PRODUCTS[j]
+        ek, el = np.eye(4)[k - 1], np.eye(4)[l_ - 1]
+        return float(tau(ek)) if k == l_ else float(tau(ek + el) - tau(ek) - tau(el))
+    return fn
 
 
 def _ref_B(i, j):
@@ -860,6 +984,17 @@ def _ref_A(i, j):
     return fn
 
 
+def _ref_A_foot(i, j):
+    """+(J^T e4j)_i: the joint torque per unit ground force along e4j at the foot tip (tau + A F_G = ...)."""
+    def fn(mech, values):
+        model, data, q, _ = _pin_state(mech, values)
+        pin.computeJointJacobians(model, data, q)
+        Jf = pin.getFrameJacobian(model, data, model.getFrameId(FOOT_FRAME), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        e4 = data.oMi[model.getJointId("foot")].rotation[:, j]
+        return float(Jf[:3, 5 + i] @ e4)
+    return fn
+
+
 def _ref_G(i, j):
     """d tau_i / d g_k: the generalised gravity per unit gravity acceleration along (e13, e11, e12)[j]."""
     def fn(mech, values):
@@ -875,9 +1010,19 @@ def _ref_G(i, j):
     return fn
 
 
-def printed_term_data():
+READINGS = {"B": ("joint rates", "link rates"), "A": ("foot frame", "e1 frame")}   # the chosen one first
+
+
+def printed_term_data(b_basis: str = "joint rates", a_frame: str = "foot frame"):
     """The terms as plain data: (name, printed or None, equation, reference key, unreadable text,
-    correction expression or None, correction reason), and the reference functions."""
+    correction expression or None, correction reason), and the reference functions.
+
+    b_basis: eq. 22's product vector, "joint rates" (q1'^2, q1'q2', q1'q3', q1'q4', q2'^2, q2'q3', q3'^2)
+    or "link rates" (..., w2^2, w3^2, w4^2); a_frame: eq. 23's F_G on "foot frame" (e41, e42, e43;
+    tau + A F_G = ...) or "e1 frame" (e11, e12, e13; tau = ... + A F_G). See ``READINGS``."""
+    if b_basis not in READINGS["B"] or a_frame not in READINGS["A"]:
+        raise ZooError(f"walking_leg readings: b_basis {b_basis!r} must be one of {READINGS['B']}, "
+                       f"a_frame {a_frame!r} one of {READINGS['A']}")
     rows, refs = [], {}
 
     def add(name, printed, eq, ref_fn, unreadable="", corrected=None, reason=""):
@@ -914,7 +1059,11 @@ def printed_term_data():
                 reason="the leg's inertia about the joint axes, from eqs. 19-20 and the link geometry of eq. 9")
         else:
             add(f"h{ij}", text, "eq. 21", _ref_H(i, j))
-    for ij, text in _A.items():
+    for ij, text in (_A_FOOT.items() if a_frame == "foot frame" else ()):
+        i, j = int(ij[0]), int(ij[1]) - 1
+        fix = _A_FOOT_CORR.get(ij)
+        add(f"A_{ij}", text, "eq. 23", _ref_A_foot(i, j), corrected=fix and fix[0], reason=fix[1] if fix else "")
+    for ij, text in (_A.items() if a_frame == "e1 frame" else ()):
         i, j = int(ij[0]), int(ij[1]) - 1
         if text is None:
             add(f"A_{ij}", None, "eq. 23", _ref_A(i, j), unreadable=_A_UNREADABLE[ij], corrected=_A_RECON[ij],
@@ -940,6 +1089,10 @@ def printed_term_data():
                 reason="-(s_i + ... + x_Ck) x m_k g of eqs. 5-8 along the joint axis, with eq. 19's alpha, beta")
         else:
             add(f"G_{ij}", text, "eq. 24", _ref_G(i, j))
+    _add_eq6(add)
+    if b_basis == "joint rates":
+        _add_B_joint(add)
+        return rows, refs
     for ij, text in _B.items():
         i, j = int(ij[0]), int(ij[1])
         for key, val in _K.items():
@@ -957,24 +1110,80 @@ def printed_term_data():
     return rows, refs
 
 
+def _with_K(text):
+    for key, val in _K.items():
+        text = None if text is None else text.replace(key, f"({val})")
+    return text
+
+
+def _add_B_joint(add):
+    """Eq. 22 in the joint-rate reading: columns 1-4 as in the link-rate reading, 5-7 from _B_JOINT,
+    and the omitted q4' columns."""
+    for ij, text in _B.items():
+        i, j = int(ij[0]), int(ij[1])
+        ref = _ref_B_joint(i, j)
+        if ij in _B_JOINT:
+            text = _B_JOINT[ij]
+            if text is None:
+                add(f"b{ij}", None, "eq. 22", ref, unreadable=_B_UNREADABLE[ij], corrected=_B_JOINT_RECON[ij],
+                    reason="the Christoffel terms of eq. 21's H (joint rates) with the gammas of eqs. 21-23")
+            elif ij in _B_JOINT_CORR:
+                add(f"b{ij}", text, "eq. 22", ref, corrected=_B_JOINT_CORR[ij][0], reason=_B_JOINT_CORR[ij][1])
+            else:
+                add(f"b{ij}", text, "eq. 22", ref)
+        elif ij in _B_CORR:
+            add(f"b{ij}", _with_K(text), "eq. 22", ref, corrected=_with_K(_B_CORR[ij][0]), reason=_B_CORR[ij][1])
+        else:
+            add(f"b{ij}", _with_K(text), "eq. 22", ref)
+    for ij, corr in _B_JOINT_OMITTED.items():
+        i, j = int(ij[0]), int(ij[1:].lstrip("_"))
+        add(f"b{ij}", None, "eq. 22", _ref_B_joint(i, j), corrected=corr,
+            reason=f"not in the printed product vector, which has no q4' products: the coefficient of "
+                   f"q{_JOINT_PRODUCTS[j][0]}'q{_JOINT_PRODUCTS[j][1]}' in row {i} (Christoffel term of eq. 21's H)")
+
+
+# eq. 6 (the knee, joint 3) as printed has no ground-force term; eqs. 5, 7, 8 and eq. 23's row 3 have it
+_EQ6_FG = {"1": "beta12 + beta13", "2": "-(beta22 + beta23)"}
+
+
+def _add_eq6(add):
+    """Eq. 6's ground-force part of tau3 per unit force along e11, e12 (tau3 = ... - (x3 + x4) x F_G)."""
+    for k, corr in _EQ6_FG.items():
+        add(f"eq6_FG{k}", "0", "eq. 6", _ref_A(3, int(k) - 1), corrected=corr,
+            reason="eq. 6 drops -(x3 + x4) x F_G, which eq. 5 (-x4 x F_G), eq. 7, eq. 8 and eq. 23's row 3 "
+                   "have: the ground force's lever about the knee")
+
+
 TERM_RANGES = {"theta": (-1.3, 1.3)}   # away from the Euler angles' gimbal lock at theta = +-pi/2
 
 
-def build_printed_terms():
-    """A crosscheck.PrintedTerms of the data above when the cross-check knows the "quantity" kind
-    (branch i7), else None (the terms are then tested directly: tests/test_walking_leg_terms.py)."""
+def build_printed_terms(b_basis: str = "joint rates", a_frame: str = "foot frame"):
+    """A crosscheck.PrintedTerms of the data above (the chosen readings of eqs. 22 and 23, the others
+    as ``readings``), or None when the cross-check lacks the "quantity" kind."""
     from .. import crosscheck
     if "reference" not in getattr(crosscheck.Term, "__dataclass_fields__", {}):
         return None
-    rows, refs = printed_term_data()
+    rows, refs = printed_term_data(b_basis, a_frame)
     terms = tuple(crosscheck.Term(name, "quantity", printed=printed, equation=eq, reference=ref,
                                   unreadable=unreadable, group=eq)   # one scale per printed matrix
                   for name, printed, eq, ref, unreadable, _, _ in rows)
     corrections = tuple(crosscheck.Correction(name, reason, expr=corr)
                         for name, _, _, _, _, corr, reason in rows if corr is not None)
-    return crosscheck.PrintedTerms(source="eqs. 9, 11-17, 19-24 of the paper", terms=terms,
+    chosen = (b_basis, a_frame) == (READINGS["B"][0], READINGS["A"][0])
+    readings = ()
+    if chosen:
+        readings = (
+            crosscheck.Reading("eq. 22 in link rates", "B multiplies (q1'^2, q1'q2', q1'q3', q1'q4', w2^2, w3^2, "
+                               "w4^2), w2 = q2', w3 = q2' + q3', w4 = q2' + q3' + q4' (complete, but b25, b36, b37 "
+                               "fail and b26, b27, b35 do not read)",
+                               lambda: build_printed_terms(READINGS["B"][1], a_frame)),
+            crosscheck.Reading("eq. 23 on (e11, e12, e13)", "F_G on the shoulder frame, tau = ... + A F_G (A_41 "
+                               "fails; rows 2-4 do not read with any gammas)",
+                               lambda: build_printed_terms(b_basis, READINGS["A"][1])))
+    return crosscheck.PrintedTerms(source="eqs. 6, 9, 11-17, 19-24 of the paper", terms=terms,
                                    corrections=corrections, references=refs, ranges=TERM_RANGES,
-                                   inputs=("tau1", "tau2", "tau3"))
+                                   inputs=("tau1", "tau2", "tau3"),
+                                   reading=f"eq. 22 in {b_basis}, eq. 23 in the {a_frame}", readings=readings)
 # ================================ end of the printed terms ====================================
 
 
