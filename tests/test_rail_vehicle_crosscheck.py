@@ -253,3 +253,141 @@ def test_generalised_forces_eqs_47_48_against_jacobian_transpose(mech, capsys):
         print(f"\nQy2 relative error at 0.2, 0.1, 0.05, 0.5 rad: {np.round(err, 5)}; ratios {np.round(ratios, 2)}")
     assert all(3.5 < r < 4.5 for r in ratios)
     assert err[3] > 0.05
+
+
+# ---- eq. 26 and eqs. 35-36 term by term, as the cross-check classifies them (issue 19) ------------
+
+def _text_value(text, values):
+    return _eval(rv._susp_text(text), values)
+
+
+def test_eq26_kinetic_energy_of_translation_against_pinocchio(mech):
+    """Eq. 26 prints K = 1/2 rho^T M rho'. The car body's kinetic energy from Pinocchio
+    (1/2 v^T I v of its link's spatial velocity and inertia, Inertia.vtiv) with only y1', z1' nonzero is
+    the kinetic energy of that translation: 1/2 m_c (y1'^2 + z1'^2) agrees to 1e-12 relative
+    (round-off), the printed form does not (a position times a velocity)."""
+    model, data = mech.model, mech.model.createData()
+    rng = np.random.default_rng(26)
+    iy, iz = rv.index("y1"), rv.index("z1")
+    jid = model.frames[model.getFrameId("car_body")].parentJoint
+    printed_err = 0.0
+    for _ in range(6):
+        p = rng.uniform(-0.01, 0.01, mech.coordinates.size)
+        pd = np.zeros(mech.coordinates.size)
+        pd[[iy, iz]] = rng.uniform(-1, 1, 2)
+        q, v = mech.to_model(p, pd)
+        pin.forwardKinematics(model, data, q, v)
+        K = 0.5 * model.inertias[jid].vtiv(data.v[jid])
+        values = {"m_c": mech.params["m_c"], "y1": p[iy], "z1": p[iz], "dy1": pd[iy], "dz1": pd[iz]}
+        assert _eval(rv.EQ26[3], values) == pytest.approx(K, rel=1e-12)
+        printed_err = max(printed_err, abs(_eval(rv.EQ26[1], values) - K) / K)
+    assert printed_err > 0.5
+
+
+def _linear_deflections(mech, com=False):
+    """{element: D} with Delta = D p to first order about p = 0 (rows x, y, z of frame_a at rest, then
+    the relative rotation about frame_a's x), by central differences of the frames' placements from
+    Pinocchio (step 1e-6: truncation ~1e-12, round-off ~1e-10 relative); com: the attachment points
+    moved to their bodies' centre-of-mass heights (the paper's form, variant com_attachments)."""
+    model, data = mech.model, mech.model.createData()
+    n = mech.coordinates.size
+    names = ("cb2_L", "cb2_R", "sec2_L", "sec2_R")
+
+    def points(p):
+        q, _ = mech.to_model(p)
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+        out = {}
+        for e in names:
+            pts = []
+            for side in "ab":
+                f = model.frames[model.getFrameId(f"{e}_{side}")]
+                j = f.parentJoint
+                local = f.placement.translation.copy()
+                if com:
+                    local[2] = model.inertias[j].lever[2]     # body axes are the world's at p = 0
+                pts.append((data.oMi[j].act(local), data.oMi[j].rotation @ f.placement.rotation))
+            out[e] = pts
+        return out
+
+    rest = points(np.zeros(n))
+
+    def deflection(pts, e):
+        # the displacement of b's point relative to a's, in a's axes at rest (with the points at the COM
+        # heights they do not coincide at rest: their separation is constant, not a deflection)
+        (pa, Ra), (pb, Rb) = pts
+        Ra0 = rest[e][0][1]
+        return np.append(Ra0.T @ (pb - pa), pin.log3(Ra.T @ Rb)[0])
+    h = 1e-6
+    D = {e: np.zeros((4, n)) for e in names}
+    for k in range(n):
+        dp = np.zeros(n)
+        dp[k] = h
+        plus, minus = points(dp), points(-dp)
+        for e in names:
+            D[e][:, k] = (deflection(plus[e], e) - deflection(minus[e], e)) / (2 * h)
+    return D
+
+
+def test_eqs_35_36_term_by_term_against_the_springs_linearised(mech):
+    """Each spring and damper term of eqs. 35-36 against the model's suspension linearised about the
+    unloaded position (written here from Pinocchio's frame placements and the Bushings' declared
+    coefficients: V = 1/2 k Delta_c^2, D = 1/2 c Delta_c'^2 with Delta = D p, D by central differences):
+    the statuses the cross-check gives. Agree as printed: E12_z1. Paper typos, their corrections
+    agreeing: E12_z2 (the stray k of 'k k_CB^z', k any value but 1), D12_z1, D12_z2, D24_z1, D24_z2
+    (displacements printed for rates), E24_z (the -t_B side missing). With the attachment points at
+    the centres of mass (the paper's form): E12_y, E24_y, E24_psi, D24_y agree as printed, D12_y once its
+    rates are dotted; E24_roll (the anti-roll bar, not in the paper) is the model's only. Tolerance
+    1e-7 relative (the central differences' round-off, above)."""
+    p = mech.params
+    rng = np.random.default_rng(35)
+    D = {False: _linear_deflections(mech), True: _linear_deflections(mech, com=True)}
+    coef = {"cb": (0.0, p["ky_cb"], p["kz_cb"]), "sec": (p["kx_s"], p["ky_s"], p["kz_s"])}
+    damp = {"cb": (0.0, 1.0, 1.0), "sec": (0.0, p["cy_s"], p["cz_s"])}   # eq. 35's dampers per unit c
+
+    def ref(term, x, xd, com):
+        names, comp, what = {t[0]: t[3] for t in rv.SUSPENSION_TERMS}[term]
+        total = 0.0
+        for e in names:
+            kind = e.split("2")[0]
+            if comp == 3:
+                total += 0.5 * p["k_arb"] / 2 * (D[com][e][3] @ x) ** 2
+            elif what == "V":
+                total += 0.5 * coef[kind][comp] * (D[com][e][comp] @ x) ** 2
+            else:
+                total += 0.5 * damp[kind][comp] * (D[com][e][comp] @ xd) ** 2
+        return total
+    sym = {**{k: float(v) for k, v in p.items()}, "k": 1.7}
+    status = {}
+    for term, printed, _, _, corrected, _ in rv.SUSPENSION_TERMS:
+        errs = {"printed": 0.0, "corrected": 0.0, "printed_com": 0.0, "corrected_com": 0.0}
+        for _ in range(4):
+            x, xd = rng.uniform(-0.01, 0.01, mech.coordinates.size), rng.uniform(-0.1, 0.1, mech.coordinates.size)
+            values = {**sym, **{n: x[i] for i, n in enumerate(mech.coordinates.names)},
+                      **{"d" + n: xd[i] for i, n in enumerate(mech.coordinates.names)}}
+            for com in (False, True):
+                r = ref(term, x, xd, com)
+                scale = max(abs(r), 1e-300)
+                suffix = "_com" if com else ""
+                errs["printed" + suffix] = max(errs["printed" + suffix],
+                                               abs((_text_value(printed, values) if printed else 0.0) - r) / scale)
+                if corrected:
+                    errs["corrected" + suffix] = max(errs["corrected" + suffix],
+                                                     abs(_text_value(corrected, values) - r) / scale)
+        if errs["printed"] < 1e-7:
+            status[term] = "agrees"
+        elif errs["printed_com"] < 1e-7:
+            status[term] = "attachments at the COM"
+        elif corrected and errs["corrected"] < 1e-7:
+            status[term] = "typo"
+        elif corrected and errs["corrected_com"] < 1e-7:
+            status[term] = "typo, attachments at the COM"
+        else:
+            status[term] = "unexplained"
+        if term == "E24_roll":
+            status[term] = "not in the paper" if errs["printed"] > 0.5 else "agrees"
+    assert status == {"E12_z1": "agrees", "E12_z2": "typo", "E12_y": "attachments at the COM",
+                      "D12_z1": "typo", "D12_z2": "typo", "D12_y": "typo, attachments at the COM",
+                      "E24_z": "typo", "E24_y": "attachments at the COM", "E24_psi": "attachments at the COM",
+                      "E24_roll": "not in the paper", "D24_z1": "typo", "D24_z2": "typo",
+                      "D24_y": "attachments at the COM"}

@@ -20,7 +20,7 @@ normal to the rail, Kalker's linear creep forces tangential) at the eight nomina
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Callable
 
@@ -842,3 +842,151 @@ PRINTED_TERMS = PrintedTerms(
 )
 SPEC.printed_terms = PRINTED_TERMS
 SPEC.variants = {"consistent": {}, "small_angles": {}}
+
+
+# ---- eq. 26 and eqs. 35-36 as terms of the cross-check (issue 19) --------------------------------
+# The paper's suspension symbols in this model's parameter names (``paper_symbols``)
+_SUSP_SYMBOLS = {"kz_CB": "kz_cb", "ky_CB": "ky_cb", "cz_CB": "cz_cb", "cy_CB": "cy_cb", "kz_BBF": "(kz_s/2)",
+                 "ky_BBF": "(2*ky_s)", "kpsi_BBF": "(2*kx_s*tB**2)", "kx_BBF": "kx_s", "cz_BBF": "cz_s",
+                 "cy_BBF": "(2*cy_s)", "hC": "(z_sb - z_c)", "hB": "(z_sb - z_b)", "h2": "(z_sec - z_b)",
+                 "h4": "(z_sec - z_bf)"}
+
+
+def _susp_text(text):
+    import re
+    for k, v in _SUSP_SYMBOLS.items():
+        text = re.sub(rf"\b{k}\b", v, text)
+    return _paper_text(text)
+
+
+# (name, printed, equation, reference: (elements, component, "V" or "D" or "D/c"), correction, reason).
+# Eq. 35's dampers are compared per unit damping coefficient ("D/c": the default vehicle has no
+# side-bearing dampers, cz_cb = cy_cb = 0, so the Rayleigh function itself would be 0 on both sides).
+_DOTS = "Rayleigh's function is quadratic in rates: the displacements printed here stand where their rates belong"
+SUSPENSION_TERMS = (
+    ("E12_z1", "1/2*kz_CB*(z1 - tC*theta1 + tC*theta2 - z2 - x12*phi1)**2", "eq. 35", (("cb2_R",), 2, "V"), None, ""),
+    ("E12_z2", "1/2*k*kz_CB*(z1 + tC*theta1 - tC*theta2 - z2 - x12*phi1)**2", "eq. 35", (("cb2_L",), 2, "V"),
+     "1/2*kz_CB*(z1 + tC*theta1 - tC*theta2 - z2 - x12*phi1)**2",
+     "'k k_CB^z': a stray k (defined nowhere; the other side bearing's spring is k_CB^z)"),
+    ("E12_y", "1/2*(2*ky_CB)*(y1 - y2 + x12*psi1)**2", "eq. 35", (("cb2_L", "cb2_R"), 1, "V"), None, ""),
+    ("D12_z1", "1/2*(z1 - tC*dtheta1 + tC*dtheta2 - z2 - x12*dphi1)**2", "eq. 35 (per unit c_CB^z)",
+     (("cb2_R",), 2, "D/c"), "1/2*(dz1 - tC*dtheta1 + tC*dtheta2 - dz2 - x12*dphi1)**2", _DOTS + " (z1, z2)"),
+    ("D12_z2", "1/2*(z1 + tC*dtheta1 - tC*dtheta2 - z2 - x12*dphi1)**2", "eq. 35 (per unit c_CB^z)",
+     (("cb2_L",), 2, "D/c"), "1/2*(dz1 + tC*dtheta1 - tC*dtheta2 - dz2 - x12*dphi1)**2", _DOTS + " (z1, z2)"),
+    ("D12_y", "1/2*2*(y1 - y2 + x12*psi1)**2", "eq. 35 (per unit c_CB^y)", (("cb2_L", "cb2_R"), 1, "D/c"),
+     "1/2*2*(dy1 - dy2 + x12*dpsi1)**2", _DOTS + " (y1, y2, psi1)"),
+    ("E24_z", "1/2*(2*kz_BBF)*(z2 + tB*theta2 - z4 - tB*theta4)**2", "eq. 36", (("sec2_L", "sec2_R"), 2, "V"),
+     "1/2*(2*kz_BBF)*(z2 + tB*theta2 - z4 - tB*theta4)**2 + 1/2*(2*kz_BBF)*(z2 - tB*theta2 - z4 + tB*theta4)**2",
+     "the -t_B side's vertical springs are missing (the damper terms have both sides; with one side the "
+     "energy has a spurious z-theta cross term)"),
+    ("E24_y", "1/2*ky_BBF*(y2 - y4)**2", "eq. 36", (("sec2_L", "sec2_R"), 1, "V"), None, ""),
+    ("E24_psi", "1/2*kpsi_BBF*psi4**2", "eq. 36", (("sec2_L", "sec2_R"), 0, "V"), None, ""),
+    ("E24_roll", None, "eq. 36", (("sec2_L", "sec2_R"), 3, "V"), None, ""),
+    ("D24_z1", "1/2*cz_BBF*(dz2 + tB*dtheta2 - z4 - tB*dtheta4)**2", "eq. 36", (("sec2_L",), 2, "D"),
+     "1/2*cz_BBF*(dz2 + tB*dtheta2 - dz4 - tB*dtheta4)**2", _DOTS + " (z4)"),
+    ("D24_z2", "1/2*cz_BBF*(z2 - tB*dtheta2 - z4 + tB*dtheta4)**2", "eq. 36", (("sec2_R",), 2, "D"),
+     "1/2*cz_BBF*(dz2 - tB*dtheta2 - dz4 + tB*dtheta4)**2", _DOTS + " (z2, z4)"),
+    ("D24_y", "1/2*cy_BBF*(dy2 - dy4)**2", "eq. 36", (("sec2_L", "sec2_R"), 1, "D"), None, ""),
+)
+
+COM_ATTACHMENTS = Assumption(
+    name="suspension attached at the centres of mass", variant="com_attachments",
+    description="Eqs. 35-36 write the lateral and longitudinal spring deflections as if the springs were "
+                "attached at the bodies' centres of mass: the roll terms -hC theta1 + hB theta2 (eq. 35), "
+                "-h2 theta2 + h4 theta4 (eq. 36) and the bogie pitch h4 phi4 of the longitudinal springs are "
+                "left out (hC = z_sb - z_c, hB = z_sb - z_b, h2 = z_sec - z_b, h4 = z_sec - z_bf). The variant's "
+                "reference moves each attachment point to its body's centre-of-mass height.")
+NO_ANTI_ROLL_BAR = Assumption(
+    name="no anti-roll bar", variant="no_anti_roll_bar",
+    description="Eq. 36 has no anti-roll bar; the Manchester benchmark's (k_arb, a torsional spring on the "
+                "bolster-bogie roll) is in the model. The variant's reference leaves it out.")
+
+
+def _susp_element(mech, name):
+    els = [e for e in suspension_elements(mech.params) if e.frame_a == f"{name}_a"]
+    return els[0].bind(mech.model)
+
+
+@lru_cache(maxsize=64)
+def _susp_map(key, name, com):
+    """(G, k, c, k_rot) of one suspension element: its deflection to first order about the unloaded
+    position p = 0, Delta = G p (rows: frame_a's x, y, z, then the relative rotation vector about x),
+    from Pinocchio's frame Jacobians there; com: the attachment points moved to their bodies'
+    centre-of-mass heights (variant com_attachments)."""
+    mech = _SUSP_MECH[key]
+    model, data = mech.model, mech.model.createData()
+    e = _susp_element(mech, name)
+    q, _ = mech.to_model(np.zeros(mech.coordinates.size))
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    Jp = mech.coordinates.jacobian(model)
+    rows = []
+    for fid in (e._a, e._b):
+        J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        jid = model.frames[fid].parentJoint
+        s = np.zeros(3)
+        if com:
+            s[2] = data.oMi[jid].act(model.inertias[jid].lever)[2] - data.oMf[fid].translation[2]
+        rows.append((J[:3] - pin.skew(s) @ J[3:], J[3:]))
+    Ra = data.oMf[e._a].rotation
+    G = np.vstack([Ra.T @ (rows[1][0] - rows[0][0]), (Ra.T @ (rows[1][1] - rows[0][1]))[:1]]) @ Jp
+    return G, np.asarray(e.k, float), np.asarray(e.c, float), float(e.k_rot[0])
+
+
+_SUSP_MECH = {}
+
+
+def _suspension_ref(names, component, what):
+    """½ k Delta_c^2 (what "V"), ½ c Delta_c'^2 ("D") or ½ Delta_c'^2 ("D/c") summed over the
+    elements ``names``, component 0-2 (x, y, z of frame_a) or 3 (the rotational spring about x: the
+    anti-roll bar), Delta = G p to first order (``_susp_map``)."""
+    def ref(mech, values):
+        key = (id(mech.model), mech.variant, tuple(sorted(mech.params.items())))
+        _SUSP_MECH[key] = mech
+        names_ = mech.coordinates.names
+        x = np.array([values.get(("d" if what != "V" else "") + n, 0.0) for n in names_])
+        total = 0.0
+        for name in names:
+            G, k, c, k_rot = _susp_map(key, name, mech.variant == "com_attachments")
+            d = float(G[component] @ x)
+            if component == 3:
+                coef = 0.0 if mech.variant == "no_anti_roll_bar" else k_rot
+            else:
+                coef = {"V": k[component], "D": c[component], "D/c": 1.0}[what]
+            total += 0.5 * coef * d * d
+        return total
+    return ref
+
+
+def _car_body_translational_ke(mech, values):
+    """½ m_c |v_C|^2 of the car body's centre of mass from Pinocchio (eq. 26's reference)."""
+    model = mech.model
+    data = _kinematics(model)[0]
+    names = mech.coordinates.names
+    q, v = mech.to_model(np.array([values.get(n, 0.0) for n in names]),
+                         np.array([values.get("d" + n, 0.0) for n in names]))
+    pin.forwardKinematics(model, data, q, v)
+    jid = model.frames[model.getFrameId("car_body")].parentJoint
+    vc = data.oMi[jid].rotation @ (data.v[jid].linear + np.cross(data.v[jid].angular, model.inertias[jid].lever))
+    return float(0.5 * model.inertias[jid].mass * vc @ vc)
+
+
+EQ26 = ("K1_trans", "1/2*m_c*(y1*dy1 + z1*dz1)", "eq. 26", "1/2*m_c*(dy1**2 + dz1**2)",
+        "eq. 26 prints rho^T M rho' (a position times a velocity: not an energy); the kinetic energy of "
+        "the translation is 1/2 rho'^T M rho' with rho' of eq. 25")
+
+_EXTRA_TERMS = [Term(EQ26[0], "quantity", (), EQ26[1], EQ26[2], reference=EQ26[0])] + [
+    Term(n, "quantity", (), None if pr is None else _susp_text(pr), eq, reference=n, group=n[:3])
+    for n, pr, eq, _, _, _ in SUSPENSION_TERMS]
+_EXTRA_CORR = [Correction(EQ26[0], EQ26[4], expr=EQ26[3])] + [
+    Correction(n, reason, expr=_susp_text(corr)) for n, _, _, _, corr, reason in SUSPENSION_TERMS if corr]
+_REF[EQ26[0]] = _car_body_translational_ke
+_REF.update({n: _suspension_ref(*r) for n, _, _, r, _, _ in SUSPENSION_TERMS})
+PRINTED_TERMS = replace(PRINTED_TERMS, source=PRINTED_TERMS.source.replace("eqs. 4-8, 16-20, 27-34, 47-48",
+                                                                          "eqs. 4-8, 16-20, 26-36, 47-48"),
+                        terms=PRINTED_TERMS.terms + tuple(_EXTRA_TERMS),
+                        corrections=PRINTED_TERMS.corrections + tuple(_EXTRA_CORR),
+                        assumptions=PRINTED_TERMS.assumptions + (COM_ATTACHMENTS, NO_ANTI_ROLL_BAR),
+                        ranges={**PRINTED_TERMS.ranges, "k": (0.0, 2.0)}, references=_REF)
+SPEC.printed_terms = PRINTED_TERMS
+SPEC.variants = {"consistent": {}, "small_angles": {}, "com_attachments": {}, "no_anti_roll_bar": {}}
