@@ -330,3 +330,19 @@ def test_euler_lagrange_linear_and_velocity_free_kinetic_terms():
     assert all(sp.simplify(ours[i] - direct[i]) == 0 for i in range(2))
     N = el.Mdot - 2 * el.C              # still skew-symmetric with the gyroscopic part
     assert sp.simplify(N + N.T) == sp.zeros(2, 2)
+
+
+@pytest.mark.parametrize("rel", [1e-6, 1e-8])
+def test_a_printed_term_off_by_a_small_relative_amount_stops_agreeing(rel):
+    """The "agrees" tolerance is what it says (issue 20): M11 and G1, each the largest of its group
+    (so the group's scale is the term's own magnitude), multiplied by (1 + rel) no longer agree, with
+    rel = 1e-6 and 1e-8 (a tolerance widened 10x or more would pass the second); by (1 + 1e-13) (round-off)
+    they still do."""
+    def check(eps):
+        pt = printed_terms()
+        terms = tuple(dataclasses.replace(t, printed=f"(1 + {eps!r})*({t.printed})") if t.name in ("M11", "G1")
+                      else t for t in pt.terms)
+        r = cc.run_check(Toy(dataclasses.replace(pt, terms=terms)), n_states=20, seed=3)
+        return r.result("M11").status, r.result("G1").status
+    assert check(rel) == ("unexplained", "unexplained")
+    assert check(1e-13) == ("agrees", "agrees")

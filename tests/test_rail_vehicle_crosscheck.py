@@ -280,6 +280,9 @@ def test_eq26_kinetic_energy_of_translation_against_pinocchio(mech):
         K = 0.5 * model.inertias[jid].vtiv(data.v[jid])
         values = {"m_c": mech.params["m_c"], "y1": p[iy], "z1": p[iz], "dy1": pd[iy], "dz1": pd[iz]}
         assert _eval(rv.EQ26[3], values) == pytest.approx(K, rel=1e-12)
+        full = {**{n: p[i] for i, n in enumerate(mech.coordinates.names)},
+                **{"d" + n: pd[i] for i, n in enumerate(mech.coordinates.names)}}
+        assert rv._REF["K1_trans"](mech, full) == pytest.approx(K, rel=1e-12)   # the cross-check's reference
         printed_err = max(printed_err, abs(_eval(rv.EQ26[1], values) - K) / K)
     assert printed_err > 0.5
 
@@ -358,6 +361,16 @@ def test_eqs_35_36_term_by_term_against_the_springs_linearised(mech):
                 total += 0.5 * damp[kind][comp] * (D[com][e][comp] @ xd) ** 2
         return total
     sym = {**{k: float(v) for k, v in p.items()}, "k": 1.7}
+    # the cross-check's references (rail_vehicle._REF, frame Jacobians at rest) equal this computation
+    x, xd = rng.uniform(-0.01, 0.01, mech.coordinates.size), rng.uniform(-0.1, 0.1, mech.coordinates.size)
+    values = {**{n: x[i] for i, n in enumerate(mech.coordinates.names)},
+              **{"d" + n: xd[i] for i, n in enumerate(mech.coordinates.names)}}
+    for variant, com in (("consistent", False), ("com_attachments", True)):
+        m = mech.with_variant(variant)
+        for term, *_ in rv.SUSPENSION_TERMS:
+            r = ref(term, x, xd, com)
+            assert rv._REF[term](m, values) == pytest.approx(r, rel=1e-7, abs=1e-9 * abs(r) + 1e-30), (variant, term)
+    assert rv._REF["E24_roll"](mech.with_variant("no_anti_roll_bar"), values) == 0.0
     status = {}
     for term, printed, _, _, corrected, _ in rv.SUSPENSION_TERMS:
         errs = {"printed": 0.0, "corrected": 0.0, "printed_com": 0.0, "corrected_com": 0.0}
