@@ -71,4 +71,13 @@ ax.set_ylabel("lateral [mm]")
 ax.legend()
 ax.grid(True)
 write_replay(kick, OUT / "lateral_kick_above.html")'''),
+    new_markdown_cell("## The paper's printed terms\nEq. 26's kinetic energy and eqs. 35-36 split into their "
+                      "spring and damper terms, against the suspension's quadratic form about the unloaded "
+                      "position (`lagrangian-zoo check rail_vehicle`)."),
+    new_code_cell('''from lagrangian_zoo import crosscheck
+
+report = crosscheck.run_check(mech, n_states=12, seed=0)
+for t in report.terms:
+    if t.term.startswith(("K1", "E12", "D12", "E24", "D24")):
+        print(f"{t.term:9s} {t.status:21s} {t.assumption or ''}")'''),
 ]

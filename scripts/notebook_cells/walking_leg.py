@@ -108,8 +108,10 @@ ax.axis("equal")
 print("max foot error [m]:", np.linalg.norm(foot - path, axis=1).max())
 write_replay(sw, OUT / "swing.html")'''),
     new_markdown_cell("## The paper's printed terms against Pinocchio\nKinematics (eqs. 9, 11-17) and "
-                      "dynamics (H, B, A, G of eqs. 21-24): agrees / paper typo / unreadable (reconstructed from "
-                      "the paper's own definitions)."),
+                      "dynamics (eq. 6's ground force, H, B, A, G of eqs. 21-24): agrees / paper typo / "
+                      "unreadable (reconstructed from the paper's own definitions), in the chosen readings: eq. "
+                      "22's products in joint rates, eq. 23's ground force on the foot's axes; the other readings "
+                      "are checked too, each in full."),
     new_code_cell('''from collections import Counter
 
 from lagrangian_zoo import crosscheck
@@ -118,5 +120,15 @@ report = crosscheck.run_check(mech, n_states=12, seed=0)   # the same table: lag
 print(Counter(t.status for t in report.terms))
 for t in report.terms:
     if t.status != "agrees":
-        print(f"{t.term:8s} {t.status:12s} {t.equation}")'''),
+        print(f"{t.term:8s} {t.status:12s} {t.equation}")
+for r in crosscheck.reading_counts(mech, n_states=12, seed=0):   # the chosen reading first
+    print(("chosen: " if r.chosen else "other:  ") + r.name, r.counts)'''),
+    new_markdown_cell("## Eqs. 25-39 (base motion) term by term\n`base_motion_terms` evaluates the printed "
+                      "vectors; eq. 34 (Q4) has I3 where I4 belongs, and every d_i contains Q4."),
+    new_code_cell('''rng = np.random.default_rng(1)
+p, pd, pdd = rng.uniform(-1, 1, 10), rng.uniform(-2, 2, 10), rng.uniform(-5, 5, 10)
+printed = W.base_motion_terms(mech.params, p, pd, pdd)
+fixed = W.base_motion_terms(mech.params, p, pd, pdd, q4_as_printed=False)
+for k in ("Q4", "d1_axis", "d4_axis"):
+    print(k, "as printed", np.round(printed[k], 6), " with I4:", np.round(fixed[k], 6))'''),
 ]
