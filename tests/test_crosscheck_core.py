@@ -346,3 +346,22 @@ def test_a_printed_term_off_by_a_small_relative_amount_stops_agreeing(rel):
         return r.result("M11").status, r.result("G1").status
     assert check(rel) == ("unexplained", "unexplained")
     assert check(1e-13) == ("agrees", "agrees")
+
+
+def test_readings_are_counted_and_ranked_by_agreements_then_errata():
+    """Issue 19's rule: each reading is checked in full; the one with the most agreeing terms (then the
+    fewest errata) ranks first. Here the alternative reads M12 as cos(a1 - a2): two more terms agree
+    (M12, M21) and two typos fewer, so it outranks the registered reading."""
+    alt = printed_terms(corrections=())
+    alt = dataclasses.replace(alt, terms=tuple(dataclasses.replace(t, printed="m2*l1*lc2*cos(a1 - a2)")
+                                               if t.name == "M12" else t for t in alt.terms))
+    pt = dataclasses.replace(printed_terms(), reading="M12 as printed",
+                             readings=(cc.Reading("M12 with a1 - a2", "the other sign", build=lambda: alt),))
+    counts = cc.reading_counts(Toy(pt), n_states=20, seed=1)
+    chosen, other = counts
+    assert chosen.chosen and not other.chosen and chosen.name == "M12 as printed"
+    assert other.counts["agrees"] == chosen.counts["agrees"] + 2
+    assert other.errata == chosen.errata - 2
+    assert min(counts, key=lambda r: r.rank()) is other
+    md = cc.readings_markdown(counts)
+    assert "| M12 as printed |" in md and "**chosen**" in md and "the other sign" in md

@@ -353,3 +353,14 @@ def test_eq6_drops_the_ground_force_and_newton_euler_says_so():
             ref = -(J1[:, 2] @ R["shoulder"][:, k - 1])
             assert _value(rows[f"eq6_FG{k}"][5], mech, p[6:]) == pytest.approx(ref, abs=1e-12)
             assert rows[f"eq6_FG{k}"][1] == "0"
+
+
+def test_the_chosen_readings_rank_first():
+    """The registered readings (eq. 22 in joint rates, eq. 23 in the foot frame) have the most agreeing
+    printed terms of the three checked in full (then the fewest errata), at 12 states."""
+    from lagrangian_zoo import crosscheck
+    counts = crosscheck.reading_counts("walking_leg", n_states=12, seed=0)
+    assert counts[0].chosen and len(counts) == 3
+    assert min(counts, key=lambda r: r.rank()) is counts[0]
+    assert all(r.counts.get("unexplained", 0) == 0 for r in counts)
+    assert counts[0].counts["agrees"] > max(r.counts["agrees"] for r in counts[1:])
