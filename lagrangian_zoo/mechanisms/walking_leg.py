@@ -642,11 +642,12 @@ def passive(mech) -> Scenario:
 # term is "unreadable" (what can be read is kept) and reconstructed from the paper's own
 # definitions (eqs. 19-20: alpha, beta, J, K); where it is legible but wrong, a correction says why.
 #
-# Readings (stated in the model card): beta13 = L4 S234 and beta23 = L4 C234 follow the printed
-# pattern of eq. 19 (their definitions are lost in the transcription); the ground force F_G of
-# eq. 23 is resolved on (e11, e12, e13) (the only basis in which row 1 has its one entry in column
-# 3); the gravity vector of eq. 24 is the gravity acceleration resolved on (e13, e11, e12), the
-# order that puts row 1's one entry in column 1 and rows 2-4's in columns 2-3.
+# Readings (stated in the model card, with the counts of each): beta13 = L4 S234 and beta23 = L4 C234
+# follow the printed pattern of eq. 19 (their definitions are lost in the transcription), the gammas
+# are read from the printed entries (_DEF); eq. 22's product vector: joint rates (chosen) or link
+# rates; eq. 23's F_G: on the foot's axes (chosen) or the shoulder's (e11, e12, e13), both with one
+# entry in row 1's column 3; the gravity vector of eq. 24 is the gravity acceleration resolved on
+# (e13, e11, e12), the order that puts row 1's one entry in column 1 and rows 2-4's in columns 2-3.
 # ==============================================================================================
 
 _S = {"S2": "sin(q2)", "C2": "cos(q2)", "S23": "sin(q2 + q3)", "C23": "cos(q2 + q3)",
@@ -782,8 +783,9 @@ _G_RECON = {"23": "-m2*alpha21 - m3*(beta21 + alpha22) - m4*(beta21 + beta22 + a
             "32": "m3*alpha12 + m4*(beta12 + alpha13)", "42": "m4*alpha13", "43": "-m4*alpha23"}
 
 
-# eq. 22: B (4 x 7) times the velocity products; the product vector is not printed. Read as
-# (q1'^2, q1'q2', q1'q3', q1'q4', w2^2, w3^2, w4^2) with w2 = q2', w3 = q2' + q3', w4 = q2' + q3' + q4'
+# eq. 22: B (4 x 7) times the velocity products; the product vector is not printed. Reading "link
+# rates" (the other reading, "joint rates", is below and chosen): (q1'^2, q1'q2', q1'q3', q1'q4',
+# w2^2, w3^2, w4^2) with w2 = q2', w3 = q2' + q3', w4 = q2' + q3' + q4'
 # (the link rates of the hip-knee-foot plane): row 1's only entries are the q1' q_j' products of
 # d(h11 q1')/dt, rows 2-4 the centrifugal q1'^2 of -(1/2) dh11/dq_i and the planar chain's, whose
 # velocity terms are centripetal, w_k^2 only. K1..K3 of eq. 20.
