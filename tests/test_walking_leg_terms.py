@@ -356,11 +356,25 @@ def test_eq6_drops_the_ground_force_and_newton_euler_says_so():
 
 
 def test_the_chosen_readings_rank_first():
-    """The registered readings (eq. 22 in joint rates, eq. 23 in the foot frame) have the most agreeing
-    printed terms of the three checked in full (then the fewest errata), at 12 states."""
+    """The registered readings (eq. 22 in joint rates, eq. 23 in the foot frame, eq. 21's garbled entries
+    unreadable) rank first of the four checked in full, at 12 states: most agreeing printed terms, then
+    the fewest errata (reading h23-h34 with the gammas agrees as often and adds errata)."""
     from lagrangian_zoo import crosscheck
     counts = crosscheck.reading_counts("walking_leg", n_states=12, seed=0)
-    assert counts[0].chosen and len(counts) == 3
+    assert counts[0].chosen and len(counts) == 4
     assert min(counts, key=lambda r: r.rank()) is counts[0]
     assert all(r.counts.get("unexplained", 0) == 0 for r in counts)
-    assert counts[0].counts["agrees"] > max(r.counts["agrees"] for r in counts[1:])
+    assert counts[0].counts["agrees"] >= max(r.counts["agrees"] for r in counts[1:])
+    gam = [r for r in counts if "gammas" in r.name][0]
+    assert gam.counts["agrees"] == counts[0].counts["agrees"] and gam.errata == counts[0].errata + 4
+
+
+def test_eq21_read_with_the_gammas_against_sympy(chain):
+    """Eq. 21's garbled h23, h24, h33, h34 read as printed with the gammas: each differs from the sympy
+    mass matrix of the planar chain (h34 through its undefined I1), each correction equals it."""
+    H, _ = chain
+    rows = {r[0]: r for r in W.printed_term_data(h_form="gammas")[0]}
+    for ij in ("23", "24", "33", "34"):
+        _, printed, _, _, _, corrected, _ = rows[f"h{ij}"]
+        ref = H[int(ij[0]) - 2, int(ij[1]) - 2]
+        assert not _same(printed, ref) and _same(corrected, ref), ij

@@ -744,6 +744,15 @@ _H_UNREADABLE = {
     "33": "J1 + m4(L3^2 + 2 xC4 g11) (printed as h13)",
     "34": "I1 + m4 xC4 g21 (printed as n43 h34)",
 }
+# reading "gammas" of h23, h24, h33, h34: the printed texts taken as the entries they stand beside (their
+# labels h12, h42 = h14, h13, n43 h34 are garbled), "I1" (undefined: a random symbol) as printed
+_H_GAMMA = {
+    "23": ("J1 + m4*L3**2 + (m1*xC1 + m4*L2)*gamma23 + m4*xC4*(2*gamma11 + gamma22)",
+           "J2 (not J1), m3 xC3 + m4 L3 (not m1 xC1 + m4 L2) and gamma21 (not gamma11): four misprints"),
+    "24": ("J1 + m4*xC4*(gamma21 + gamma21)", "gamma22 + gamma21: the second gamma21 is gamma22"),
+    "33": ("J1 + m4*(L3**2 + 2*xC4*gamma11)", "J2 (not J1) and gamma21 (not gamma11)"),
+    "34": ("I1 + m4*xC4*gamma21", "J1 printed as I1 (undefined)"),
+}
 _H_RECON = {   # from eqs. 19-20 and the links of eq. 9 (the shoulder axis e11, the planar hip-knee-foot)
     "11": "I1_11 + I2_11*C2**2 + I2_22*S2**2 + I3_11*C23**2 + I3_22*S23**2 + I4_11*C234**2 + I4_22*S234**2"
           " + m2*alpha11**2 + m3*(beta11 + alpha12)**2 + m4*(beta11 + beta12 + alpha13)**2",
@@ -1012,19 +1021,22 @@ def _ref_G(i, j):
     return fn
 
 
-READINGS = {"B": ("joint rates", "link rates"), "A": ("foot frame", "e1 frame")}   # the chosen one first
+READINGS = {"B": ("joint rates", "link rates"), "A": ("foot frame", "e1 frame"),
+            "H": ("unreadable", "gammas")}   # the chosen one first
 
 
-def printed_term_data(b_basis: str = "joint rates", a_frame: str = "foot frame"):
+def printed_term_data(b_basis: str = "joint rates", a_frame: str = "foot frame", h_form: str = "unreadable"):
     """The terms as plain data: (name, printed or None, equation, reference key, unreadable text,
     correction expression or None, correction reason), and the reference functions.
 
     b_basis: eq. 22's product vector, "joint rates" (q1'^2, q1'q2', q1'q3', q1'q4', q2'^2, q2'q3', q3'^2)
     or "link rates" (..., w2^2, w3^2, w4^2); a_frame: eq. 23's F_G on "foot frame" (e41, e42, e43;
-    tau + A F_G = ...) or "e1 frame" (e11, e12, e13; tau = ... + A F_G). See ``READINGS``."""
-    if b_basis not in READINGS["B"] or a_frame not in READINGS["A"]:
+    tau + A F_G = ...) or "e1 frame" (e11, e12, e13; tau = ... + A F_G); h_form: h23, h24, h33, h34
+    "unreadable" (mislabelled, J's and gammas mixed up) or read as printed with the gammas ("gammas").
+    See ``READINGS``."""
+    if b_basis not in READINGS["B"] or a_frame not in READINGS["A"] or h_form not in READINGS["H"]:
         raise ZooError(f"walking_leg readings: b_basis {b_basis!r} must be one of {READINGS['B']}, "
-                       f"a_frame {a_frame!r} one of {READINGS['A']}")
+                       f"a_frame {a_frame!r} one of {READINGS['A']}, h_form {h_form!r} one of {READINGS['H']}")
     rows, refs = [], {}
 
     def add(name, printed, eq, ref_fn, unreadable="", corrected=None, reason=""):
@@ -1056,7 +1068,10 @@ def printed_term_data(b_basis: str = "joint rates", a_frame: str = "foot frame")
         add(name, text, "eq. 9 (with eqs. 11, 13, 15)", _ref_com(LEG_JOINTS[i - 1], k))
     for ij, text in _H.items():
         i, j = int(ij[0]), int(ij[1])
-        if text is None:
+        if h_form == "gammas" and ij in _H_GAMMA:
+            printed, reason = _H_GAMMA[ij]
+            add(f"h{ij}", printed, "eq. 21", _ref_H(i, j), corrected=_H_RECON[ij], reason=reason)
+        elif text is None:
             add(f"h{ij}", None, "eq. 21", _ref_H(i, j), unreadable=_H_UNREADABLE[ij], corrected=_H_RECON[ij],
                 reason="the leg's inertia about the joint axes, from eqs. 19-20 and the link geometry of eq. 9")
         else:
@@ -1157,21 +1172,22 @@ def _add_eq6(add):
 
 
 TERM_RANGES = {"theta": (-1.3, 1.3)}   # away from the Euler angles' gimbal lock at theta = +-pi/2
+GAMMA_RANGES = {**TERM_RANGES, "I1": (0.0, 1e-4)}   # reading "gammas": h34's undefined I1, any value
 
 
-def build_printed_terms(b_basis: str = "joint rates", a_frame: str = "foot frame"):
+def build_printed_terms(b_basis: str = "joint rates", a_frame: str = "foot frame", h_form: str = "unreadable"):
     """A crosscheck.PrintedTerms of the data above (the chosen readings of eqs. 22 and 23, the others
     as ``readings``), or None when the cross-check lacks the "quantity" kind."""
     from .. import crosscheck
     if "reference" not in getattr(crosscheck.Term, "__dataclass_fields__", {}):
         return None
-    rows, refs = printed_term_data(b_basis, a_frame)
+    rows, refs = printed_term_data(b_basis, a_frame, h_form)
     terms = tuple(crosscheck.Term(name, "quantity", printed=printed, equation=eq, reference=ref,
                                   unreadable=unreadable, group=eq)   # one scale per printed matrix
                   for name, printed, eq, ref, unreadable, _, _ in rows)
     corrections = tuple(crosscheck.Correction(name, reason, expr=corr)
                         for name, _, _, _, _, corr, reason in rows if corr is not None)
-    chosen = (b_basis, a_frame) == (READINGS["B"][0], READINGS["A"][0])
+    chosen = (b_basis, a_frame, h_form) == (READINGS["B"][0], READINGS["A"][0], READINGS["H"][0])
     readings = ()
     if chosen:
         readings = (
@@ -1181,11 +1197,16 @@ def build_printed_terms(b_basis: str = "joint rates", a_frame: str = "foot frame
                                lambda: build_printed_terms(READINGS["B"][1], a_frame)),
             crosscheck.Reading("eq. 23 on (e11, e12, e13)", "F_G on the shoulder frame, tau = ... + A F_G (A_41 "
                                "fails; rows 2-4 do not read with any gammas)",
-                               lambda: build_printed_terms(b_basis, READINGS["A"][1])))
+                               lambda: build_printed_terms(b_basis, READINGS["A"][1])),
+            crosscheck.Reading("eq. 21's h23-h34 with the gammas", "the garbled h23, h24, h33, h34 read as printed "
+                               "beside them, with the gammas (as many agree, more errata: J1 for J2, gamma11 for "
+                               "gamma21, I1 for J1)", lambda: build_printed_terms(b_basis, a_frame, READINGS["H"][1])))
     return crosscheck.PrintedTerms(source="eqs. 6, 9, 11-17, 19-24 of the paper", terms=terms,
-                                   corrections=corrections, references=refs, ranges=TERM_RANGES,
+                                   corrections=corrections, references=refs,
+                                   ranges=GAMMA_RANGES if h_form == "gammas" else TERM_RANGES,
                                    inputs=("tau1", "tau2", "tau3"),
-                                   reading=f"eq. 22 in {b_basis}, eq. 23 in the {a_frame}", readings=readings)
+                                   reading=f"eq. 22 in {b_basis}, eq. 23 in the {a_frame}, h23-h34 {h_form}",
+                                   readings=readings)
 # ================================ end of the printed terms ====================================
 
 
