@@ -54,8 +54,14 @@ from .simulate import simulate
 AGREEMENT_TOL = 1e-8
 TARGET_ERROR = 1e-8
 
-FULL = dict(single_t=10.0, batch_B=1000, batch_steps=2000, wp_B=100, wp_T=2.0, repeats=3)
-QUICK = dict(single_t=0.2, batch_B=16, batch_steps=100, wp_B=4, wp_T=0.2, repeats=1)
+# Sizes. Every section times its runs after an untimed warm-up (set-up and first-use costs out);
+# --quick keeps each figure's meaning (same horizon T and tolerance for the integrator-order search,
+# same kinds of runs) with fewer trajectories and steps, so that its ratios reproduce the full ones.
+# real_budget, scenario_budget: about how long [s] one timed figure of this project runs.
+FULL = dict(single_t=10.0, batch_B=500, batch_steps=1000, wp_B=20, wp_T=2.0, repeats=3,
+            real_B=8, real_budget=3.0, scenario_budget=3.0)
+QUICK = dict(single_t=2.0, batch_B=50, batch_steps=200, wp_B=4, wp_T=2.0, repeats=3,
+             real_B=2, real_budget=0.4, scenario_budget=0.4)
 
 
 def _mujoco():
@@ -233,23 +239,47 @@ def _random_states(pair, B, seed=0):
 
 
 def bench_mechanism(mech, cfg, threads=(1, 2), log=print) -> dict:
+    """single, batch, floor, agreement and the integrator-order comparison on the URDF pair."""
     mujoco, _ = _mujoco()
     pair = Pair(mech)
     plant, m = pair.plant, pair.m
     dt = 1e-3
     inputs = _open_loop_inputs(mech)
-    reps = cfg["repeats"]
-    out = {"mechanism": mech.name, "nv": int(plant.nv), "dt": dt}
+    out = {"mechanism": mech.name, "model": "URDF (both engines read the same file)", "nv": int(plant.nv), "dt": dt}
+    out["single"], single_diff = _single(pair, inputs, cfg, log)
+    out["batch"], agreement, out["floor"] = _batch(pair, inputs, cfg, threads, log)
+    agreement = {"tolerance": AGREEMENT_TOL, "single_max_diff": single_diff, **agreement}
+    agreement["max_diff"] = max(v for k, v in agreement.items() if k.endswith("max_diff"))
+    agreement["ok"] = bool(agreement["max_diff"] <= AGREEMENT_TOL)
+    out["agreement"] = agreement
+    # ---- integrator order (only when the engines agree: else there is no common reference) -----
+    if agreement["ok"]:
+        out["work_precision"] = _work_precision(pair, inputs, cfg, log)
+    else:
+        out["work_precision"] = {"what": WORK_PRECISION_WHAT, "target_error": TARGET_ERROR,
+                                 "speedup_vs_mujoco": None, "skipped": "the engines disagree"}
+        log(f"{mech.name} agreement FAILED: max |diff| {agreement['max_diff']:.3g} > {AGREEMENT_TOL:g}")
+    m.opt.timestep = dt
+    return out
 
-    # ---- single ------------------------------------------------------------------------------
+
+def _single(pair, inputs, cfg, log):
+    """One trajectory, RK4 at 1 ms: ``simulate`` against mujoco.rollout of one trajectory (C to C)
+    and against a Python loop of mj_step (what a MuJoCo user stepping from Python gets)."""
+    mujoco, _ = _mujoco()
+    plant, m, reps = pair.plant, pair.m, cfg["repeats"]
+    dt = 1e-3
     T = cfg["single_t"]
     n = int(round(T / dt))
     q0, v0 = _random_states(pair, 1, seed=1)
     q0, v0 = q0[0], v0[0]
-    t_grid = np.arange(n) * dt
-    qfrc = pair.qfrc(_schedule(inputs, t_grid))
-    ours = _median_time(lambda: simulate(plant, q0, v0, T, inputs=inputs, dt=dt), reps)
+    qfrc = pair.qfrc(_schedule(inputs, np.arange(n) * dt))
     m.opt.timestep = dt
+
+    def ours():
+        return simulate(plant, q0, v0, T, inputs=inputs, dt=dt)
+    r_single = ours()                       # warm-up (first-use costs), and the result compared
+    t_ours = _median_time(ours, reps)
 
     def mj_loop():
         d = pair.d
@@ -263,24 +293,42 @@ def bench_mechanism(mech, cfg, threads=(1, 2), log=print) -> dict:
             mujoco.mj_step(m, d)
             qs[k + 1], vs[k + 1] = d.qpos, d.qvel
         return qs, vs
-
-    theirs = _median_time(mj_loop, reps)
+    t_loop = _median_time(mj_loop, reps)
+    init = pair.initial_states(q0[None], v0[None])
+    control = np.ascontiguousarray(qfrc[None])
+    with _Rollout(0) as ro:
+        def mj_rollout():
+            return ro.rollout(m, [pair.d], init, control, control_spec=mujoco.mjtState.mjSTATE_QFRC_APPLIED,
+                              nstep=n)[0]
+        states = mj_rollout()
+        t_roll = _median_time(mj_rollout, reps)
     engine = "compiled kernel" if kernel.for_plant(plant) is not None else "python"
     with kernel.using("off"):       # the Python path, for reference (what a machine without a compiler gets)
         python_single = _median_time(lambda: simulate(plant, q0, v0, T, inputs=inputs, dt=dt), reps)
-    r_single = simulate(plant, q0, v0, T, inputs=inputs, dt=dt)
     qs, vs = mj_loop()
     th, om = pair.angles(r_single["q"], r_single["v"])
     th_mj = np.stack([qs[:, qa] for _, _, _, qa, _ in pair.slots], axis=-1)
     om_mj = np.stack([vs[:, da] for _, _, _, _, da in pair.slots], axis=-1)
-    single_diff = max(_angle_diff(th, th_mj), float(np.abs(om - om_mj).max()))
-    out["single"] = {"steps": n, "engine": engine, "ours_steps_per_s": n / ours, "mujoco_steps_per_s": n / theirs,
-                     "ratio_vs_mujoco": theirs / ours, "python_path_steps_per_s": n / python_single,
-                     "python_path_ratio_vs_mujoco": theirs / python_single}
-    log(f"  single ({engine}): {n / ours:,.0f} vs MuJoCo {n / theirs:,.0f} steps/s "
-        f"(Python path {n / python_single:,.0f})")
+    th_ro, om_ro = pair.mj_angles(states[0])
+    diff = max(_angle_diff(th, th_mj), float(np.abs(om - om_mj).max()),
+               _angle_diff(th[1:], th_ro), float(np.abs(om[1:] - om_ro).max()))
+    out = {"steps": n, "engine": engine, "ours_steps_per_s": n / t_ours,
+           "mujoco_rollout_steps_per_s": n / t_roll, "ratio_vs_mujoco_rollout": t_roll / t_ours,
+           "mujoco_mj_step_loop_steps_per_s": n / t_loop, "ratio_vs_mj_step_loop": t_loop / t_ours,
+           "ratio_vs_mujoco": t_roll / t_ours,            # the C-to-C comparison
+           "python_path_steps_per_s": n / python_single, "python_path_ratio_vs_mujoco": t_roll / python_single}
+    log(f"{pair.mech.name} single ({engine}): {n / t_ours:,.0f} steps/s vs MuJoCo rollout {n / t_roll:,.0f}, "
+        f"mj_step loop {n / t_loop:,.0f} (Python path {n / python_single:,.0f})")
+    return out, diff
 
-    # ---- batch -------------------------------------------------------------------------------
+
+def _batch(pair, inputs, cfg, threads, log):
+    """B trajectories: ``simulate_batch`` against mujoco.rollout at equal thread counts; the
+    agreement of their trajectories; the abaInParallel floor."""
+    mujoco, _ = _mujoco()
+    plant, m, reps = pair.plant, pair.m, cfg["repeats"]
+    dt = 1e-3
+    m.opt.timestep = dt
     B, nstep = cfg["batch_B"], cfg["batch_steps"]
     Tb = nstep * dt
     Q, V = _random_states(pair, B, seed=2)
@@ -288,50 +336,37 @@ def bench_mechanism(mech, cfg, threads=(1, 2), log=print) -> dict:
     control = np.ascontiguousarray(np.broadcast_to(pair.qfrc(_schedule(inputs, np.arange(nstep) * dt)),
                                                    (B, nstep, m.nv)))
     cspec = mujoco.mjtState.mjSTATE_QFRC_APPLIED
-    out["batch"] = {"trajectories": B, "steps": nstep}
-    agreement = {"tolerance": AGREEMENT_TOL, "single_max_diff": single_diff}
-    fractions = {}
-    floor = {}
+    out = {"trajectories": B, "steps": nstep}
+    agreement, floor, fractions = {}, {}, {}
     for th_n in threads:
         datas = [mujoco.MjData(m) for _ in range(th_n)]
         with _Rollout(th_n if th_n > 1 else 0) as ro:
             def run_mj():
                 return ro.rollout(m, datas, init, control, control_spec=cspec, nstep=nstep)
-            run_mj()   # warm-up (thread pool start)
+            states = run_mj()[0]   # warm-up (thread pool start), and the states compared
             t_mj = _median_time(run_mj, reps)
-            states = run_mj()[0]
 
         def run_ours():
             return simulate_batch(plant, Q, V, Tb, inputs=inputs, dt=dt, threads=th_n, energy=False)
+        res = run_ours()           # warm-up, and the result compared
         t_ours = _median_time(run_ours, reps)
-        res = run_ours()
-        out["batch"]["engine"] = "compiled kernel" if res.info["paths"].startswith("compiled") else "python"
+        out["engine"] = "compiled kernel" if res.info["paths"].startswith("compiled") else "python"
         ours_rate, mj_rate = B * nstep / t_ours, B * nstep / t_mj
-        out["batch"][f"threads_{th_n}"] = {"ours_traj_steps_per_s": ours_rate, "mujoco_traj_steps_per_s": mj_rate,
-                                           "ratio_vs_mujoco": t_mj / t_ours}
-        log(f"  batch, {th_n} thread(s): {ours_rate:,.0f} vs mujoco.rollout {mj_rate:,.0f} trajectory-steps/s")
+        out[f"threads_{th_n}"] = {"ours_traj_steps_per_s": ours_rate, "mujoco_traj_steps_per_s": mj_rate,
+                                  "ratio_vs_mujoco": t_mj / t_ours}
+        log(f"{pair.mech.name} batch {B} x {nstep}, {th_n} thread(s): {ours_rate:,.0f} vs mujoco.rollout "
+            f"{mj_rate:,.0f} trajectory-steps/s")
         th_o, om_o = pair.angles(res.q[1:], res.v[1:])           # rollout's states are after each step
         th_m, om_m = pair.mj_angles(np.swapaxes(states, 0, 1))
         agreement[f"batch_threads_{th_n}_max_diff"] = max(_angle_diff(th_o, th_m), float(np.abs(om_o - om_m).max()))
+        del res, states
         # floor: one abaInParallel state
         cost = _aba_cost(plant, Q, V, th_n, reps)
         floor[f"threads_{th_n}"] = {"us_per_state": cost * 1e6, "rk4_floor_traj_steps_per_s": 1 / (4 * cost),
                                     "batch_fraction_of_floor": ours_rate * 4 * cost}
         fractions[th_n] = ours_rate * 4 * cost
     floor["batch_fraction_of_floor"] = fractions[threads[0]]
-    out["floor"] = floor
-
-    agreement["max_diff"] = max(v for k, v in agreement.items() if k.endswith("max_diff"))
-    agreement["ok"] = bool(agreement["max_diff"] <= AGREEMENT_TOL)
-    out["agreement"] = agreement
-    # ---- work precision (only when the engines agree: else there is no common reference) -----
-    if agreement["ok"]:
-        out["work_precision"] = _work_precision(pair, inputs, cfg, log)
-    else:
-        out["work_precision"] = {"target_error": TARGET_ERROR, "speedup_vs_mujoco": None,
-                                 "skipped": "the engines disagree"}
-        log(f"  agreement FAILED: max |diff| {agreement['max_diff']:.3g} > {AGREEMENT_TOL:g}")
-    return out
+    return out, agreement, floor
 
 
 def _angle_diff(a, b):
@@ -355,8 +390,14 @@ def _final_error(pair, th, om, th_ref, om_ref):
     return max(_angle_diff(th, th_ref), float(np.abs(om - om_ref).max()))
 
 
+WORK_PRECISION_WHAT = ("integrator-order comparison: the wall time each engine needs to reach a final-state error "
+                       "<= target, this project with its best integrator (DOP853, 8th order, or RK4) against "
+                       "MuJoCo's RK4 (4th order); rk4_vs_mujoco is the same comparison at the same order")
+
+
 def _work_precision(pair, inputs, cfg, log):
-    """Loosest setting of each engine with final-state error <= TARGET_ERROR, and its wall time."""
+    """Fewest steps (or loosest tolerance) of each engine with final-state error <= TARGET_ERROR,
+    and its wall time: an integrator-order comparison (see WORK_PRECISION_WHAT)."""
     mujoco, _ = _mujoco()
     plant, m = pair.plant, pair.m
     B, T, reps = cfg["wp_B"], cfg["wp_T"], cfg["repeats"]
@@ -364,13 +405,14 @@ def _work_precision(pair, inputs, cfg, log):
     ref = simulate_batch(plant, Q, V, T, inputs=inputs, dt=T / 10, integrator="adaptive", rtol=1e-13, atol=1e-15,
                          record_every=None, energy=False)
     th_ref, om_ref = pair.angles(ref.q_final, ref.v_final)
+    unit = grid_unit(inputs, T)
     tried = {"ours": [], "mujoco": []}
 
     def ours_error(**kw):
         r = simulate_batch(plant, Q, V, T, inputs=inputs, record_every=None, energy=False, **kw)
         return _final_error(pair, *pair.angles(r.q_final, r.v_final), th_ref, om_ref)
 
-    best = None
+    adaptive = None
     # batched DOP853: loosen rtol until the error exceeds the target
     for rtol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
         kw = dict(integrator="adaptive", rtol=rtol, atol=rtol * 1e-2, dt=T)
@@ -378,79 +420,134 @@ def _work_precision(pair, inputs, cfg, log):
         tried["ours"].append({"integrator": "adaptive", "rtol": rtol, "error": err})
         if err <= TARGET_ERROR:
             t = _median_time(lambda: ours_error(**kw), reps)
-            best = {"integrator": "adaptive (DOP853, batched error norm)", "rtol": rtol, "error": err, "seconds": t}
+            adaptive = {"integrator": "adaptive (DOP853, batched error norm)", "rtol": rtol, "error": err, "seconds": t}
             break
-    # batched RK4: the largest step that reaches the target
+
+    # batched RK4: the fewest steps that reach the target
     def rk4_error(n):
         err = ours_error(integrator="rk4", dt=T / n, check_stiffness=False)
-        tried["ours"].append({"integrator": "rk4", "dt": T / n, "error": err})
+        tried["ours"].append({"integrator": "rk4", "n": n, "dt": T / n, "error": err})
         return err
-    n, err = _largest_step(rk4_error, T)
+    rk4 = None
+    n, err = fewest_steps(rk4_error, T, unit)
     if n is not None:
         kw = dict(integrator="rk4", dt=T / n, check_stiffness=False)
-        t = _median_time(lambda: ours_error(**kw), reps)
-        if best is None or t < best["seconds"]:
-            best = {"integrator": "rk4", "dt": T / n, "error": err, "seconds": t}
-    init = pair.initial_states(Q, V)
-    datas = [mujoco.MjData(m)]
+        rk4 = {"integrator": "rk4", "n": n, "dt": T / n, "error": err,
+               "seconds": _median_time(lambda: ours_error(**kw), reps)}
+    candidates = [c for c in (adaptive, rk4) if c is not None]
+    best = min(candidates, key=lambda c: c["seconds"]) if candidates else None
     mj = None
     with _Rollout(0) as ro:
-        def mj_run(n):
-            m.opt.timestep = T / n
-            control = np.ascontiguousarray(np.broadcast_to(pair.qfrc(_schedule(inputs, np.arange(n) * (T / n))),
-                                                           (B, n, m.nv)))
-            return lambda: ro.rollout(m, datas, init, control, control_spec=mujoco.mjtState.mjSTATE_QFRC_APPLIED,
-                                      nstep=n)
+        runs = MujocoRuns(pair, inputs, Q, V, T, ro)
 
         def mj_error(n):
-            th, om = pair.mj_angles(mj_run(n)()[0][:, -1])
-            err = _final_error(pair, th, om, th_ref, om_ref)
-            tried["mujoco"].append({"dt": T / n, "error": err})
+            err = runs.error(n, th_ref, om_ref)
+            tried["mujoco"].append({"n": n, "dt": T / n, "error": err})
             return err
-        n, err = _largest_step(mj_error, T)
+        n, err = fewest_steps(mj_error, T, unit)
         if n is not None:
-            mj = {"integrator": "MuJoCo RK4", "dt": T / n, "error": err, "seconds": _median_time(mj_run(n), reps)}
+            mj = {"integrator": "MuJoCo RK4", "n": n, "dt": T / n, "error": err,
+                  "seconds": _median_time(runs.runner(n), reps)}
     m.opt.timestep = 1e-3
+    out = {"what": WORK_PRECISION_WHAT, "target_error": TARGET_ERROR, "trajectories": B, "t_final": T,
+           "step_unit": unit, "ours": best, "ours_rk4": rk4, "ours_adaptive": adaptive, "mujoco": mj,
+           "speedup_vs_mujoco": None, "rk4_vs_mujoco": None, "tried": tried}
     if best is None or mj is None:
-        return {"target_error": TARGET_ERROR, "ours": best, "mujoco": mj, "speedup_vs_mujoco": None, "tried": tried}
-    log(f"  work-precision: ours {best['integrator']} {best['seconds']:.3g} s, MuJoCo RK4 dt {mj['dt']:.3g} s "
-        f"{mj['seconds']:.3g} s")
-    return {"target_error": TARGET_ERROR, "trajectories": B, "t_final": T, "ours": best, "mujoco": mj,
-            "speedup_vs_mujoco": mj["seconds"] / best["seconds"], "tried": tried}
+        return out
+    out["speedup_vs_mujoco"] = mj["seconds"] / best["seconds"]
+    if rk4 is not None:
+        out["rk4_vs_mujoco"] = mj["seconds"] / rk4["seconds"]
+    log(f"{pair.mech.name} integrator order: ours {best['integrator']} {best['seconds']:.3g} s, "
+        f"MuJoCo RK4 n = {mj['n']} (dt {mj['dt']:.4g} s) {mj['seconds']:.3g} s"
+        + (f"; our RK4 n = {rk4['n']} {rk4['seconds']:.3g} s" if rk4 else ""))
+    return out
 
 
-def _largest_step(error_of, T, n_max=200_000):
-    """(n, error) with the fewest steps n over [0, T] found such that error_of(n) <= TARGET_ERROR.
+class MujocoRuns:
+    """MuJoCo's batched RK4 runs of the work-precision trajectories at n steps over [0, T]."""
 
-    Two runs (1 ms and 0.5 ms) give the observed order p and constant of error ~ C dt^p; the
-    predicted n is then verified, and increased by 10 % until the target is met (or halved while
-    it still is, when 1 ms is already good enough)."""
-    n0 = max(1, int(round(T / 1e-3)))
-    e0 = error_of(n0)
-    if e0 <= TARGET_ERROR:
-        n, e = n0, e0
-        while n > 1:
-            m = max(1, n // 2)
-            em = error_of(m)
-            if em > TARGET_ERROR:
-                break
-            n, e = m, em
-        return n, e
-    e1 = error_of(2 * n0)
-    p = float(np.clip(np.log2(e0 / e1) if e1 > 0 else 4.0, 1.0, 10.0))
-    n = max(n0 + 1, int(np.ceil(n0 * (e0 / TARGET_ERROR) ** (1 / p) * 1.02)))
-    while n <= n_max:
-        if e1 <= TARGET_ERROR and n >= 2 * n0:
-            return 2 * n0, e1                  # the 0.5 ms run already met it
-        e = error_of(n)
-        if e <= TARGET_ERROR:
-            return n, e
-        n = int(np.ceil(n * 1.1))
-    return None, None
+    def __init__(self, pair, inputs, Q, V, T, ro):
+        self.pair, self.inputs, self.T, self.ro = pair, inputs, T, ro
+        self.init = pair.initial_states(Q, V)
+        self.datas = [pair.mujoco.MjData(pair.m)]
+
+    def runner(self, n):
+        """A function running all trajectories for n steps of T / n (inputs held over each step)."""
+        pair, m = self.pair, self.pair.m
+        control = np.ascontiguousarray(np.broadcast_to(pair.qfrc(_schedule(self.inputs, np.arange(n) * (self.T / n))),
+                                                       (len(self.init), n, m.nv)))
+        cspec = pair.mujoco.mjtState.mjSTATE_QFRC_APPLIED
+
+        def run():
+            m.opt.timestep = self.T / n
+            return self.ro.rollout(m, self.datas, self.init, control, control_spec=cspec, nstep=n)[0]
+        return run
+
+    def error(self, n, th_ref, om_ref) -> float:
+        """Final-state error of the n-step run against the reference angles and rates."""
+        th, om = self.pair.mj_angles(self.runner(n)()[:, -1])
+        return _final_error(self.pair, th, om, th_ref, om_ref)
+
+
+def grid_unit(inputs, T, max_unit=10_000) -> int:
+    """The smallest k such that, with n a multiple of k, every breakpoint of the input schedule in
+    (0, T) falls on the grid of n steps of T / n. A breakpoint inside a step is a jump that step
+    integrates at first order (MuJoCo holds the input of the step's start): a step search over
+    other n measures that jump, not the integrator (odd n miss the switch at 1 s of a 2 s run)."""
+    from fractions import Fraction
+    unit = 1
+    for b in inputs.breakpoints(0.0, T):
+        frac = Fraction(float(b) / T).limit_denominator(max_unit)
+        if abs(float(frac) * T - b) > 1e-12 * T:
+            raise ZooError(f"input breakpoint {b} s is not a simple fraction of the horizon {T} s")
+        unit = unit * frac.denominator // np.gcd(unit, frac.denominator)
+    return int(unit)
+
+
+def fewest_steps(error_of, T, unit=1, n_max=200_000):
+    """(n, error): the fewest steps n (a multiple of ``unit``) over [0, T] with error_of(n) <=
+    TARGET_ERROR, and its error; (None, None) if even n_max steps miss it.
+
+    The error is taken as decreasing in n (the integrator's asymptotic regime). Two runs (1 ms and
+    0.5 ms) give the observed order p of error ~ C dt^p and a predicted n; a bracket [fails, meets]
+    around it is found by widening 3 % at a time and then bisected down to one unit."""
+    def up(n):
+        return max(unit, int(np.ceil(n / unit)) * unit)
+    n0 = up(T / 1e-3)
+    e0, e1 = error_of(n0), error_of(up(2 * n0))
+    known = {n0: e0, up(2 * n0): e1}
+
+    def err(n):
+        if n not in known:
+            known[n] = error_of(n)
+        return known[n]
+    p = float(np.clip(np.log2(e0 / e1) if e1 > 0 and e0 > 0 else 4.0, 1.0, 10.0))
+    guess = up(n0 * (max(e0, 1e-300) / TARGET_ERROR) ** (1 / p)) if e0 > 0 else unit
+    guess = min(max(guess, unit), up(n_max))
+    # bracket: lo fails (or is 0: no fewer step count exists), hi meets
+    if err(guess) <= TARGET_ERROR:
+        hi, lo = guess, guess
+        while lo > 0 and err(lo) <= TARGET_ERROR:
+            hi = lo
+            lo = up(lo * 0.97) if up(lo * 0.97) < lo else lo - unit
+    else:
+        lo, hi = guess, guess
+        while err(hi) > TARGET_ERROR:
+            lo = hi
+            if hi >= n_max:
+                return None, None
+            hi = min(up(hi * 1.03) if up(hi * 1.03) > hi else hi + unit, up(n_max))
+    while hi - lo > unit:                     # bisection on multiples of unit
+        mid = lo + ((hi - lo) // unit // 2) * unit
+        if err(mid) <= TARGET_ERROR:
+            hi = mid
+        else:
+            lo = mid
+    return hi, known[hi]
 
 
 def largest_mechanism() -> str | None:
-    """The comparable mechanism with the most velocities (ties: by name), other than rotary_pendulum."""
+    """The mechanism with the most velocities (ties: by name), other than rotary_pendulum."""
     best = None
     for name in list_mechanisms():
         if name == "rotary_pendulum":
@@ -459,25 +556,97 @@ def largest_mechanism() -> str | None:
             mech = load(name)
         except ZooError:
             continue
-        if comparable(mech) and (best is None or mech.model.nv > best[0]):
+        if best is None or mech.model.nv > best[0]:
             best = (mech.model.nv, name)
     return best[1] if best else None
 
 
+def bench_real_model(name, cfg, threads=(1, 2), log=print) -> dict:
+    """single and batch on a mechanism's real model: the Plant of its passive scenario (force
+    elements, constraints included), whatever path ``simulate``/``simulate_batch`` take, against
+    MuJoCo on the MJCF export (one rollout, a Python mj_step loop, batched rollout). The
+    trajectories are not compared (the MJCF lacks what ``mujoco_omits`` lists)."""
+    from .bench_scenarios import path_of, setup, steps_for, timed
+    mujoco, _ = _mujoco()
+    su = setup(load(name), "passive")
+    sc, plant, q0, v0, mj = su.sc, su.plant, su.q0, su.v0, su.mujoco
+    dt, budget, total = sc.dt, cfg["real_budget"], max(1, int(round(sc.t_final / sc.dt)))
+    out = {"mechanism": name, "model": "real model (the passive scenario's Plant) against its MJCF export",
+           "nv": int(plant.nv), "dt": dt, "mujoco_omits": mj.omits}
+
+    def ours(n):
+        return simulate(plant, q0, v0, n * dt, dt=dt)
+    path = path_of(ours(10), plant, None)               # warm-up
+    n = steps_for(ours, total, budget)
+    t_ours, _ = timed(lambda: ours(n), budget)
+    run_ro = mj.runner(n)
+    run_ro()
+    t_ro, _ = timed(run_ro, budget / 4)
+    m, d = mj.m, mj.d
+
+    def mj_loop():
+        mujoco.mj_setState(m, d, mj.init, mj.spec)
+        qs = np.empty((n + 1, m.nq))
+        qs[0] = d.qpos
+        for k in range(n):
+            mujoco.mj_step(m, d)
+            qs[k + 1] = d.qpos
+        return qs
+    t_loop, _ = timed(mj_loop, budget / 4)
+    out["single"] = {"steps": n, "engine": path, "ours_steps_per_s": n / t_ours,
+                     "mujoco_rollout_steps_per_s": n / t_ro, "ratio_vs_mujoco_rollout": t_ro / t_ours,
+                     "mujoco_mj_step_loop_steps_per_s": n / t_loop, "ratio_vs_mj_step_loop": t_loop / t_ours,
+                     "ratio_vs_mujoco": t_ro / t_ours}
+    log(f"{name} real model single ({path}, {n} steps of {dt:g} s): {n / t_ours:,.0f} steps/s vs MuJoCo rollout "
+        f"{n / t_ro:,.0f}, mj_step loop {n / t_loop:,.0f}")
+    # batch: B copies of the passive start, rates perturbed by up to 1e-3 rad/s or m/s (regular motion)
+    B = cfg["real_B"]
+    V = v0 + np.random.default_rng(4).uniform(-1e-3, 1e-3, (B, plant.nv))
+    Q = np.tile(q0, (B, 1))
+    init = np.empty((B, mj.init.size))
+    for i in range(B):                # the set-up start (a planar root's settled slide kept), rates of row i
+        mujoco.mj_setState(m, d, mj.init, mj.spec)
+        d.qvel[:] = mj.map.to_mujoco(q0, V[i])[1]
+        mujoco.mj_getState(m, d, init[i], mj.spec)
+    out["batch"] = {"trajectories": B}
+    for th_n in threads:
+        def run_ours(k):
+            return simulate_batch(plant, Q, V, k * dt, dt=dt, threads=th_n, energy=False, record_every=None)
+        res = run_ours(2)
+        out["batch"]["engine"] = res.info["paths"]
+        nb = out["batch"]["steps"] = out["batch"].get("steps") or steps_for(run_ours, total, budget)
+        t_b, _ = timed(lambda: run_ours(nb), budget)
+        datas = [mujoco.MjData(m) for _ in range(th_n)]
+        with _Rollout(th_n if th_n > 1 else 0) as ro:
+            def run_mj():
+                return ro.rollout(m, datas, init, nstep=nb)
+            run_mj()
+            t_m, _ = timed(run_mj, budget / 4)
+        out["batch"][f"threads_{th_n}"] = {"ours_traj_steps_per_s": B * nb / t_b,
+                                           "mujoco_traj_steps_per_s": B * nb / t_m, "ratio_vs_mujoco": t_m / t_b}
+        log(f"{name} real model batch {B} x {nb}, {th_n} thread(s): {B * nb / t_b:,.0f} vs mujoco.rollout "
+            f"{B * nb / t_m:,.0f} trajectory-steps/s")
+    lacks = "; ".join(s.split(":")[0] for s in mj.omits)
+    out["agreement"] = {"applicable": False, "ok": True, "why": f"different models: the MJCF export lacks {lacks}"}
+    return out
+
+
+def scenario_mechanisms() -> list[str]:
+    """The mechanisms whose scenarios the ``scenarios`` section times: all registered ones."""
+    return list_mechanisms()
+
+
 def run_bench(quick: bool = False, log=print) -> dict:
+    """Every section (see the module docstring); ``log`` gets one progress line per item."""
+    from .bench_scenarios import scenarios_section
     cfg = QUICK if quick else FULL
-    names = ["rotary_pendulum"]
+    log("rotary_pendulum: the same URDF in both engines")
+    out = bench_mechanism(load("rotary_pendulum"), cfg, log=log)
     other = largest_mechanism()
-    if other:
-        names.append(other)
-    results = {}
-    for name in names:
-        log(f"{name}:")
-        results[name] = bench_mechanism(load(name), cfg, log=log)
-    out = dict(results["rotary_pendulum"])
-    out["largest"] = results.get(other) if other else None
+    out["largest"] = bench_real_model(other, cfg, log=log) if other else None
+    out["scenarios"] = scenarios_section(scenario_mechanisms(), cfg["scenario_budget"], log)
     out["config"] = {"quick": quick, **cfg, "agreement_tolerance": AGREEMENT_TOL, "target_error": TARGET_ERROR}
-    out["agreement"]["all_ok"] = all(r["agreement"]["ok"] for r in results.values())
+    out["agreement"]["all_ok"] = out["agreement"]["ok"]
     return out
 
 
@@ -486,30 +655,51 @@ def format_table(res: dict) -> str:
     for r in [res] + ([res["largest"]] if res.get("largest") else []):
         name = r["mechanism"]
         s = r["single"]
-        rows.append((name, "single (1 traj, RK4 1 ms)", "1", f"{s['ours_steps_per_s']:,.0f}",
-                     f"{s['mujoco_steps_per_s']:,.0f}", f"{s['ratio_vs_mujoco']:.2f}", "steps/s"))
+        label = "single (1 traj, RK4 1 ms)" if r is res else f"single, real model (RK4 {r['dt']:g} s)"
+        rows.append((name, label + " vs rollout", "1", f"{s['ours_steps_per_s']:,.0f}",
+                     f"{s['mujoco_rollout_steps_per_s']:,.0f}", f"{s['ratio_vs_mujoco_rollout']:.2f}", "steps/s"))
+        rows.append((name, label + " vs mj_step loop", "1", f"{s['ours_steps_per_s']:,.0f}",
+                     f"{s['mujoco_mj_step_loop_steps_per_s']:,.0f}", f"{s['ratio_vs_mj_step_loop']:.2f}", "steps/s"))
         for k in ("threads_1", "threads_2"):
             b = r["batch"].get(k)
             if b:
                 rows.append((name, f"batch ({r['batch']['trajectories']} x {r['batch']['steps']})", k[-1],
                              f"{b['ours_traj_steps_per_s']:,.0f}", f"{b['mujoco_traj_steps_per_s']:,.0f}",
                              f"{b['ratio_vs_mujoco']:.2f}", "traj-steps/s"))
-        w = r["work_precision"]
+        w = r.get("work_precision") or {}
         if w.get("speedup_vs_mujoco"):
-            setting = (f"rtol {w['ours']['rtol']:g}" if "rtol" in w["ours"] else f"dt {w['ours']['dt']:.3g}")
-            rows.append((name, f"work-precision (err <= {w['target_error']:g})", "1",
+            setting = (f"rtol {w['ours']['rtol']:g}" if "rtol" in w["ours"] else f"n {w['ours']['n']}")
+            rows.append((name, f"integrator order (err <= {w['target_error']:g})", "1",
                          f"{w['ours']['seconds']:.3g} s ({w['ours']['integrator'].split(' ')[0]}, {setting})",
-                         f"{w['mujoco']['seconds']:.3g} s (dt {w['mujoco']['dt']:.3g})",
+                         f"{w['mujoco']['seconds']:.3g} s (RK4, n {w['mujoco']['n']})",
                          f"{w['speedup_vs_mujoco']:.2f}", "speedup"))
-        for k, f in r["floor"].items():
+            if w.get("rk4_vs_mujoco"):
+                rows.append((name, "  same order: RK4 vs RK4", "1",
+                             f"{w['ours_rk4']['seconds']:.3g} s (rk4, n {w['ours_rk4']['n']})",
+                             f"{w['mujoco']['seconds']:.3g} s (RK4, n {w['mujoco']['n']})",
+                             f"{w['rk4_vs_mujoco']:.2f}", "speedup"))
+        for k, f in (r.get("floor") or {}).items():
             if k.startswith("threads_"):
                 rows.append((name, "floor (abaInParallel)", k[-1], f"{f['us_per_state']:.3f} us/state",
                              f"{f['rk4_floor_traj_steps_per_s']:,.0f} max", f"{f['batch_fraction_of_floor']:.2f}",
                              "fraction of floor"))
         a = r["agreement"]
-        rows.append((name, "agreement (max |diff|)", "", f"{a['max_diff']:.2e}", f"tol {a['tolerance']:g}",
-                     "ok" if a["ok"] else "FAIL", "rad, rad/s"))
+        if a.get("applicable", True):
+            rows.append((name, "agreement (max |diff|)", "", f"{a['max_diff']:.2e}", f"tol {a['tolerance']:g}",
+                         "ok" if a["ok"] else "FAIL", "rad, rad/s"))
+    for name, entry in (res.get("scenarios") or {}).items():
+        for role in ("passive", "controlled"):
+            e = entry.get(role)
+            if not e:
+                continue
+            if "skipped" in e:
+                rows.append((name, f"{role}: {e['scenario']}", "1", "skipped", "", "", e["skipped"][:60]))
+                continue
+            path = "compiled" if e["path"].startswith("compiled") else "python"
+            rows.append((name, f"{role}: {e['scenario']} ({e['steps']} x {e['dt']:g} s, {path})", "1",
+                         f"{e['ours_steps_per_s']:,.0f}", f"{e['mujoco_steps_per_s']:,.0f}",
+                         f"{e['ratio_vs_mujoco']:.3f}", "steps/s (MJCF export)"))
     head = ("mechanism", "section", "thr", "lagrangian-zoo", "MuJoCo", "ratio", "unit")
     widths = [max(len(str(x[i])) for x in rows + [head]) for i in range(len(head))]
-    line = lambda r: "  ".join(str(c).ljust(w) for c, w in zip(r, widths))  # noqa: E731
+    line = lambda r: "  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip()  # noqa: E731
     return "\n".join([line(head), line(["-" * w for w in widths])] + [line(r) for r in rows])

@@ -3,17 +3,21 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 from ..errors import ZooError
 
 
 def add_parser(sub):
-    p = sub.add_parser("bench", help="benchmark against MuJoCo on the same URDF (single, batch, work-precision)",
-                       description="Time simulate and the batch engine against MuJoCo (mj_step loop, mujoco.rollout) "
-                                   "on rotary_pendulum and the largest comparable mechanism; check that both engines' "
-                                   "trajectories agree (the command fails when they do not).")
+    p = sub.add_parser("bench", help="benchmark against MuJoCo (same URDF; scenarios on the MJCF export)",
+                       description="Time simulate and the batch engine against MuJoCo (mujoco.rollout, an mj_step "
+                                   "loop) on rotary_pendulum's URDF in both engines (the trajectories must agree: the "
+                                   "command fails when they do not), the largest mechanism's real model against its "
+                                   "MJCF export, and every mechanism's passive and main controlled scenario against "
+                                   "its MJCF export. Progress goes to stderr, one line per item.")
     p.add_argument("--json", action="store_true", help="print the results as JSON (after the table, on stdout)")
-    p.add_argument("--quick", action="store_true", help="small sizes (seconds, for tests); timings not meaningful")
+    p.add_argument("--quick", action="store_true",
+                   help="fewer trajectories and steps (under 30 s); ratios close to the full run's (within ~20 %%)")
     p.epilog = ("Runs with OMP_WAIT_POLICY=PASSIVE unless you set OMP_WAIT_POLICY (spinning OpenMP threads slow "
                 "the batch engine's many short parallel calls on a shared machine).")
     p.set_defaults(run=run)
@@ -29,8 +33,7 @@ def run(args):
         env = dict(os.environ, OMP_WAIT_POLICY="PASSIVE")
         return subprocess.call([sys.executable, "-m", "lagrangian_zoo", "bench", *flags], env=env)
     from ..bench import format_table, run_bench
-    log = (lambda msg: print(msg, file=sys.stderr)) if args.json else print
-    res = run_bench(quick=args.quick, log=log)
+    res = run_bench(quick=args.quick, log=progress_printer())
     if args.json:
         print(json.dumps(res, indent=1))
     else:
@@ -40,3 +43,13 @@ def run(args):
         raise ZooError(f"the two engines disagree (max |diff| {worst:.3g} > {res['agreement']['tolerance']:g}); "
                        f"the timings are void")
     return 0
+
+
+def progress_printer(stream=None):
+    """log(msg): one line on stderr per item, with the seconds since the bench started."""
+    start = time.perf_counter()
+    stream = stream or sys.stderr
+
+    def log(msg):
+        print(f"[{time.perf_counter() - start:6.1f} s] {msg}", file=stream, flush=True)
+    return log
