@@ -116,3 +116,15 @@ def numeric(expr, args):
         shape = np.broadcast_shapes(*(np.shape(v) for v in values)) if values else ()
         return np.broadcast_to(np.asarray(f(*values), dtype=float), shape)
     return evaluate
+
+
+def numeric_many(exprs, args):
+    """One vectorised numpy function f(*arrays) of all ``exprs`` over the symbols ``args``: it
+    returns a list of arrays, each of the broadcast shape of the arguments (as ``numeric``'s)."""
+    exprs = list(exprs)
+    f = sp.lambdify(args, exprs, modules="numpy", cse=True)
+
+    def evaluate(*values):
+        shape = np.broadcast_shapes(*(np.shape(v) for v in values)) if values else ()
+        return [np.broadcast_to(np.asarray(x, dtype=float), shape) for x in f(*values)]
+    return evaluate

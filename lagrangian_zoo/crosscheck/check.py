@@ -62,7 +62,6 @@ def _unreadable(pt: PrintedTerms, t: Term) -> str:
 
 def assemble(sym: PaperModel, pt: PrintedTerms, X: States, urdf: dict) -> dict:
     """name -> Evaluated for all but the C terms."""
-    el = sym.el
     out = {}
 
     def entry(t: Term, printed, corrected, energy, urdf_values, group=None):
@@ -77,13 +76,13 @@ def assemble(sym: PaperModel, pt: PrintedTerms, X: States, urdf: dict) -> dict:
         i = t.index[0] - 1 if t.index else None
         if t.kind == "M":
             j = t.index[1] - 1
-            energy = _strip(ev(el.M[i, j])) if sym.has_energy else None
+            energy = _strip(ev(sym.el.M[i, j])) if sym.has_energy else None
             entry(t, _strip(ev(sym.printed[t.name])), _strip(ev(sym.corrected[t.name])),
                   energy, {v: _strip(u.M[:, i, j]) for v, u in urdf_terms_.items()})
         elif t.kind in ("G", "Fv", "Q"):
-            e = {"G": el.G, "Fv": el.Fv, "Q": el.Q}[t.kind][i]
             absent = (t.kind == "Fv" and pt.dissipation is None) or (t.kind == "Q" and pt.input_power is None) \
                 or (t.kind == "G" and not sym.has_energy)
+            e = None if absent else getattr(sym.el, t.kind)[i]
             entry(t, _strip(ev(sym.printed[t.name])), _strip(ev(sym.corrected[t.name])),
                   None if absent else _strip(ev(e)),
                   {v: _strip(getattr(u, t.kind)[:, i]) for v, u in urdf_terms_.items()})
@@ -103,9 +102,9 @@ def assemble(sym: PaperModel, pt: PrintedTerms, X: States, urdf: dict) -> dict:
             if t.name in pt.kinetic or t.name in pt.potential:
                 energy = sym.corrected[t.name]
             elif t.energy == "lagrangian":
-                energy = el.T - el.V
+                energy = sym.el.T - sym.el.V
             else:
-                energy = el.T if t.energy == "kinetic" else el.V
+                energy = sym.el.T if t.energy == "kinetic" else sym.el.V
             entry(t, offset(ev(sym.printed[t.name])), offset(ev(sym.corrected[t.name])),
                   offset(ev(energy)) if sym.has_energy else None,
                   {v: offset(u.energy(t.energy, t.bodies)) for v, u in urdf_terms_.items()})
@@ -277,7 +276,10 @@ def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float
     X = S.with_reference(ref)
     used = {t.reference for t in pt.terms if t.kind == "quantity" and t.reference}
     refs = {k: fn for k, fn in pt.references.items() if k in used}
-    urdf = {v: urdf_terms(m, X, refs) for v, m in variants.items()}
+    christoffel = any(t.kind == "C" for t in pt.terms)     # only printed C terms use it
+    urdf = {v: urdf_terms(m, X, refs, christoffel=christoffel) for v, m in variants.items()}
+    # every term's printed and corrected expression in one lambdified function (one code generation)
+    sym.precompute([e for t in pt.terms for e in (sym.printed[t.name], sym.corrected[t.name])], X)
     assumption_of = {a.variant: a.name for a in pt.assumptions}
     values = assemble(sym, pt, X, urdf)
     c_values, cform = coriolis(sym, pt, X, urdf, tolerance, labels)

@@ -69,17 +69,47 @@ class PaperModel:
         D = 0 if pt.dissipation is None else symbolic.parse(pt.dissipation, ns, "dissipation")
         P = 0 if pt.input_power is None else symbolic.parse(pt.input_power, ns, "input power")
         self.has_energy = bool(pt.kinetic or pt.potential)
-        self.el = symbolic.euler_lagrange(T, V, self.q, self.qd, D, P)
+        self._energies = (T, V, D, P)
+        self._el = None
         self.ns = ns
         self._cache = {}
+        self._values = {}       # expr -> values at the states self._values_of (precompute)
+        self._values_of = None
+
+    @property
+    def el(self):
+        """The Euler-Lagrange terms of the corrected energies, derived on first use: a paper whose
+        terms are all quantities (no energies) never needs them, and their Christoffel symbols
+        cost O(n^3) sympy operations (seconds for a 37-coordinate model)."""
+        if self._el is None:
+            T, V, D, P = self._energies
+            self._el = self._symbolic.euler_lagrange(T, V, self.q, self.qd, D, P)
+        return self._el
 
     def f(self, expr):
         if expr not in self._cache:
             self._cache[expr] = self._symbolic.numeric(expr, self.args)
         return self._cache[expr]
 
+    def precompute(self, exprs, X: States) -> None:
+        """Evaluate ``exprs`` at the states X with one lambdified function (one code generation
+        for all of them: ~5x cheaper than one per expression); ``evaluate`` then returns these
+        values for X. They are those ``evaluate`` would compute up to round-off (the common
+        subexpressions are shared across the expressions, so sums may be taken in another order)."""
+        exprs = list(dict.fromkeys(e for e in exprs if e not in self._values))
+        if self._values_of is not X:
+            self._values, self._values_of = {}, X
+        if not exprs:
+            return
+        fs = self._symbolic.numeric_many(exprs, self.args)
+        cols = X.columns()
+        for e, v in zip(exprs, fs(*(cols[s] for s in self.sampled), *self.params.values())):
+            self._values[e] = np.array(v, dtype=float)
+
     def evaluate(self, expr, X: States) -> np.ndarray:
         """expr at the states X."""
+        if self._values_of is X and expr in self._values:
+            return self._values[expr].copy()
         cols = X.columns()
         return np.array(self.f(expr)(*(cols[s] for s in self.sampled), *self.params.values()), dtype=float)
 

@@ -60,12 +60,14 @@ class PinocchioTerms:
         return {"kinetic": ke, "potential": pe, "lagrangian": ke - pe}[which]
 
 
-def urdf_terms(mech, X: States, references: dict | None = None) -> PinocchioTerms:
+def urdf_terms(mech, X: States, references: dict | None = None, christoffel: bool = True) -> PinocchioTerms:
     """Pinocchio's terms in the paper's coordinates at the states X; ``references`` (name ->
     fn(mech, values) -> float) are evaluated at every state into ``quantities``.
 
     dM/dq is exact: with gravity switched off and v = 0, RNEA gives tau = M(q) a, so the derivative
-    of RNEA at a = e_j (computeRNEADerivatives' dtau/dq) is dM[:, j]/dq.
+    of RNEA at a = e_j (computeRNEADerivatives' dtau/dq) is dM[:, j]/dq. ``christoffel=False``
+    skips it (``Chr`` is then NaN): nv RNEA derivatives and an n^3 product per state, which only
+    printed C terms need.
     """
     if not isinstance(X, States):          # (P, PD, U) arrays, as before the typed States
         P, PD, U = (np.asarray(a, dtype=float) for a in X)
@@ -78,11 +80,10 @@ def urdf_terms(mech, X: States, references: dict | None = None) -> PinocchioTerm
     data0 = model0.createData()
     cmap, B = mech.coordinates, mech.input_matrix()
     P, PD, U = X.p, X.pd, X.u
-    N, n, nv = P.shape[0], P.shape[1], model.nv
+    N, n = P.shape[0], P.shape[1]
     M, Chr = np.empty((N, n, n)), np.empty((N, n, n))
     Cqd, G, Fv, Q = (np.empty((N, n)) for _ in range(4))
     KE, PE = np.empty((N, model.njoints - 1)), np.empty((N, model.njoints - 1))
-    zero, eye = np.zeros(nv), np.eye(nv)
     for k in range(N):
         q, v = cmap.to_model(model, P[k], PD[k])
         J = cmap.jacobian(model, P[k])
@@ -90,26 +91,39 @@ def urdf_terms(mech, X: States, references: dict | None = None) -> PinocchioTerm
         Mq = dynamics.mass_matrix(model, data, q)
         h = dynamics.nonlinear_effects(model, data, q, v)
         g = dynamics.gravity(model, data, q)
-        dMq = np.empty((nv, nv, nv))        # [a, j, i] = dM_aj / dq_i
-        for j in range(nv):
-            dMq[:, j, :] = pin.computeRNEADerivatives(model0, data0, q, zero, eye[j])[0]
-        dMp = np.empty((n, n, n))           # [i, j, k] = dM_p,ij / dp_k
-        for c in range(n):
-            dMp[:, :, c] = J.T @ (dMq @ J[:, c]) @ J + dJ[:, :, c].T @ Mq @ J + J.T @ Mq @ dJ[:, :, c]
-        gamma = 0.5 * (dMp + np.einsum("ikj->ijk", dMp) - np.einsum("jki->ijk", dMp))
+        Chr[k] = _christoffel(model0, data0, q, J, dJ, Mq, PD[k]) if christoffel else np.nan
         Jdot = dJ @ PD[k]
         M[k] = J.T @ Mq @ J
-        Chr[k] = gamma @ PD[k]
         Cqd[k] = J.T @ (h - g + Mq @ Jdot @ PD[k])
         G[k] = J.T @ g
         Fv[k] = J.T @ -dynamics.joint_friction(model, v)
         Q[k] = J.T @ (B @ U[k])
         KE[k] = list(dynamics.body_kinetic_energies(model, data, q, v).values())
         PE[k] = body_potentials(model, data, q)
-    quantities = {}
-    for name, fn in (references or {}).items():
-        quantities[name] = np.array([_reference_value(fn, name, mech, X.values(k)) for k in range(N)])
+    # state by state (every reference at one state, then the next): a mechanism's references that
+    # share one computation at a state can then memoise just the last state's
+    refs = dict(references or {})
+    quantities = {name: np.empty(N) for name in refs}
+    for k in range(N):
+        values = X.values(k)
+        for name, fn in refs.items():
+            quantities[name][k] = _reference_value(fn, name, mech, values)
     return PinocchioTerms(M, Chr, Cqd, G, Fv, Q, KE, PE, list(model.names[1:]), quantities)
+
+
+def _christoffel(model0, data0, q, J, dJ, Mq, pd) -> np.ndarray:
+    """Christoffel C(p, p') (n, n) in the paper's coordinates from the exact dM/dq (model0: the
+    model without gravity)."""
+    nv, n = model0.nv, J.shape[1]
+    zero, eye = np.zeros(nv), np.eye(nv)
+    dMq = np.empty((nv, nv, nv))        # [a, j, i] = dM_aj / dq_i
+    for j in range(nv):
+        dMq[:, j, :] = pin.computeRNEADerivatives(model0, data0, q, zero, eye[j])[0]
+    dMp = np.empty((n, n, n))           # [i, j, k] = dM_p,ij / dp_k
+    for c in range(n):
+        dMp[:, :, c] = J.T @ (dMq @ J[:, c]) @ J + dJ[:, :, c].T @ Mq @ J + J.T @ Mq @ dJ[:, :, c]
+    gamma = 0.5 * (dMp + np.einsum("ikj->ijk", dMp) - np.einsum("jki->ijk", dMp))
+    return gamma @ pd
 
 
 def _reference_value(fn, name, mech, values) -> float:

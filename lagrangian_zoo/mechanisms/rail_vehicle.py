@@ -676,11 +676,35 @@ def paper_tree(mech, bolster: str = "eq. 39") -> pin.Model:
 def paper_tree_state(model, values: dict):
     """(q, v) of a paper-tree model from the paper's coordinates and rates by name (missing: 0)."""
     q, v = np.zeros(model.nq), np.zeros(model.nv)
-    for j in range(1, model.njoints):
-        name = model.names[j]
-        q[model.joints[j].idx_q] = values.get(name, 0.0)
-        v[model.joints[j].idx_v] = values.get("d" + name, 0.0)
+    for name, iq, iv in _tree_slots(model):
+        q[iq] = values.get(name, 0.0)
+        v[iv] = values.get("d" + name, 0.0)
     return q, v
+
+
+_SLOTS: dict = {}   # id(model) -> (model, slots, data): the model is kept, so its id is not reused
+
+
+def _tree_entry(model):
+    """(model, [(joint name, idx_q, idx_v)], data) of a paper-tree model, made once per model object:
+    the cross-check calls the references ~10^4 times, and each model.joints[j] access copies the
+    joint (most of a reference value's time), as does createData."""
+    entry = _SLOTS.get(id(model))
+    if entry is None or entry[0] is not model:
+        if len(_SLOTS) > 16:
+            _SLOTS.clear()
+        slots = [(model.names[j], model.joints[j].idx_q, model.joints[j].idx_v) for j in range(1, model.njoints)]
+        entry = _SLOTS[id(model)] = (model, slots, model.createData())
+    return entry
+
+
+def _tree_slots(model):
+    return _tree_entry(model)[1]
+
+
+def _tree_data(model):
+    """One pin.Data per paper-tree model, reused: every reference refreshes what it reads."""
+    return _tree_entry(model)[2]
 
 
 # ---- registration with the generic cross-check (kind "quantity") ---------------------------------
@@ -755,7 +779,7 @@ def _s1_entry(i, j):
 def _omega2(i):
     def ref(mech, values):
         tree = _tree(mech, "eq. 31")
-        data = tree.createData()
+        data = _tree_data(tree)
         q, v = paper_tree_state(tree, values)
         pin.forwardKinematics(tree, data, q, v)
         pin.updateFramePlacements(tree, data)
@@ -773,7 +797,7 @@ def _v1(mech, values):
 
 def _v2(mech, values):
     tree = _tree(mech, "eq. 31")
-    data = tree.createData()
+    data = _tree_data(tree)
     pin.framesForwardKinematics(tree, data, paper_tree_state(tree, values)[0])
     z = data.oMf[tree.getFrameId("bolster2")].translation[2] - mech.params["z_c"]
     return float(mech.params["m_b"] * mech.params["g"] * (z - values["zST2"]))
@@ -784,7 +808,7 @@ def _contact_q(mech, values, coordinate):
     (eq. 39), F_j = (0, F_Yj, F_Zj). Variant ``small_angles`` (the paper's linearisation): the
     first-order Taylor polynomial in the angles, by central differences of step 1e-6 (error ~1e-12)."""
     tree = _tree(mech, "eq. 39")
-    data = tree.createData()
+    data = _tree_data(tree)
     F = {j: np.array([0.0, values[f"F_Y{j}"], values[f"F_Z{j}"]]) for j in range(1, 5)}
     col = tree.joints[tree.getJointId(coordinate)].idx_v
 

@@ -518,6 +518,22 @@ def _state(mech, values, alpha=None, nu=None):
 _PLANTS: dict = {}
 
 
+def _memo_last(fn):
+    """fn(mech, values) remembered for the last (mech, values) only: the cross-check evaluates every
+    reference at one state before the next, and the three rows of one vector (Q_*, EOM_*, y*dot,
+    K_*, C_*, the S columns) come from one computation. The result is shared: callers only read it."""
+    last = {}
+
+    def wrapper(mech, values):
+        key = tuple(values.items())
+        if last.get("mech") is not mech or last.get("variant") != mech.variant or last.get("key") != key:
+            last.clear()
+            last.update(mech=mech, variant=mech.variant, key=key, value=fn(mech, values))
+        return last["value"]
+    wrapper.__doc__, wrapper.__name__ = fn.__doc__, fn.__name__
+    return wrapper
+
+
 def _plant_of(mech):
     """(plant without friction, reduced basis) of a mechanism, built once per loaded mechanism (the
     reference functions are called at every state of the cross-check)."""
@@ -551,6 +567,10 @@ def _generalised_forces(mech, values, q=None):
     return r["f_r"] + _wheel_forces(mech, plant, basis, q, values["d_r"], values["d_l"])
 
 
+_forces_at = _memo_last(lambda mech, values: _generalised_forces(mech, values))
+
+
+@_memo_last
 def _residual(mech, values):
     """M_r nu' + b_r - (f_r + forces): the three reduced equations' residuals (v, omega, alpha rows)."""
     from ..reduced import reduced_terms
@@ -569,6 +589,7 @@ def _residual(mech, values):
     return np.array([sag[0], yaw[1], sag[2]])
 
 
+@_memo_last
 def _first_order(mech, values):
     """(v', omega', alpha'') at the slides' state y (y1 alpha, y2 alpha', y3 theta, y4 omega, y6 v)."""
     from ..reduced import reduced_terms
@@ -606,6 +627,7 @@ def _body_energies(mech, values, alpha, nu):
     return ke["root_joint"], ke["wheel_right_joint"] + ke["wheel_left_joint"], rot, ke["pitch"] - rot
 
 
+@_memo_last
 def _energies(mech, values):
     if mech.variant not in PLANAR:
         return np.array(_body_energies(mech, values, None, None))
@@ -617,15 +639,24 @@ def _energies(mech, values):
 def _S_entry(mech, values, i, j):
     """Paper rate i for theta_r' = 1, theta_l' = 0 (j = 1) or the reverse (j = 2), from the null space
     of the contact Jacobians: nu = (r (wr + wl)/2, r (wr - wl)/d, 0)."""
-    r, d = mech.params["r"], mech.params["d"]
-    wr, wl = (1.0, 0.0) if j == 1 else (0.0, 1.0)
-    plant, basis, q, _ = _state(mech, values)
-    nu = np.array([r * (wr + wl) / 2, r * (wr - wl) / d, 0.0])
-    _, pd = mech.from_model(q, basis.matrix(plant, q) @ nu)
-    value = pd[{1: 0, 2: 1, 3: 2, 4: 3, 5: 4}[i]]
+    value = _S_columns(mech, values)[j][{1: 0, 2: 1, 3: 2, 4: 3, 5: 4}[i]]
     return 0.0 if abs(value) < 1e-14 else value   # entries that vanish exactly come out as ~1e-16
 
 
+@_memo_last
+def _S_columns(mech, values):
+    """j -> paper rates for the wheel rates of column j of S (see _S_entry), at one state."""
+    r, d = mech.params["r"], mech.params["d"]
+    plant, basis, q, _ = _state(mech, values)
+    S = basis.matrix(plant, q)
+    out = {}
+    for j, (wr, wl) in ((1, (1.0, 0.0)), (2, (0.0, 1.0))):
+        nu = np.array([r * (wr + wl) / 2, r * (wr - wl) / d, 0.0])
+        out[j] = mech.from_model(q, S @ nu)[1]
+    return out
+
+
+@_memo_last
 def _contact_rows(mech, values):
     """(lateral velocity of the axle midpoint, forward contact-point velocity of the right and left
     wheels) for the sampled paper rates (any rates, rolling or not)."""
@@ -658,7 +689,7 @@ def _reference_value(mech, name, values):
         return (pin.computePotentialEnergy(plant.model, plant.data, q)
                 - pin.computePotentialEnergy(plant.model, plant.data, q0))
     if name.startswith("Q_"):
-        return _generalised_forces(mech, values)[{"Q_v": 0, "Q_omega": 1, "Q_alpha": 2}[name]]
+        return _forces_at(mech, values)[{"Q_v": 0, "Q_omega": 1, "Q_alpha": 2}[name]]
     if name.startswith("EOM_"):
         return _residual(mech, values)[{"EOM_v": 0, "EOM_omega": 1, "EOM_alpha": 2}[name]]
     if name in ("y1dot", "y3dot", "y5dot"):

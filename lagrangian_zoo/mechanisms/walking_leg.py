@@ -786,12 +786,26 @@ def _ref_B(i, j):
     return fn
 
 
+_DATAS: dict = {}   # id(model) -> (model, data): the model is kept, so its id is not reused
+
+
+def _data_of(model):
+    """One pin.Data per model, reused by every _pin_state call (each refreshes it with its own
+    forward kinematics; createData cost ~0.2 ms, most of a reference value's time in `check`)."""
+    entry = _DATAS.get(id(model))
+    if entry is None or entry[0] is not model:
+        if len(_DATAS) > 16:
+            _DATAS.clear()
+        entry = _DATAS[id(model)] = (model, model.createData())
+    return entry[1]
+
+
 def _pin_state(mech, values, acc=False):
     """Pinocchio model and data at the sampled state, built without the paper's formulas: the
     base rotation R_wb = P rpyToMatrix(phi, theta, psi) P and its angular velocity from Pinocchio's
     own rpy Jacobian (pin.rpy.computeRpyJacobian), not from eq. 12."""
     model = mech.model
-    data = model.createData()
+    data = _data_of(model)
     names = COORDINATES.names
     p = np.array([values[n] for n in names])
     pd = np.array([values.get("d" + n, 0.0) for n in names])
