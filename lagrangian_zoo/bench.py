@@ -17,19 +17,31 @@ Both of this project's RK4 timings use the compiled kernel (``lagrangian_zoo.ker
 available, as ``simulate`` does; ``engine`` says which ran, and ``single.python_path_steps_per_s``
 times the Python loop in the same run (what a machine without a C++ compiler gets).
 
-Sections (each timing the median of ``repeats`` runs, measured in the same process):
-  single          one trajectory, RK4 at 1 ms for 10 s: ``simulate`` vs a Python loop of mj_step;
-  batch           1000 trajectories x 2000 steps: ``simulate_batch`` vs ``mujoco.rollout`` at equal
-                  thread counts (1 and 2), trajectory-steps per second;
-  work_precision  wall time to reach a final-state error <= 1e-8 (max over trajectories and
-                  coordinates of |angle| and |rate| errors) against a tightly integrated
-                  reference (batched DOP853 at rtol 1e-13): this project's faster of batched RK4
-                  and batched DOP853 at the loosest setting that reaches it, vs MuJoCo's RK4 at the
-                  largest step that reaches it;
-  agreement       the two engines' batch trajectories (all samples) agree within AGREEMENT_TOL;
-                  otherwise the timings are void and ``bench`` fails;
+Sections on rotary_pendulum's URDF in both engines (each timing the median of ``repeats`` runs
+after an untimed warm-up, measured in the same process):
+  single          one trajectory, RK4 at 1 ms for ``single_t`` s: ``simulate`` vs mujoco.rollout of
+                  one trajectory (the C-to-C comparison, ``ratio_vs_mujoco``) and vs a Python loop
+                  of mj_step (``ratio_vs_mj_step_loop``);
+  batch           ``batch_B`` trajectories x ``batch_steps`` steps: ``simulate_batch`` vs
+                  ``mujoco.rollout`` at equal thread counts (1 and 2), trajectory-steps per second;
+  work_precision  an integrator-order comparison: the wall time to reach a final-state error <= 1e-8
+                  (max over trajectories and coordinates of |angle| and |rate| errors) against a
+                  tightly integrated reference (batched DOP853 at rtol 1e-13), this project's faster
+                  of batched RK4 and batched DOP853 (8th order) vs MuJoCo's RK4 (4th order) at the
+                  fewest steps that reach it (``rk4_vs_mujoco``: RK4 against RK4). Step counts are
+                  searched on the grid that puts the inputs' switches on step boundaries
+                  (``grid_unit``, ``fewest_steps``);
+  agreement       the two engines' trajectories (single, batch: all samples) agree within
+                  AGREEMENT_TOL; otherwise the timings are void and ``bench`` fails;
   floor           the cost of one abaInParallel state per thread count, and the batch engine's
                   fraction of the RK4 floor (4 such calls per step).
+On real models against the project's MJCF export (``bench_scenarios``; MuJoCo lacks what MJCF
+cannot say, so only costs are compared, never trajectories):
+  largest         the mechanism with the most velocities (rail_vehicle): its passive scenario's Plant
+                  (force elements included) in ``simulate`` and ``simulate_batch``, whatever path
+                  they take (reported), vs rollout and an mj_step loop;
+  scenarios       every mechanism's ``passive`` and main controlled scenario (``controlled_scenario``)
+                  in ``simulate`` vs MuJoCo, steps/s and ``ratio_vs_mujoco``.
 """
 from __future__ import annotations
 
@@ -40,6 +52,7 @@ import numpy as np
 
 from . import kernel
 from .batch import simulate_batch
+from .bench_scenarios import timed
 from .errors import ZooError
 from .inputs import Constant, PiecewiseConstant
 from .joints import ANGLE_JOINTS, ONE_DOF_JOINTS
@@ -58,8 +71,8 @@ TARGET_ERROR = 1e-8
 # --quick keeps each figure's meaning (same horizon T and tolerance for the integrator-order search,
 # same kinds of runs) with fewer trajectories and steps, so that its ratios reproduce the full ones.
 # real_budget, scenario_budget: about how long [s] one timed figure of this project runs.
-FULL = dict(single_t=10.0, batch_B=500, batch_steps=1000, wp_B=20, wp_T=2.0, repeats=3,
-            real_B=8, real_budget=3.0, scenario_budget=3.0)
+FULL = dict(single_t=10.0, batch_B=200, batch_steps=1000, wp_B=20, wp_T=2.0, repeats=3,
+            real_B=8, real_budget=2.0, scenario_budget=2.0)
 QUICK = dict(single_t=2.0, batch_B=50, batch_steps=200, wp_B=4, wp_T=2.0, repeats=3,
              real_B=2, real_budget=0.4, scenario_budget=0.4)
 
@@ -304,7 +317,7 @@ def _single(pair, inputs, cfg, log):
         t_roll = _median_time(mj_rollout, reps)
     engine = "compiled kernel" if kernel.for_plant(plant) is not None else "python"
     with kernel.using("off"):       # the Python path, for reference (what a machine without a compiler gets)
-        python_single = _median_time(lambda: simulate(plant, q0, v0, T, inputs=inputs, dt=dt), reps)
+        python_single = timed(lambda: simulate(plant, q0, v0, T, inputs=inputs, dt=dt), 1.0, reps)[0]
     qs, vs = mj_loop()
     th, om = pair.angles(r_single["q"], r_single["v"])
     th_mj = np.stack([qs[:, qa] for _, _, _, qa, _ in pair.slots], axis=-1)
@@ -566,7 +579,7 @@ def bench_real_model(name, cfg, threads=(1, 2), log=print) -> dict:
     elements, constraints included), whatever path ``simulate``/``simulate_batch`` take, against
     MuJoCo on the MJCF export (one rollout, a Python mj_step loop, batched rollout). The
     trajectories are not compared (the MJCF lacks what ``mujoco_omits`` lists)."""
-    from .bench_scenarios import path_of, setup, steps_for, timed
+    from .bench_scenarios import path_of, setup, steps_for
     mujoco, _ = _mujoco()
     su = setup(load(name), "passive")
     sc, plant, q0, v0, mj = su.sc, su.plant, su.q0, su.v0, su.mujoco

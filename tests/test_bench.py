@@ -129,25 +129,25 @@ def test_grid_unit_puts_every_breakpoint_on_the_step_grid():
     assert bench.grid_unit(Constant(np.ones(1)), 2.0) == 1
 
 
-@pytest.mark.parametrize("C, unit", [(1.3e-4, 2), (3e-3, 2), (1e-9, 1), (2e-2, 3)])
-def test_fewest_steps_finds_the_smallest_grid_step_count(C, unit):
-    """A model error: C (T/n)^4 on the grid (n a multiple of unit), plus a first-order jump where n is
-    off the grid (the input switch inside a step). The answer: the smallest multiple of unit
-    meeting the target, found here by scanning every multiple."""
+@pytest.mark.parametrize("unit", [1, 2, 3])
+def test_fewest_steps_finds_the_smallest_grid_step_count(unit):
+    """A model error: C (T/n)^4 (1 + (400/n)^2) on the grid (n a multiple of unit: fourth order, the
+    second factor bending it off a pure power law so that the predicted n is off and the search has
+    to bisect), plus a first-order jump where n is off the grid (the input switch inside a step). The
+    answer: the smallest multiple of unit meeting the target, found here by scanning every multiple."""
     T, target = 2.0, bench.TARGET_ERROR
-    calls = []
+    for C in np.geomspace(1e-3, 1e5, 13):
+        calls = []
 
-    def error(n):
-        calls.append(n)
-        return C * (T / n) ** 4 + (0.0 if n % unit == 0 else 1e-3 / n)
-    expected = next(k for k in range(unit, 10 ** 6, unit) if C * (T / k) ** 4 <= target)
-    assert expected >= T * (C / target) ** 0.25 * (1 - 1e-12)          # C (T/n)^4 <= target solved for n
-    calls.clear()
-    n, err = bench.fewest_steps(error, T, unit)
-    assert n == expected and err <= target
-    assert n == unit or error(n - unit) > target
-    assert all(k % unit == 0 for k in calls)                  # never an off-grid step count
-    assert len(set(calls)) <= 25                              # a search, not a scan
+        def error(n):
+            calls.append(n)
+            return C * (T / n) ** 4 * (1 + (400 / n) ** 2) + (0.0 if n % unit == 0 else 1e-3 / n)
+        expected = next(k for k in range(unit, 10 ** 6, unit) if error(k) <= target)
+        calls.clear()
+        n, err = bench.fewest_steps(error, T, unit)
+        assert n == expected and err <= target, C
+        assert all(k % unit == 0 for k in calls)              # never an off-grid step count
+        assert len(set(calls)) <= 25                          # a search, not a scan
 
 
 def test_mujoco_step_search_meets_the_target_and_one_fewer_step_does_not():

@@ -8,8 +8,6 @@ from tqdm import tqdm
 from ..atomic import write_text
 from ..mechanism import list_mechanisms, load
 from ..mechanisms import get
-from ..plotting import plot_trajectory
-from ..replay import write_replay
 from ..run import run_scenario
 from .common import writable_dir
 
@@ -24,6 +22,9 @@ def add_parser(sub):
 
 
 def run(args):
+    # imported here, not with the parser: matplotlib would cost every command its import time
+    from ..plotting import plot_trajectory
+    from ..replay import write_replay
     out = writable_dir(args.out)
     jobs = [(name, sc) for name in list_mechanisms()
             for sc in (get(name).demo_scenarios or (get(name).default_scenario,))]
