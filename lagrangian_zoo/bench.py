@@ -46,13 +46,12 @@ cannot say, so only costs are compared, never trajectories):
 from __future__ import annotations
 
 import statistics
-import time
 
 import numpy as np
 
 from . import kernel
 from .batch import simulate_batch
-from .bench_scenarios import timed
+from .bench_scenarios import clock, timed
 from .errors import ZooError
 from .inputs import Constant, PiecewiseConstant
 from .joints import ANGLE_JOINTS, ONE_DOF_JOINTS
@@ -104,12 +103,14 @@ class _Rollout:
         return (self._ro or self._mod).rollout(*args, **kwargs)
 
 
-def _median_time(fn, repeats):
+def _median_time(fn, repeats, threads=1):
+    """Median of ``repeats`` timed calls (the clock of ``bench_scenarios.clock(threads)``)."""
+    now = clock(threads)
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = now()
         fn()
-        times.append(time.perf_counter() - start)
+        times.append(now() - start)
     return statistics.median(times)
 
 
@@ -357,12 +358,12 @@ def _batch(pair, inputs, cfg, threads, log):
             def run_mj():
                 return ro.rollout(m, datas, init, control, control_spec=cspec, nstep=nstep)
             states = run_mj()[0]   # warm-up (thread pool start), and the states compared
-            t_mj = _median_time(run_mj, reps)
+            t_mj = _median_time(run_mj, reps, th_n)
 
         def run_ours():
             return simulate_batch(plant, Q, V, Tb, inputs=inputs, dt=dt, threads=th_n, energy=False)
         res = run_ours()           # warm-up, and the result compared
-        t_ours = _median_time(run_ours, reps)
+        t_ours = _median_time(run_ours, reps, th_n)
         out["engine"] = "compiled kernel" if res.info["paths"].startswith("compiled") else "python"
         ours_rate, mj_rate = B * nstep / t_ours, B * nstep / t_mj
         out[f"threads_{th_n}"] = {"ours_traj_steps_per_s": ours_rate, "mujoco_traj_steps_per_s": mj_rate,
@@ -396,7 +397,7 @@ def _aba_cost(plant, Q, V, threads, reps):
     def run():
         for _ in range(calls):
             pin.abaInParallel(threads, pool, Q.T, V.T, tau.T, A.T)
-    return _median_time(run, reps) / (calls * len(Q))
+    return _median_time(run, reps, threads) / (calls * len(Q))
 
 
 def _final_error(pair, th, om, th_ref, om_ref):
@@ -628,13 +629,13 @@ def bench_real_model(name, cfg, threads=(1, 2), log=print) -> dict:
         res = run_ours(2)
         out["batch"]["engine"] = res.info["paths"]
         nb = out["batch"]["steps"] = out["batch"].get("steps") or steps_for(run_ours, total, budget)
-        t_b, _ = timed(lambda: run_ours(nb), budget)
+        t_b, _ = timed(lambda: run_ours(nb), budget, threads=th_n)
         datas = [mujoco.MjData(m) for _ in range(th_n)]
         with _Rollout(th_n if th_n > 1 else 0) as ro:
             def run_mj():
                 return ro.rollout(m, datas, init, nstep=nb)
             run_mj()
-            t_m, _ = timed(run_mj, budget / 4)
+            t_m, _ = timed(run_mj, budget / 4, threads=th_n)
         out["batch"][f"threads_{th_n}"] = {"ours_traj_steps_per_s": B * nb / t_b,
                                            "mujoco_traj_steps_per_s": B * nb / t_m, "ratio_vs_mujoco": t_m / t_b}
         log(f"{name} real model batch {B} x {nb}, {th_n} thread(s): {B * nb / t_b:,.0f} vs mujoco.rollout "
@@ -649,16 +650,19 @@ def scenario_mechanisms() -> list[str]:
     return list_mechanisms()
 
 
-def run_bench(quick: bool = False, log=print) -> dict:
-    """Every section (see the module docstring); ``log`` gets one progress line per item."""
-    from .bench_scenarios import scenarios_section
+def run_bench(quick: bool = False, log=print, clock_name: str = "wall") -> dict:
+    """Every section (see the module docstring); ``log`` gets one progress line per item;
+    ``clock_name``: "wall" or "cpu" (``bench_scenarios.use_clock``)."""
+    from .bench_scenarios import scenarios_section, use_clock
+    use_clock(clock_name)
     cfg = QUICK if quick else FULL
     log("rotary_pendulum: the same URDF in both engines")
     out = bench_mechanism(load("rotary_pendulum"), cfg, log=log)
     other = largest_mechanism()
     out["largest"] = bench_real_model(other, cfg, log=log) if other else None
     out["scenarios"] = scenarios_section(scenario_mechanisms(), cfg["scenario_budget"], log)
-    out["config"] = {"quick": quick, **cfg, "agreement_tolerance": AGREEMENT_TOL, "target_error": TARGET_ERROR}
+    out["config"] = {"quick": quick, "clock": clock_name, **cfg, "agreement_tolerance": AGREEMENT_TOL,
+                     "target_error": TARGET_ERROR}
     out["agreement"]["all_ok"] = out["agreement"]["ok"]
     return out
 

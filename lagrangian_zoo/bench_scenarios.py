@@ -40,21 +40,41 @@ MIN_SAMPLE = 0.02          # [s] shortest timed sample (two scheduler time slice
 WARMUP_STEPS = 10          # the first call pays for first-use costs (kernel build, caches)
 
 
-def timed(fn, budget: float, max_repeats: int = MAX_REPEATS, min_sample: float = MIN_SAMPLE) -> tuple[float, int]:
+CLOCKS = {"wall": time.perf_counter, "cpu": time.thread_time}
+_clock = {"name": "wall"}
+
+
+def use_clock(name: str) -> None:
+    """Time single-threaded runs by "wall" clock (the default) or by this thread's "cpu" time (on
+    a loaded shared machine, what the run would take on a quiet one; multi-threaded runs always
+    use the wall clock)."""
+    if name not in CLOCKS:
+        raise ZooError(f"clock {name!r} is not known; allowed: {', '.join(CLOCKS)}")
+    _clock["name"] = name
+
+
+def clock(threads: int = 1):
+    """The timer for a run on ``threads`` threads (see ``use_clock``)."""
+    return CLOCKS[_clock["name"]] if threads == 1 else time.perf_counter
+
+
+def timed(fn, budget: float, max_repeats: int = MAX_REPEATS, min_sample: float = MIN_SAMPLE,
+          threads: int = 1) -> tuple[float, int]:
     """(median seconds of one call, samples): each sample times enough back-to-back calls to last
     ``min_sample`` s (a call much shorter than a scheduler time slice is not measurable on a shared
     machine); samples are taken while they total less than ``budget`` s, at least one, at most
-    ``max_repeats``."""
-    start = time.perf_counter()
+    ``max_repeats``. ``threads``: how many threads the call runs on (see ``clock``)."""
+    now = clock(threads)
+    start = now()
     fn()
-    first = time.perf_counter() - start
+    first = now() - start
     inner = max(1, int(np.ceil(min_sample / max(first, 1e-9)))) if first < min_sample else 1
     times = [] if inner > 1 else [first]
     while not times or (sum(times) * inner < budget and len(times) < max_repeats):
-        start = time.perf_counter()
+        start = now()
         for _ in range(inner):
             fn()
-        times.append((time.perf_counter() - start) / inner)
+        times.append((now() - start) / inner)
     return statistics.median(times), len(times)
 
 
@@ -203,9 +223,10 @@ def steps_for(run, total: int, budget: float, start: int = WARMUP_STEPS) -> int:
     lost time slice sets the rate), then the rate that one measures."""
     k = min(start, total)
     while True:
-        t0 = time.perf_counter()
+        now = clock()
+        t0 = now()
         run(k)
-        elapsed = time.perf_counter() - t0
+        elapsed = now() - t0
         if elapsed >= budget / 8 or k >= total:
             break
         k = min(total, 4 * k)

@@ -18,6 +18,9 @@ def add_parser(sub):
     p.add_argument("--json", action="store_true", help="print the results as JSON (after the table, on stdout)")
     p.add_argument("--quick", action="store_true",
                    help="fewer trajectories and steps (under 30 s); ratios close to the full run's (within ~20 %%)")
+    p.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                   help="time single-threaded runs by wall clock (default) or by thread CPU time (what a quiet "
+                        "machine would take, on a loaded shared one); 2-thread runs always use the wall clock")
     p.epilog = ("Runs with OMP_WAIT_POLICY=PASSIVE unless you set OMP_WAIT_POLICY (spinning OpenMP threads slow "
                 "the batch engine's many short parallel calls on a shared machine).")
     p.set_defaults(run=run)
@@ -30,10 +33,11 @@ def run(args):
         # 2-thread calls ran 5x slower than 1-thread ones. The policy is read when libgomp loads,
         # so the benchmark runs itself again with it set (set OMP_WAIT_POLICY yourself to choose).
         flags = [f for f, on in (("--json", args.json), ("--quick", args.quick)) if on]
+        flags += ["--clock", args.clock] if args.clock != "wall" else []
         env = dict(os.environ, OMP_WAIT_POLICY="PASSIVE")
         return subprocess.call([sys.executable, "-m", "lagrangian_zoo", "bench", *flags], env=env)
     from ..bench import format_table, run_bench
-    res = run_bench(quick=args.quick, log=progress_printer())
+    res = run_bench(quick=args.quick, log=progress_printer(), clock_name=args.clock)
     if args.json:
         print(json.dumps(res, indent=1))
     else:
