@@ -67,12 +67,13 @@ AGREEMENT_TOL = 1e-8
 TARGET_ERROR = 1e-8
 
 # Sizes. Every section times its runs after an untimed warm-up (set-up and first-use costs out);
-# --quick keeps each figure's meaning (same horizon T and tolerance for the integrator-order search,
-# same kinds of runs) with fewer trajectories and steps, so that its ratios reproduce the full ones.
+# --quick keeps each figure's meaning (the same integrator-order search: its winner depends on the
+# number of trajectories; the same kinds of runs) with fewer trajectories and steps elsewhere, so
+# that its ratios reproduce the full ones.
 # real_budget, scenario_budget: about how long [s] one timed figure of this project runs.
 FULL = dict(single_t=10.0, batch_B=200, batch_steps=1000, wp_B=20, wp_T=2.0, repeats=3,
             real_B=8, real_budget=2.0, scenario_budget=2.0)
-QUICK = dict(single_t=2.0, batch_B=50, batch_steps=200, wp_B=4, wp_T=2.0, repeats=3,
+QUICK = dict(single_t=2.0, batch_B=100, batch_steps=400, wp_B=20, wp_T=2.0, repeats=3,
              real_B=2, real_budget=0.4, scenario_budget=0.4)
 
 
@@ -387,8 +388,14 @@ def _angle_diff(a, b):
     return float(np.abs((a - b + np.pi) % (2 * np.pi) - np.pi).max())
 
 
+FLOOR_STATES = 1000      # states per abaInParallel call of the floor (the same in --quick and full)
+
+
 def _aba_cost(plant, Q, V, threads, reps):
+    """Seconds per state of abaInParallel on FLOOR_STATES states (Q, V tiled to that many)."""
     import pinocchio as pin
+    k = int(np.ceil(FLOOR_STATES / len(Q)))
+    Q, V = np.tile(Q, (k, 1))[:FLOOR_STATES], np.tile(V, (k, 1))[:FLOOR_STATES]
     pool = pin.ModelPool(plant.model, threads)
     tau = np.zeros_like(V)
     A = np.empty_like(V)
@@ -580,7 +587,7 @@ def bench_real_model(name, cfg, threads=(1, 2), log=print) -> dict:
     elements, constraints included), whatever path ``simulate``/``simulate_batch`` take, against
     MuJoCo on the MJCF export (one rollout, a Python mj_step loop, batched rollout). The
     trajectories are not compared (the MJCF lacks what ``mujoco_omits`` lists)."""
-    from .bench_scenarios import path_of, setup, steps_for
+    from .bench_scenarios import marginal_rate, path_of, setup, steps_for
     mujoco, _ = _mujoco()
     su = setup(load(name), "passive")
     sc, plant, q0, v0, mj = su.sc, su.plant, su.q0, su.v0, su.mujoco
@@ -592,27 +599,32 @@ def bench_real_model(name, cfg, threads=(1, 2), log=print) -> dict:
         return simulate(plant, q0, v0, n * dt, dt=dt)
     path = path_of(ours(10), plant, None)               # warm-up
     n = steps_for(ours, total, budget)
-    t_ours, _ = timed(lambda: ours(n), budget)
-    run_ro = mj.runner(n)
-    run_ro()
-    t_ro, _ = timed(run_ro, budget / 4)
+    r_ours, _, _ = marginal_rate(ours, n, budget)
     m, d = mj.m, mj.d
+    rollouts = {}
 
-    def mj_loop():
+    def ro_run(k):
+        if k not in rollouts:
+            rollouts[k] = mj.runner(k)
+            rollouts[k]()                                # warm-up
+        return rollouts[k]()
+
+    def mj_loop(k):
         mujoco.mj_setState(m, d, mj.init, mj.spec)
-        qs = np.empty((n + 1, m.nq))
+        qs = np.empty((k + 1, m.nq))
         qs[0] = d.qpos
-        for k in range(n):
+        for i in range(k):
             mujoco.mj_step(m, d)
-            qs[k + 1] = d.qpos
+            qs[i + 1] = d.qpos
         return qs
-    t_loop, _ = timed(mj_loop, budget / 4)
-    out["single"] = {"steps": n, "engine": path, "ours_steps_per_s": n / t_ours,
-                     "mujoco_rollout_steps_per_s": n / t_ro, "ratio_vs_mujoco_rollout": t_ro / t_ours,
-                     "mujoco_mj_step_loop_steps_per_s": n / t_loop, "ratio_vs_mj_step_loop": t_loop / t_ours,
-                     "ratio_vs_mujoco": t_ro / t_ours}
-    log(f"{name} real model single ({path}, {n} steps of {dt:g} s): {n / t_ours:,.0f} steps/s vs MuJoCo rollout "
-        f"{n / t_ro:,.0f}, mj_step loop {n / t_loop:,.0f}")
+    r_ro, _, _ = marginal_rate(ro_run, n, budget / 4)
+    r_loop, _, _ = marginal_rate(mj_loop, n, budget / 4)
+    out["single"] = {"steps": n, "engine": path, "ours_steps_per_s": r_ours,
+                     "mujoco_rollout_steps_per_s": r_ro, "ratio_vs_mujoco_rollout": r_ours / r_ro,
+                     "mujoco_mj_step_loop_steps_per_s": r_loop, "ratio_vs_mj_step_loop": r_ours / r_loop,
+                     "ratio_vs_mujoco": r_ours / r_ro, "rates": "marginal (bench_scenarios.marginal_rate)"}
+    log(f"{name} real model single ({path}, {n} steps of {dt:g} s): {r_ours:,.0f} steps/s vs MuJoCo rollout "
+        f"{r_ro:,.0f}, mj_step loop {r_loop:,.0f}")
     # batch: B copies of the passive start, rates perturbed by up to 1e-3 rad/s or m/s (regular motion)
     B = cfg["real_B"]
     V = v0 + np.random.default_rng(4).uniform(-1e-3, 1e-3, (B, plant.nv))

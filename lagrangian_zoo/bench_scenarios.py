@@ -19,8 +19,10 @@ laws are evaluated at every step. Open-loop schedules and passive runs are one `
 Timing: set-up (building the scenario, the plant, the MJCF, a warm-up run that pays for first-use
 costs) is kept out of the timed runs. The horizon is the scenario's first ``n`` steps, with ``n``
 chosen so that this project's run lasts about ``budget`` seconds (at most the scenario's whole
-horizon); both engines run the same ``n`` steps from the same initial state; each figure is the
-median of as many repeats as fit in the budget (at least one, at most ``MAX_REPEATS``).
+horizon); both engines run the same ``n`` steps from the same initial state. The steps/s are
+marginal rates, from runs of n and n/4 steps (``marginal_rate``: per-call costs apart, so --quick's
+short runs measure what the full run measures); each timing is the median of as many repeats as
+fit in the budget (at least one, at most ``MAX_REPEATS``).
 """
 from __future__ import annotations
 
@@ -233,9 +235,24 @@ def steps_for(run, total: int, budget: float, start: int = WARMUP_STEPS) -> int:
     return int(min(total, max(k, k / max(elapsed, 1e-9) * budget / 2)))
 
 
+def marginal_rate(run_of, n: int, budget: float) -> tuple[float, float, float]:
+    """(steps/s, seconds per call besides the steps, seconds of the n-step run) of ``run_of(k)``
+    (a run of k steps): from runs of n and n/4 steps, so that a per-call cost (set-up inside the
+    call, the end-of-run energy check) does not depend on how many steps are timed, and a short
+    --quick run measures the same rate as a long one."""
+    n1 = max(1, n // 4)
+    t_n, _ = timed(lambda: run_of(n), budget * 0.75)
+    t_1, _ = timed(lambda: run_of(n1), budget * 0.25)
+    if n == n1 or t_n <= t_1:
+        return n / t_n, 0.0, t_n                     # too few steps (or too noisy) to separate them
+    rate = (n - n1) / (t_n - t_1)
+    return rate, max(0.0, t_1 - n1 / rate), t_n
+
+
 def time_scenario(mech, name, sc, budget: float) -> dict:
     """Steps/s of this project (``simulate`` on the scenario's plant) and of MuJoCo (its MJCF
-    export, ``MujocoScenario``) over the scenario's first n steps, n for ~``budget`` s of ours."""
+    export, ``MujocoScenario``) over the scenario's first n steps, n for ~``budget`` s of ours:
+    marginal rates (``marginal_rate``; ``per_call_s`` is the rest of a call's time)."""
     su = setup(mech, name, sc)
     sc, plant, q0, v0 = su.sc, su.plant, su.q0, su.v0
     dt, total = sc.dt, max(1, int(round(sc.t_final / sc.dt)))
@@ -245,15 +262,22 @@ def time_scenario(mech, name, sc, budget: float) -> dict:
     result = ours(min(WARMUP_STEPS, total))          # first-use costs, untimed
     path = path_of(result, plant, sc.inputs)
     n = steps_for(ours, total, budget)
-    t_ours, reps_ours = timed(lambda: ours(n), budget)
+    rate_ours, call_ours, _ = marginal_rate(ours, n, budget)
     mj = su.mujoco
-    run_mj = mj.runner(n)
-    run_mj()                                          # warm-up
-    t_mj, reps_mj = timed(run_mj, budget / 4)
+    runners = {}
+
+    def theirs(k):
+        if k not in runners:
+            runners[k] = mj.runner(k)
+            runners[k]()                              # warm-up
+        return runners[k]()
+    theirs(n)
+    theirs(max(1, n // 4))
+    rate_mj, call_mj, _ = marginal_rate(theirs, n, budget / 4)
     every = mj.controller_steps()
     return {"scenario": name, "dt": dt, "steps": n, "horizon_s": n * dt, "scenario_steps": total, "path": path,
-            "ours_steps_per_s": n / t_ours, "mujoco_steps_per_s": n / t_mj, "ratio_vs_mujoco": t_mj / t_ours,
-            "repeats": [reps_ours, reps_mj],
+            "ours_steps_per_s": rate_ours, "mujoco_steps_per_s": rate_mj, "ratio_vs_mujoco": rate_ours / rate_mj,
+            "ours_per_call_s": call_ours, "mujoco_per_call_s": call_mj,
             "mujoco_controller": (None if every is None else
                                   f"the scenario's controller from Python every {every} step(s), mj_step(nstep) "
                                   "between"),
