@@ -71,10 +71,11 @@ TARGET_ERROR = 1e-8
 # number of trajectories; the same kinds of runs) with fewer trajectories and steps elsewhere, so
 # that its ratios reproduce the full ones.
 # real_budget, scenario_budget: about how long [s] one timed figure of this project runs.
+# python_budget, wp_budget: the same for the Python-path single run and the integrator-order timings.
 FULL = dict(single_t=10.0, batch_B=200, batch_steps=1000, wp_B=20, wp_T=2.0, repeats=3,
-            real_B=8, real_budget=2.0, scenario_budget=2.0)
+            real_B=8, real_budget=2.0, scenario_budget=2.0, python_budget=1.0, wp_budget=1.0)
 QUICK = dict(single_t=2.0, batch_B=100, batch_steps=400, wp_B=20, wp_T=2.0, repeats=3,
-             real_B=2, real_budget=0.4, scenario_budget=0.4)
+             real_B=2, real_budget=0.3, scenario_budget=0.3, python_budget=0.2, wp_budget=0.2)
 
 
 def _mujoco():
@@ -319,7 +320,8 @@ def _single(pair, inputs, cfg, log):
         t_roll = _median_time(mj_rollout, reps)
     engine = "compiled kernel" if kernel.for_plant(plant) is not None else "python"
     with kernel.using("off"):       # the Python path, for reference (what a machine without a compiler gets)
-        python_single = timed(lambda: simulate(plant, q0, v0, T, inputs=inputs, dt=dt), 1.0, reps)[0]
+        python_single = timed(lambda: simulate(plant, q0, v0, T, inputs=inputs, dt=dt), cfg["python_budget"],
+                              reps)[0]
     qs, vs = mj_loop()
     th, om = pair.angles(r_single["q"], r_single["v"])
     th_mj = np.stack([qs[:, qa] for _, _, _, qa, _ in pair.slots], axis=-1)
@@ -421,7 +423,7 @@ def _work_precision(pair, inputs, cfg, log):
     and its wall time: an integrator-order comparison (see WORK_PRECISION_WHAT)."""
     mujoco, _ = _mujoco()
     plant, m = pair.plant, pair.m
-    B, T, reps = cfg["wp_B"], cfg["wp_T"], cfg["repeats"]
+    B, T, reps, budget = cfg["wp_B"], cfg["wp_T"], cfg["repeats"], cfg["wp_budget"]
     Q, V = _random_states(pair, B, seed=3)
     ref = simulate_batch(plant, Q, V, T, inputs=inputs, dt=T / 10, integrator="adaptive", rtol=1e-13, atol=1e-15,
                          record_every=None, energy=False)
@@ -440,7 +442,7 @@ def _work_precision(pair, inputs, cfg, log):
         err = ours_error(**kw)
         tried["ours"].append({"integrator": "adaptive", "rtol": rtol, "error": err})
         if err <= TARGET_ERROR:
-            t = _median_time(lambda: ours_error(**kw), reps)
+            t = timed(lambda: ours_error(**kw), budget, reps)[0]
             adaptive = {"integrator": "adaptive (DOP853, batched error norm)", "rtol": rtol, "error": err, "seconds": t}
             break
 
@@ -454,7 +456,7 @@ def _work_precision(pair, inputs, cfg, log):
     if n is not None:
         kw = dict(integrator="rk4", dt=T / n, check_stiffness=False)
         rk4 = {"integrator": "rk4", "n": n, "dt": T / n, "error": err,
-               "seconds": _median_time(lambda: ours_error(**kw), reps)}
+               "seconds": timed(lambda: ours_error(**kw), budget, reps)[0]}
     candidates = [c for c in (adaptive, rk4) if c is not None]
     best = min(candidates, key=lambda c: c["seconds"]) if candidates else None
     mj = None
@@ -468,7 +470,7 @@ def _work_precision(pair, inputs, cfg, log):
         n, err = fewest_steps(mj_error, T, unit)
         if n is not None:
             mj = {"integrator": "MuJoCo RK4", "n": n, "dt": T / n, "error": err,
-                  "seconds": _median_time(runs.runner(n), reps)}
+                  "seconds": timed(runs.runner(n), budget, reps)[0]}
     m.opt.timestep = 1e-3
     out = {"what": WORK_PRECISION_WHAT, "target_error": TARGET_ERROR, "trajectories": B, "t_final": T,
            "step_unit": unit, "ours": best, "ours_rk4": rk4, "ours_adaptive": adaptive, "mujoco": mj,

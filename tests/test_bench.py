@@ -67,7 +67,7 @@ def test_bench_quick_json_structure_and_agreement(capsys):
 
 
 TINY = dict(single_t=0.05, batch_B=3, batch_steps=20, wp_B=2, wp_T=0.05, repeats=1, real_B=1, real_budget=0.01,
-            scenario_budget=0.01)
+            scenario_budget=0.01, python_budget=0.01, wp_budget=0.01)
 
 
 def _tiny(monkeypatch):
