@@ -18,7 +18,6 @@ redundant (``independent_rows``). The null-space route (v = S(q) nu, reduced dyn
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
 
 
 RANK_RTOL = 1e-10  # singular values of A below this (relative to the largest) count as zero
@@ -59,6 +58,7 @@ def constrained_acceleration(M, rhs, A, drift):
     K[:n, :n] = M
     K[:n, n:] = A.T
     K[n:, :n] = A
+    import scipy.linalg  # here, not at the top: `lagrangian-zoo list` imports this module (0.5 s saved)
     sol = scipy.linalg.solve(K, np.concatenate([rhs, -drift]), assume_a="sym")
     return sol[:n], -sol[n:]  # the unknown is -lambda (keeps K symmetric)
 
@@ -73,6 +73,7 @@ def _range_space(M, rhs, A, drift):
     Pinocchio's ``forwardDynamics(model, data, q, v, tau, J, gamma)`` is the same method; it is not
     called here because it recomputes M and h (``computeAllTerms``), which the plant already has.
     Raises LinAlgError when M or S is not positive definite."""
+    import scipy.linalg  # here, not at the top: `lagrangian-zoo list` imports this module
     cM = scipy.linalg.cho_factor(M, check_finite=False)
     Minv_rhs = scipy.linalg.cho_solve(cM, rhs, check_finite=False)
     Minv_AT = scipy.linalg.cho_solve(cM, A.T, check_finite=False)

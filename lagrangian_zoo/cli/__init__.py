@@ -8,6 +8,7 @@ import sys
 
 from ..errors import ZooError
 from ..interrupts import EXIT_SIGTERM, Terminated, sigterm_raises
+from .common import ZooArgumentParser
 
 # subcommand modules, in the order --help lists them
 COMMANDS = ("list_cmd", "urdf", "simulate_cmd", "replay_cmd", "demo", "check", "linearize", "controllability",
@@ -19,7 +20,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="lagrangian-zoo",
         description="Classical underactuated mechanisms: URDF generation, Pinocchio simulation, "
                     "cross-checks against their papers, offline replays.")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ZooArgumentParser)
     sub.required = True
     for name in COMMANDS:
         importlib.import_module(f"{__name__}.{name}").add_parser(sub)

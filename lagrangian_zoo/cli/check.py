@@ -1,5 +1,4 @@
 """lagrangian-zoo check NAME [--json] [--states N] [--seed S]"""
-from ..crosscheck import run_check
 from .common import add_set_option, parse_overrides
 
 
@@ -19,6 +18,7 @@ def add_parser(sub):
 
 
 def run(args):
+    from ..crosscheck import run_check
     report = run_check(args.name, n_states=args.states, seed=args.seed, **parse_overrides(args.overrides))
     print(report.to_json() if args.json else report.to_table())
     if not args.json:

@@ -1,6 +1,7 @@
 """Helpers shared by the subcommands: --set KEY=VALUE parsing, output paths."""
 from __future__ import annotations
 
+import argparse
 import os
 from pathlib import Path
 
@@ -13,8 +14,29 @@ def add_set_option(parser, variant: bool = True):
                         help="override a parameter (SI units); repeatable, e.g. --set m3=0.05")
     if not variant:  # the cross-check compares the variants itself
         return
-    parser.add_argument("--variant", default="consistent",
-                        help="model variant (default: consistent; e.g. paper_assumptions)")
+    action = parser.add_argument("--variant", default="consistent", help="model variant (default: consistent)")
+    action.lazy_help = variant_help  # the variants are read from the specs only when help is shown
+
+
+def variant_help() -> str:
+    """--variant's help: each mechanism's own variants (imports the mechanism modules)."""
+    from ..mechanisms import get, names
+    listed = "; ".join(f"{n}: {', '.join(get(n).variants)}" for n in names())
+    return f"model variant (default: consistent). Variants: {listed}"
+
+
+class LazyHelpFormatter(argparse.HelpFormatter):
+    """Help strings computed when help is printed (``action.lazy_help``), so that building the
+    parser imports nothing heavy."""
+    def _get_help_string(self, action):
+        lazy = getattr(action, "lazy_help", None)
+        return lazy().replace("%", "%%") if lazy else action.help
+
+
+class ZooArgumentParser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", LazyHelpFormatter)
+        super().__init__(*args, **kwargs)
 
 
 def _key_values(items, flag: str, example: str, error=ZooError):

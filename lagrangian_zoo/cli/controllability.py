@@ -1,9 +1,7 @@
 """lagrangian-zoo controllability NAME [--at EQUILIBRIUM] [--states N] [--depth K] [--json]"""
 import json
 
-from ..control.accessibility import controllability_report
 from ..errors import ZooError
-from ..mechanism import load
 from .common import add_set_option, parse_overrides
 
 
@@ -25,6 +23,8 @@ def add_parser(sub):
 
 
 def run(args):
+    from ..control.accessibility import controllability_report
+    from ..mechanism import load
     if args.states < 0:
         raise ZooError(f"--states {args.states} is not allowed; it must be >= 0")
     if not 1 <= args.depth <= 5:

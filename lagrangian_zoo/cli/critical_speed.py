@@ -1,11 +1,7 @@
 """lagrangian-zoo critical-speed NAME [--conicity L] [--speeds LO:HI:N] [--plot FILE.png] [--json]"""
 import json
 
-import numpy as np
-
 from ..errors import ZooError
-from ..mechanism import load
-from ..modes import critical_value
 from .common import add_set_option, parse_overrides, writable_output
 
 
@@ -25,6 +21,7 @@ def add_parser(sub):
 
 
 def _grid(text, default):
+    import numpy as np
     if text is None:
         lo, hi, n = default[0], default[1], 30
     else:
@@ -39,6 +36,8 @@ def _grid(text, default):
 
 
 def run(args):
+    from ..mechanism import load
+    from ..modes import critical_value
     overrides = parse_overrides(args.overrides)
     mech = load(args.name, variant=args.variant, **overrides)
     info = mech.spec.extras.get("critical_speed")

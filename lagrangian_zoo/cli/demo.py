@@ -2,15 +2,6 @@
 import json
 import time
 
-
-from tqdm import tqdm
-
-from ..atomic import write_text
-from ..mechanism import list_mechanisms, load
-from ..mechanisms import get
-from ..plotting import plot_trajectory
-from ..replay import write_replay
-from ..run import run_scenario
 from .common import writable_dir
 
 
@@ -24,6 +15,13 @@ def add_parser(sub):
 
 
 def run(args):
+    from tqdm import tqdm
+    from ..atomic import write_text
+    from ..mechanism import list_mechanisms, load
+    from ..mechanisms import get
+    from ..plotting import plot_trajectory
+    from ..replay import write_replay
+    from ..run import run_scenario
     out = writable_dir(args.out)
     jobs = [(name, sc) for name in list_mechanisms()
             for sc in (get(name).demo_scenarios or (get(name).default_scenario,))]

@@ -1,8 +1,6 @@
 """lagrangian-zoo export NAME [--format urdf|mjcf] [--set KEY=VALUE ...] -o FILE"""
 from ..errors import ZooError
-from ..mechanism import load
 from .common import add_set_option, parse_overrides, writable_output
-from ..atomic import write_text
 
 FORMATS = ("urdf", "mjcf")
 
@@ -22,6 +20,8 @@ def add_parser(sub):
 
 
 def run(args):
+    from ..mechanism import load
+    from ..atomic import write_text
     if args.format not in FORMATS:
         raise ZooError(f"unknown export format {args.format!r}; allowed: {', '.join(FORMATS)}")
     path = writable_output(args.output, f"{args.format.upper()} file")

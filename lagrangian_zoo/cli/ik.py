@@ -7,9 +7,9 @@ passed as the options foot_angle and branch when given, and refused if the mecha
 option.
 """
 import json
+import math
 
 from ..errors import ZooError
-from ..mechanism import load
 from .common import add_set_option, parse_overrides
 
 
@@ -37,7 +37,30 @@ def parse_target(text: str) -> list:
     return values
 
 
+def _joint_units(mech) -> dict:
+    """{joint name: "rad" or "m"} from the joint types of the model."""
+    units = {}
+    for name, joint in zip(mech.model.names, mech.model.joints):
+        units[name] = "m" if joint.shortname().startswith("JointModelP") else "rad"  # PX, PY, PZ, PrismaticUnaligned
+    return units
+
+
+def _coordinate_units(mech) -> dict:
+    return dict(zip(mech.coordinates.names, mech.coordinates.units))
+
+
+_UNITS_OF = {"joints": _joint_units, "coordinates": _coordinate_units}
+
+
+def _with_unit(name: str, value: float, unit: str) -> str:
+    """``q1 = -1.10714871779 rad (-63.4349 deg)``, ``Q = 0.1 m``."""
+    if unit == "rad":
+        return f"{name} = {value:.12g} rad ({math.degrees(value):.6g} deg)"
+    return f"{name} = {value:.12g} {unit}".rstrip()
+
+
 def run(args):
+    from ..mechanism import load
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     ik = mech.spec.ik
     if ik is None:
@@ -61,7 +84,10 @@ def run(args):
     for key, value in result.items():
         if key in ("mechanism", "target"):
             continue
-        if isinstance(value, dict):
+        if key in _UNITS_OF:
+            units = _UNITS_OF[key](mech)
+            print(f"  {key}: " + ", ".join(_with_unit(k, v, units.get(k, "")) for k, v in value.items()))
+        elif isinstance(value, dict):
             print(f"  {key}: " + ", ".join(f"{k} = {v:.12g}" for k, v in value.items()))
         else:
             print(f"  {key}: {value}")

@@ -2,7 +2,6 @@
 import json
 import time
 
-from .. import kernel
 
 
 def add_parser(sub):
@@ -18,6 +17,7 @@ def add_parser(sub):
 
 
 def run(args):
+    from .. import kernel
     if args.action == "build":
         start = time.perf_counter()
         path = kernel.build(force=args.force, log=print)

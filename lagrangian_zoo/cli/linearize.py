@@ -1,11 +1,7 @@
 """lagrangian-zoo linearize NAME [--at EQUILIBRIUM] [--set K=V ...] [--json]"""
 import json
 
-import numpy as np
-
-from ..control import count_unstable, default_weights, equilibrium_names, linearize_mechanism, lqr
 from ..errors import ZooError
-from ..mechanism import load
 from .common import add_set_option, parse_overrides
 
 ZERO_TOL = 1e-9  # |Re p| below this counts as a zero pole (free rotations); round-off is ~1e-15
@@ -30,6 +26,8 @@ def _poles(p):
 
 
 def report(mech, at, friction=True) -> dict:
+    import numpy as np
+    from ..control import count_unstable, default_weights, linearize_mechanism, lqr
     lin = linearize_mechanism(mech, at, friction=friction)
     Q, R = default_weights(mech)
     design = lqr(lin, Q, R)
@@ -51,6 +49,9 @@ def _fmt(poles):
 
 
 def run(args):
+    import numpy as np
+    from ..control import equilibrium_names
+    from ..mechanism import load
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     names = [args.at] if args.at is not None else equilibrium_names(mech)
     if not names:

@@ -1,8 +1,6 @@
 """lagrangian-zoo list [NAME]"""
 import inspect
 
-from ..mechanism import list_mechanisms
-from ..mechanisms import get
 
 
 def add_parser(sub):
@@ -14,6 +12,7 @@ def add_parser(sub):
 
 
 def describe(name: str) -> str:
+    from ..mechanisms import get
     spec = get(name)
     defaults = spec.resolve({})
     lines = [f"{spec.name}: {spec.title}", f"paper: {spec.reference()}", "",
@@ -21,27 +20,46 @@ def describe(name: str) -> str:
              f"variants: {', '.join(spec.variants)}"]
     if spec.equilibria:
         lines.append(f"equilibria: {', '.join(spec.equilibria)}")
-    lines += ["", f"{'parameter':10s} {'default':>18s}  {'unit':10s} meaning [source]"]
+    lines += ["", f"{'parameter':10s} {'default':>12s} {'':9s} {'unit':10s} meaning [source]"]
     for p in spec.parameters:
-        shown = f"{defaults[p.name]:g}" + (" (derived)" if callable(p.default) else "")
-        lines.append(f"{p.name:10s} {shown:>18s}  {p.unit:10s} {p.doc} [{p.source}]")
+        derived = "(derived)" if callable(p.default) else ""
+        lines.append(f"{p.name:10s} {_number(defaults[p.name]):>12s} {derived:9s} {p.unit:10s} {p.doc} [{p.source}]")
     lines += ["", "scenarios (options: --option KEY=VALUE, or run_scenario(..., options={...})):"]
     for sc, factory in spec.scenarios.items():
         doc = (inspect.getdoc(factory) or "").split("\n\n")[0].replace("\n", " ")
         mark = " (default)" if sc == spec.default_scenario else ""
         lines.append(f"  {sc}{mark}: {doc}")
-        options = [f"{k}={v.default!r}" for k, v in inspect.signature(factory).parameters.items()
+        options = [f"{k}={_value(v.default)}" for k, v in inspect.signature(factory).parameters.items()
                    if k != "mech" and v.default is not inspect.Parameter.empty]
         if options:
             lines.append(f"      options: {', '.join(options)}")
     return "\n".join(lines)
 
 
+def _number(x) -> str:
+    """Six significant digits: 0.379073, 1.66667e-03, 9.81."""
+    return f"{x:.6g}"
+
+
+def _value(v) -> str:
+    """An option's default as it is typed on the command line (numbers to 6 significant digits)."""
+    if isinstance(v, bool) or v is None or isinstance(v, str):
+        return repr(v)
+    if isinstance(v, (int, float)):
+        return _number(v)
+    try:
+        items = [float(x) for x in v]
+    except (TypeError, ValueError):
+        return repr(v)
+    return ",".join(_number(x) for x in items)
+
+
 def run(args):
+    from ..mechanisms import get, names
     if args.name:
         print(describe(args.name))
         return 0
-    for name in list_mechanisms():
+    for name in names():
         spec = get(name)
         print(f"{name:18s} {spec.title}")
         print(f"{'':18s} scenarios: {', '.join(spec.scenarios)} (default {spec.default_scenario})")

@@ -1,11 +1,7 @@
 """lagrangian-zoo modes NAME [--at EQUILIBRIUM] [--json] [--animate N -o mode.html] [--set K=V ...]"""
 import json
 
-import numpy as np
-
 from ..errors import ZooError
-from ..mechanism import load
-from ..modes import FD_STEP, modal_analysis, mode_trajectory, velocity_names
 from .common import add_set_option, parse_overrides, writable_output
 
 
@@ -17,7 +13,8 @@ def add_parser(sub):
                                    "damping ratio, dominant body and direction. Any mechanism.")
     p.add_argument("name", help="mechanism name")
     p.add_argument("--at", metavar="EQUILIBRIUM", help="start Newton from this equilibrium of the mechanism")
-    p.add_argument("--step", type=float, default=FD_STEP, help=f"finite-difference step (default {FD_STEP:g})")
+    p.add_argument("--step", type=float,
+                   help="finite-difference step [m or rad] (default: lagrangian_zoo.modes.FD_STEP, 1e-6)")
     p.add_argument("--json", action="store_true", help="print JSON: {'modes': [{frequency_hz, damping_ratio, "
                                                        "body, direction, shape}, ...]}")
     p.add_argument("--animate", type=int, metavar="N", help="write a replay page animating mode N (1 = first row)")
@@ -29,12 +26,15 @@ def add_parser(sub):
 
 
 def run(args):
+    import numpy as np
+    from ..mechanism import load
+    from ..modes import FD_STEP, modal_analysis, mode_trajectory, velocity_names
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     if args.animate is not None and not args.output:
         raise ZooError("--animate needs -o FILE.html")
     if not (np.isfinite(args.amplitude) and args.amplitude > 0):
         raise ZooError(f"--amplitude {args.amplitude!r} is not allowed; it must be > 0")
-    system, modes = modal_analysis(mech, at=args.at, h=args.step)
+    system, modes = modal_analysis(mech, at=args.at, h=FD_STEP if args.step is None else args.step)
     names = velocity_names(mech.model)
     if args.animate is not None:
         if not 1 <= args.animate <= len(modes):

@@ -1,6 +1,4 @@
 """lagrangian-zoo replay FILE.npz -o FILE.html"""
-from ..replay import html_path, write_replay
-from ..trajectory import Trajectory
 from .common import writable_output
 
 
@@ -15,6 +13,8 @@ def add_parser(sub):
 
 
 def run(args):
+    from ..replay import html_path, write_replay
+    from ..trajectory import Trajectory
     html_path(args.output)  # before the trajectory is read
     traj = Trajectory.load(args.trajectory)
     path = writable_output(args.output, "replay")

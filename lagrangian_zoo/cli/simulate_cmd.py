@@ -2,8 +2,6 @@
 import sys
 import time
 
-from ..mechanism import load
-from ..run import run_scenario
 from .common import add_set_option, parse_options, parse_overrides, writable_output
 
 
@@ -25,6 +23,8 @@ def add_parser(sub):
 
 
 def run(args):
+    from ..mechanism import load
+    from ..run import run_scenario
     path = writable_output(args.output, "trajectory")
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     start = time.perf_counter()

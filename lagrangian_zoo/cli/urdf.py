@@ -1,8 +1,6 @@
 """lagrangian-zoo urdf NAME [--set KEY=VALUE ...] [-o FILE]"""
 import sys
 
-from ..atomic import write_text
-from ..mechanism import load
 from .common import add_set_option, parse_overrides, writable_output
 
 
@@ -16,6 +14,8 @@ def add_parser(sub):
 
 
 def run(args):
+    from ..atomic import write_text
+    from ..mechanism import load
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     if args.output:
         path = writable_output(args.output, "URDF")

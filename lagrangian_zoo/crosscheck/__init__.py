@@ -51,15 +51,43 @@ Modules: ``terms`` (data types), ``sampling`` (states), ``paper_model`` (sources
 ``check`` (``run_check``), ``report`` (typed results, JSON, table), ``errata`` (model card),
 ``plots``.
 """
-from .check import MAX_STATES, run_check
-from .classify import SCALE_FLOOR, TOLERANCE, Comparisons, Error, VariantErrors, classify_term
-from .errata import errata_markdown, update_model_card
-from .paper_model import PaperModel, paper_equations
-from .pinocchio_terms import PinocchioTerms, jacobian_derivatives, urdf_terms
-from .plots import STATUS_COLORS, plot_discrepancies
-from .report import AssumptionSize, CoriolisForm, CrossCheckReport, EntryForm, TermResult
-from .sampling import States, sample_states
-from .terms import DEFAULT_RANGES, KINDS, STATUSES, Assumption, Correction, PrintedTerms, Term
+from .._lazy import lazy_exports
+
+# imported on first use (sympy, matplotlib and Pinocchio are slow to import)
+_EXPORTS = {
+    "MAX_STATES": ".check",
+    "run_check": ".check",
+    "SCALE_FLOOR": ".classify",
+    "TOLERANCE": ".classify",
+    "Comparisons": ".classify",
+    "Error": ".classify",
+    "VariantErrors": ".classify",
+    "classify_term": ".classify",
+    "errata_markdown": ".errata",
+    "update_model_card": ".errata",
+    "PaperModel": ".paper_model",
+    "paper_equations": ".paper_model",
+    "PinocchioTerms": ".pinocchio_terms",
+    "jacobian_derivatives": ".pinocchio_terms",
+    "urdf_terms": ".pinocchio_terms",
+    "STATUS_COLORS": ".plots",
+    "plot_discrepancies": ".plots",
+    "AssumptionSize": ".report",
+    "CoriolisForm": ".report",
+    "CrossCheckReport": ".report",
+    "EntryForm": ".report",
+    "TermResult": ".report",
+    "States": ".sampling",
+    "sample_states": ".sampling",
+    "DEFAULT_RANGES": ".terms",
+    "KINDS": ".terms",
+    "STATUSES": ".terms",
+    "Assumption": ".terms",
+    "Correction": ".terms",
+    "PrintedTerms": ".terms",
+    "Term": ".terms",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = ["Assumption", "AssumptionSize", "Comparisons", "CoriolisForm", "Correction", "CrossCheckReport",
            "DEFAULT_RANGES", "EntryForm", "Error", "KINDS", "MAX_STATES", "PaperModel", "PinocchioTerms",
