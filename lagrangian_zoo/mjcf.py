@@ -181,16 +181,31 @@ def _grouped(items: list[str]) -> list[str]:
     return out
 
 
+def _attribute_text(obj, name: str, before: str = "") -> str:
+    """A docstring's ``name`` (after the word ``before``) in a description of ``obj``: its value
+    when ``obj`` has that attribute ("radius ``radius``" -> "radius 0.04"); otherwise the name,
+    once ("unit normal ``normal``" -> "unit normal", not "normal normal")."""
+    value = getattr(obj, name, None)
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return f"{before}{_f(value)}"
+    if isinstance(value, np.ndarray) and value.ndim == 1 and value.size <= 6:
+        return before + "(" + ", ".join(_f(x) for x in value) + ")"
+    if isinstance(value, str):
+        return f"{before}'{value}'"
+    return before.rstrip() if before.strip() == name else f"{before}{name}"
+
+
 def _describe(obj) -> str:
     note = getattr(obj, "mjcf_note", None)
     if note:
         return str(note)
     what = [f"{k} {getattr(obj, k)!r}" for k in ("joint", "frame", "frame_a", "frame_b", "radius")
             if isinstance(getattr(obj, k, None), (str, float, int)) and not isinstance(getattr(obj, k), bool)]
-    doc = " ".join((type(obj).__doc__ or "").replace("``", "").split())
+    doc = " ".join(re.sub(r"(\b\w+\s+)?``(\w+)``", lambda m: _attribute_text(obj, m.group(2), m.group(1) or ""),
+                          type(obj).__doc__ or "").split())
     doc = re.split(r"(?<=[a-z)])[.:;] ", doc)[0].rstrip(".")
-    if len(doc) > 110:
-        doc = doc[:107].rsplit(" ", 1)[0] + " ..."
+    if len(doc) > 150:
+        doc = doc[:147].rsplit(" ", 1)[0] + " ..."
     return f"{type(obj).__name__}" + (f" ({', '.join(what)})" if what else "") + (f": {doc}" if doc else "")
 
 
@@ -418,7 +433,9 @@ def export_mjcf(mech, floor: bool | None = None, timestep: float | None = None) 
 
     def add_inertial(body, link):
         inertial = link.find("inertial")
-        if inertial is None:
+        if inertial is None:  # a massless frame link: said explicitly, because Pinocchio's MJCF parser
+            # (inertiafromgeom="false") refuses a body without <inertial>; MuJoCo reads it as before
+            ET.SubElement(body, "inertial", pos="0 0 0", mass="0", diaginertia="0 0 0")
             return
         M = _origin(inertial)
         mass = float(inertial.find("mass").get("value"))

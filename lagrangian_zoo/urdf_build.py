@@ -48,3 +48,45 @@ def strip_generated_banner(doc: xml.dom.minidom.Document) -> str:
         if node.nodeType == node.COMMENT_NODE:
             doc.removeChild(node)
     return doc.toprettyxml(indent="  ")
+
+
+# URDF joint type of each root joint lagrangian-zoo adds (Pinocchio's URDF parser makes "planar" a
+# JointModelPlanar (x, y, yaw; nq 4, nv 3) and "floating" a JointModelFreeFlyer (nq 7, nv 6))
+URDF_ROOT_TYPES = {"planar": "planar", "free_flyer": "floating"}
+PINOCCHIO_ROOTS = {"planar": "pin.JointModelPlanar()", "free_flyer": "pin.JointModelFreeFlyer()"}
+
+
+def root_link(urdf: str) -> str:
+    """The URDF's root link: the one link that is no joint's child."""
+    import xml.etree.ElementTree as ET
+    robot = ET.fromstring(urdf)
+    children = {j.find("child").get("link") for j in robot.findall("joint")}
+    roots = [link.get("name") for link in robot.findall("link") if link.get("name") not in children]
+    if len(roots) != 1:
+        raise ModelError(f"the URDF has {len(roots)} root links ({', '.join(roots)}); expected one")
+    return roots[0]
+
+
+def with_root_joint(urdf: str, root: str | None, nq: int, nv: int, default_root: str | None) -> str:
+    """``urdf`` as a user's ``pin.buildModelFromUrdf(file)`` should load it: with ``root`` ("planar",
+    "free_flyer") written into the file as a joint ``root_joint`` from a link ``world`` to the root
+    link, or (None) without one, and a comment saying which root the file has and the (nq, nv) a
+    loader gets. ``default_root`` is the mechanism's own root joint, named in the comment."""
+    base = root_link(urdf)
+    if root is None:
+        note = (f"This URDF has no root joint: pin.buildModelFromUrdf(file) fixes link '{base}' to the world "
+                f"(nq = {nq}, nv = {nv})."
+                + (f" lagrangian-zoo's model adds a {default_root} root joint: pin.buildModelFromUrdf(file, "
+                   f"{PINOCCHIO_ROOTS[default_root]}), or export with --root {default_root}." if default_root else ""))
+        extra = ""
+    else:
+        note = (f"Root joint: '{root}' (URDF type {URDF_ROOT_TYPES[root]}, joint 'root_joint' from link 'world' to "
+                f"'{base}'), written by lagrangian-zoo export --root {root}: pin.buildModelFromUrdf(file) gives "
+                f"nq = {nq}, nv = {nv}; do not add another root joint when loading it.")
+        extra = (f'  <link name="world"/>\n  <joint name="root_joint" type="{URDF_ROOT_TYPES[root]}">\n'
+                 f'    <parent link="world"/>\n    <child link="{base}"/>\n    <axis xyz="0 0 1"/>\n  </joint>\n')
+    head, sep, rest = urdf.partition("?>") if urdf.lstrip().startswith("<?xml") else ("", "", urdf)
+    start = rest.index("<robot")
+    end = rest.index(">", start) + 1
+    body = rest[:start] + f"<!-- {note} -->\n" + rest[start:end] + "\n" + extra + rest[end:].lstrip("\n")
+    return head + sep + ("\n" if sep else "") + body.lstrip("\n")

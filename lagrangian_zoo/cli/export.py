@@ -3,6 +3,33 @@ from ..errors import ZooError
 from .common import add_set_option, parse_overrides, writable_output
 
 FORMATS = ("urdf", "mjcf")
+ROOTS = ("mechanism", "none", "planar", "free_flyer")
+
+
+def _root(choice: str, own: str | None) -> str | None:
+    if choice not in ROOTS:
+        raise ZooError(f"unknown --root {choice!r}; allowed: {', '.join(ROOTS)}")
+    return own if choice == "mechanism" else (None if choice == "none" else choice)
+
+
+def _write_urdf(mech, path, root) -> int:
+    """The URDF with ``root`` written in (or none), and what pin.buildModelFromUrdf makes of it."""
+    from ..atomic import write_text
+    from ..mechanism import build_model
+    from ..urdf_build import with_root_joint
+    model = build_model(mech.urdf, root, mech.name)
+    text = with_root_joint(mech.urdf, root, model.nq, model.nv, mech.spec.root_joint)
+    write_text(path, text)
+    if root is None:
+        how = "no root joint: pin.buildModelFromUrdf(file) fixes the root link to the world"
+        if not mech.spec.root_joint:
+            how += ", a fixed base as in lagrangian-zoo's model"
+        else:
+            how += f" (lagrangian-zoo's model has a {mech.spec.root_joint} root; --root {mech.spec.root_joint})"
+    else:
+        how = f"root joint {root} written in: pin.buildModelFromUrdf(file) loads it as it is"
+    print(f"wrote {path} (URDF, {how}; nq = {model.nq}, nv = {model.nv})")
+    return 0
 
 
 def add_parser(sub):
@@ -14,6 +41,10 @@ def add_parser(sub):
     p.add_argument("name", help="mechanism name (see `lagrangian-zoo list`)")
     # no argparse `choices`: an unknown format gets the zoo's one-line error (exit 2) like other bad values
     p.add_argument("--format", "-f", default="urdf", metavar="{urdf,mjcf}", help="file format (default: urdf)")
+    p.add_argument("--root", default="mechanism", metavar="{mechanism,none,planar,free_flyer}",
+                   help="URDF only: the root joint written into the file, so that pin.buildModelFromUrdf(file) "
+                        "gives the model's nq, nv (default: the mechanism's own, e.g. planar for twip; none: the "
+                        "root link fixed to the world)")
     add_set_option(p)
     p.add_argument("-o", "--output", required=True, help="file to write (.urdf / .xml)")
     p.set_defaults(run=run)
@@ -26,11 +57,12 @@ def run(args):
         raise ZooError(f"unknown export format {args.format!r}; allowed: {', '.join(FORMATS)}")
     path = writable_output(args.output, f"{args.format.upper()} file")
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
+    root = _root(args.root, mech.spec.root_joint)
     if args.format == "urdf":
-        write_text(path, mech.urdf)
-        print(f"wrote {path} (URDF, nq = {mech.model.nq}, nv = {mech.model.nv}"
-              + (f"; add the root joint {mech.spec.root_joint} when you load it)" if mech.spec.root_joint else ")"))
-        return 0
+        return _write_urdf(mech, path, root)
+    if args.root != "mechanism":
+        raise ZooError(f"--root {args.root} applies to --format urdf; the MJCF always has the mechanism's root "
+                       f"joint ({mech.spec.root_joint or 'none: fixed base'})")
     exp = mech.mjcf()
     write_text(path, exp.xml)
     from ..backends import BACKENDS
