@@ -34,11 +34,15 @@ def require(module: str):
 
 def robot_wrapper(mech):
     """A pinocchio.RobotWrapper of ``mech``: a copy of its model (root joint, gravity included) and
-    the visual and collision geometry models of its URDF (primitives; empty if the URDF has none)."""
+    the visual and collision geometry models of its URDF (primitives). A URDF without <collision>
+    elements (the zoo's declare none) gets the visual shapes as its collision model, so that
+    collision queries (pin.computeCollisions, distances) have the bodies' shapes to work on."""
     pin = require("pinocchio")
     model = pin.Model(mech.model)
     visual = pin.buildGeomFromUrdfString(model, mech.urdf, pin.GeometryType.VISUAL)
     collision = pin.buildGeomFromUrdfString(model, mech.urdf, pin.GeometryType.COLLISION)
+    if collision.ngeoms == 0:
+        collision = visual.copy()
     return pin.RobotWrapper(model, collision, visual)
 
 

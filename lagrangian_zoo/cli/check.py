@@ -17,9 +17,21 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
+def _stderr_progress(name: str):
+    """Each stage of the check on its own stderr line with the elapsed time (stdout stays the report)."""
+    import sys
+    import time
+    start = time.perf_counter()
+
+    def show(stage: str):
+        print(f"check {name}: {time.perf_counter() - start:5.1f} s  {stage} ...", file=sys.stderr, flush=True)
+    return show
+
+
 def run(args):
     from ..crosscheck import run_check
-    report = run_check(args.name, n_states=args.states, seed=args.seed, **parse_overrides(args.overrides))
+    report = run_check(args.name, n_states=args.states, seed=args.seed, progress=_stderr_progress(args.name),
+                       **parse_overrides(args.overrides))
     print(report.to_json() if args.json else report.to_table())
     if not args.json:
         print(f"checked in {report.elapsed_s:.2f} s")

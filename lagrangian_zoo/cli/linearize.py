@@ -28,12 +28,15 @@ def _poles(p):
 def report(mech, at, friction=True) -> dict:
     import numpy as np
     from ..control import count_unstable, default_weights, linearize_mechanism, lqr
+    from ..modes import velocity_names
     lin = linearize_mechanism(mech, at, friction=friction)
     Q, R = default_weights(mech)
     design = lqr(lin, Q, R)
     ol, cl = lin.poles(), design.closed_loop_poles(lin)
     return {"mechanism": mech.name, "variant": mech.variant, "equilibrium": at, "friction": friction,
             "A_shape": list(lin.A.shape), "B_shape": list(lin.B.shape),
+            "state": [f"dq_{n}" for n in velocity_names(mech.model)] + [f"v_{n}" for n in velocity_names(mech.model)],
+            "inputs": list(mech.spec.actuated), "A": lin.A.tolist(), "B": lin.B.tolist(),
             "controllability_rank": lin.controllability_rank(), "state_dimension": lin.nx,
             "open_loop_poles": _poles(ol), "unstable_poles": count_unstable(ol, ZERO_TOL),
             "zero_poles": int(np.sum(np.abs(ol.real) <= ZERO_TOL)),
@@ -46,6 +49,22 @@ def _fmt(poles):
         re = 0.0 if abs(re) <= ZERO_TOL else re
         return f"{re:.4g}" if abs(im) <= ZERO_TOL else f"{re:.4g}{im:+.4g}j"
     return ", ".join(one(re, im) for re, im in poles)
+
+
+MAX_PRINTED_STATE = 20  # larger A (rail_vehicle: 74 x 74) are left to --json
+
+
+def _print_matrices(r):
+    """A and B as rows labelled by the state (tangent displacements dq_<joint>, velocities v_<joint>)."""
+    if len(r["state"]) > MAX_PRINTED_STATE:
+        print(f"  A, B: {len(r['state'])} states, too many to print here; --json has them")
+        return
+    import numpy as np
+    width = max(len(n) for n in r["state"])
+    for label, M, cols in (("A", r["A"], r["state"]), ("B", r["B"], r["inputs"])):
+        print(f"  {label} [{' '.join(cols)}]:")
+        for name, row in zip(r["state"], np.asarray(M).reshape(len(r["state"]), -1)):
+            print(f"    {name:>{width}s}  " + " ".join(f"{x + 0.0:10.4g}" for x in row))  # + 0.0: no "-0"
 
 
 def run(args):
@@ -62,7 +81,9 @@ def run(args):
         return 0
     for r in reports:
         print(f"{r['mechanism']} at {r['equilibrium']} ({r['variant']}, friction {'on' if r['friction'] else 'off'}): "
-              f"A {r['A_shape'][0]}x{r['A_shape'][1]}, B {r['B_shape'][0]}x{r['B_shape'][1]}, state (dq, v)")
+              f"A {r['A_shape'][0]}x{r['A_shape'][1]}, B {r['B_shape'][0]}x{r['B_shape'][1]}, state x = (dq, v), "
+              f"dq = pin.difference(q_eq, q); x' = A x + B (u - u_eq)")
+        _print_matrices(r)
         print(f"  controllability rank {r['controllability_rank']} of {r['state_dimension']}"
               f" ({'controllable' if r['controllability_rank'] == r['state_dimension'] else 'NOT controllable'})")
         print(f"  open-loop poles [1/s]: {_fmt(r['open_loop_poles'])}")

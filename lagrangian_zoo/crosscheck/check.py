@@ -240,14 +240,17 @@ def reference_mechanisms(mech, pt: PrintedTerms, overrides: dict) -> dict:
 
 
 def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float = TOLERANCE,
-              **overrides) -> CrossCheckReport:
+              progress=None, **overrides) -> CrossCheckReport:
     """Cross-check a mechanism's printed terms (``SPEC.printed_terms``) at ``n_states`` seeded random
     states plus its special states; parameter ``overrides`` as for ``load``.
 
     ``mech_or_name``: a registered name or a loaded mechanism (its parameter overrides are kept,
     ``overrides`` applied on top). Whatever variant it was loaded as, the reference is always the
     consistent variant with the same parameters, and each assumption's variant is compared beside it.
+    ``progress(stage: str)``, if given, is called as each stage starts (the command line prints it
+    on stderr: a check takes up to a minute, most of it in sympy).
     """
+    step = progress or (lambda stage: None)
     from ..mechanism import load
     from ..mechanisms import get, names
 
@@ -266,9 +269,11 @@ def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float
         have = [n for n in names() if get(n).printed_terms is not None]
         raise ZooError(f"mechanism {mech.name!r} has no printed terms to cross-check (its SPEC.printed_terms "
                        f"is not set); mechanisms with printed terms: {', '.join(have) or '(none)'}")
+    step("loading the model and its assumption variants")
     variants = reference_mechanisms(mech, pt, overrides)
     mech = variants["consistent"]
     cmap = mech.coordinates
+    step("deriving the paper's equations from its energies (sympy)")
     sym = PaperModel(pt, cmap.names, mech.params)
     S = sample_states(pt, cmap, len(pt.inputs), n_states, seed, mech.params)
     labels = S.labels
@@ -277,9 +282,12 @@ def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float
     X = S.with_reference(ref)
     used = {t.reference for t in pt.terms if t.kind == "quantity" and t.reference}
     refs = {k: fn for k, fn in pt.references.items() if k in used}
+    step(f"Pinocchio terms at {len(labels)} states ({', '.join(variants)})")
     urdf = {v: urdf_terms(m, X, refs) for v, m in variants.items()}
     assumption_of = {a.variant: a.name for a in pt.assumptions}
+    step(f"evaluating the {len(pt.terms)} printed terms and their references")
     values = assemble(sym, pt, X, urdf)
+    step("comparing the Coriolis terms")
     c_values, cform = coriolis(sym, pt, X, urdf, tolerance, labels)
     values.update(c_values)
     # report in the paper's order, the rows C q' right after the last C entry
@@ -289,6 +297,7 @@ def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float
         last = max(i for i, t in enumerate(pt.terms) if t.kind == "C")
         order[last + 1:last + 1] = rows
     values = {k: values[k] for k in order}
+    step("classifying")
     scales = _group_scales(values)
     results = []
     for name, v in values.items():
