@@ -294,7 +294,8 @@ def execute_notebook(path: Path, dest: Path, workdir: Path, timeout=600):
     from nbclient import NotebookClient
     nb = nbformat.read(path, as_version=4)
     env_before = dict(os.environ)
-    os.environ.update(ZOO_NOTEBOOK_OUT=str(workdir), MPLBACKEND="Agg",
+    # the inline backend: figures become image outputs of the executed notebook (Agg drew none)
+    os.environ.update(ZOO_NOTEBOOK_OUT=str(workdir), MPLBACKEND="module://matplotlib_inline.backend_inline",
                       PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     try:
         NotebookClient(nb, timeout=timeout, kernel_name="python3",

@@ -5,6 +5,7 @@ Notebooks are kept as generated, unexecuted .ipynb files; tests/test_notebooks.p
 """
 import importlib
 import pkgutil
+import re
 import sys
 from pathlib import Path
 
@@ -22,9 +23,21 @@ def cell_modules() -> dict:
             for m in pkgutil.iter_modules(pkg.__path__) if not m.name.startswith("_")}
 
 
+def shows_figures(cells):
+    """Code cells that draw with matplotlib end with ``plt.show()``: the figure is the cell's output
+    (inline backend, set by the first cell's ``%matplotlib inline``), not the repr of the last call
+    (``<matplotlib.legend.Legend at 0x...>``)."""
+    for cell in cells:
+        src = cell.source.rstrip()
+        if cell.cell_type == "code" and re.search(r"\bplt\.|\bax\.|\bfig\b|plot_", src) \
+                and not src.endswith("plt.show()") and "%matplotlib" not in src:
+            cell.source = src + "\nplt.show()"
+    return cells
+
+
 def write(name, cells):
-    nb = new_notebook(cells=cells, metadata={"kernelspec": {"name": "python3", "display_name": "Python 3",
-                                                            "language": "python"}})
+    nb = new_notebook(cells=shows_figures(cells),
+                      metadata={"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}})
     nbformat.write(nb, HERE / f"{name}.ipynb")
 
 

@@ -41,6 +41,22 @@ def site(tmp_path_factory, executed_notebook, memoised_run_scenario, share_runs)
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("path", sorted((REPO / "notebooks").glob("*.ipynb")), ids=lambda p: p.stem)
+def test_every_notebook_shows_a_figure(path, executed_notebook):
+    """The docs build executes each notebook with the inline backend: its figures are image outputs
+    (issue 22: with MPLBACKEND=Agg the five executed notebooks held none, and the twip page showed
+    `<matplotlib.legend.Legend at 0x...>` where the figure eight belongs)."""
+    import nbformat
+    nb = nbformat.read(executed_notebook(path), as_version=4)
+    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", ())]
+    images = [o for o in outputs if "image/png" in o.get("data", {})]
+    assert images, f"{path.stem}: no figure among the executed notebook's {len(outputs)} outputs"
+    reprs = [o["data"]["text/plain"] for o in outputs if "image/png" not in o.get("data", {})
+             and re.match(r"<matplotlib\.\S+ (at|object at) 0x", o.get("data", {}).get("text/plain", ""))]
+    assert not reprs, f"{path.stem}: a matplotlib object's repr where its figure belongs: {reprs}"
+
+
+@pytest.mark.slow
 def test_site_builds_strict_with_every_page(site):
     out = site["site"]
     pages = set(site["pages"])
@@ -58,6 +74,7 @@ def test_site_builds_strict_with_every_page(site):
     for nb in sorted((REPO / "notebooks").glob("*.ipynb")):
         html = (out / "notebooks" / f"{nb.stem}.html").read_text()
         assert "data:image/png;base64" in html, f"{nb.stem}: no executed output (plots) in the page"
+        assert "matplotlib.legend.Legend at 0x" not in html, f"{nb.stem}: a repr where the figure belongs"
     cli = (out / "cli.html").read_text()
     from lagrangian_zoo.cli import COMMANDS, build_parser
     parser = build_parser()

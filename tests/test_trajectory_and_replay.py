@@ -446,5 +446,6 @@ def test_missing_inputs_and_work_are_absent_not_zero(saved, tmp_path):
     assert "<html>" in replay_html(tr, fps=5)
     import matplotlib.pyplot as plt
     fig = plot_trajectory(tr)
-    assert "not in the trajectory file" in fig.axes[2].get_title()
+    assert "not in the trajectory file" in fig.axes[-1].get_title()  # the energy panel, last
+    assert "inputs u: not in the trajectory file" in fig.get_suptitle()
     plt.close(fig)

@@ -36,7 +36,7 @@ def run(args):
         traj = run_scenario(mech, scenario)
         elapsed = time.perf_counter() - start
         traj.save(folder / f"{scenario}.npz")
-        plot_trajectory(traj, folder / f"{scenario}.png")
+        plot_trajectory(traj, folder / f"{scenario}.png", mech=mech)
         write_replay(traj, folder / f"{scenario}.html")
         balance = traj.energy_balance_error()
         rows.append({"mechanism": name, "scenario": scenario, "t_final": float(traj.t[-1]),

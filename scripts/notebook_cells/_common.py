@@ -1,6 +1,7 @@
 """What every notebook starts with."""
 
-SETUP = '''import os
+SETUP = '''%matplotlib inline
+import os
 from pathlib import Path
 
 import numpy as np
