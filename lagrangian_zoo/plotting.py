@@ -21,6 +21,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 SCALE_GAP = 10.0     # a coordinate moving 10x less than the largest of its unit gets a panel of its own
 MAX_SCALE_PANELS = 3  # per unit (smaller motions share the last one)
 LEGEND_ROWS = 12      # entries per legend column
+STILL_REL = 1e-9      # a coordinate moving less than this fraction of its unit's largest motion ...
+STILL_ABS = 1e-12     # ... or less than this [rad or m] is not drawn (its curve would be round-off), but named
 QUANTITY = {"rad": "angle", "m": "position", "N m": "torque", "N": "force"}
 
 
@@ -32,7 +34,8 @@ def plot_trajectory(traj, path=None, mech=None):
     and said so on the axis)."""
     coord_units, input_units = _units(traj, mech)
     absent = set(getattr(traj, "absent", ()))
-    panels = [("coordinate", unit, idx) for unit, idx in _coordinate_groups(traj.p, coord_units)]
+    groups, still = _coordinate_groups(traj.p, coord_units)
+    panels = [("coordinate", unit, idx) for unit, idx in groups]
     if traj.input_names and "u" not in absent:
         panels += [("input", unit, idx) for unit, idx in _by_unit(input_units)]
     panels.append(("energy", "J", []))
@@ -57,10 +60,14 @@ def plot_trajectory(traj, path=None, mech=None):
                       ncol=int(np.ceil(n / LEGEND_ROWS)))
     axes[-1].set_xlabel("t [s]")
     notes = []
+    if still:
+        notes.append("constant to round-off, not drawn: " + ", ".join(traj.coordinate_names[k] for k in still))
     if traj.input_names and "u" in absent:
         notes.append("inputs u: not in the trajectory file")
     title = f"{traj.mechanism} / {traj.scenario} ({traj.integrator}, dt = {traj.dt:g} s)"
-    fig.suptitle(title + ("\n" + "; ".join(notes) if notes else ""), fontsize=11)
+    fig.suptitle(title, fontsize=11)
+    if notes:
+        fig.supxlabel("\n".join(_wrap(n) for n in notes), fontsize=8, ha="left", x=0.01)
     if path is not None:
         _save(fig, path)
     return fig
@@ -108,12 +115,20 @@ def _by_unit(units):
     return list(groups.items())
 
 
+def _wrap(text: str, width: int = 150) -> str:
+    import textwrap
+    return "\n".join(textwrap.wrap(text, width))
+
+
 def _coordinate_groups(p, units):
-    """Coordinates grouped by unit, then split where the size of their motion drops by SCALE_GAP."""
-    out = []
+    """(groups, still): coordinates grouped by unit, then split where the size of their motion drops
+    by SCALE_GAP; ``still``: those that do not move beyond round-off (not drawn)."""
+    out, still = [], []
     for unit, idx in _by_unit(units):
         ranges = {k: float(np.nanmax(p[:, k]) - np.nanmin(p[:, k])) if len(p) else 0.0 for k in idx}
-        ranked = sorted(idx, key=lambda k: -ranges[k])
+        floor = max(STILL_ABS, STILL_REL * max(ranges.values()))
+        still += [k for k in idx if ranges[k] < floor]
+        ranked = sorted((k for k in idx if ranges[k] >= floor), key=lambda k: -ranges[k])
         groups = [[ranked[0]]] if ranked else []
         for k in ranked[1:]:
             top = ranges[groups[-1][0]]
@@ -122,7 +137,7 @@ def _coordinate_groups(p, units):
             else:
                 groups[-1].append(k)
         out += [(unit, sorted(g)) for g in groups]
-    return out
+    return out, sorted(still)
 
 
 def _save(fig, path):

@@ -129,6 +129,43 @@ def trace_points(model, Q, frames) -> dict:
     return out
 
 
+COVER_OPACITY = 0.3  # a box that hides other links' shapes from the camera above is drawn this translucent
+
+
+def covering_boxes(model, gmodel, q) -> set:
+    """Indices of the (roughly level) box geometries that hide another link's shape from a camera
+    above: that shape (at configuration ``q``) lies inside the box or below it, wholly within its
+    footprint (its local x, y extents). A car body over its bogies and wheelsets is one; a link
+    stacked on a thinner one, or beside another, is not."""
+    data, gdata = model.createData(), gmodel.createData()
+    pin.updateGeometryPlacements(model, data, gmodel, gdata, q)
+    out = set()
+    objects = gmodel.geometryObjects
+    for i, go in enumerate(objects):
+        if type(go.geometry).__name__ != "Box":
+            continue
+        half = np.asarray(go.geometry.halfSide)
+        inv = gdata.oMg[i].inverse()
+        for j, other in enumerate(objects):
+            if other.parentJoint == go.parentJoint and other.parentFrame == go.parentFrame:
+                continue  # its own link's shapes
+            rel = inv.act(gdata.oMg[j])  # the other shape's frame in the box's
+            pts = _extent_points(other.geometry) @ rel.rotation.T + rel.translation
+            if np.all(np.abs(pts[:, 0]) <= half[0]) and np.all(np.abs(pts[:, 1]) <= half[1]) \
+                    and np.all(pts[:, 2] < half[2]) and gdata.oMg[i].rotation[2, 2] > 0.5:
+                out.add(i)
+                break
+    return out
+
+
+def _extent_points(geom) -> np.ndarray:
+    """Points (k x 3, the shape's frame) whose hull holds the shape: a box's corners, else the
+    corners of the cube about the bounding sphere."""
+    half = np.asarray(geom.halfSide) if type(geom).__name__ == "Box" else np.full(3, bounding_radius(geom))
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    return signs * half
+
+
 TRACE_COLOR = 0xD62728  # the traced paths: one red line per frame (``MechanismSpec.replay_traces``)
 
 
@@ -144,6 +181,7 @@ def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=()) -> 
     root = ("meshcat", "zoo")
     cmds = []
     shapes = []
+    covering = covering_boxes(model, gmodel, Q[0]) if len(Q) else set()
     for i, go in enumerate(gmodel.geometryObjects):
         made = _meshcat_shape(go.geometry, go)
         if made is None:
@@ -152,6 +190,8 @@ def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=()) -> 
                            f"allowed: box, cylinder, sphere, capsule and mesh files {', '.join(MESH_FORMATS)}")
         shape, fix = made
         color, opacity = _color(go.meshColor)
+        if i in covering:  # a car body over its bogies: see through it
+            opacity = min(opacity, COVER_OPACITY)
         material = mg.MeshLambertMaterial(color=color, opacity=opacity, transparent=opacity < 1)
         node = MPath(root + (f"g{i}_{go.name}",))
         cmds.append(_pack(SetObject(shape, material, node.append("shape"))))

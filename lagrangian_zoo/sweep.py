@@ -363,6 +363,12 @@ class SweepResult:
         pq.write_table(table, str(path))
         return Path(path)
 
+    def label(self, column: str) -> str:
+        """An axis label: the column with its unit, ``cv [N m s/rad]``, ``final_q3 [rad]``; the
+        bare name when the unit is not known (a scenario option, a custom metric)."""
+        unit = column_unit(self.name, column)
+        return f"{column} [{unit}]" if unit else column
+
     def plot(self, path, metric: str | None = None):
         """A heat map of ``metric`` over two varied keys (a scatter for random samples), a line over
         one; None for more keys. metric: a column name (default: the first metric)."""
@@ -383,8 +389,8 @@ class SweepResult:
             x = self.column(self.keys[0])
             order = np.argsort(x)
             ax.plot(x[order], z[order], "o-" if len(x) < 50 else "-")
-            ax.set_xlabel(self.keys[0])
-            ax.set_ylabel(metric)
+            ax.set_xlabel(self.label(self.keys[0]))
+            ax.set_ylabel(self.label(metric))
         else:
             x, y = self.column(self.keys[0]), self.column(self.keys[1])
             if self.grid:
@@ -394,9 +400,9 @@ class SweepResult:
                 mesh = ax.pcolormesh(xs, ys, Z, shading="nearest")
             else:
                 mesh = ax.scatter(x, y, c=z, s=25)
-            fig.colorbar(mesh, ax=ax, label=metric)
-            ax.set_xlabel(self.keys[0])
-            ax.set_ylabel(self.keys[1])
+            fig.colorbar(mesh, ax=ax, label=self.label(metric))
+            ax.set_xlabel(self.label(self.keys[0]))
+            ax.set_ylabel(self.label(self.keys[1]))
         ax.set_title(f"{self.name} / {self.scenario}")
         from .atomic import atomic_output
         try:
@@ -405,6 +411,29 @@ class SweepResult:
         finally:
             plt.close(fig)
         return path
+
+
+def column_unit(name: str, column: str) -> str:
+    """The SI unit of a sweep column of mechanism ``name`` ("" if not known): a parameter's own, a
+    paper coordinate's for p0.X, final_X, max_abs_X, per second for pd0.X and final_dX; s for
+    settle_time, J for energy_balance_error."""
+    from .mechanisms import get
+    fixed = {"settle_time": "s", "energy_balance_error": "J", "run": ""}
+    if column in fixed:
+        return fixed[column]
+    try:
+        spec = get(name)
+    except ZooError:
+        return ""
+    params = {p.name: p.unit for p in spec.parameters}
+    if column in params:
+        return params[column]
+    coords = dict(zip(spec.coordinates.names, getattr(spec.coordinates, "units", ())))
+    for prefix, rate in (("p0.", False), ("pd0.", True), ("final_d", True), ("final_", False), ("max_abs_", False)):
+        if column.startswith(prefix) and column[len(prefix):] in coords:
+            unit = coords[column[len(prefix):]]
+            return f"{unit}/s" if rate else unit
+    return ""
 
 
 def connect_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT):

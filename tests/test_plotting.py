@@ -1,6 +1,7 @@
 """The demo's trajectory plots (lagrangian_zoo.plotting): every axis carries one unit, and it is the
 unit of what is drawn on it; a coordinate moving 10x less than another of its unit is not flattened
-beside it; no empty panel; legends outside the axes; matplotlib lays the figure out without warning.
+beside it; no empty panel; a coordinate left out as constant to round-off is named and really
+does not move; legends outside the axes; matplotlib lays the figure out without warning.
 
 The units compared against are the coordinate maps' (spec) and the joint types of the model
 (prismatic: N, otherwise N m), not the plot's own grouping.
@@ -46,7 +47,14 @@ def _check(fig, traj, mech):
         assert leg is not None and leg.get_bbox_to_anchor().x0 >= ax.get_window_extent().x1 - 1e-6, \
             f"{traj.mechanism}: legend of {ax.get_ylabel()!r} not outside the axes"
         shown += lines
-    assert set(traj.coordinate_names) <= set(shown)
+    note = fig.get_supxlabel().replace("\n", " ")
+    still = set(re.findall(r"[\w\[\]]+", note.split("not drawn:", 1)[1])) if "not drawn:" in note else set()
+    assert set(traj.coordinate_names) <= set(shown) | still
+    for name in still:  # named as not moving: it really does not (relative to its unit's largest motion)
+        k = traj.coordinate_names.index(name)
+        same = [j for j, u in enumerate(mech.coordinates.units) if u == mech.coordinates.units[k]]
+        top = max(np.ptp(traj.p[:, j]) for j in same)
+        assert np.ptp(traj.p[:, k]) <= max(1e-12, 1e-9 * top), (name, np.ptp(traj.p[:, k]), top)
     plt.close(fig)
 
 
@@ -93,3 +101,25 @@ def test_a_small_motion_is_not_flattened_by_a_large_one():
     lo, hi = axis_of[names[small]].get_ylim()
     assert hi - lo < 1.0, (lo, hi)
     _check(fig, traj, mech)
+
+
+def test_sweep_plot_axes_carry_units(tmp_path, monkeypatch):
+    """A sweep's plot labels its axes with units: a parameter's from the spec, a coordinate's for
+    the final values, s for the settling time (issue 22: the axes said only 'cv' and the metric)."""
+    import matplotlib.pyplot as plt
+
+    from lagrangian_zoo.mechanisms import get
+    from lagrangian_zoo.sweep import SweepResult
+    spec = get("twip_extender")
+    cv_unit = next(p.unit for p in spec.parameters if p.name == "cv")
+    theta_unit = dict(zip(spec.coordinates.names, spec.coordinates.units))["theta1"]
+    rows = [{"run": k, "cv": 0.1 * k, "final_theta1": 0.01 * k, "settle_time": 1.0 + k} for k in range(3)]
+    figures = []
+    monkeypatch.setattr(plt, "close", lambda fig=None: figures.append(fig))  # keep the figure to read it
+    for metric, unit in (("final_theta1", theta_unit), ("settle_time", "s")):
+        SweepResult("twip_extender", "balance_recovery", ["cv"], rows, grid=True).plot(tmp_path / "s.png", metric)
+        ax = figures[-1].axes[0]
+        assert ax.get_xlabel() == f"cv [{cv_unit}]" and ax.get_ylabel() == f"{metric} [{unit}]"
+    monkeypatch.undo()
+    for fig in figures:
+        plt.close(fig)

@@ -447,5 +447,5 @@ def test_missing_inputs_and_work_are_absent_not_zero(saved, tmp_path):
     import matplotlib.pyplot as plt
     fig = plot_trajectory(tr)
     assert "not in the trajectory file" in fig.axes[-1].get_title()  # the energy panel, last
-    assert "inputs u: not in the trajectory file" in fig.get_suptitle()
+    assert "inputs u: not in the trajectory file" in fig.get_supxlabel()  # the note under the panels
     plt.close(fig)
