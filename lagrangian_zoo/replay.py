@@ -166,6 +166,43 @@ def _extent_points(geom) -> np.ndarray:
     return signs * half
 
 
+RAIL_RGBA = (0.55, 0.55, 0.6, 1.0)
+RAIL_RADIUS_FRACTION = 0.5  # of the slider's thinnest cylinder (a guide rod inside a tube)
+
+
+def add_slider_rails(model, gmodel) -> list[str]:
+    """Draw the guide of every prismatic joint that slides one visible link on another (a payload
+    on its actuator): a thin cylinder on the parent along the joint's axis over its stroke [lower,
+    upper]. Without it, a slider out along its stroke looks detached. Returns the rails' names."""
+    import coal
+    added = []
+    for jid in range(1, model.njoints):
+        short = model.joints[jid].shortname()
+        axis = {"JointModelPX": (1, 0, 0), "JointModelPY": (0, 1, 0), "JointModelPZ": (0, 0, 1)}.get(short)
+        if axis is None and short == "JointModelPrismaticUnaligned":
+            axis = tuple(model.joints[jid].extract().axis)
+        if axis is None:
+            continue
+        parent = model.parents[jid]
+        own = [go for go in gmodel.geometryObjects if go.parentJoint == jid]
+        on_parent = [go for go in gmodel.geometryObjects if go.parentJoint == parent]
+        i = model.joints[jid].idx_q
+        lo, hi = float(model.lowerPositionLimit[i]), float(model.upperPositionLimit[i])
+        if not own or not on_parent or not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+            continue
+        radii = [go.geometry.radius for go in own if type(go.geometry).__name__ in ("Cylinder", "Capsule")]
+        radius = RAIL_RADIUS_FRACTION * min(radii) if radii else 0.02 * (hi - lo)
+        a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+        R = pin.Quaternion.FromTwoVectors(np.array([0.0, 0.0, 1.0]), a).toRotationMatrix()
+        placement = model.jointPlacements[jid] * pin.SE3(R, a * (lo + hi) / 2)
+        name = f"rail_{model.names[jid]}"
+        go = pin.GeometryObject(name, parent, placement, coal.Cylinder(radius, hi - lo))
+        go.meshColor = np.array(RAIL_RGBA)
+        gmodel.addGeometryObject(go)
+        added.append(name)
+    return added
+
+
 TRACE_COLOR = 0xD62728  # the traced paths: one red line per frame (``MechanismSpec.replay_traces``)
 
 
@@ -359,6 +396,7 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
         raise ZooError(f"the trajectory's first configuration is not on {mech.name}'s configuration manifold "
                        "(unit quaternions, unit (cos, sin) pairs)")
     gmodel = visual_model(mech)
+    add_slider_rails(model, gmodel)
     times, Q = resample(model, traj.t, traj.q, fps)
     scene = mech.spec.scene(mech) if mech.spec.scene is not None else ()
     cmds = scene_commands(model, gmodel, times, Q, fps, traces=getattr(mech.spec, "replay_traces", ()), scene=scene)
