@@ -206,13 +206,17 @@ def add_slider_rails(model, gmodel) -> list[str]:
 TRACE_COLOR = 0xD62728  # the traced paths: one red line per frame (``MechanismSpec.replay_traces``)
 
 
-def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=()) -> list[str]:
+def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=(), contacts=()) -> list[str]:
     """meshcat commands (base64 msgpack) for the objects, their animation and the camera; ``traces``:
     names of frames whose whole path is drawn as a line (e.g. a wheeled robot's footprint on the floor).
 
     scene: static geometry of the mechanism (``MechanismSpec.scene``: boxes such as rails, each
     optionally moving at a constant velocity); drawn and animated, but left out of the camera
-    framing (a 60 m rail would otherwise shrink the mechanism to a dot)."""
+    framing (a 60 m rail would otherwise shrink the mechanism to a dot).
+
+    contacts: (frame, ground height [m]) of the ground contacts of the run (``ground_contacts``):
+    the ground is drawn as a translucent plane at that height and a marker shows where and when
+    the frame touches it (``_contact_commands``)."""
     gdata = gmodel.createData()
     data = model.createData()
     root = ("meshcat", "zoo")
@@ -267,9 +271,61 @@ def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=()) -> 
                 cmds.append(_pack(SetTransform(T, node)))
             if np.any(vel):
                 anim.at_frame(_Node(node), frame).set_transform(T)
+    cmds.extend(_contact_commands(model, Q, contacts, np.array(centres), np.array(radii), root, anim))
     cmds.extend(_camera_commands(np.array(centres), np.array(radii), root))
     cmds.extend(_floor_commands(np.array(centres), np.array(radii), root))
     cmds.append(_pack(SetAnimation(anim, play=True, repetitions=1000)))
+    return cmds
+
+
+CONTACT_COLOR = 0xD62728    # the contact marker: red where the frame presses on the ground
+GROUND_RGBA = (0.55, 0.45, 0.35, 0.35)  # the contact ground: a translucent brown plane
+
+
+def ground_contacts(mech, scenario: str) -> list[tuple[str, float]]:
+    """(frame, ground height [m]) of the GroundContact elements of ``mech`` and of its scenario
+    ``scenario`` (rebuilt with its default options; none if it is not one of the mechanism's)."""
+    from .forces import GroundContact
+    elements = list((mech.spec.plant_extras(mech) if mech.spec.plant_extras else {}).get("elements", ()))
+    if scenario in mech.spec.scenarios:
+        try:
+            elements += list(mech.spec.scenario(scenario, mech).elements)
+        except ZooError:  # a scenario that cannot be rebuilt with its defaults: no contact drawn
+            pass
+    return [(el.frame, float(el.height)) for el in elements if isinstance(el, GroundContact)]
+
+
+def _contact_commands(model, Q, contacts, centres, radii, root, anim) -> list[str]:
+    """Per ground contact: a translucent ground plane at its height (a square twice the scene's
+    reach), and a red disc under the contact frame, shown (scale 1) at the frames where the frame
+    is at or below the ground and hidden (scale 0) where it is above."""
+    if not contacts or len(centres) == 0:
+        return []
+    cmds = []
+    lo, hi = (centres - radii[:, None]).min(axis=0), (centres + radii[:, None]).max(axis=0)
+    size = float(np.max(hi - lo))
+    color, opacity = _color(GROUND_RGBA)
+    points = trace_points(model, Q, [frame for frame, _ in contacts])
+    for k, (frame, height) in enumerate(contacts):
+        plane = MPath(root + (f"ground_{k}",))
+        thick = 0.002 * size
+        material = mg.MeshLambertMaterial(color=color, opacity=opacity, transparent=True)
+        cmds.append(_pack(SetObject(mg.Box([2 * size, 2 * size, thick]), material, plane)))
+        T = np.eye(4)
+        T[:3, 3] = [(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, height - thick / 2]
+        cmds.append(_pack(SetTransform(T, plane)))
+        marker = MPath(root + (f"contact_{frame}",))
+        disc = mg.Cylinder(thick * 2, 0.03 * size)
+        cmds.append(_pack(SetObject(disc, mg.MeshLambertMaterial(color=CONTACT_COLOR), marker)))
+        for n, p in enumerate(points[frame]):
+            M = _Y_TO_Z.copy()   # the disc's axis (meshcat's y) along the world z
+            M[:3, 3] = [p[0], p[1], height + thick]
+            on = p[2] <= height
+            node = anim.at_frame(_Node(marker), n)
+            node.set_transform(M)
+            node.set_property("scale", "vector3", [1.0, 1.0, 1.0] if on else [1e-6, 1e-6, 1e-6])
+            if n == 0:
+                cmds.append(_pack(SetTransform(M, marker)))
     return cmds
 
 
@@ -399,7 +455,8 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
     add_slider_rails(model, gmodel)
     times, Q = resample(model, traj.t, traj.q, fps)
     scene = mech.spec.scene(mech) if mech.spec.scene is not None else ()
-    cmds = scene_commands(model, gmodel, times, Q, fps, traces=getattr(mech.spec, "replay_traces", ()), scene=scene)
+    cmds = scene_commands(model, gmodel, times, Q, fps, traces=getattr(mech.spec, "replay_traces", ()), scene=scene,
+                          contacts=ground_contacts(mech, traj.scenario))
     mainjs = (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text(encoding="utf-8")
     title = f"{traj.mechanism} / {traj.scenario}"
     # meshcat's GUI (main.min.js, Animator.load): button "Open Controls", folder "Animations" >
