@@ -20,10 +20,12 @@ def describe(name: str) -> str:
              f"variants: {', '.join(spec.variants)}"]
     if spec.equilibria:
         lines.append(f"equilibria: {', '.join(spec.equilibria)}")
-    lines += ["", f"{'parameter':10s} {'default':>12s} {'':9s} {'unit':10s} meaning [source]"]
+    w = max([len("parameter"), *(len(p.name) for p in spec.parameters)])   # columns fit the longest entry
+    u = max([len("unit"), *(len(p.unit) for p in spec.parameters)])
+    lines += ["", f"{'parameter':{w}s} {'default':>12s} {'':9s} {'unit':{u}s} meaning [source]"]
     for p in spec.parameters:
         derived = "(derived)" if callable(p.default) else ""
-        lines.append(f"{p.name:10s} {_number(defaults[p.name]):>12s} {derived:9s} {p.unit:10s} {p.doc} [{p.source}]")
+        lines.append(f"{p.name:{w}s} {_number(defaults[p.name]):>12s} {derived:9s} {p.unit:{u}s} {p.doc} [{p.source}]")
     lines += ["", "scenarios (options: --option KEY=VALUE, or run_scenario(..., options={...})):"]
     for sc, factory in spec.scenarios.items():
         doc = (inspect.getdoc(factory) or "").split("\n\n")[0].replace("\n", " ")
