@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -9,10 +10,12 @@ import pinocchio as pin
 from . import mechanisms
 from .errors import ModelError, unknown
 from .joints import joint_slot
-from .plant import Plant
 from .spec import MechanismSpec
 from .urdf_build import build_urdf
 from .validation import validate_finite_numbers, validate_inertias, validate_mass_matrix, validate_urdf_text
+
+if TYPE_CHECKING:
+    from .plant import Plant
 
 
 @dataclass
@@ -51,9 +54,10 @@ class Mechanism:
             B[joint_slot(self.model, joint, purpose="an actuator of input_matrix").idx_v, k] = 1.0
         return B
 
-    def plant(self, friction: bool = True, elements=(), constraints=(), **kwargs) -> Plant:
+    def plant(self, friction: bool = True, elements=(), constraints=(), **kwargs) -> "Plant":
         """The mechanism's Plant: its own force elements and constraints (spec.plant_extras) plus
         ``elements`` and ``constraints`` given here (e.g. a scenario's push)."""
+        from .plant import Plant  # here: loading a model (`lagrangian-zoo urdf`) needs no scipy
         extras = self.spec.plant_extras(self) if self.spec.plant_extras else {}
         kwargs = {**getattr(self.spec, "plant_options", {}), **kwargs}
         return Plant(self.model, B=self.input_matrix(), friction=friction,

@@ -53,7 +53,9 @@ def test_robot_wrapper(mech):
         assert rw.model.joints[1].shortname() == expected_root
     robot = ET.fromstring(mech.urdf)
     assert len(rw.visual_model.geometryObjects) == len(robot.findall("link/visual"))
-    assert len(rw.collision_model.geometryObjects) == len(robot.findall("link/collision"))
+    # the URDF's collision shapes; with none (the zoo's URDFs), the visual shapes (issue 22)
+    collisions = len(robot.findall("link/collision")) or len(robot.findall("link/visual"))
+    assert len(rw.collision_model.geometryObjects) == collisions > 0
     assert np.array_equal(rw.model.gravity.linear, mech.model.gravity.linear)
     # a copy: changing it leaves the mechanism's model alone
     rw.model.gravity.linear = np.zeros(3)

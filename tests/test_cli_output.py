@@ -116,7 +116,7 @@ def test_linearize_prints_A_and_B(capsys):
 
 @pytest.mark.slow
 def test_check_reports_progress_on_stderr(capsys):
-    code, out, err = run(capsys, "check", "rotary_pendulum", "--states", "3")
+    code, out, err = run(capsys, "check", "rotary_pendulum", "--states", "3", "--progress")  # stderr: no tty here
     stages = [ln for ln in err.splitlines() if ln.startswith("check rotary_pendulum:")]
     assert len(stages) >= 5 and any("sympy" in s for s in stages), err
     assert "check rotary_pendulum:" not in out  # stdout stays the report

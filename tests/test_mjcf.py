@@ -20,6 +20,7 @@ compared at 0.25 ms (or the scenario's step if smaller) over 0.25 s (walking_leg
 """
 import functools
 import math
+import re
 import sys
 import xml.etree.ElementTree as ET
 from dataclasses import replace
@@ -268,7 +269,9 @@ def run_cli(*argv):
 
 def test_cli_export_urdf_and_mjcf(tmp_path, capsys):
     assert run_cli("export", "rotary_pendulum", "-o", str(tmp_path / "r.urdf"), "--set", "m3=0.05") == 0
-    assert (tmp_path / "r.urdf").read_text() == lz.load("rotary_pendulum", m3=0.05).urdf
+    # the URDF as built, with one comment saying it has no root joint (a fixed base): tests/test_export_load.py
+    text = (tmp_path / "r.urdf").read_text()
+    assert re.sub(r"<!-- This URDF has no root joint[^\n]*-->\n", "", text) == lz.load("rotary_pendulum", m3=0.05).urdf
     assert run_cli("export", "rotary_pendulum", "--format", "mjcf", "--set", "m3=0.05",
                    "-o", str(tmp_path / "sub" / "r.xml")) == 0
     out = capsys.readouterr().out

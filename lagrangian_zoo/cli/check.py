@@ -1,4 +1,6 @@
 """lagrangian-zoo check NAME [--json] [--states N] [--seed S]"""
+import argparse
+
 from .common import add_set_option, parse_overrides
 
 
@@ -13,6 +15,8 @@ def add_parser(sub):
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.add_argument("--states", type=int, default=200, help="number of random states (default 200, >= 1)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random states (default 0, >= 0)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="each stage on stderr with the elapsed time (default: when stderr is a terminal)")
     add_set_option(p, variant=False)
     p.set_defaults(run=run)
 
@@ -30,7 +34,10 @@ def _stderr_progress(name: str):
 
 def run(args):
     from ..crosscheck import run_check
-    report = run_check(args.name, n_states=args.states, seed=args.seed, progress=_stderr_progress(args.name),
+    import sys
+    show = sys.stderr.isatty() if args.progress is None else args.progress  # a pipe gets the report alone
+    report = run_check(args.name, n_states=args.states, seed=args.seed,
+                       progress=_stderr_progress(args.name) if show else None,
                        **parse_overrides(args.overrides))
     print(report.to_json() if args.json else report.to_table())
     if not args.json:

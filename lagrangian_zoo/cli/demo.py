@@ -14,6 +14,13 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
+def run_scenario(*args, **kwargs):
+    """lagrangian_zoo.run.run_scenario, imported when the demo runs (the parser imports this module
+    for --help); a module attribute, so that the tests can share runs through it."""
+    from .. import run as run_module
+    return run_module.run_scenario(*args, **kwargs)
+
+
 def run(args):
     from tqdm import tqdm
     from ..atomic import write_text
@@ -21,7 +28,6 @@ def run(args):
     from ..mechanisms import get
     from ..plotting import plot_trajectory
     from ..replay import write_replay
-    from ..run import run_scenario
     out = writable_dir(args.out)
     jobs = [(name, sc) for name in list_mechanisms()
             for sc in (get(name).demo_scenarios or (get(name).default_scenario,))]

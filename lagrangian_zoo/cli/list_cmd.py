@@ -44,7 +44,7 @@ def _number(x) -> str:
 
 
 def _value(v) -> str:
-    """An option's default as it is typed on the command line (numbers to 6 significant digits)."""
+    """An option's default as Python writes it, numbers to 6 significant digits: (0.379073, 0.379073)."""
     if isinstance(v, bool) or v is None or isinstance(v, str):
         return repr(v)
     if isinstance(v, (int, float)):
@@ -53,7 +53,8 @@ def _value(v) -> str:
         items = [float(x) for x in v]
     except (TypeError, ValueError):
         return repr(v)
-    return ",".join(_number(x) for x in items)
+    inner = ", ".join(_number(x) for x in items)
+    return f"({inner})" if isinstance(v, tuple) else f"[{inner}]"
 
 
 def run(args):
