@@ -26,6 +26,8 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "robots").glob("*/README.md"))]
 PROGRAM = "lagrangian-zoo"
 
+SWEEP = ("sweep twip_extender --scenario balance_recovery --vary cv=0:0.4:5 --metric max_abs --plot-metric "
+         "max_abs_theta1 --backend processes -o s.csv")
 # Lines of fenced blocks not run as written in the suite, and how they are run instead (why):
 RUN_AS = {
     # the whole demo runs every scenario of every mechanism for minutes; its pieces (simulate, replay,
@@ -33,18 +35,15 @@ RUN_AS = {
     "demo --out demo_out": ["demo", "--help"],
     # bench times both engines on large batches (minutes); --quick is its own short mode for tests
     "bench": ["bench", "--quick"],
-    # the 5 balance_recovery runs of the sweep take 4 s of simulated time each; 0.5 s shows the same
-    # command path (processes backend, CSV and plot) in a fraction of the time
-    "sweep twip_extender --scenario balance_recovery --vary cv=0:2:5 --backend processes -o s.csv":
-        ["sweep", "twip_extender", "--scenario", "balance_recovery", "--vary", "cv=0:2:5", "--backend",
-         "processes", "-o", "s.csv", "--t-final", "0.5", "--no-progress"],
+    # the 5 balance_recovery runs of the sweep take 4 s of simulated time each (13 min of CPU on a
+    # loaded 2-core machine); 0.5 s shows the same command path (processes backend, metric, plot)
+    SWEEP: [*shlex.split(SWEEP), "--t-final", "0.5", "--no-progress"],
     # building the kernel is the session fixture's job (tests/conftest.py); `kernel` shows its status
     "kernel": ["kernel"],
 }
 # lines that take tens of seconds even so: run only in the full suite
 SLOW = {"check twip", "controllability twip --json", "bench", "critical-speed rail_vehicle --conicity 0.15 "
-        "--plot damping.png", "critical-speed rail_vehicle --conicity 0.2 --plot damping.png",
-        "sweep twip_extender --scenario balance_recovery --vary cv=0:2:5 --backend processes -o s.csv"}
+        "--plot damping.png", "critical-speed rail_vehicle --conicity 0.2 --plot damping.png", SWEEP}
 
 
 def _strip_comment(line: str) -> str:
