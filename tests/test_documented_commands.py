@@ -10,7 +10,8 @@ Two levels:
   is checked);
 - every fenced-block line runs as a subprocess in one temporary folder per Markdown file, in the
   order the file gives them (a replay reads the trajectory the line before wrote), exits 0 and
-  writes the files it names (-o, --plot). ``RUN_AS`` lists the lines run differently, each with why.
+  writes the files it names (-o, --plot). ``RUN_AS`` lists the lines run differently, each with why;
+- every ```python block runs as printed in a temporary folder.
 """
 import re
 import shlex
@@ -145,3 +146,32 @@ def test_block_command_runs(doc, line, command, workdirs, tmp_path_factory):
             done.add(n)
     _run(doc, line, command, folder)
     done.add(line)
+
+
+def python_blocks(path: Path) -> list[tuple[int, str]]:
+    """(first line number, source) of the ```python blocks of a Markdown file."""
+    out, block, start = [], None, 0
+    for n, line in enumerate(path.read_text().splitlines(), 1):
+        if block is None and line.strip() == "```python":
+            block, start = [], n + 1
+        elif block is not None and line.strip() == "```":
+            out.append((start, "\n".join(block)))
+            block = None
+        elif block is not None:
+            block.append(line)
+    return out
+
+
+PY_BLOCKS = [(p.relative_to(ROOT).as_posix(), n, src) for p in DOCS for n, src in python_blocks(p)]
+
+
+@pytest.mark.parametrize("doc,line,source", PY_BLOCKS, ids=[f"{d}:{n}" for d, n, _ in PY_BLOCKS])
+def test_python_block_runs(doc, line, source, tmp_path):
+    """The README's Python example runs as printed (in a temporary folder: it saves traj.npz)."""
+    r = subprocess.run([sys.executable, "-c", source], cwd=tmp_path, capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, f"{doc}:{line}: {r.stderr[-800:]}"
+    assert (tmp_path / "traj.npz").exists() or "save(" not in source
+
+
+def test_the_readme_has_a_python_example():
+    assert any(doc == "README.md" for doc, _, _ in PY_BLOCKS)
