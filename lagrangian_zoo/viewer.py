@@ -139,12 +139,14 @@ class LiveViewer:
         import pinocchio as pin
 
         from .mechanism import load
-        from .replay import _overrides_of, resample, scene_commands
+        from .replay import _overrides_of, add_slider_rails, ground_contacts, resample, scene_commands
 
         mech = mech or load(traj.mechanism, variant=traj.variant or "consistent", **_overrides_of(traj))
         gmodel = pin.buildGeomFromUrdfString(mech.model, mech.urdf, pin.GeometryType.VISUAL)
+        add_slider_rails(mech.model, gmodel)  # as the offline page draws it (replay.replay_html)
         times, Q = resample(mech.model, traj.t, traj.q, fps)
-        self.send_packed(scene_commands(mech.model, gmodel, times, Q, fps))
+        self.send_packed(scene_commands(mech.model, gmodel, times, Q, fps,
+                                        contacts=ground_contacts(mech, traj.scenario)))
 
     def close(self) -> None:
         if self.socket is not None:
