@@ -1,6 +1,7 @@
 """Exported files load as they are (issue 22): `lagrangian-zoo export` writes a URDF that a user's
-``pin.buildModelFromUrdf(file)`` loads with the mechanism's root joint (or, with ``--root none``, a
-fixed base, said in the file), and an MJCF that both MuJoCo and Pinocchio's MJCF parser load.
+``pin.buildModelFromUrdf(file)`` and MuJoCo's URDF importer load with the mechanism's root joint (or,
+with ``--root none``, a fixed base, said in the file), and an MJCF that both MuJoCo and Pinocchio's
+MJCF parser load.
 
 Independent references: Pinocchio's own URDF and MJCF parsers reading the written file (not the
 library's loader), MuJoCo's compiler, and the mass matrix of the library's model (built from the
@@ -50,6 +51,15 @@ def test_exported_urdf_loads_with_the_mechanisms_root(tmp_path, name):
     M_lib = pin.crba(mech.model, mech.data, q)
     assert np.abs(np.triu(M_file) - np.triu(M_lib)).max() <= TOL * max(1.0, np.abs(M_lib).max())
     assert f"nq = {mech.model.nq}, nv = {mech.model.nv}" in out
+    mujoco = pytest.importorskip("mujoco")
+    mj = mujoco.MjModel.from_xml_path(str(path))  # MuJoCo's own URDF importer reads the root joint too
+    assert mj.nv == mech.model.nv
+    J = mujoco.mjtJoint
+    first = [int(mj.jnt_type[i]) for i in range(min(3, mj.njnt))]
+    if mech.spec.root_joint == "free_flyer":
+        assert first[0] == J.mjJNT_FREE
+    elif mech.spec.root_joint == "planar":
+        assert first == [J.mjJNT_SLIDE, J.mjJNT_SLIDE, J.mjJNT_HINGE]
 
 
 @pytest.mark.parametrize("name", [n for n in NAMES if lz.load(n).spec.root_joint])
