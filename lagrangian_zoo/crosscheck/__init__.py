@@ -51,7 +51,20 @@ Modules: ``terms`` (data types), ``sampling`` (states), ``paper_model`` (sources
 ``check`` (``run_check``), ``report`` (typed results, JSON, table), ``errata`` (model card),
 ``plots``.
 """
+from typing import TYPE_CHECKING
+
 from .._lazy import lazy_exports
+
+if TYPE_CHECKING:  # for type checkers and the API docs (griffe)
+    from .check import MAX_STATES, run_check
+    from .classify import SCALE_FLOOR, TOLERANCE, Comparisons, Error, VariantErrors, classify_term
+    from .errata import errata_markdown, update_model_card
+    from .paper_model import PaperModel, paper_equations
+    from .pinocchio_terms import PinocchioTerms, jacobian_derivatives, urdf_terms
+    from .plots import STATUS_COLORS, plot_discrepancies
+    from .report import AssumptionSize, CoriolisForm, CrossCheckReport, EntryForm, TermResult
+    from .sampling import States, sample_states
+    from .terms import DEFAULT_RANGES, KINDS, STATUSES, Assumption, Correction, PrintedTerms, Term
 
 # imported on first use (sympy, matplotlib and Pinocchio are slow to import)
 _EXPORTS = {
