@@ -44,9 +44,15 @@ def plot_trajectory(traj, path=None, mech=None):
     axes = axes[:, 0]
     for ax, (role, unit, idx) in zip(axes, panels):
         if role == "coordinate":
+            relative = _offsets_hide_motion(traj.p, idx)
             for k in idx:
-                ax.plot(traj.t, traj.p[:, k], label=traj.coordinate_names[k])
-            ax.set_ylabel(f"{QUANTITY.get(unit, 'coordinate')} [{unit}]" if unit else "coordinate (unit unknown)")
+                name = traj.coordinate_names[k]
+                if relative:  # static offsets (a car body 0.23 m lower than its wheelsets) would flatten the motion
+                    ax.plot(traj.t, traj.p[:, k] - traj.p[0, k], label=f"{name} - {name}(0)")
+                else:
+                    ax.plot(traj.t, traj.p[:, k], label=name)
+            what = QUANTITY.get(unit, "coordinate") + (" change since t = 0" if relative else "")
+            ax.set_ylabel(f"{what} [{unit}]" if unit else f"{what} (unit unknown)")
         elif role == "input":
             for k in idx:
                 ax.plot(traj.t, traj.u[:, k], label=f"u ({traj.input_names[k]})")
@@ -105,6 +111,15 @@ def _input_unit(mech, joint: str) -> str:
         return ""
     short = model.joints[model.getJointId(joint)].shortname()
     return "N" if short.startswith("JointModelP") and not short.startswith("JointModelPlanar") else "N m"
+
+
+def _offsets_hide_motion(p, idx) -> bool:
+    """True when the coordinates of a panel start SCALE_GAP times further apart than any of them moves."""
+    if len(idx) < 2 or not len(p):
+        return False
+    motion = max(float(np.nanmax(p[:, k]) - np.nanmin(p[:, k])) for k in idx)
+    spread = float(np.ptp(p[0, idx]))
+    return motion > 0 and spread > SCALE_GAP * motion
 
 
 def _by_unit(units):

@@ -40,13 +40,14 @@ def _check(fig, traj, mech):
         lines = [ln.get_label() for ln in ax.get_lines()]
         assert lines, f"{traj.mechanism}: empty panel {ax.get_ylabel()!r}"
         for label in lines:
+            label = label.split(" - ")[0]  # "z1 - z1(0)": drawn relative to its start
             expected = coord_unit.get(label) or input_unit.get(label) or ("J" if "E(" in label or "work" in label
                                                                           else None)
             assert expected == units[0], (traj.mechanism, label, ax.get_ylabel())
         leg = ax.get_legend()
         assert leg is not None and leg.get_bbox_to_anchor().x0 >= ax.get_window_extent().x1 - 1e-6, \
             f"{traj.mechanism}: legend of {ax.get_ylabel()!r} not outside the axes"
-        shown += lines
+        shown += [ln.split(" - ")[0] for ln in lines]
     note = fig.get_supxlabel().replace("\n", " ")
     still = set(re.findall(r"[\w\[\]]+", note.split("not drawn:", 1)[1])) if "not drawn:" in note else set()
     assert set(traj.coordinate_names) <= set(shown) | still
