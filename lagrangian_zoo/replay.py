@@ -129,21 +129,100 @@ def trace_points(model, Q, frames) -> dict:
     return out
 
 
+COVER_OPACITY = 0.3  # a box that hides other links' shapes from the camera above is drawn this translucent
+
+
+def covering_boxes(model, gmodel, q) -> set:
+    """Indices of the (roughly level) box geometries that hide another link's shape from a camera
+    above: that shape (at configuration ``q``) lies inside the box or below it, wholly within its
+    footprint (its local x, y extents). A car body over its bogies and wheelsets is one; a link
+    stacked on a thinner one, or beside another, is not."""
+    data, gdata = model.createData(), gmodel.createData()
+    pin.updateGeometryPlacements(model, data, gmodel, gdata, q)
+    out = set()
+    objects = gmodel.geometryObjects
+    for i, go in enumerate(objects):
+        if type(go.geometry).__name__ != "Box":
+            continue
+        half = np.asarray(go.geometry.halfSide)
+        inv = gdata.oMg[i].inverse()
+        for j, other in enumerate(objects):
+            if other.parentJoint == go.parentJoint and other.parentFrame == go.parentFrame:
+                continue  # its own link's shapes
+            rel = inv.act(gdata.oMg[j])  # the other shape's frame in the box's
+            pts = _extent_points(other.geometry) @ rel.rotation.T + rel.translation
+            if np.all(np.abs(pts[:, 0]) <= half[0]) and np.all(np.abs(pts[:, 1]) <= half[1]) \
+                    and np.all(pts[:, 2] < half[2]) and gdata.oMg[i].rotation[2, 2] > 0.5:
+                out.add(i)
+                break
+    return out
+
+
+def _extent_points(geom) -> np.ndarray:
+    """Points (k x 3, the shape's frame) whose hull holds the shape: a box's corners, else the
+    corners of the cube about the bounding sphere."""
+    half = np.asarray(geom.halfSide) if type(geom).__name__ == "Box" else np.full(3, bounding_radius(geom))
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    return signs * half
+
+
+RAIL_RGBA = (0.55, 0.55, 0.6, 1.0)
+RAIL_RADIUS_FRACTION = 0.5  # of the slider's thinnest cylinder (a guide rod inside a tube)
+
+
+def add_slider_rails(model, gmodel) -> list[str]:
+    """Draw the guide of every prismatic joint that slides one visible link on another (a payload
+    on its actuator): a thin cylinder on the parent along the joint's axis over its stroke [lower,
+    upper]. Without it, a slider out along its stroke looks detached. Returns the rails' names."""
+    import coal
+    added = []
+    for jid in range(1, model.njoints):
+        short = model.joints[jid].shortname()
+        axis = {"JointModelPX": (1, 0, 0), "JointModelPY": (0, 1, 0), "JointModelPZ": (0, 0, 1)}.get(short)
+        if axis is None and short == "JointModelPrismaticUnaligned":
+            axis = tuple(model.joints[jid].extract().axis)
+        if axis is None:
+            continue
+        parent = model.parents[jid]
+        own = [go for go in gmodel.geometryObjects if go.parentJoint == jid]
+        on_parent = [go for go in gmodel.geometryObjects if go.parentJoint == parent]
+        i = model.joints[jid].idx_q
+        lo, hi = float(model.lowerPositionLimit[i]), float(model.upperPositionLimit[i])
+        if not own or not on_parent or not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+            continue
+        radii = [go.geometry.radius for go in own if type(go.geometry).__name__ in ("Cylinder", "Capsule")]
+        radius = RAIL_RADIUS_FRACTION * min(radii) if radii else 0.02 * (hi - lo)
+        a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+        R = pin.Quaternion.FromTwoVectors(np.array([0.0, 0.0, 1.0]), a).toRotationMatrix()
+        placement = model.jointPlacements[jid] * pin.SE3(R, a * (lo + hi) / 2)
+        name = f"rail_{model.names[jid]}"
+        go = pin.GeometryObject(name, parent, placement, coal.Cylinder(radius, hi - lo))
+        go.meshColor = np.array(RAIL_RGBA)
+        gmodel.addGeometryObject(go)
+        added.append(name)
+    return added
+
+
 TRACE_COLOR = 0xD62728  # the traced paths: one red line per frame (``MechanismSpec.replay_traces``)
 
 
-def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=()) -> list[str]:
+def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=(), contacts=()) -> list[str]:
     """meshcat commands (base64 msgpack) for the objects, their animation and the camera; ``traces``:
     names of frames whose whole path is drawn as a line (e.g. a wheeled robot's footprint on the floor).
 
     scene: static geometry of the mechanism (``MechanismSpec.scene``: boxes such as rails, each
     optionally moving at a constant velocity); drawn and animated, but left out of the camera
-    framing (a 60 m rail would otherwise shrink the mechanism to a dot)."""
+    framing (a 60 m rail would otherwise shrink the mechanism to a dot).
+
+    contacts: (frame, ground height [m]) of the ground contacts of the run (``ground_contacts``):
+    the ground is drawn as a translucent plane at that height and a marker shows where and when
+    the frame touches it (``_contact_commands``)."""
     gdata = gmodel.createData()
     data = model.createData()
     root = ("meshcat", "zoo")
     cmds = []
     shapes = []
+    covering = covering_boxes(model, gmodel, Q[0]) if len(Q) else set()
     for i, go in enumerate(gmodel.geometryObjects):
         made = _meshcat_shape(go.geometry, go)
         if made is None:
@@ -152,6 +231,8 @@ def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=()) -> 
                            f"allowed: box, cylinder, sphere, capsule and mesh files {', '.join(MESH_FORMATS)}")
         shape, fix = made
         color, opacity = _color(go.meshColor)
+        if i in covering:  # a car body over its bogies: see through it
+            opacity = min(opacity, COVER_OPACITY)
         material = mg.MeshLambertMaterial(color=color, opacity=opacity, transparent=opacity < 1)
         node = MPath(root + (f"g{i}_{go.name}",))
         cmds.append(_pack(SetObject(shape, material, node.append("shape"))))
@@ -190,9 +271,61 @@ def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=()) -> 
                 cmds.append(_pack(SetTransform(T, node)))
             if np.any(vel):
                 anim.at_frame(_Node(node), frame).set_transform(T)
+    cmds.extend(_contact_commands(model, Q, contacts, np.array(centres), np.array(radii), root, anim))
     cmds.extend(_camera_commands(np.array(centres), np.array(radii), root))
     cmds.extend(_floor_commands(np.array(centres), np.array(radii), root))
     cmds.append(_pack(SetAnimation(anim, play=True, repetitions=1000)))
+    return cmds
+
+
+CONTACT_COLOR = 0xD62728    # the contact marker: red where the frame presses on the ground
+GROUND_RGBA = (0.55, 0.45, 0.35, 0.35)  # the contact ground: a translucent brown plane
+
+
+def ground_contacts(mech, scenario: str) -> list[tuple[str, float]]:
+    """(frame, ground height [m]) of the GroundContact elements of ``mech`` and of its scenario
+    ``scenario`` (rebuilt with its default options; none if it is not one of the mechanism's)."""
+    from .forces import GroundContact
+    elements = list((mech.spec.plant_extras(mech) if mech.spec.plant_extras else {}).get("elements", ()))
+    if scenario in mech.spec.scenarios:
+        try:
+            elements += list(mech.spec.scenario(scenario, mech).elements)
+        except ZooError:  # a scenario that cannot be rebuilt with its defaults: no contact drawn
+            pass
+    return [(el.frame, float(el.height)) for el in elements if isinstance(el, GroundContact)]
+
+
+def _contact_commands(model, Q, contacts, centres, radii, root, anim) -> list[str]:
+    """Per ground contact: a translucent ground plane at its height (a square twice the scene's
+    reach), and a red disc under the contact frame, shown (scale 1) at the frames where the frame
+    is at or below the ground and hidden (scale 0) where it is above."""
+    if not contacts or len(centres) == 0:
+        return []
+    cmds = []
+    lo, hi = (centres - radii[:, None]).min(axis=0), (centres + radii[:, None]).max(axis=0)
+    size = float(np.max(hi - lo))
+    color, opacity = _color(GROUND_RGBA)
+    points = trace_points(model, Q, [frame for frame, _ in contacts])
+    for k, (frame, height) in enumerate(contacts):
+        plane = MPath(root + (f"ground_{k}",))
+        thick = 0.002 * size
+        material = mg.MeshLambertMaterial(color=color, opacity=opacity, transparent=True)
+        cmds.append(_pack(SetObject(mg.Box([2 * size, 2 * size, thick]), material, plane)))
+        T = np.eye(4)
+        T[:3, 3] = [(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, height - thick / 2]
+        cmds.append(_pack(SetTransform(T, plane)))
+        marker = MPath(root + (f"contact_{frame}",))
+        disc = mg.Cylinder(thick * 2, 0.03 * size)
+        cmds.append(_pack(SetObject(disc, mg.MeshLambertMaterial(color=CONTACT_COLOR), marker)))
+        for n, p in enumerate(points[frame]):
+            M = _Y_TO_Z.copy()   # the disc's axis (meshcat's y) along the world z
+            M[:3, 3] = [p[0], p[1], height + thick]
+            on = p[2] <= height
+            node = anim.at_frame(_Node(marker), n)
+            node.set_transform(M)
+            node.set_property("scale", "vector3", [1.0, 1.0, 1.0] if on else [1e-6, 1e-6, 1e-6])
+            if n == 0:
+                cmds.append(_pack(SetTransform(M, marker)))
     return cmds
 
 
@@ -319,9 +452,11 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
         raise ZooError(f"the trajectory's first configuration is not on {mech.name}'s configuration manifold "
                        "(unit quaternions, unit (cos, sin) pairs)")
     gmodel = visual_model(mech)
+    add_slider_rails(model, gmodel)
     times, Q = resample(model, traj.t, traj.q, fps)
     scene = mech.spec.scene(mech) if mech.spec.scene is not None else ()
-    cmds = scene_commands(model, gmodel, times, Q, fps, traces=getattr(mech.spec, "replay_traces", ()), scene=scene)
+    cmds = scene_commands(model, gmodel, times, Q, fps, traces=getattr(mech.spec, "replay_traces", ()), scene=scene,
+                          contacts=ground_contacts(mech, traj.scenario))
     mainjs = (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text(encoding="utf-8")
     title = f"{traj.mechanism} / {traj.scenario}"
     # meshcat's GUI (main.min.js, Animator.load): button "Open Controls", folder "Animations" >

@@ -1,5 +1,6 @@
 """lagrangian-zoo check NAME [--json] [--states N] [--seed S]"""
-from ..crosscheck import run_check
+import argparse
+
 from .common import add_set_option, parse_overrides
 
 
@@ -14,12 +15,30 @@ def add_parser(sub):
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.add_argument("--states", type=int, default=200, help="number of random states (default 200, >= 1)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random states (default 0, >= 0)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="each stage on stderr with the elapsed time (default: when stderr is a terminal)")
     add_set_option(p, variant=False)
     p.set_defaults(run=run)
 
 
+def _stderr_progress(name: str):
+    """Each stage of the check on its own stderr line with the elapsed time (stdout stays the report)."""
+    import sys
+    import time
+    start = time.perf_counter()
+
+    def show(stage: str):
+        print(f"check {name}: {time.perf_counter() - start:5.1f} s  {stage} ...", file=sys.stderr, flush=True)
+    return show
+
+
 def run(args):
-    report = run_check(args.name, n_states=args.states, seed=args.seed, **parse_overrides(args.overrides))
+    from ..crosscheck import run_check
+    import sys
+    show = sys.stderr.isatty() if args.progress is None else args.progress  # a pipe gets the report alone
+    report = run_check(args.name, n_states=args.states, seed=args.seed,
+                       progress=_stderr_progress(args.name) if show else None,
+                       **parse_overrides(args.overrides))
     print(report.to_json() if args.json else report.to_table())
     if not args.json:
         print(f"checked in {report.elapsed_s:.2f} s")

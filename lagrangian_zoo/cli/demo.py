@@ -2,13 +2,6 @@
 import json
 import time
 
-
-from tqdm import tqdm
-
-from ..atomic import write_text
-from ..mechanism import list_mechanisms, load
-from ..mechanisms import get
-from ..run import run_scenario
 from .common import writable_dir
 
 
@@ -21,8 +14,18 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
+def run_scenario(*args, **kwargs):
+    """lagrangian_zoo.run.run_scenario, imported when the demo runs (the parser imports this module
+    for --help); a module attribute, so that the tests can share runs through it."""
+    from .. import run as run_module
+    return run_module.run_scenario(*args, **kwargs)
+
+
 def run(args):
-    # imported here, not with the parser: matplotlib would cost every command its import time
+    from tqdm import tqdm
+    from ..atomic import write_text
+    from ..mechanism import list_mechanisms, load
+    from ..mechanisms import get
     from ..plotting import plot_trajectory
     from ..replay import write_replay
     out = writable_dir(args.out)
@@ -39,7 +42,7 @@ def run(args):
         traj = run_scenario(mech, scenario)
         elapsed = time.perf_counter() - start
         traj.save(folder / f"{scenario}.npz")
-        plot_trajectory(traj, folder / f"{scenario}.png")
+        plot_trajectory(traj, folder / f"{scenario}.png", mech=mech)
         write_replay(traj, folder / f"{scenario}.html")
         balance = traj.energy_balance_error()
         rows.append({"mechanism": name, "scenario": scenario, "t_final": float(traj.t[-1]),
