@@ -37,6 +37,9 @@ class Parameter:
     source: str
     doc: str = ""
     target: str = "xacro"
+    # (low, high, why): the closed range a value must lie in on top of ``kind`` (e.g. Poisson's ratio
+    # (-1, 0.5]); () for none
+    bounds: tuple = ()
 
     def check(self, value) -> float:
         if isinstance(value, bool):
@@ -49,8 +52,20 @@ class Parameter:
         ok, allowed = KINDS[self.kind]
         if not math.isfinite(x) or not ok(x):
             raise ParameterError(
-                f"parameter {self.name!r} = {value!r} {self.unit} is not physical; allowed: {allowed}")
+                f"parameter {self.name!r} = {_shown(value)} {self.unit} is not physical; allowed: {allowed}")
+        if self.bounds and not self.bounds[0] <= x <= self.bounds[1]:
+            low, high, why = self.bounds
+            raise ParameterError(f"parameter {self.name!r} = {x:g} {self.unit} is not allowed; allowed: {low:g} "
+                                 f"to {high:g} {self.unit} ({why})")
         return x
+
+
+def _shown(value) -> str:
+    """A value as the user wrote it: 1.5, not np.float64(1.5)."""
+    try:
+        return f"{float(value)!r}" if not isinstance(value, str) else repr(value)
+    except (TypeError, ValueError):
+        return repr(value)
 
 
 @dataclass
@@ -225,12 +240,33 @@ class MechanismSpec:
             else:
                 values[p.name] = p.check(p.default)
         for p in pending:  # derived defaults are declared after what they derive from
-            values[p.name] = p.check(p.default(values))
+            values[p.name] = p.check(self._derive(p, values, overrides))
         for holds, message in self.relations:
             if not holds(values):
                 shown = ", ".join(f"{k} = {v:g}" for k, v in values.items() if k in message)
                 raise ParameterError(f"{self.name}: {message} ({shown})")
         return values
+
+    def _derive(self, p: Parameter, values: dict, overrides: dict) -> float:
+        """A derived default; a formula that fails on the given values (an overflow of 1e300 squared, a
+        division by zero, a root finder without a root) names them instead of a traceback."""
+        import warnings
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)   # numpy overflow: caught as non-finite
+                x = p.default(values)
+        except (ArithmeticError, ValueError) as exc:
+            given = ", ".join(f"{k} = {float(v):g}" for k, v in overrides.items()) or "the defaults"
+            raise ParameterError(f"{self.name}: parameter {p.name!r} ({p.doc or p.unit}) cannot be derived from "
+                                 f"{given} ({type(exc).__name__}: {exc}); give values of a physical size") from None
+        try:
+            if not math.isfinite(float(x)):
+                raise ValueError
+        except (TypeError, ValueError, OverflowError):
+            given = ", ".join(f"{k} = {float(v):g}" for k, v in overrides.items()) or "the defaults"
+            raise ParameterError(f"{self.name}: parameter {p.name!r} ({p.doc or p.unit}) derived from {given} is "
+                                 f"{x!r}, not a finite number; give values of a physical size") from None
+        return x
 
     def scenario(self, name: str, mech, **options) -> Scenario:
         """Build scenario ``name``; ``options`` are keyword arguments of its factory
@@ -246,6 +282,11 @@ class MechanismSpec:
             return factory(mech, **options)
         except ZooError:
             raise
+        except ArithmeticError as exc:  # a value out of its range: rate=0 divides by zero, 1e300 overflows
+            shown = ", ".join(f"{k}={v!r}" for k, v in options.items())
+            raise ZooError(f"scenario {name} with {shown} fails ({type(exc).__name__}: {exc}): a value is out of "
+                           f"its range (rates and durations > 0, sizes finite); see the factory's docstring "
+                           f"(lagrangian-zoo list {self.name})") from None
         except (TypeError, ValueError) as exc:  # a value of the wrong kind reached the factory
             shown = ", ".join(f"{k}={v!r}" for k, v in options.items())
             raise ZooError(f"scenario {name} does not accept {shown}: {exc}; see the factory's "

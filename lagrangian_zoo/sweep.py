@@ -44,7 +44,8 @@ from .errors import UnknownNameError, ZooError
 BACKENDS = ("batch", "processes", "dask")
 BUILTIN_METRICS = ("final", "max_abs", "settle_time", "energy_balance")
 SCHEDULER_TIMEOUT = 5.0   # [s] to reach a Dask scheduler before giving up (a clear error, no hang)
-MAX_RUNS = 1_000_000
+MAX_RUNS = 1_000_000      # runs of one sweep, grid or --samples (each row's metrics are held in memory)
+LABEL_TOL = 1e-9          # relative: a row's label against the value its run started from (round-off)
 
 
 def default_workers() -> int:
@@ -100,6 +101,11 @@ class Vary:
     def values(self) -> np.ndarray:
         return np.linspace(self.start, self.stop, self.num)
 
+    @property
+    def canonical(self) -> str:
+        """The quantity varied, whatever the spelling: param.NAME, option.NAME, p0.NAME or pd0.NAME."""
+        return f"{self.kind}.{self.name}"
+
 
 def _number(text, what, item):
     try:
@@ -139,6 +145,39 @@ def parse_vary(item: str, spec, scenario: str, samples: int | None = None) -> Va
     return Vary(key=key, kind=kind, name=name, index=index, start=start, stop=stop, num=num)
 
 
+def check_distinct(spec, scenario: str, varies: list[Vary], options: dict | None = None) -> None:
+    """Refuse two --vary keys for one quantity: two spellings (cv, param.cv), or a scenario option and
+    the initial state or parameter it sets (tilt and p0.theta1): one would overwrite the other's
+    values while the rows carried both labels."""
+    seen: dict[str, str] = {}
+    for v in varies:
+        for quantity in (v.canonical, *_option_targets(spec, scenario, v, varies, options)):
+            if quantity in seen:
+                raise ZooError(f"--vary {seen[quantity]} and --vary {v.key} both set {quantity}; vary it once")
+            seen[quantity] = v.key
+
+
+def _option_targets(spec, scenario, v: Vary, varies, options) -> list[str]:
+    """The initial states and parameters a varied scenario option sets (found by building the scenario
+    at two of its values), when another key varies such a quantity; else []."""
+    if v.kind != "option" or not any(w.kind in ("p0", "pd0", "param") for w in varies):
+        return []
+    from .mechanism import load
+    mech = load(spec)
+    values = (v.start, v.stop) if v.start != v.stop else (v.start, v.start + 1.0)
+    try:
+        a, b = (spec.scenario(scenario, mech, **{**(options or {}), v.name: x}) for x in values)
+    except ZooError:
+        return []   # the values themselves are refused later, with their own message
+    coords = list(spec.coordinates.names)
+    out = []
+    for kind, x, y in (("p0", a.p0, b.p0), ("pd0", a.pd0, b.pd0)):
+        diff = np.asarray(x, dtype=float) != np.asarray(y, dtype=float)
+        out += [f"{kind}.{coords[j]}" for j in np.flatnonzero(diff)]
+    out += [f"param.{k}" for k in set(a.params) | set(b.params) if a.params.get(k) != b.params.get(k)]
+    return out
+
+
 def scenario_options(spec, scenario: str) -> list[str]:
     import inspect
     if scenario not in spec.scenarios:
@@ -173,8 +212,10 @@ def points(varies: list[Vary], samples: int | None = None, seed: int = 0) -> lis
     """The grid (Cartesian product) of the keys' values, or ``samples`` uniform random points in
     their box (reproducible with ``seed``). Each point maps key -> value."""
     if samples is not None:
-        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
-            raise ZooError(f"--samples {samples!r} is not allowed; use a whole number >= 1")
+        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or not 1 <= samples <= MAX_RUNS:
+            raise ZooError(f"--samples {samples!r} is not allowed; use a whole number from 1 to {MAX_RUNS:,}")
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ZooError(f"--seed {seed!r} is not allowed; use a whole number >= 0")
         rng = np.random.default_rng(seed)
         cols = [rng.uniform(min(v.start, v.stop), max(v.start, v.stop), samples) if v.start != v.stop
                 else np.full(samples, v.start) for v in varies]
@@ -277,8 +318,8 @@ def run_chunk(job: dict, progress=None) -> list[dict]:
     custom = [m for m in metrics if m not in BUILTIN_METRICS]
     need_energy = "energy_balance" in metrics or bool(custom)
     sc0 = scs[0]
-    t_final = job.get("t_final") or sc0.t_final
-    dt = job.get("dt") or sc0.dt
+    t_final = sc0.t_final if job.get("t_final") is None else job["t_final"]
+    dt = sc0.dt if job.get("dt") is None else job["dt"]
     res = simulate_batch(plants, Q0, V0, t_final, inputs=inputs, dt=dt, integrator=job.get("integrator", "rk4"),
                          threads=job.get("threads", 1), record_every=job.get("record_every", 1), energy=need_energy,
                          progress=progress)
@@ -307,14 +348,52 @@ def run_chunk(job: dict, progress=None) -> list[dict]:
         if custom:
             traj = trajectory_from_result(mech, res.trajectory(i), scs[i].name, job.get("integrator", "rk4"), dt)
             for m in custom:
-                value = _metric_function(m)(traj)
-                label = m.rpartition(":")[2]
-                if isinstance(value, dict):
-                    row.update({f"{label}.{k}": float(x) for k, x in value.items()})
-                else:
-                    row[label] = float(value)
+                row.update(_custom_metric(m, traj, job["points"][i]))
         out.append(row)
+    check_labels([Vary(**v) for v in job["varies"]], job["points"], mechs, res, t_final)
     return out
+
+
+def _custom_metric(m: str, traj, point: dict) -> dict:
+    """The columns of custom metric ``m`` on one run; whatever it raises becomes one ZooError line."""
+    label = m.rpartition(":")[2]
+    try:
+        value = _metric_function(m)(traj)
+        if isinstance(value, dict):
+            return {f"{label}.{k}": float(x) for k, x in value.items()}
+        return {label: float(value)}
+    except ZooError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - the user's code: any failure is reported, not a traceback
+        shown = ", ".join(f"{k}={v:g}" for k, v in point.items())
+        raise ZooError(f"metric {m!r} failed on the run {shown}: {type(exc).__name__}: {exc}; a metric "
+                       f"must return a number or a dict of numbers from a Trajectory") from None
+
+
+def _same(label: float, ran: float, angle: bool = False) -> bool:
+    d = label - ran
+    if angle:   # a paper angle may come back wrapped by whole turns
+        d -= 2 * math.pi * round(d / (2 * math.pi))
+    return abs(d) <= LABEL_TOL * max(1.0, abs(label))
+
+
+def check_labels(varies, pts, mechs, res, t_final) -> None:
+    """Every row's labels are the values its run used, read back from the run: the mechanism's
+    parameters and the first recorded state (a scenario that overrode a varied parameter, or a velocity
+    projected onto the constraints, would otherwise be labelled with a value that did not run)."""
+    for i, (mech, point) in enumerate(zip(mechs, pts)):
+        P, PD = mech.coordinates.from_trajectory(mech.model, res.q[:1, i], res.v[:1, i], res.t[:1])
+        for v in varies:
+            if v.kind == "param":
+                ran, ok = mech.params[v.name], _same(point[v.key], mech.params[v.name])
+            elif v.kind in ("p0", "pd0"):
+                ran = float((P if v.kind == "p0" else PD)[0, v.index])
+                ok = _same(point[v.key], ran, angle=v.kind == "p0")
+            else:
+                continue    # an option is an argument of the scenario: parse-time probing covers it
+            if not ok:
+                raise ZooError(f"--vary {v.key}: run {i} is labelled {v.key}={point[v.key]:g} but ran with "
+                               f"{ran:g} (the scenario or the constraints set it); vary another quantity")
 
 
 # ------------------------------------------------------------------------------------------------
@@ -366,7 +445,7 @@ class SweepResult:
     def plot(self, path, metric: str | None = None):
         """A heat map of ``metric`` over two varied keys (a scatter for random samples), a line over
         one; None for more keys. metric: a column name (default: the first metric)."""
-        from .cli.common import writable_output
+        from .cli.common import plot_output
         cols = [c for c in self.columns if c not in ("run", *self.keys)]
         metric = metric or (cols[0] if cols else None)
         if metric is None or len(self.keys) > 2:
@@ -376,7 +455,7 @@ class SweepResult:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        path = writable_output(path, "plot")
+        path = plot_output(path, "plot")
         z = self.column(metric)
         fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
         if len(self.keys) == 1:
@@ -405,6 +484,17 @@ class SweepResult:
         finally:
             plt.close(fig)
         return path
+
+
+def check_run_options(t_final, dt, settle_tol) -> None:
+    """What simulate refuses, refused up front (None: the scenario's): t_final, dt > 0; settle_tol > 0."""
+    from .simulate import _positive_seconds
+    for value, name in ((t_final, "t_final"), (dt, "dt")):
+        if value is not None:
+            _positive_seconds(value, name)
+    if isinstance(settle_tol, bool) or not isinstance(settle_tol, (int, float)) or not (
+            math.isfinite(settle_tol) and settle_tol > 0):
+        raise ZooError(f"--settle-tol {settle_tol!r} is not allowed; it must be a band > 0 (rad or m)")
 
 
 def connect_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT):
@@ -444,9 +534,9 @@ def sweep(name: str, scenario: str | None = None, vary=(), samples: int | None =
         raise ZooError("nothing to vary: give at least one --vary KEY=START:STOP:NUM")
     varies = [v if isinstance(v, Vary) else parse_vary(v, spec, scenario, samples) for v in vary]
     keys = [v.key for v in varies]
-    if len(set(keys)) != len(keys):
-        raise ZooError(f"--vary keys repeat: {', '.join(keys)}")
+    check_distinct(spec, scenario, varies, options)
     metrics = check_metrics(metrics)
+    check_run_options(t_final, dt, settle_tol)
     pts = points(varies, samples, seed)
     # every parameter set is checked before any run (one bad value fails the sweep up front)
     fixed = dict(overrides or {})

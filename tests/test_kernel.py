@@ -10,6 +10,7 @@ Every test here runs with LAGRANGIAN_ZOO_KERNEL=require: if the kernel cannot be
 machine the tests fail with the build's reason; they never pass by silently using the Python path.
 """
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -227,3 +228,185 @@ def test_the_cache_key_follows_the_source(tmp_path, monkeypatch):
     src.write_text(kernel.SOURCE.read_text() + "\n// changed\n")
     monkeypatch.setattr(kernel, "SOURCE", src)
     assert kernel.library_path() != first and kernel.library_path().parent == tmp_path
+
+
+# ------------------------------------------------------------------------------ the cache (issue 21, 22)
+FAKE_CXX = """#!/bin/sh
+# a stand-in compiler: '--version', else copy the real kernel to the -o path (after FAKE_SLEEP s)
+if [ "$1" = "--version" ]; then echo "fake-c++ 1.0"; exit 0; fi
+echo $$ > "$FAKE_DIR/driver.pid"
+sleep "${FAKE_SLEEP:-0}" &
+echo $! > "$FAKE_DIR/child.pid"
+wait
+out=""
+while [ $# -gt 0 ]; do [ "$1" = "-o" ] && out="$2"; shift; done
+cp "$REAL_KERNEL" "$out"
+"""
+SIM_CMD = ["-m", "lagrangian_zoo", "simulate", "rotary_pendulum", "--scenario", "passive", "--t-final", "0.1"]
+
+
+@pytest.fixture
+def fake_cache(tmp_path):
+    """(cache folder, environment) of a fresh cache whose compiler is FAKE_CXX (copies the real
+    kernel: a rebuild takes no CPU); the real kernel comes from the session's build."""
+    real = kernel.build()
+    cxx = tmp_path / "fake-c++"
+    cxx.write_text(FAKE_CXX)
+    cxx.chmod(0o755)
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    env = dict(os.environ, PYTHONPATH=str(ROOT), LAGRANGIAN_ZOO_CACHE=str(cache), CXX=str(cxx),
+               REAL_KERNEL=str(real), FAKE_DIR=str(tmp_path), LAGRANGIAN_ZOO_KERNEL="require")
+    return cache, env, real
+
+
+def _cli(env, *args, cwd=None, timeout=300):
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, env=env, cwd=cwd,
+                          timeout=timeout)
+
+
+def _place(cache, real, data: bytes | None = None, manifest=True) -> Path:
+    """The real library (or ``data`` in its place) under its cache name, with the real manifest."""
+    target = cache / real.name
+    target.write_bytes(real.read_bytes() if data is None else data)
+    if manifest:
+        (cache / kernel.manifest_path(real).name).write_text(kernel.manifest_path(real).read_text())
+    return target
+
+
+def test_a_truncated_library_is_rebuilt_not_loaded(fake_cache, tmp_path):
+    """Issue 21: the first 1000 bytes of the library under its name killed every run with SIGBUS
+    (exit 135), and `kernel` said built True. Now its size and SHA-256 are checked before dlopen:
+    status says damaged, a run rebuilds it (here the stand-in compiler) and runs; without a compiler,
+    auto falls back with the reason and require refuses with it."""
+    cache, env, real = fake_cache
+    target = _place(cache, real, real.read_bytes()[:1000])
+    status = _cli(env, "-m", "lagrangian_zoo", "kernel", "--json")
+    assert '"built": false' in status.stdout and "1000 bytes" in status.stdout, status.stdout
+    nocxx = dict(env, CXX=str(tmp_path / "none"), PATH="/nonexistent")
+    auto = _cli(dict(nocxx, LAGRANGIAN_ZOO_KERNEL="auto"), *SIM_CMD, "-o", str(tmp_path / "a.npz"))
+    assert auto.returncode == 0, auto.stderr
+    assert "unavailable" in auto.stderr and "1000 bytes" in auto.stderr and "cannot be rebuilt" in auto.stderr
+    req = _cli(nocxx, *SIM_CMD, "-o", str(tmp_path / "r.npz"))
+    assert req.returncode == 2 and "1000 bytes" in req.stderr and "Traceback" not in req.stderr, req.stderr
+    fixed = _cli(env, *SIM_CMD, "-o", str(tmp_path / "f.npz"))
+    assert fixed.returncode == 0 and "rebuilding" in fixed.stderr, fixed.stderr
+    assert target.read_bytes() == real.read_bytes() and kernel.verify(target) is None
+
+
+def test_a_library_without_the_kernel_symbols_falls_back_or_is_refused(fake_cache, tmp_path):
+    """libm under the kernel's name (with a manifest that matches it, so only the symbol check can
+    catch it) gave an AttributeError traceback; now auto falls back and require refuses, naming it."""
+    import ctypes.util
+    import json
+    cache, env, real = fake_cache
+    libm = Path("/lib/x86_64-linux-gnu/libm.so.6")
+    if not libm.is_file():
+        libm = Path(ctypes.util.find_library("m") or "/nonexistent")
+    target = _place(cache, real, libm.read_bytes(), manifest=False)
+    kernel.manifest_path(target).write_text(json.dumps({"size": target.stat().st_size,
+                                                        "sha256": kernel._sha256(target)}))
+    auto = _cli(dict(env, LAGRANGIAN_ZOO_KERNEL="auto"), *SIM_CMD, "-o", str(tmp_path / "a.npz"))
+    assert auto.returncode == 0 and "is not the RK4 kernel" in auto.stderr, auto.stderr
+    assert "AttributeError" not in auto.stderr and "Traceback" not in auto.stderr
+    req = _cli(env, *SIM_CMD, "-o", str(tmp_path / "r.npz"))
+    assert req.returncode == 2 and "is not the RK4 kernel: it lacks lz_abi_version" in req.stderr, req.stderr
+
+
+def test_a_built_kernel_is_used_without_a_compiler(fake_cache, tmp_path):
+    """The cache key needed `c++ --version`: a built kernel was ignored once the compiler was gone.
+    Now the key has no compiler in it (the manifest records it) and require runs from the cache."""
+    cache, env, real = fake_cache
+    _place(cache, real)
+    nocxx = dict(env, CXX=str(tmp_path / "none"), PATH="/nonexistent")
+    run = _cli(nocxx, *SIM_CMD, "-o", str(tmp_path / "r.npz"))
+    assert run.returncode == 0 and "compiling" not in run.stderr, run.stderr
+    assert not (tmp_path / "driver.pid").exists()       # the compiler was never called
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return False
+    return "\nState:\tZ" not in state
+
+
+def test_a_killed_build_leaves_no_compiler_and_no_build_folder(fake_cache, tmp_path):
+    """SIGTERM during a build left the compiler running and a tmp*/ folder in the cache: the
+    compiler now runs in its own process group, killed as the build unwinds; a stale build folder of
+    this key (and any older than a day) is removed by the next build."""
+    import signal
+    import time
+    cache, env, real = fake_cache
+    proc = subprocess.Popen([sys.executable, "-m", "lagrangian_zoo", "kernel", "build"],
+                            env=dict(env, FAKE_SLEEP="300"), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    child = tmp_path / "child.pid"
+    deadline = time.monotonic() + 60
+    while not (child.exists() and child.read_text().strip()) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    pids = [int((tmp_path / f).read_text()) for f in ("driver.pid", "child.pid")]
+    assert all(_alive(p) for p in pids) and list(cache.glob("tmp*"))
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=30)
+    time.sleep(0.5)
+    assert not any(_alive(p) for p in pids), pids
+    assert not list(cache.glob("tmp*")), list(cache.iterdir())
+    # what a SIGKILL leaves: this key's folder, and another key's older than a day
+    mine = cache / f"tmp_{real.stem}_left"
+    old = cache / "tmpold123"
+    for d in (mine, old):
+        d.mkdir()
+        (d / "part.o").write_text("x")
+    os.utime(old, (time.time() - 2 * 86400,) * 2)
+    recent = cache / "tmp_otherkey_building"
+    recent.mkdir()
+    done = _cli(env, "-m", "lagrangian_zoo", "kernel", "build")
+    assert done.returncode == 0, done.stderr
+    assert not mine.exists() and not old.exists() and recent.exists()
+
+
+def test_the_build_is_announced_on_its_own_lines_and_kept_out_of_run_times(fake_cache, tmp_path):
+    """Issue 22: a first-use build (here 3 s of the stand-in compiler) says what it does, on lines of
+    its own, with its elapsed time; the run time simulate reports excludes it (0.1 s of rotary_pendulum
+    takes ~0.1 s; with the build it would read > 3 s)."""
+    import re
+    cache, env, real = fake_cache
+    run = _cli(dict(env, FAKE_SLEEP="3"), *SIM_CMD, "-o", str(tmp_path / "r.npz"))
+    assert run.returncode == 0, run.stderr
+    lines = run.stderr.splitlines()
+    assert any(ln.startswith("lagrangian-zoo: compiling the RK4 kernel once") for ln in lines), lines
+    built = [ln for ln in lines if ln.startswith("lagrangian-zoo: compiled the RK4 kernel in")]
+    assert built and float(re.search(r"in ([\d.]+) s", built[0]).group(1)) >= 3.0
+    wall = float(re.search(r"in ([\d.]+) s wall", run.stdout).group(1))
+    assert wall < 2.5, run.stdout
+
+
+def test_a_build_waits_on_its_own_key_and_names_the_holder(fake_cache, tmp_path):
+    """Issue 22: one lock for every environment queued unrelated builds, silently. The lock is now
+    per cache key; a process waiting on it says for whom (pid) and for how long."""
+    import fcntl
+    cache, env, real = fake_cache
+    assert kernel._lock_path(real).name == f".{real.stem}.lock"
+    other = real.with_name("lz_rk4_00000000_0000000000000000.so")
+    assert kernel._lock_path(other) != kernel._lock_path(real)
+    fd = os.open(cache / kernel._lock_path(real).name, os.O_CREAT | os.O_RDWR)
+    fcntl.flock(fd, fcntl.LOCK_EX)
+    os.write(fd, str(os.getpid()).encode())
+    try:
+        proc = subprocess.Popen([sys.executable, "-m", "lagrangian_zoo", "kernel", "build"], env=env,
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        first = _line_within(proc, 120)   # said while we still hold the lock
+        assert proc.poll() is None        # it waits for us
+    finally:
+        os.close(fd)                      # releases the lock
+    out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 0, out
+    assert f"waiting for process {os.getpid()}, which is building the RK4 kernel" in first, first
+    assert re.search(rf"waited \d+\.\d s for process {os.getpid()}'s kernel build", out), out
+
+
+def _line_within(proc, seconds):
+    import select
+    ready, _, _ = select.select([proc.stdout], [], [], seconds)
+    return proc.stdout.readline() if ready else ""

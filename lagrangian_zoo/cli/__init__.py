@@ -26,9 +26,41 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _value_options(parser) -> set:
+    """Option strings (of any subcommand) that take exactly one value."""
+    out, flags = set(), set()
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                o, f = _split_options(sub)
+                out |= o
+                flags |= f
+    return out - flags
+
+
+def _split_options(sub):
+    takes, flags = set(), set()
+    for a in sub._actions:
+        (takes if a.nargs is None and a.option_strings and not isinstance(
+            a, (argparse._StoreConstAction, argparse._HelpAction)) else flags).update(a.option_strings)
+    return takes, flags
+
+
+def join_negative_values(parser, argv: list) -> list:
+    """``--speeds -5:10:3`` -> ``--speeds=-5:10:3``: argparse takes a value that starts with '-' and is
+    not a plain number for an option, and refuses it before our own check could name what is allowed."""
+    takes = _value_options(parser)
+    out = list(argv)
+    for i in range(len(out) - 2, -1, -1):
+        value = out[i + 1]
+        if out[i] in takes and len(value) > 1 and value[0] == "-" and (value[1].isdigit() or value[1] == "."):
+            out[i:i + 2] = [f"{out[i]}={value}"]
+    return out
+
+
 def main(argv=None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(join_negative_values(parser, sys.argv[1:] if argv is None else argv))
     try:
         with sigterm_raises():  # SIGTERM unwinds like Ctrl-C: no partial file, no server left
             return int(args.run(args) or 0)

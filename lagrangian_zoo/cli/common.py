@@ -73,3 +73,19 @@ def writable_dir(path) -> Path:
     if not os.access(path, os.W_OK):
         raise ZooError(f"output folder {path} is not writable")
     return path
+
+
+# what matplotlib's Agg canvas writes (FigureCanvasBase.get_supported_filetypes, matplotlib 3.x)
+PLOT_FORMATS = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp", "raw", "rgba",
+                "pgf")
+
+
+def plot_output(path, what: str = "plot") -> Path:
+    """``writable_output`` for a figure whose format matplotlib writes (from the suffix), checked
+    before any computation: a .txt plot would otherwise fail after the whole run, with a traceback."""
+    path = writable_output(path, what)
+    fmt = path.suffix.lower().lstrip(".")
+    if fmt not in PLOT_FORMATS:
+        raise ZooError(f"{what} {path}: {fmt or 'no suffix'!r} is not an image format; allowed: "
+                       f"{', '.join('.' + f for f in PLOT_FORMATS[:6])}, ...")
+    return path

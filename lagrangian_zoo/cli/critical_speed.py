@@ -6,7 +6,7 @@ import numpy as np
 from ..errors import ZooError
 from ..mechanism import load
 from ..modes import critical_value
-from .common import add_set_option, parse_overrides, writable_output
+from .common import add_set_option, parse_overrides, plot_output
 
 
 def add_parser(sub):
@@ -17,11 +17,16 @@ def add_parser(sub):
                                    "largest real part of the eigenvalues turns positive (bisection).")
     p.add_argument("name", help="mechanism name")
     p.add_argument("--conicity", type=float, help="equivalent conicity (in (0, 1))")
-    p.add_argument("--speeds", metavar="LO:HI:N", help="speed grid [m/s] (default: the mechanism's range, 30 points)")
+    p.add_argument("--speeds", metavar="LO:HI:N",
+                   help=f"speed grid [m/s]: 0 <= LO < HI, 2 <= N <= {MAX_SPEEDS} (default: the mechanism's "
+                        f"range, 30 points)")
     p.add_argument("--plot", metavar="FILE.png", help="plot the least damping ratio against speed")
     p.add_argument("--json", action="store_true", help="print JSON")
     add_set_option(p)
     p.set_defaults(run=run)
+
+
+MAX_SPEEDS = 1000   # linearisations per sweep (~0.05 s each on rail_vehicle): beyond, a run of hours
 
 
 def _grid(text, default):
@@ -33,8 +38,8 @@ def _grid(text, default):
             lo, hi, n = float(lo), float(hi), int(n)
         except ValueError:
             raise ZooError(f"--speeds {text!r}: expected LO:HI:N, e.g. 5:150:30") from None
-    if not (np.isfinite(lo) and np.isfinite(hi) and 0 <= lo < hi and n >= 2):
-        raise ZooError(f"--speeds {lo:g}:{hi:g}:{n}: need 0 <= LO < HI (m/s) and N >= 2")
+    if not (np.isfinite(lo) and np.isfinite(hi) and 0 <= lo < hi and 2 <= n <= MAX_SPEEDS):
+        raise ZooError(f"--speeds {lo:g}:{hi:g}:{n}: need 0 <= LO < HI (finite, m/s) and 2 <= N <= {MAX_SPEEDS}")
     return np.linspace(lo, hi, n)
 
 
@@ -47,17 +52,17 @@ def run(args):
     if args.conicity is not None:
         mech = load(args.name, variant=args.variant, **{**overrides, info["conicity"]: args.conicity})
     speeds = _grid(args.speeds, info["range"])
+    path = plot_output(args.plot) if args.plot else None   # refused before the sweep, not after it
     vc, sweep = critical_value(mech, info["speed"], speeds)
     lam = mech.params.get(info.get("conicity"))
     result = {"mechanism": mech.name, "conicity": lam, "critical_speed": vc,
               "critical_speed_kmh": None if vc is None else vc * 3.6,
               "sweep": [{"speed": r["value"], "max_real": r["max_real"], "min_damping_ratio": r["min_damping_ratio"]}
                         for r in sweep]}
-    if args.plot:
+    if path is not None:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        path = writable_output(args.plot, "plot")
         fig, ax = plt.subplots(figsize=(7, 4))
         ax.plot([r["value"] for r in sweep], [r["min_damping_ratio"] for r in sweep], "o-")
         ax.axhline(0, color="k", lw=0.8)

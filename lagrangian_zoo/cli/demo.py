@@ -1,9 +1,9 @@
 """lagrangian-zoo demo [--out DIR]: every mechanism, its demo scenarios, all outputs."""
 import json
-import time
-
 
 from tqdm import tqdm
+
+from .. import kernel
 
 from ..atomic import write_text
 from ..mechanism import list_mechanisms, load
@@ -29,14 +29,15 @@ def run(args):
             for sc in (get(name).demo_scenarios or (get(name).default_scenario,))]
     rows = []
     mechs = {}
+    kernel.library()   # a first-use build happens here, announced on its own lines, before the bar and timings
     for name, scenario in tqdm(jobs, desc="demo", unit="run", disable=args.no_progress):
         if name not in mechs:
             mechs[name] = load(name)
             write_text(writable_dir(out / name) / f"{name}.urdf", mechs[name].urdf)
         mech, folder = mechs[name], out / name
-        start = time.perf_counter()
-        traj = run_scenario(mech, scenario)
-        elapsed = time.perf_counter() - start
+        with kernel.stopwatch() as clock:   # a kernel build or wait is never a run's time
+            traj = run_scenario(mech, scenario)
+        elapsed = clock.seconds
         traj.save(folder / f"{scenario}.npz")
         plot_trajectory(traj, folder / f"{scenario}.png")
         write_replay(traj, folder / f"{scenario}.html")

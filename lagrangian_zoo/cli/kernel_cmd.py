@@ -20,7 +20,7 @@ def add_parser(sub):
 def run(args):
     if args.action == "build":
         start = time.perf_counter()
-        path = kernel.build(force=args.force, log=print)
+        path = kernel.build(force=args.force, log=lambda s: print(s, flush=True))
         print(f"kernel: {path} ({time.perf_counter() - start:.1f} s)")
     st = kernel.status()
     if args.json:

@@ -1,7 +1,7 @@
 """lagrangian-zoo simulate NAME --scenario S [...] -o FILE.npz"""
 import sys
-import time
 
+from .. import kernel
 from ..mechanism import load
 from ..run import run_scenario
 from .common import add_set_option, parse_options, parse_overrides, writable_output
@@ -27,10 +27,10 @@ def add_parser(sub):
 def run(args):
     path = writable_output(args.output, "trajectory")
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
-    start = time.perf_counter()
-    traj = run_scenario(mech, args.scenario, t_final=args.t_final, dt=args.dt, integrator=args.integrator,
-                        options=parse_options(args.options), keep_partial=args.keep_partial)
-    elapsed = time.perf_counter() - start
+    with kernel.stopwatch() as clock:   # without a first-use kernel build
+        traj = run_scenario(mech, args.scenario, t_final=args.t_final, dt=args.dt, integrator=args.integrator,
+                            options=parse_options(args.options), keep_partial=args.keep_partial)
+    elapsed = max(clock.seconds, 1e-9)
     traj.save(path)
     if traj.diverged:
         print(f"lagrangian-zoo simulate: error: {traj.diverged}; kept {len(traj)} samples up to "

@@ -33,6 +33,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
 import warnings
 import weakref
 from pathlib import Path
@@ -134,13 +135,11 @@ def command(output: Path) -> list[str]:
 
 
 def library_path() -> Path:
-    cxx = compiler()
-    try:
-        version = subprocess.run([cxx, "--version"], capture_output=True, text=True, timeout=30).stdout
-    except (OSError, subprocess.TimeoutExpired) as exc:
-        raise ZooError(f"the C++ compiler {cxx} does not run: {exc}") from None
+    """The cached library's path. Its key (source, pin version and prefix, flags, platform) needs no
+    compiler, so a built kernel is found on a machine whose compiler is gone; the compiler that built
+    it is recorded in the manifest beside it (``manifest_path``)."""
     prefix = str(pin_prefix())
-    key = hashlib.sha256("\n".join([SOURCE.read_text(), pin.__version__, prefix, version,
+    key = hashlib.sha256("\n".join([SOURCE.read_text(), pin.__version__, prefix, str(ABI_VERSION),
                                     " ".join(FLAGS + DEFINES), sys.platform]).encode()).hexdigest()[:16]
     # one name per pin installation (each virtual environment links its own libpinocchio_default)
     return cache_dir() / f"lz_rk4_{_short_hash(prefix)}_{key}.so"
@@ -150,42 +149,238 @@ def _short_hash(text: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:8]
 
 
+def manifest_path(path: Path) -> Path:
+    """The JSON beside a built library: its size, SHA-256, compiler and build time."""
+    return path.with_suffix(".json")
+
+
+def _lock_path(path: Path) -> Path:
+    """One lock per cache key: builds of other keys (other environments, sources) never queue here."""
+    return path.with_name(f".{path.stem}.lock")
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def verify(path: Path) -> str | None:
+    """None when the library at ``path`` is the one its manifest describes (size and SHA-256), else
+    why not. Checked before every load: ``dlopen`` of a truncated library dies of SIGBUS."""
+    import json
+    if not path.is_file():
+        return f"no library at {path}"
+    try:
+        info = json.loads(manifest_path(path).read_text())
+        size, digest = int(info["size"]), str(info["sha256"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return f"the library {path.name} has no readable manifest {manifest_path(path).name}"
+    actual = path.stat().st_size
+    if actual != size:
+        return f"the library {path.name} has {actual} bytes, its manifest says {size} (damaged)"
+    if _sha256(path) != digest:
+        return f"the library {path.name} does not match the SHA-256 of its manifest (damaged)"
+    return None
+
+
+def _compiler_version(cxx: str) -> str:
+    try:
+        out = subprocess.run([cxx, "--version"], capture_output=True, text=True, timeout=30).stdout
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise ZooError(f"the C++ compiler {cxx} does not run: {exc}") from None
+    return out.strip().splitlines()[0] if out.strip() else ""
+
+
+def _announce(text: str) -> None:
+    """A status line of its own on stderr (tqdm.write: never glued to a progress bar)."""
+    try:
+        from tqdm import tqdm
+        tqdm.write(text, file=sys.stderr)
+    except ImportError:
+        print(text, file=sys.stderr, flush=True)
+    sys.stderr.flush()
+
+
+_spent = [0.0]   # [s] this process has spent building or waiting for a build (see ``stopwatch``)
+
+
+class stopwatch:
+    """Wall time of a block without the kernel's build or wait for another process's build:
+    ``with kernel.stopwatch() as sw: ...; sw.seconds`` (reported run times never include a build)."""
+
+    def __enter__(self):
+        self._start, self._spent0 = time.perf_counter(), _spent[0]
+        self.seconds = 0.0
+        return self
+
+    def __exit__(self, *exc):
+        self.seconds = max(0.0, time.perf_counter() - self._start - (_spent[0] - self._spent0))
+        return False
+
+
 def build(force: bool = False, log=None) -> Path:
-    """Compile the kernel into the cache (once; ``force`` rebuilds). Returns the library's path."""
+    """Compile the kernel into the cache (once; ``force`` rebuilds; a damaged library is rebuilt).
+    Returns the library's path. ``log``: callable for status lines (the wait, the build, its time)."""
     path = library_path()
-    if path.is_file() and not force:
+    if not force and verify(path) is None:
         return path
     path.parent.mkdir(parents=True, exist_ok=True)
-    import fcntl
-    lock = os.open(path.parent / ".build.lock", os.O_CREAT | os.O_RDWR, 0o644)
+    start = time.perf_counter()
     try:
-        fcntl.flock(lock, fcntl.LOCK_EX)           # concurrent processes build once
-        return _build_locked(path, force, log)
+        with _build_lock(path, log):
+            return _build_locked(path, force, log)
     finally:
-        os.close(lock)
+        _spent[0] += time.perf_counter() - start
+
+
+@contextlib.contextmanager
+def _build_lock(path: Path, log, poll: float = 0.5, every: float = 30.0):
+    """Hold this cache key's lock; while another process holds it, say so (its pid, the time waited)."""
+    import fcntl
+    fd = os.open(_lock_path(path), os.O_CREAT | os.O_RDWR, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            _wait_for_lock(fd, path, log, poll, every)
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, str(os.getpid()).encode(), 0)   # the holder, named to whoever waits
+        yield
+    finally:
+        os.close(fd)
+
+
+def _wait_for_lock(fd, path, log, poll, every):
+    import fcntl
+    say = log or (lambda s: None)
+    holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
+    start = time.perf_counter()
+    say(f"lagrangian-zoo: waiting for process {holder}, which is building the RK4 kernel "
+        f"{path.name} (lock {_lock_path(path)})")
+    last = start
+    while True:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            break
+        except BlockingIOError:
+            time.sleep(poll)
+            if time.perf_counter() - last >= every:
+                last = time.perf_counter()
+                say(f"lagrangian-zoo: still waiting for process {holder}'s kernel build "
+                    f"({last - start:.0f} s)")
+    say(f"lagrangian-zoo: waited {time.perf_counter() - start:.1f} s for process {holder}'s kernel build")
+
+
+def _clean_stale_builds(path: Path, max_age: float = 86400.0) -> None:
+    """Remove the build folders a killed build left (we hold this key's lock, so this key's are stale;
+    other keys' only when older than ``max_age`` s: they may be another process's build under way)."""
+    now = time.time()
+    for tmp in path.parent.glob("tmp*"):
+        if not tmp.is_dir():
+            continue
+        mine = tmp.name.startswith(f"tmp_{path.stem}_")
+        try:
+            old = now - tmp.stat().st_mtime > max_age
+        except OSError:
+            continue
+        if mine or old:
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
 def _build_locked(path, force, log):
-    if path.is_file() and not force:
+    if not force and verify(path) is None:
         return path                                # another process built it meanwhile
+    _clean_stale_builds(path)
+    damaged = verify(path) if path.exists() else None
+    try:
+        cxx = compiler()
+    except ZooError as exc:
+        raise ZooError(f"{damaged}, and it cannot be rebuilt: {exc}" if damaged else str(exc)) from None
+    version = _compiler_version(cxx)
     if log is not None:
-        log(f"lagrangian-zoo: compiling the RK4 kernel once into {path.parent} (1-2 min of CPU; "
+        why = f" ({damaged}; rebuilding)" if damaged else ""
+        log(f"lagrangian-zoo: compiling the RK4 kernel once into {path.parent}{why} (1-2 min of CPU; "
             f"LAGRANGIAN_ZOO_KERNEL=off skips it)")
-    with tempfile.TemporaryDirectory(dir=path.parent) as tmp:
+    start = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix=f"tmp_{path.stem}_", dir=path.parent) as tmp:
         out = Path(tmp) / path.name
-        try:
-            run = subprocess.run(command(out), capture_output=True, text=True, timeout=BUILD_TIMEOUT)
-        except subprocess.TimeoutExpired:
-            raise ZooError(f"compiling the kernel took more than {BUILD_TIMEOUT} s") from None
-        if run.returncode != 0:
-            tail = "\n".join(run.stderr.strip().splitlines()[-12:])
-            raise ZooError(f"compiling the kernel failed (exit {run.returncode}):\n{tail}")
+        _compile(command(out), log, start)
+        manifest = _manifest(out, cxx, version, time.perf_counter() - start)
+        tmp_manifest = Path(tmp) / manifest_path(path).name
+        tmp_manifest.write_text(manifest)
         os.replace(out, path)      # atomic: other processes see the whole library or none
+        os.replace(tmp_manifest, manifest_path(path))
+    if log is not None:
+        log(f"lagrangian-zoo: compiled the RK4 kernel in {time.perf_counter() - start:.1f} s")
     # older builds for this pin installation (older sources, compilers); other environments' stay
-    for stale in path.parent.glob(f"lz_rk4_{_short_hash(str(pin_prefix()))}_*.so"):
-        if stale != path:
+    for stale in path.parent.glob(f"lz_rk4_{_short_hash(str(pin_prefix()))}_*"):
+        if stale.suffix in (".so", ".json") and stale.stem != path.stem:
             stale.unlink(missing_ok=True)
     return path
+
+
+def _manifest(lib: Path, cxx: str, version: str, seconds: float) -> str:
+    import json
+    return json.dumps({"size": lib.stat().st_size, "sha256": _sha256(lib), "compiler": cxx,
+                       "compiler_version": version, "pin": pin.__version__, "abi": ABI_VERSION,
+                       "build_seconds": round(seconds, 1),
+                       "built": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}, indent=1)
+
+
+def _compile(cmd: list[str], log, start: float, every: float = 30.0) -> None:
+    """Run the compiler in its own process group; on any exit of ours (error, Ctrl-C, SIGTERM, the
+    timeout) the whole group (driver, cc1plus, ld) is killed, so no compiler outlives the build."""
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True, preexec_fn=_die_with_parent)
+    try:
+        stderr = _wait_compiler(proc, log, start, every)
+    finally:
+        if proc.poll() is None:   # interrupted or timed out: the driver and its children go
+            _kill_group(proc)
+    if proc.returncode != 0:
+        tail = "\n".join(stderr.strip().splitlines()[-12:])
+        raise ZooError(f"compiling the kernel failed (exit {proc.returncode}):\n{tail}")
+
+
+def _wait_compiler(proc, log, start, every):
+    chunks = []
+    reader = threading.Thread(target=lambda: chunks.append(proc.stderr.read()), daemon=True)
+    reader.start()
+    while True:
+        try:
+            proc.wait(timeout=every)
+            break
+        except subprocess.TimeoutExpired:
+            elapsed = time.perf_counter() - start
+            if elapsed > BUILD_TIMEOUT:
+                raise ZooError(f"compiling the kernel took more than {BUILD_TIMEOUT} s") from None
+            if log is not None:
+                log(f"lagrangian-zoo: still compiling the RK4 kernel ({elapsed:.0f} s)")
+    reader.join(timeout=5)
+    return "".join(chunks)
+
+
+def _die_with_parent():
+    """In the compiler's process (Linux): SIGKILL it if this Python process dies (even of SIGKILL)."""
+    try:
+        ctypes.CDLL(None).prctl(1, 9)    # PR_SET_PDEATHSIG, SIGKILL
+    except (OSError, AttributeError):
+        pass
+
+
+def _kill_group(proc) -> None:
+    import signal
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+    try:
+        proc.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        pass
 
 
 def _load(path: Path):
@@ -202,6 +397,29 @@ def _load(path: Path):
     return lib
 
 
+SYMBOLS = ("lz_abi_version", "lz_new", "lz_free", "lz_sizes", "lz_aba", "lz_rk4")
+
+
+def _load_checked(path: Path):
+    """``_load`` of a library that ``build`` verified, refused (ZooError) if it is not the kernel: a
+    library that dlopen refuses or that lacks the kernel's entry points (another library under its name)."""
+    reason = verify(path)
+    if reason is not None:
+        raise ZooError(reason)
+    try:
+        lib = ctypes.CDLL(str(path))
+    except OSError as exc:
+        raise ZooError(f"the library {path} does not load: {exc}") from None
+    missing = [name for name in SYMBOLS if not hasattr(lib, name)]
+    if missing:
+        raise ZooError(f"the library {path} is not the RK4 kernel: it lacks {', '.join(missing)} "
+                       f"(`lagrangian-zoo kernel build --force` rebuilds it)")
+    try:
+        return _load(path)
+    except AttributeError as exc:
+        raise ZooError(f"the library {path} is not the RK4 kernel: {exc}") from None
+
+
 def library():
     """The loaded kernel library, or None (mode off, or unavailable in auto: the reason is warned once)."""
     m = mode()
@@ -210,7 +428,7 @@ def library():
     with _lock:
         if "lib" not in _state and "error" not in _state:
             try:
-                _state["lib"] = _load(build(log=lambda s: print(s, file=sys.stderr, flush=True)))
+                _state["lib"] = _load_checked(build(log=_announce))
             except (ZooError, OSError) as exc:
                 _state["error"] = str(exc)
                 if m == "auto":
@@ -226,7 +444,10 @@ def status() -> dict:
     out = {"mode": mode(), "cache": str(cache_dir())}
     try:
         path = library_path()
-        out.update(library=str(path), built=path.is_file())
+        damaged = verify(path) if path.exists() else None
+        out.update(library=str(path), built=path.is_file() and damaged is None)
+        if damaged:
+            out["damaged"] = damaged + " (rebuilt on next use, or `lagrangian-zoo kernel build`)"
     except ZooError as exc:
         out.update(library=None, built=False, error=str(exc))
     if "error" in _state:
