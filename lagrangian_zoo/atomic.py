@@ -5,7 +5,9 @@ Every file the library writes (URDF, .npz, HTML, PNG, CSV, JSON, model cards) go
 system, so the rename is atomic), flushed and fsync'ed, then ``os.replace``'d onto the target. A
 failure (full disk, an exception in the caller's code) or an interrupt (SIGINT, and SIGTERM once the
 CLI turns it into an exception) removes the temporary file and leaves any previous file untouched.
-Only SIGKILL or a power loss can leave a temporary behind; it is named ``.<name>.<random>.tmp``.
+Only SIGKILL or a power loss can leave a temporary behind; it is named ``.<name>.<random>.tmp`` and
+removed by the next write of ``<name>`` in that folder once it is older than a day (younger ones may
+be another process's write under way; ``find DIR -name '.*.tmp' -mmin +1 -delete`` removes them by hand).
 
 A target that exists and is not a regular file (``/dev/full``, a FIFO, ``/dev/stdout``) cannot be
 replaced by a rename: it is written in place, as before.
@@ -61,11 +63,49 @@ def atomic_output(path, mode: str = "wb", encoding: str | None = None):
     if path.is_symlink():  # replace the file the link points to, not the link
         path = Path(os.path.realpath(path))
     if path.exists() and not stat.S_ISREG(path.stat().st_mode):
-        with open(path, mode, encoding=encoding) as f:  # a device or pipe: no rename possible
+        with _naming(path), open(path, mode, encoding=encoding) as f:  # a device or pipe: no rename possible
             yield f
         return
     folder = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=TMP_SUFFIX, dir=folder)
+    remove_stale_temporaries(folder, path.name)
+    with _naming(path):
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=TMP_SUFFIX, dir=folder)
+    with _naming(path):
+        yield from _write_replace(path, folder, fd, tmp, mode, encoding)
+
+
+@contextmanager
+def _naming(path: Path):
+    """An OSError without a file name (ENOSPC from write or fsync) gets ``path`` as its file name, so
+    the one-line error says which file could not be written."""
+    try:
+        yield
+    except OSError as exc:
+        if exc.filename is None:
+            raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from None
+        raise
+
+
+STALE_AGE = 86400.0  # [s] a temporary this old is no write under way: what a SIGKILL or power loss left
+
+
+def remove_stale_temporaries(folder: Path, name: str, max_age: float = STALE_AGE) -> list[Path]:
+    """Remove ``.<name>.<random>.tmp`` files in ``folder`` older than ``max_age`` seconds (left by a
+    SIGKILL during an earlier write of ``name``); younger ones may be another process's write."""
+    import time
+    removed = []
+    now = time.time()
+    for p in Path(folder).glob(f".{name}.*{TMP_SUFFIX}"):
+        try:
+            if p.is_file() and now - p.stat().st_mtime > max_age:
+                p.unlink()
+                removed.append(p)
+        except OSError:
+            pass
+    return removed
+
+
+def _write_replace(path, folder, fd, tmp, mode, encoding):
     try:
         # mkstemp makes the file 0600; give it what a plain open() would (or the old file's mode)
         perms = stat.S_IMODE(path.stat().st_mode) if path.exists() else 0o666 & ~_umask()

@@ -315,9 +315,8 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
     if list(traj.joint_names) != mech.joint_names:
         raise ZooError(f"the trajectory's joints {list(traj.joint_names)} are not those of {mech.name} "
                        f"{mech.joint_names}: it was not recorded on this model")
-    if traj.q.shape[0] and not pin.isNormalized(model, traj.q[0], 1e-6):
-        raise ZooError(f"the trajectory's first configuration is not on {mech.name}'s configuration manifold "
-                       "(unit quaternions, unit (cos, sin) pairs)")
+    check_on_manifold(model, traj, mech.name)
+    check_frames(traj.t[-1], fps)
     gmodel = visual_model(mech)
     times, Q = resample(model, traj.t, traj.q, fps)
     scene = mech.spec.scene(mech) if mech.spec.scene is not None else ()
@@ -337,6 +336,28 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
                         "params": {k: float(v) for k, v in mech.params.items()}})
     return PAGE.format(title=html.escape(title), caption=caption, mainjs=mainjs.replace("</script>", "<\\/script>"),
                        meta=meta, commands=script_json(cmds))
+
+
+MANIFOLD_TOL = 1e-6   # |norm - 1| of a quaternion or (cos, sin) pair: RK4 on the manifold keeps ~1e-15;
+#                      a saved file rounded to float32 ~1e-7; beyond this the bodies would be drawn distorted
+MAX_FRAMES = 200_000  # ~1.9 h at 30 fps; every frame is a set of transforms held in the page (~1 kB)
+
+
+def check_on_manifold(model, traj, name: str) -> None:
+    """Every recorded configuration on the configuration manifold (unit quaternions, unit (cos, sin)
+    pairs) within MANIFOLD_TOL; else a ZooError naming the first sample that is not."""
+    for k, q in enumerate(traj.q):
+        if not pin.isNormalized(model, q, MANIFOLD_TOL):
+            raise ZooError(f"the trajectory's configuration {k} (t = {traj.t[k]:g} s) is not on {name}'s "
+                           f"configuration manifold (unit quaternions, unit (cos, sin) pairs, to {MANIFOLD_TOL:g}); "
+                           f"the file was not written by simulate or was edited")
+
+
+def check_frames(duration: float, fps: float) -> None:
+    frames = float(duration) * fps
+    if not frames <= MAX_FRAMES:
+        raise ZooError(f"the trajectory lasts {duration:g} s: {frames:.3g} frames at {fps:g} fps, more than "
+                       f"{MAX_FRAMES:,}; lower --fps or replay a shorter trajectory")
 
 
 def script_json(obj) -> str:

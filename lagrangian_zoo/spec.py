@@ -55,8 +55,9 @@ class Parameter:
                 f"parameter {self.name!r} = {_shown(value)} {self.unit} is not physical; allowed: {allowed}")
         if self.bounds and not self.bounds[0] <= x <= self.bounds[1]:
             low, high, why = self.bounds
-            raise ParameterError(f"parameter {self.name!r} = {x:g} {self.unit} is not allowed; allowed: {low:g} "
-                                 f"to {high:g} {self.unit} ({why})")
+            unit = "" if self.unit == "1" else f" {self.unit}"
+            raise ParameterError(f"parameter {self.name!r} = {x:g}{unit} is not allowed; allowed: {low:g} "
+                                 f"to {high:g}{unit} ({why})")
         return x
 
 

@@ -102,8 +102,11 @@ class Trajectory:
         if path.is_dir():
             raise TrajectoryFileError(f"trajectory path {path} is a folder; give a .npz file written by "
                                       "`simulate` or Trajectory.save")
-        if not path.is_file():
+        if not path.exists():
             raise TrajectoryFileError(f"trajectory file not found: {path}")
+        if not path.is_file():   # /dev/zero would be read forever, a FIFO would block
+            raise TrajectoryFileError(f"trajectory path {path} is not a regular file (a device, FIFO or socket); "
+                                      "give a .npz file written by `simulate` or Trajectory.save")
         not_ours = (f"{path} is not a readable .npz trajectory: not a lagrangian-zoo trajectory, which is a "
                     ".npz archive of plain arrays written by `simulate` or Trajectory.save (pickled objects "
                     "are never loaded)")

@@ -73,6 +73,11 @@ def check_inertia(link: str, mass: float, inertia: np.ndarray, semidefinite_ok: 
     floor = -INERTIA_RTOL * scale if semidefinite_ok else INERTIA_RTOL * scale
     if eig.min() < floor:
         kind = "positive semi-definite" if semidefinite_ok else "positive definite"
+        if eig.min() > 0:   # positive, but beyond the round-off of the largest: not a matter of sign
+            raise ModelError(
+                f"link {link!r}: inertia principal moments {eig.tolist()} kg m^2 are positive but span more than "
+                f"1/{INERTIA_RTOL:g} (the smallest is below the round-off of the largest); give moments of "
+                f"comparable size (a huge length or mass parameter gives such a link)")
         raise ModelError(
             f"link {link!r}: inertia principal moments {eig.tolist()} kg m^2 are not {kind}")
     if semidefinite_ok:

@@ -39,8 +39,27 @@ def parse_options(items) -> dict:
             nums = [float(x) for x in value.split(",")]
             out[key] = nums if len(nums) > 1 else nums[0]
         except ValueError:
+            _refuse_broken_list(key, value)
             out[key] = value
     return out
+
+
+def _refuse_broken_list(key: str, value: str) -> None:
+    """A comma list with some numbers is meant as numbers: ``p0=1,,2`` is refused by its bad item
+    (passed on as text, it reached the scenario as the characters '1', ',', ',', '2')."""
+    parts = value.split(",")
+    if len(parts) < 2:
+        return
+    def number(x):
+        try:
+            float(x)
+            return True
+        except ValueError:
+            return False
+    if any(number(x) for x in parts):
+        bad = next(i for i, x in enumerate(parts) if not number(x))
+        raise ZooError(f"--option {key}={value}: item {bad + 1} {parts[bad].strip()!r} is not a number; a list is "
+                       f"comma-separated numbers, e.g. --option {key}=0.1,0.2")
 
 
 def writable_output(path: str | os.PathLike, what: str = "output") -> Path:

@@ -18,7 +18,7 @@ def add_parser(sub):
     p.add_argument("--at", metavar="EQUILIBRIUM", help="equilibrium name (default: the control target)")
     p.add_argument("--states", type=int, default=3, help="number of random sample states (default 3)")
     p.add_argument("--depth", type=int, default=4, help="deepest bracket nesting (default 4, at most 5)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random states")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random states, >= 0 (default 0)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     add_set_option(p)
     p.set_defaults(run=run)
@@ -27,6 +27,8 @@ def add_parser(sub):
 def run(args):
     if args.states < 0:
         raise ZooError(f"--states {args.states} is not allowed; it must be >= 0")
+    if args.seed < 0:
+        raise ZooError(f"--seed {args.seed} is not allowed; it must be a whole number >= 0")
     if not 1 <= args.depth <= 5:
         raise ZooError(f"--depth {args.depth} is not allowed; it must be 1 to 5")
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))

@@ -25,6 +25,11 @@ def run(args):
     if args.format not in FORMATS:
         raise ZooError(f"unknown export format {args.format!r}; allowed: {', '.join(FORMATS)}")
     path = writable_output(args.output, f"{args.format.upper()} file")
+    other = {"urdf": (".mjcf",), "mjcf": (".urdf",)}[args.format]
+    if path.suffix.lower() in other:   # the other format's name: a user would load it with the wrong parser
+        raise ZooError(f"{args.format.upper()} file {path}: the suffix {path.suffix} names the other format; "
+                       f"write {args.format.upper()} to {'.urdf' if args.format == 'urdf' else '.xml'} "
+                       f"(or give --format {'mjcf' if args.format == 'urdf' else 'urdf'})")
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     if args.format == "urdf":
         write_text(path, mech.urdf)

@@ -52,7 +52,12 @@ def run(args):
             raise ZooError(f"the IK of {args.name} has no option --{key.replace('_', '-')}; it takes: "
                            f"{', '.join('--' + o.replace('_', '-') for o in ik.options) or '(none)'}")
         options[key] = value
-    result = ik.solve(mech, parse_target(args.target), **options)
+    target = parse_target(args.target)
+    try:
+        result = ik.solve(mech, target, **options)
+    except ArithmeticError as exc:   # 1e308 squared: beyond any reach, said as such
+        raise ZooError(f"--target {args.target}: the IK of {mech.name} cannot use it ({type(exc).__name__}: "
+                       f"{exc}); give a target of the mechanism's size [m]") from None
     result = {"mechanism": mech.name, **result}
     if args.json:
         print(json.dumps(result, indent=2))

@@ -23,17 +23,21 @@ def add_parser(sub):
     p.add_argument("--animate", type=int, metavar="N", help="write a replay page animating mode N (1 = first row)")
     p.add_argument("-o", "--output", help="replay page for --animate (.html)")
     p.add_argument("--amplitude", type=float, default=0.05, help="animation amplitude of the largest entry "
-                                                                 "(m or rad, default 0.05)")
+                                                                 "(m or rad, > 0 and <= 10, default 0.05)")
     add_set_option(p)
     p.set_defaults(run=run)
+
+
+MAX_AMPLITUDE = 10.0   # [m or rad] beyond, the animated linear mode means nothing (and 1e300 overflows)
 
 
 def run(args):
     mech = load(args.name, variant=args.variant, **parse_overrides(args.overrides))
     if args.animate is not None and not args.output:
         raise ZooError("--animate needs -o FILE.html")
-    if not (np.isfinite(args.amplitude) and args.amplitude > 0):
-        raise ZooError(f"--amplitude {args.amplitude!r} is not allowed; it must be > 0")
+    if not (np.isfinite(args.amplitude) and 0 < args.amplitude <= MAX_AMPLITUDE):
+        raise ZooError(f"--amplitude {args.amplitude!r} is not allowed; it must be > 0 and at most "
+                       f"{MAX_AMPLITUDE:g} (m or rad: a linear mode is a small motion)")
     system, modes = modal_analysis(mech, at=args.at, h=args.step)
     names = velocity_names(mech.model)
     if args.animate is not None:

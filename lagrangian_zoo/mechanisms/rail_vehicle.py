@@ -118,11 +118,13 @@ PARAMETERS = (
               "car body - bolster lateral damping per side", "plant"),
     # wheel-rail contact
     Parameter("V", 30.0, "m/s", "nonnegative", "chosen: 108 km/h, below the linear critical speed",
-              "forward speed (0: standing, no creep forces)", "plant"),
+              "forward speed (0: standing, no creep forces)", "plant",
+              bounds=(0.0, 200.0, "the rail speed record is 160 m/s (TGV, 2007)")),
     Parameter("lam", 0.15, "1", "positive", "chosen: mid-range of the typical 0.05-0.3",
               "equivalent conicity", "plant"),
     Parameter("E", 2.1e11, "Pa", "positive", "steel (handbook value)", "Young's modulus of wheel and rail", "plant"),
-    Parameter("nu", 0.25, "1", "positive", "Kalker's tabulated value (steel: 0.27-0.3)", "Poisson's ratio", "plant"),
+    Parameter("nu", 0.25, "1", "positive", "Kalker's tabulated value (steel: 0.27-0.3)", "Poisson's ratio", "plant",
+              bounds=(0.0, 0.5, "an isotropic solid's Poisson's ratio is at most 0.5 (incompressible)")),
     Parameter("R_rail", 0.3, "m", "positive", "UIC 60 / 60E1 rail head crown radius (EN 13674-1)",
               "transverse radius of the rail head", "plant"),
     Parameter("g", 9.81, "m/s^2", "positive", "standard gravity (rounded)", "gravity", target="model"),
@@ -440,6 +442,10 @@ def lateral_kick(mech, speed=None, offset: float = 0.002, t_final: float = 2.0) 
     """The front wheelset (6) starts ``offset`` [m] to the left of its static position, at
     ``speed`` [m/s] (default: the mechanism's V); the rest at the static equilibrium."""
     speed = _check_speed(speed)
+    limit = SPEC.extras["valid_states"]["p"]
+    if not (math.isfinite(float(offset)) and abs(float(offset)) <= limit):
+        raise ZooError(f"offset {offset!r} m is not allowed; |offset| <= {limit:g} m (where the linear "
+                       f"wheel-rail contact holds; the flange clearance is about 8 mm)")
     p0 = static_state(mech)
     p0[index("y6")] += offset
     params = {} if speed is None else {"V": speed}

@@ -172,6 +172,11 @@ class Branch:
 BRANCHES = tuple(Branch(s, k, f) for s in (1, -1) for k in (1, -1) for f in (1, -1))
 
 
+# |cos q3| beyond 1 by this much is the round-off of d2 - L2^2 - L3^2 at the edge of reach (a few ulp of
+# (L2 + L3)^2, relative to 2 L2 L3), not a target out of reach
+REACH_ROUND_OFF = 1e-12
+
+
 def ik_closed_form(params, target, foot_angle: float = 1.0, branch=None) -> np.ndarray:
     """Eq. 43: joint angles (q1, q2, q3, q4) [rad] putting the foot at ``target`` = X_d (e0
     components from the shoulder [m]) with n_d3 = cos(q2 + q3 + q4) = ``foot_angle``.
@@ -196,13 +201,13 @@ def ik_closed_form(params, target, foot_angle: float = 1.0, branch=None) -> np.n
     rho2 = h - L4 * math.sin(q234)
     d2 = rho1 ** 2 + rho2 ** 2
     c3 = (d2 - L2 ** 2 - L3 ** 2) / (2 * L2 * L3)
-    if abs(c3) > 1.0:
+    if abs(c3) > 1.0 + REACH_ROUND_OFF:
         shown = ", ".join(f"{x:.6g}" for x in X)
         raise IKError(f"IK target X_d = ({shown}) m with n_d3 = {n:g} ({br}) is out of reach: the hip-to-ankle "
                       f"distance {math.sqrt(d2):.6g} m is outside [|L2 - L3|, L2 + L3] = [{abs(L2 - L3):.6g}, "
                       f"{L2 + L3:.6g}] m (cos q3 = {c3:.6g}); the foot reaches at most "
                       f"{L1 + L2 + L3 + L4:.6g} m from the shoulder")
-    q3 = br.knee * math.acos(c3)
+    q3 = br.knee * math.acos(min(1.0, max(-1.0, c3)))   # a target at the exact edge: |c3| = 1 + round-off
     a, b = L3 * math.cos(q3) + L2, L3 * math.sin(q3)
     q2 = math.atan2(a * rho2 - b * rho1, a * rho1 + b * rho2)
     q4 = q234 - q2 - q3
