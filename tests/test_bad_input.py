@@ -149,3 +149,146 @@ def test_sizes_that_would_exhaust_memory_are_refused(rotary):
 def test_scenario_option_of_the_wrong_kind(rotary):
     with pytest.raises(ZooError, match=r"scenario swing_up_and_balance does not accept rate='fast'"):
         lz.run_scenario(rotary, "swing_up_and_balance", options={"rate": "fast"})
+
+
+# ------------------------------------------------------------------------------ issue 21: the remaining tracebacks
+ONE_LINE_ERRORS = [
+    # (argv, what the line must say): each was a traceback (or a silent wrong answer) before
+    (["simulate", "twip_extender", "--scenario", "balance_recovery", "--option", "rate=0"],
+     "with rate=0.0 fails (ZeroDivisionError"),
+    (["simulate", "walking_leg", "--scenario", "swing", "--option", "duration=0"],
+     "with duration=0.0 fails (ZeroDivisionError"),
+    (["simulate", "rail_vehicle", "--set", "nu=1"], "'nu' = 1 is not allowed; allowed: 0 to 0.5"),
+    (["simulate", "rail_vehicle", "--set", "nu=0.9"], "'nu' = 0.9 is not allowed"),
+    (["simulate", "rail_vehicle", "--set", "nu=1.5"], "'nu' = 1.5 is not allowed"),
+    (["simulate", "rail_vehicle", "--scenario", "lateral_kick", "--option", "offset=10"],
+     "offset 10.0 m is not allowed; |offset| <= 0.01 m"),
+    (["simulate", "rail_vehicle", "--scenario", "lateral_kick", "--option", "speed=1e9"],
+     "'V' = 1e+09 m/s is not allowed; allowed: 0 to 200 m/s"),
+    (["simulate", "twip", "--set", "r=1e300"], "parameter 'Iw' (wheel inertia about its axle (the slides' I_w)) "
+                                               "cannot be derived from r = 1e+300"),
+    (["simulate", "twip", "--set", "d=1e300"], "cannot be derived from d = 1e+300"),
+    (["simulate", "twip", "--set", "l=1e300"], "cannot be derived from l = 1e+300"),
+    (["simulate", "twip", "--set", "H=1e300"], "cannot be derived from H = 1e+300"),
+    (["simulate", "twip_extender", "--set", "L2l=1e300"], "cannot be derived from L2l = 1e+300"),
+    (["simulate", "rail_vehicle", "--set", "r0=1e300"], "cannot be derived from r0 = 1e+300"),
+    (["simulate", "rail_vehicle", "--set", "R_rail=1e300"], "cannot be derived from R_rail = 1e+300"),
+    (["ik", "walking_leg", "--target", "1e308,1e308,0.2"], "--target 1e308,1e308,0.2: the IK of walking_leg cannot"),
+    (["controllability", "rotary_pendulum", "--seed", "-1"], "--seed -1 is not allowed; it must be a whole number"),
+    (["critical-speed", "rail_vehicle", "--speeds", "5:10:2", "--plot", "{tmp}/d.txt"],
+     "'txt' is not an image format"),
+    (["critical-speed", "rail_vehicle", "--speeds", "-5:10:3"], "--speeds -5:10:3: need 0 <= LO < HI"),
+    (["critical-speed", "rail_vehicle", "--speeds", "1:2:1000000"], "2 <= N <= 1000"),
+    (["modes", "rotary_pendulum", "--animate", "1", "--amplitude", "1e300", "-o", "{tmp}/m.html"],
+     "--amplitude 1e+300 is not allowed; it must be > 0 and at most 10"),
+    (["simulate", "rotary_pendulum", "--option", "p0=1,,2"], "--option p0=1,,2: item 2 '' is not a number"),
+    (["export", "rotary_pendulum", "-f", "mjcf", "-o", "{tmp}/x.urdf"], "the suffix .urdf names the other format"),
+    (["replay", "/dev/zero", "-o", "{tmp}/r.html"], "/dev/zero is not a regular file"),
+    (["urdf", "rotary_pendulum", "-o", "/dev/full"], "cannot write /dev/full: No space left on device"),
+]
+
+
+@pytest.mark.parametrize("argv,message", ONE_LINE_ERRORS, ids=[" ".join(a[:4]) for a, _ in ONE_LINE_ERRORS])
+def test_issue21_inputs_end_with_exit_2_and_one_line(argv, message, tmp_path, capsys):
+    from lagrangian_zoo.cli import main
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    if argv[0] == "simulate":
+        argv += ["--t-final", "0.01", "-o", str(tmp_path / "x.npz")]
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert message in err, err
+    assert "np.float64" not in err and not list(tmp_path.glob("*.npz")) and not list(tmp_path.glob("*.txt"))
+
+
+def test_a_fifo_is_not_reported_missing(tmp_path):
+    import os
+    fifo = tmp_path / "t.npz"
+    os.mkfifo(fifo)
+    with pytest.raises(TrajectoryFileError, match="is not a regular file"):
+        Trajectory.load(fifo)
+
+
+def _resaved(tmp_path, traj, **fields):
+    """A copy of ``traj``'s file with some arrays replaced (what an edited or forged file holds)."""
+    src = traj.save(tmp_path / "orig.npz")
+    with np.load(src, allow_pickle=False) as z:
+        data = {k: z[k] for k in z.files}
+    data.update(fields)
+    out = tmp_path / "edited.npz"
+    np.savez(out, **data)
+    return out
+
+
+def test_replay_checks_every_sample_and_its_size(tmp_path, capsys):
+    """Replay checked only q[0]: a later configuration off the manifold was drawn distorted. Now every
+    sample is checked (to 1e-6); t scaled by 1e300 (frames beyond any page) and r = 1e300 are one line."""
+    from lagrangian_zoo.cli import main
+    traj = lz.run_scenario("rotary_pendulum", "passive", t_final=0.05)
+    q = traj.q.copy()
+    q[30, :2] *= 1.01                       # a (cos, sin) pair of norm 1.01 at sample 30
+    cases = [(dict(q=q), "configuration 30 (t = 0.03 s) is not on rotary_pendulum's configuration manifold"),
+             (dict(t=traj.t * 1e300), "frames at 30 fps, more than 200,000")]
+    for fields, message in cases:
+        npz = _resaved(tmp_path, traj, **fields)
+        capsys.readouterr()
+        code = main(["replay", str(npz), "-o", str(tmp_path / "r.html")])
+        err = capsys.readouterr().err
+        assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+    twip = lz.run_scenario("twip", t_final=0.01)
+    import json
+    params = json.dumps({**twip.params, "r": 1e300})
+    npz = _resaved(tmp_path, twip, params=np.array(params))
+    code = main(["replay", str(npz), "-o", str(tmp_path / "r.html")])
+    err = capsys.readouterr().err
+    assert code == 2 and "r = 1e+300" in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "r.html").exists()
+
+
+@pytest.mark.parametrize("L2,L3", [(0.16, 0.16), (0.1, 0.111), (0.13, 0.16), (0.1, 0.19)])
+def test_ik_reaches_the_exact_edge_of_its_workspace(L2, L3):
+    """Targets at distance L2 + L3 (leg straight) and |L2 - L3| (folded) from the hip were refused
+    with "distance 0.32 m is outside [0, 0.32] m" when cos q3 rounded past 1; now they solve, and
+    Pinocchio's forward kinematics puts the foot on the target (1e-9 m: acos near +-1 amplifies the
+    1e-16 round-off of cos q3 to ~1e-8 rad of q3, which moves the foot by ~L q3^2 ~ 1e-17 m)."""
+    mech = lz.load("walking_leg", L2=L2, L3=L3)
+    p = mech.params
+    for d in (L2 + L3, abs(L2 - L3)):
+        target = [0.0, 0.0, p["L1"] + p["L4"] + d]   # straight down the body's vertical, foot along it
+        res = mech.spec.ik.solve(mech, target)
+        assert res["fk_error_m"] < 1e-9, (d, res)
+        assert abs(abs(res["coordinates"]["q3"]) - (0.0 if d == L2 + L3 else np.pi)) < 1e-6
+
+
+def test_twip_yaw_inertia_follows_the_body_mass():
+    """Jyaw was the fixed 0.00106 kg m^2, so m above ~0.65 kg broke the triangle inequality with the
+    derived pitch and roll inertias. It is NXTway-GS's J_phi = M (W^2 + D^2) / 12 (Yamamoto 2008),
+    0.00106 at M = 0.6, W = 0.14, D = 0.04."""
+    assert lz.load("twip").params["Jyaw"] == pytest.approx(0.6 * (0.14 ** 2 + 0.04 ** 2) / 12, rel=1e-12)
+    assert lz.load("twip").params["Jyaw"] == pytest.approx(0.00106, rel=1e-12)
+    heavy = lz.load("twip", m=2.0)
+    assert heavy.params["Jyaw"] == pytest.approx(2.0 * (0.14 ** 2 + 0.04 ** 2) / 12, rel=1e-12)
+
+
+def test_huge_but_positive_moments_are_not_called_indefinite():
+    with pytest.raises(ModelError) as info:
+        check_inertia("pendulum", 1.0, np.diag([1e-3, 1e-3, 1e8]))
+    assert "positive but span more than" in str(info.value) and "not positive definite" not in str(info.value)
+    with pytest.raises(ModelError, match="are not positive definite"):
+        check_inertia("pendulum", 1.0, np.diag([-1e-3, 1.0, 1.0]))
+
+
+def test_stale_temporaries_are_removed_by_the_next_write(tmp_path):
+    """A SIGKILL during a write leaves .<name>.<random>.tmp; the next write of that name removes those
+    older than a day (a younger one may be another process's write under way)."""
+    import os
+    import time
+    from lagrangian_zoo.atomic import stray_temporaries, write_text
+    old, young, other = (tmp_path / ".x.urdf.abc.tmp", tmp_path / ".x.urdf.def.tmp", tmp_path / ".y.urdf.ghi.tmp")
+    for p in (old, young, other):
+        p.write_text("partial")
+    for p in (old, other):
+        os.utime(p, (time.time() - 2 * 86400,) * 2)
+    write_text(tmp_path / "x.urdf", "<robot/>")
+    assert stray_temporaries(tmp_path) == sorted([young, other])
+    assert (tmp_path / "x.urdf").read_text() == "<robot/>"

@@ -420,3 +420,109 @@ def test_cli_other_commands(name, data, tmp_path_factory, capsys):
         assert code in (0, 1) and (out or command == "replay")
         if command == "linearize":
             assert "nan" not in out.lower() and "inf" not in out.lower()
+
+
+# ------------------------------------------------------------------------------ every verb's numbers (issue 21)
+EXTREMES = st.sampled_from(["0", "-1", "-0.5", "1e300", "-1e300", "nan", "inf"])
+
+
+def _first_coordinate(name):
+    return get(name).coordinates.names[0]
+
+
+def _verb_argv(name, verb, option, value, folder):
+    """(argv, output file or None) of ``verb`` on ``name`` with ``option`` set to ``value``; every
+    other option takes a cheap valid value (a 2 ms horizon, one random state, bracket depth 1)."""
+    c = _first_coordinate(name)
+    if verb == "simulate":
+        args = {"--t-final": "0.002", "--dt": "0.001", option: value}
+        out = folder / "s.npz"
+        return ["simulate", name, *(f"{k}={v}" for k, v in args.items()), "-o", str(out)], out
+    if verb == "sweep":
+        rng = {"START": "0", "STOP": "0.01", "NUM": "2"}
+        if option in rng:
+            rng[option] = value
+        args = {"--t-final": "0.002", "--dt": "0.001"}
+        if option not in rng:
+            args[option] = value
+        if option == "--seed":
+            args["--samples"] = "2"
+        vary = f"p0.{c}={rng['START']}:{rng['STOP']}" + ("" if "--samples" in args else f":{rng['NUM']}")
+        out = folder / "w.csv"
+        return ["sweep", name, f"--vary={vary}", *(f"{k}={v}" for k, v in args.items()), "--no-progress",
+                "-o", str(out)], out
+    if verb == "controllability":
+        args = {"--states": "0", "--depth": "1", option: value}
+        return ["controllability", name, *(f"{k}={v}" for k, v in args.items()), "--json"], None
+    if verb == "modes":
+        args = {option: value}
+        out = folder / "m.html"
+        if option in ("--amplitude", "--animate"):
+            args.setdefault("--animate", "1")
+            return ["modes", name, *(f"{k}={v}" for k, v in args.items()), "-o", str(out), "--json"], out
+        return ["modes", name, *(f"{k}={v}" for k, v in args.items()), "--json"], None
+    if verb == "critical-speed":
+        speeds = {"LO": "5", "HI": "10", "N": "2"}
+        if option in speeds:
+            speeds[option] = value
+            return ["critical-speed", name, f"--speeds={speeds['LO']}:{speeds['HI']}:{speeds['N']}", "--json"], None
+        return ["critical-speed", name, f"--conicity={value}", "--speeds=5:10:2", "--json"], None
+    if verb == "ik":
+        if option == "--foot-angle":
+            return ["ik", name, "--target=0.05,0.05,0.3", f"--foot-angle={value}", "--json"], None
+        return ["ik", name, f"--target={value},0.05,0.3", "--json"], None
+    if verb == "replay":
+        out = folder / "r.html"
+        npz = saved_trajectory(name, str(folder.parent))
+        return ["replay", str(npz), "-o", str(out), f"--fps={value}"], out
+    raise AssertionError(verb)
+
+
+VERB_OPTIONS = [("simulate", o) for o in ("--t-final", "--dt")] + \
+    [("sweep", o) for o in ("--t-final", "--dt", "--samples", "--seed", "--settle-tol", "--threads", "--record-every",
+                            "--chunk-size", "START", "STOP", "NUM")] + \
+    [("controllability", o) for o in ("--states", "--depth", "--seed")] + \
+    [("modes", o) for o in ("--step", "--amplitude", "--animate")] + \
+    [("critical-speed", o) for o in ("--conicity", "LO", "HI", "N")] + \
+    [("ik", o) for o in ("--target", "--foot-angle")] + [("replay", "--fps")]
+
+
+def _finite_output(path):
+    """What a success wrote holds no NaN or inf (a trajectory, a results table, a page's numbers)."""
+    if path is None or not path.exists():
+        return
+    if path.suffix == ".npz":
+        check_result(Trajectory.load(path))
+    elif path.suffix == ".csv":
+        import csv
+        rows = list(csv.DictReader(path.open()))
+        assert rows and all(math.isfinite(float(v)) for r in rows for k, v in r.items()
+                            if k.startswith(("final_", "max_abs_")))
+
+
+@pytest.mark.parametrize("name", MECHANISMS)
+@settings(max_examples=examples(30))
+@given(data=st.data())
+def test_every_verb_numeric_option_at_its_extremes(name, data, tmp_path_factory, capsys):
+    """Every numeric option of simulate, sweep, controllability, modes, critical-speed, ik and replay at
+    0, negative, +-1e300, NaN, inf: a success (exit 0, finite output) or exit 2 with one line naming
+    the command; never a traceback (argparse's own refusal of a non-integer is exit 2 too)."""
+    verb, option = data.draw(st.sampled_from(VERB_OPTIONS), label="verb, option")
+    value = data.draw(EXTREMES, label="value")
+    folder = tmp_path_factory.mktemp("verb")
+    argv, out = _verb_argv(name, verb, option, value, folder)
+    capsys.readouterr()
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        assert exc.code == 2
+        return
+    _, err = capsys.readouterr()
+    note(f"argv={argv} code={code} err={err}")
+    assert "Traceback" not in err and "nan" not in err.split("error:")[0]
+    if code == 2:
+        assert len(err.strip().splitlines()) == 1 and err.startswith(f"lagrangian-zoo {verb}: error: "), err
+        assert out is None or not out.exists()
+        return
+    assert code == 0, err
+    _finite_output(out)

@@ -147,3 +147,73 @@ def test_bad_sweep_input(args, message, tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2 and message in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1
+
+
+# ------------------------------------------------------------------------------ issue 21: labels, caps, zeros
+READBACK = '''def ran(traj):
+    """What the run itself used: its parameters and its first recorded state (paper coordinates)."""
+    out = {f"p0.{n}": float(x) for n, x in zip(traj.coordinate_names, traj.p[0])}
+    out.update({f"param.{k}": float(v) for k, v in traj.params.items()})
+    return out
+'''
+
+
+@pytest.mark.parametrize("vary", [["cv=0:1:2", "param.cv=0:1:2"], ["tilt=0:0.1:2", "p0.theta1=0:0.1:2"],
+                                  ["Q=0.05:0.1:2", "p0.Q=0.05:0.1:2"]])
+def test_one_quantity_under_two_names_is_refused(vary):
+    """Run 2 of `--vary cv=0:1:2 --vary param.cv=0:1:2` was labelled cv=1.0 and ran with cv=0 (the
+    second spelling won); the option tilt sets p0.theta1, and p0.theta1 won. Both are refused by the
+    quantity they set."""
+    with pytest.raises(ZooError, match=r"--vary \S+ and --vary \S+ both set (param\.cv|p0\.theta1|p0\.Q); vary it"):
+        sweep("twip_extender", "balance_recovery", vary=vary, t_final=0.002, progress=False)
+
+
+def test_every_rows_labels_are_the_values_its_run_used(tmp_path):
+    """Each row's labels read back from its own run: the option tilt (the scenario's initial theta1),
+    the parameter cv and the initial Q, through a custom metric that sees only the Trajectory."""
+    f = tmp_path / "readback.py"
+    f.write_text(READBACK)
+    res = sweep("twip_extender", "balance_recovery", vary=["tilt=0.01:0.05:2", "cv=0:0.002:2", "p0.Q=0.05:0.1:2"],
+                metrics=[f"{f}:ran"], t_final=0.002, progress=False)
+    assert len(res.rows) == 8
+    for r in res.rows:
+        assert r["ran.p0.theta1"] == pytest.approx(r["tilt"], abs=1e-12)
+        assert r["ran.param.cv"] == pytest.approx(r["cv"], abs=1e-15)
+        assert r["ran.p0.Q"] == pytest.approx(r["p0.Q"], abs=1e-12)
+    assert {(r["tilt"], r["cv"], r["p0.Q"]) for r in res.rows} == {
+        (a, b, c) for a in (0.01, 0.05) for b in (0.0, 0.002) for c in (0.05, 0.1)}
+
+
+def test_a_label_the_scenario_overrides_is_refused():
+    """lateral_kick_above sets its own speed V = 90.8 m/s: `--vary V=...` would label rows with speeds
+    that never ran. The run's own parameters are read back and the mismatch named."""
+    with pytest.raises(ZooError, match=r"--vary V: run 0 is labelled V=10 but ran with 90.8"):
+        sweep("rail_vehicle", "lateral_kick_above", vary=["V=10:20:2"], t_final=0.002, dt=0.001, progress=False)
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--t-final", "0"], "t_final = 0.0 s is not allowed; it must be > 0"),
+    (["--dt", "0"], "dt = 0.0 s is not allowed; it must be > 0"),
+    (["--settle-tol", "-1"], "--settle-tol -1.0 is not allowed; it must be a band > 0"),
+    (["--samples", "100000000"], "--samples 100000000 is not allowed; use a whole number from 1 to 1,000,000"),
+    (["--samples", "2", "--seed", "-1"], "--seed -1 is not allowed; use a whole number >= 0"),
+    (["--metric", "os:system"], "metric 'os:system' failed on the run m3=0.03: TypeError"),
+    (["--plot", "p.txt"], "'txt' is not an image format"),
+])
+def test_sweep_refuses_what_simulate_refuses(args, message, tmp_path, capsys):
+    """--t-final 0 and --dt 0 were replaced by the defaults (`x or default`), --settle-tol -1 filled its
+    column with NaN, --samples had no cap (1e8 ran out of memory), --seed -1, a raising metric and a
+    .txt plot were tracebacks (the plot one after the whole sweep)."""
+    vary = "m3=0.03:0.05" if "--samples" in args else "m3=0.03:0.05:2"
+    code = main(["sweep", "rotary_pendulum", "--scenario", "passive", "--vary", vary, "--t-final", "0.01", *args,
+                 "--no-progress", "-o", str(tmp_path / "r.csv")])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "r.csv").exists()
+
+
+def test_the_caps_are_stated_in_help(capsys):
+    for argv, text in ((["sweep", "--help"], "1 to 1,000,000"), (["critical-speed", "--help"], "2 <= N <= 1000")):
+        with pytest.raises(SystemExit):
+            main(argv)
+        assert text in " ".join(capsys.readouterr().out.split())

@@ -89,7 +89,10 @@ def _silence_stdout():
         sys.stdout.flush()
     except OSError:
         pass
-    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError):   # a stdout without a file descriptor (captured, io.StringIO)
+        pass
 
 
 if __name__ == "__main__":
