@@ -62,11 +62,10 @@ class Parameter:
 
 
 def _shown(value) -> str:
-    """A value as the user wrote it: 1.5, not np.float64(1.5)."""
-    try:
-        return f"{float(value)!r}" if not isinstance(value, str) else repr(value)
-    except (TypeError, ValueError):
-        return repr(value)
+    """A value as the user wrote it: -1 stays -1, a numpy scalar shows as 1.5, not np.float64(1.5)."""
+    if type(value).__module__ == "numpy" and hasattr(value, "item"):
+        return repr(value.item())
+    return repr(value)
 
 
 @dataclass

@@ -553,6 +553,8 @@ def sweep(name: str, scenario: str | None = None, vary=(), samples: int | None =
         raise ZooError(f"chunk_size = {chunk_size!r} is not allowed; use a whole number >= 1")
     chunks = [dict(base, points=pts[i:i + chunk_size], threads=threads if backend == "batch" else 1)
               for i in range(0, n, chunk_size)]
+    if backend != "batch":
+        _kernel_first(chunks[0])
     from tqdm import tqdm
     bar = tqdm(total=n, desc=f"sweep {name}/{scenario} ({backend})", unit="run", disable=not progress)
 
@@ -579,6 +581,17 @@ def sweep(name: str, scenario: str | None = None, vary=(), samples: int | None =
     rows = [{"run": i, **p, **r} for i, (p, r) in enumerate(zip(pts, itertools.chain.from_iterable(results)))]
     return SweepResult(name=name, scenario=scenario, keys=keys, rows=rows, grid=samples is None,
                        info={"backend": backend, "threads": threads, "chunks": len(chunks), "runs": n})
+
+
+def _kernel_first(chunk) -> None:
+    """Build the compiled kernel here, before the workers start (and before the progress bar), when
+    the sweep's plant can use it: workers then load it from the cache instead of each waiting on the
+    build's lock, and the caller's timing (``kernel.stopwatch``) leaves the build out."""
+    from . import kernel
+    if kernel.mode() == "off":
+        return
+    plants = _build_rows(dict(chunk, points=chunk["points"][:1]))[0]
+    kernel.for_plant(plants[0])
 
 
 def _run_dask(chunks, scheduler, threads, done):

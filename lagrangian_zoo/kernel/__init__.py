@@ -309,10 +309,9 @@ def _build_locked(path, force, log):
         out = Path(tmp) / path.name
         _compile(command(out), log, start)
         manifest = _manifest(out, cxx, version, time.perf_counter() - start)
-        tmp_manifest = Path(tmp) / manifest_path(path).name
-        tmp_manifest.write_text(manifest)
         os.replace(out, path)      # atomic: other processes see the whole library or none
-        os.replace(tmp_manifest, manifest_path(path))
+    from ..atomic import write_text
+    write_text(manifest_path(path), manifest)   # until it is there, readers wait on our lock
     if log is not None:
         log(f"lagrangian-zoo: compiled the RK4 kernel in {time.perf_counter() - start:.1f} s")
     # older builds for this pin installation (older sources, compilers); other environments' stay
