@@ -12,7 +12,9 @@ round-off). The CMake config the wheel ships was tried first: its ``find_depende
 fails (the wheel does not ship urdfdom_headers), and the kernel needs none of it, so the compiler is
 called directly with the compile definitions of that config. The shared library is cached in
 ``$LAGRANGIAN_ZOO_CACHE`` (default ``$XDG_CACHE_HOME/lagrangian-zoo``, else ``~/.cache/lagrangian-zoo``),
-keyed by the source, the pin version and the compiler; a build takes 1-2 min of CPU.
+keyed by the source, the pin version and prefix and the flags (not the compiler, so a built kernel is
+found once the compiler is gone), with a JSON manifest beside it (size, SHA-256, compiler) that is
+checked before every load; one lock per key. A build takes 1-2 min of CPU and says so on its own lines.
 
 When it is used. ``LAGRANGIAN_ZOO_KERNEL``: ``auto`` (default: build on first need, then use; on any
 failure, say why once and use the Python path), ``off`` (never), ``require`` (fail if unavailable).
