@@ -180,6 +180,9 @@ class MechanismSpec:
     # "name", "box" (sizes x y z [m]), "xyz" (centre, world [m]), "rgba"; optional "velocity" (m/s,
     # world: the item moves at constant velocity) and "wrap" (m: its x position wraps modulo this)
     scene: Callable | None = None
+    # what holds a mechanism with a planar or free-flyer root in the world (lagrangian_zoo.supports):
+    # fn(mech) -> [WheelContact(...), PointContact(...)]; the root joint may supply only what these can
+    supports: Callable | None = None
     # inverse kinematics for `lagrangian-zoo ik`: an object with solve(mech, target, **options) -> dict
     # (see lagrangian_zoo.cli.ik), or None
     ik: Any = None

@@ -187,10 +187,11 @@ def test_drive_figure_eight_tracks_and_does_not_slip(mechs):
 
 EXPECTED_STATUS = {
     "agrees": {"C_lateral", "C_right", "C_left", "S11", "S12", "S21", "S22", "S31", "S32", "S42", "S52", "Q_v",
-               "Q_alpha", "y1dot", "y3dot", "y5dot"},
+               "y1dot", "y3dot", "y5dot"},
     "unreadable": {"S41", "S51"},
-    "paper typo": {"K_w", "K_l", "U", "Q_omega", "EOM_omega", "y2dot", "y4dot", "y6dot"},
-    "modelling assumption": {"K_p", "EOM_v", "EOM_alpha"},
+    "paper typo": {"K_w", "K_l", "U", "Q_omega", "EOM_omega", "y2dot", "y4dot", "y6", "y6dot"},
+    # Q_alpha = 0: the motors react on the platform the root keeps level (variant slides; issue 19)
+    "modelling assumption": {"K_p", "Q_alpha", "EOM_v", "EOM_alpha"},
 }
 
 
@@ -232,3 +233,72 @@ def test_replay_traces_the_footprint_on_the_floor():
     assert any(p.endswith("trace_base_footprint") for p in paths)
     with pytest.raises(UnknownNameError, match="frame to trace"):
         trace_points(mech.model, tr.q, ("nowhere",))
+
+
+@pytest.mark.parametrize("variant, tau, moment", [("consistent", (1.0, 0.0), 0.0), ("slides", (1.0, 0.0), 1.0),
+                                                  ("slides", (0.1, 0.1), 0.2), ("body_motors", (0.1, 0.1), 0.0)])
+def test_sky_hook_by_centroidal_momentum(variant, tau, moment):
+    """Issue 19: at rest upright with torques tau at the wheels, the rate of change of the angular
+    momentum about the wheel-contact line (pin.computeCentroidalMomentumTimeVariation, transported
+    from the COM) is the moment of the external forces about that line. Gravity (COM above the line
+    at upright) and the floor forces (on the line) have none: it is the root joint's. The default
+    (motors in the body, NXTway-GS) needs none; the slides' motors on the level platform need
+    tau_r + tau_l. lagrangian_zoo.supports reports the same moment."""
+    import pinocchio as pin
+
+    from lagrangian_zoo import supports
+    mech = lz.load("twip", variant=variant)
+    q, v = mech.to_model([0.0] * 6)
+    a = mech.plant(friction=False).acceleration(q, v, tau)
+    model, data = mech.model, mech.model.createData()
+    pin.computeCentroidalMomentumTimeVariation(model, data, q, v, a)
+    com = pin.centerOfMass(model, data, q)
+    assert abs(com[0]) < 1e-12 and abs(com[1]) < 1e-12   # above the contact line (world y, on the floor)
+    dL = data.dhg.angular + np.cross(com, data.dhg.linear)
+    assert dL[1] == pytest.approx(moment, abs=1e-12)
+    w = supports.root_wrench(mech, q, v, tau, friction=False)
+    assert w.residual_moment[1] == pytest.approx(moment, abs=1e-12)
+    assert w.representable() == (moment == 0.0)
+
+
+def _hand_upright_poles(Jm=0.0):
+    """Open-loop poles at upright of the planar pitch-drive (sympy, written here): x the distance
+    rolled, alpha the pitch; L = 1/2 m_t x'^2 + m l cos(alpha) x' alpha' + 1/2 J alpha'^2 - m g l
+    cos(alpha) + Jm (x'/r - alpha')^2 (two rotors spinning at theta_w' - alpha' relative to the body,
+    NXTway-GS's 1/2 n^2 Jm (theta' - psi')^2 with n = 1); the yaw (theta, omega) adds two zeros."""
+    import sympy as sp
+    t = sp.Symbol("t")
+    x, al = sp.Function("x")(t), sp.Function("alpha")(t)
+    m, l, g, r = P["m"], P["l"], P["g"], P["r"]
+    L = (sp.Rational(1, 2) * M_T * x.diff(t) ** 2 + m * l * sp.cos(al) * x.diff(t) * al.diff(t)
+         + sp.Rational(1, 2) * J_P * al.diff(t) ** 2 - m * g * l * sp.cos(al)
+         + Jm * (x.diff(t) / r - al.diff(t)) ** 2)
+    eqs = [sp.diff(L.diff(c.diff(t)), t) - L.diff(c) for c in (x, al)]
+    qdd = sp.solve(eqs, [x.diff(t, 2), al.diff(t, 2)])
+    X = [x, al, x.diff(t), al.diff(t)]
+    f = [x.diff(t), al.diff(t), qdd[x.diff(t, 2)], qdd[al.diff(t, 2)]]
+    y = sp.symbols("y0:4")
+    sub = {X[3]: y[3], X[2]: y[2], X[1]: y[1], X[0]: y[0]}
+    A = sp.Matrix([[sp.diff(fi.subs(sub), yj) for yj in y] for fi in f]).subs({yj: 0 for yj in y})
+    poles = [complex(e) for e in np.linalg.eigvals(np.array(A, dtype=float))]
+    return np.sort_complex(np.array(poles + [0j] * 2))
+
+
+def test_cli_linearize_twip_in_reduced_coordinates(capsys):
+    """`lagrangian-zoo linearize twip --json` (issue 19: it failed with 'not stabilisable (rank 6 of
+    12)'): the constrained plant is linearised in its reduced state, the LQR is designed on it, and the
+    open-loop poles ([re, im] pairs) are the hand model's +-16.148 1/s and four zeros (1e-6: central
+    differences of the KKT flow)."""
+    import json
+
+    from lagrangian_zoo.cli import main
+    assert main(["linearize", "twip", "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["state"] == ["s", "theta", "alpha", "v", "omega", "alpha_dot"]
+    assert r["controllability_rank"] == 6 and r["unstable_poles"] == 1
+    ol = np.sort_complex(np.array([complex(a, b) for a, b in r["open_loop_poles"]]))
+    hand = _hand_upright_poles()
+    assert hand[-1].real == pytest.approx(16.1479, abs=1e-4)
+    np.testing.assert_allclose(ol.real, hand.real, atol=1e-6)
+    np.testing.assert_allclose(ol.imag, 0.0, atol=1e-6)
+    assert max(z[0] for z in r["lqr_closed_loop_poles"]) < 0

@@ -153,18 +153,128 @@ def test_com_formulas_equal_pinocchio_center_of_mass(mech):
 
 def test_cross_check_explains_every_term():
     """`lagrangian-zoo check twip_extender`: every printed term is classified, 0 unexplained; the
-    errata the model card lists are where they are expected."""
+    errata the model card lists are where they are expected, and the generic check gives every term
+    the status the module's own table (``check_terms``, from ``printed_terms()``) gives it (issue 19:
+    T_vphi was a modelling assumption there and a paper typo in `check`)."""
     from lagrangian_zoo import crosscheck
     report = crosscheck.run_check("twip_extender", n_states=15)
     status = {t.term: t.status for t in report.terms}
     assert "unexplained" not in status.values()
     assert {k for k, v in status.items() if v == "agrees"} == {
-        "T_1", "T_m", "T_a", "V_1", "V_m", "V_2l", "V_a", "Q1", "Q2", "Q4", "Q5",
+        "T_1", "T_m", "T_2l", "T_a", "V_1", "V_m", "V_2l", "V_a", "Q1", "Q2", "Q4", "Q5",
         "LgMeq_sin", "LgMeq_cos", "Lg", "alpha"}
     assert status["EOM3"] == status["EOM4"] == "unreadable"
-    for name in ("T_c", "T_2l", "T_2u", "T_M", "V_2u", "V_M", "T", "V", "L", "EOM1", "EOM2", "EOM5", "Q3",
-                 "T_vphi"):
+    # one label for the Q' cross terms the model omits (eqs. 11, 12 and, through eq. 39, eq. 44)
+    assert {k for k, v in status.items() if v == "modelling assumption"} == {"T_vphi", "T_2u", "T_M", "EOM5", "Q3"}
+    for name in ("T_c", "V_2u", "V_M", "T", "V", "L", "EOM1", "EOM2"):
         assert status[name] == "paper typo", name
+    module = {r["name"]: r["status"] for r in te.check_terms(n_states=8)}
+    assert module == status
+    q3 = next(t for t in report.terms if t.term == "Q3")
+    assert "TL + TR + Tm about the axle" in q3.note   # the moment the paper's Q3 = 0 needs from outside
+
+
+def _straight_state(mech, rng):
+    """A random state driving straight (deltaL' = deltaR': no yaw), as (p, pd, q, v)."""
+    p = np.array([*rng.uniform(-3, 3, 2), *rng.uniform(-0.8, 0.8, 2), rng.uniform(0.0, 0.2)])
+    pd = rng.uniform(-2, 2, 5)
+    pd[1] = pd[0]
+    q, v = mech.to_model(p, pd)
+    return p, pd, q, v
+
+
+def _printed_energy(name):
+    from lagrangian_zoo.symbolic import parse
+    ns = te._sympy_namespace()
+    expr = parse(te.ENERGY_PRINTED[name][1], ns)
+    syms = sorted(expr.free_symbols, key=str)
+    import sympy as sp
+    f = sp.lambdify(syms, expr, "numpy")
+    return lambda values: float(f(*[values[str(x)] for x in syms]))
+
+
+def _body_energy(mech, q, v, joint):
+    """Kinetic energy of the Pinocchio body of ``joint`` (the URDF links it carries, merged) [J]."""
+    data = mech.model.createData()
+    pin.forwardKinematics(mech.model, data, q, v)
+    j = mech.model.getJointId(joint)
+    return 0.5 * float(mech.model.inertias[j].vtiv(data.v[j]))
+
+
+def test_eq9_read_with_J_outside_the_bracket_agrees_with_pinocchio(mech):
+    """The reading kept for eq. 9's unclosed bracket: T_2l (J outside, as eqs. 10-12) + T_a is the
+    kinetic energy of Pinocchio's link-2 body (lower part and actuator, merged), straight motion;
+    the other reading (J inside M_2l's bracket) is not (it differs by (M_2l - 2)/4 J_2l theta2'^2)."""
+    from lagrangian_zoo.symbolic import parse
+    rng = np.random.default_rng(3)
+    t2l, ta = _printed_energy("T_2l"), _printed_energy("T_a")
+    for _ in range(5):
+        p, pd, q, v = _straight_state(mech, rng)
+        values = {**mech.params, **dict(zip(te.NAMES, p)), **{"d" + n: x for n, x in zip(te.NAMES, pd)}}
+        ref = _body_energy(mech, q, v, "link2_joint")
+        assert t2l(values) + ta(values) == pytest.approx(ref, rel=1e-12)
+        ns = te._sympy_namespace()
+        inside = float(parse(te.T_2L_INSIDE, ns).subs({ns[k]: x for k, x in values.items() if k in ns}))
+        # J inside: M2l J2l theta2'^2 / 4 where J2l theta2'^2 / 2 belongs
+        assert inside - t2l(values) == pytest.approx((mech.params["M2l"] - 2) / 4 * mech.params["J2l"] * pd[3] ** 2,
+                                                     rel=1e-9)
+
+
+def test_eqs11_12_lack_exactly_the_payload_cross_terms(mech):
+    """T_2u + T_M as printed, plus the hand cross term (M2u + M) Q' (s sin theta2 + 2 L1 theta1'
+    sin(theta2 - theta1)) (Q' along link 2: |v|^2 gains 2 Q' (x' sin theta2 + z' cos theta2)), is the
+    kinetic energy of Pinocchio's payload-joint body (upper part and payload), straight motion."""
+    rng = np.random.default_rng(4)
+    t2u, tM = _printed_energy("T_2u"), _printed_energy("T_M")
+    P = mech.params
+    for _ in range(5):
+        p, pd, q, v = _straight_state(mech, rng)
+        values = {**P, **dict(zip(te.NAMES, p)), **{"d" + n: x for n, x in zip(te.NAMES, pd)}}
+        s = P["RW"] * (pd[0] + pd[1]) / 2
+        cross = (P["M2u"] + P["M"]) * pd[4] * (s * math.sin(p[3]) + 2 * P["L1"] * pd[2] * math.sin(p[3] - p[2]))
+        ref = _body_energy(mech, q, v, "payload_joint")
+        assert t2u(values) + tM(values) + cross == pytest.approx(ref, rel=1e-12)
+        assert abs(cross) > 1e-3 * ref   # the states exercise the omission
+
+
+@pytest.mark.parametrize("variant, moment", [("consistent", 0.0), ("paper", 1.0)])
+def test_sky_hook_by_centroidal_momentum(variant, moment):
+    """Issue 19: at rest upright, 1 N m at the left wheel. The rate of change of the angular momentum
+    about the wheel-contact line (pin.computeCentroidalMomentumTimeVariation, transported from the
+    COM to the contact line) equals the moment of the external forces about it; gravity (COM above
+    the line at upright) and the floor forces (on the line) have none, so it is the root joint's.
+    Default (motors on link 1): 0; the paper's arrangement (stators on the level chassis): 1 N m.
+    lagrangian_zoo.supports must report the same moment."""
+    from lagrangian_zoo import supports
+    mech = lz.load("twip_extender", variant=variant)
+    plant = mech.plant(friction=False)
+    q, v = mech.to_model([0.0, 0.0, 0.0, 0.0, 0.1])
+    u = np.array([1.0, 0.0, 0.0, (mech.params["M2u"] + mech.params["M"]) * mech.params["g"]])  # Fa holds the load
+    a = plant.acceleration(q, v, u)
+    model, data = mech.model, mech.model.createData()
+    pin.computeCentroidalMomentumTimeVariation(model, data, q, v, a)
+    com = pin.centerOfMass(model, data, q)
+    line = np.zeros(3)                 # the contact line: world y through the origin, on the floor
+    dL = data.dhg.angular + np.cross(com - line, data.dhg.linear)
+    assert abs(com[0]) < 1e-12         # COM above the line: gravity has no moment about it
+    assert dL[1] == pytest.approx(moment, abs=1e-12)
+    w = supports.root_wrench(mech, q, v, u, friction=False)
+    assert w.residual_moment[1] == pytest.approx(moment, abs=1e-12)
+    assert w.representable() == (moment == 0.0)
+
+
+def test_generalised_forces_by_virtual_power(mech):
+    """B of both arrangements against the hand virtual power: default (wheel motors and the link-2
+    motor on link 1) TL (dL' - th1') + TR (dR' - th1') + Tm (th2' - th1') + Fa Q', i.e.
+    Q = (TL, TR, -(TL + TR + Tm), Tm, Fa); paper (eq. 25, every stator on the level chassis)
+    Q = (TL, TR, 0, Tm, Fa)."""
+    rng = np.random.default_rng(5)
+    J = mech.coordinates.jacobian(mech.model)
+    paper = lz.load("twip_extender", variant="paper")
+    for _ in range(3):
+        TL, TR, Tm, Fa = u = rng.uniform(-5, 5, 4)
+        np.testing.assert_allclose(J.T @ mech.input_matrix() @ u, [TL, TR, -(TL + TR + Tm), Tm, Fa], atol=1e-12)
+        np.testing.assert_allclose(J.T @ paper.input_matrix() @ u, [TL, TR, 0.0, Tm, Fa], atol=1e-12)
 
 
 @pytest.mark.slow

@@ -21,6 +21,10 @@ Checks (the functions ``check_*``):
                    balance |E(t) - E(0) - W(t)| holds with W from an independent source;
   passive          a "passive" scenario exists: no input, no friction, energy drift < 1e-8 (adaptive);
   printed_terms    with printed terms: 0 unexplained in ``check``, every term classified;
+  root_wrench      a planar or free-flyer root supplies only what the declared supports can
+                   (lagrangian_zoo.supports: the wrench by RNEA on the free-flyer model with the
+                   plant's own accelerations, least squares on forces at the supports; fixed bases
+                   exempt), at rest on each equilibrium and at random admissible states;
   notebook         notebooks/<name>.ipynb exists, equals its cells module if it has one, executes.
 Costs are kept per mechanism small (0.2 s horizons; one cross-check, shared by model_card and
 printed_terms), so that the suite stays fast as mechanisms are added.
@@ -381,12 +385,27 @@ def check_notebook(name, execute):
     execute(path)
 
 
+ROOT_STATES = 4   # the declared equilibria at rest and random admissible states, random inputs (seeded)
+
+
+def check_root_wrench(name, variant="consistent"):
+    """No sky-hook: friction off (the URDF's joint friction acts on relative joint rates: a separate
+    question), inputs within +-1 N m or N."""
+    from lagrangian_zoo import supports
+    mech = lz.load(name, variant=variant)
+    if mech.spec.root_joint is None:
+        return   # fixed base: bolted to the world by design
+    for q, v, u in supports.sample_states(mech, ROOT_STATES, seed=0):
+        w = supports.root_wrench(mech, q, v, u, friction=False)
+        assert w.representable(), f"{name} ({variant}): {w.describe()}"
+
+
 CHECKS = {"committed_urdf": check_committed_urdf, "xacro_defaults": check_xacro_defaults,
           "model_card": check_model_card, "model_card_results": check_model_card_results,
           "readme_table": check_readme_table, "citation": check_citation,
           "inertias": check_inertias,
           "loaders": check_loaders, "scenarios": check_scenarios, "passive": check_passive,
-          "printed_terms": check_printed_terms}
+          "printed_terms": check_printed_terms, "root_wrench": check_root_wrench}
 
 
 # ---- one test per check and mechanism ---------------------------------------------------------------
@@ -446,6 +465,22 @@ def test_passive(name):
 @by_name
 def test_printed_terms(name):
     check_printed_terms(name)
+
+
+@by_name
+def test_root_wrench(name):
+    check_root_wrench(name)
+
+
+# the papers' motor arrangements: every stator on a body the planar root keeps level
+PAPER_SKY_HOOKS = (("twip", "slides"), ("twip", "slides_yaw"), ("twip", "slides_planar"), ("twip_extender", "paper"))
+
+
+@pytest.mark.parametrize("name, variant", PAPER_SKY_HOOKS)
+def test_root_wrench_fails_for_the_paper_arrangements(name, variant):
+    """The check names what is missing: a moment the root joint must supply."""
+    with pytest.raises(AssertionError, match=rf"{name} \({variant}\): the root joint must supply .* moment"):
+        check_root_wrench(name, variant)
 
 
 @pytest.mark.slow

@@ -3,7 +3,8 @@ import json
 
 import numpy as np
 
-from ..control import count_unstable, default_weights, equilibrium_names, linearize_mechanism, lqr
+from ..control import count_unstable, equilibrium_names, lqr
+from ..control.reduced import design_linearization
 from ..errors import ZooError
 from ..mechanism import load
 from .common import add_set_option, parse_overrides
@@ -14,7 +15,9 @@ ZERO_TOL = 1e-9  # |Re p| below this counts as a zero pole (free rotations); rou
 def add_parser(sub):
     p = sub.add_parser("linearize", help="(A, B) about an equilibrium: controllability, open- and closed-loop poles",
                        description="Linearise a mechanism about its equilibria (Pinocchio's analytical ABA "
-                                   "derivatives, friction included) and report the size of (A, B), the "
+                                   "derivatives, friction included; a plant with velocity constraints, such "
+                                   "as rolling wheels, in its reduced state: paper coordinates and reduced "
+                                   "velocities) and report the size of (A, B), the "
                                    "controllability rank, the open-loop poles and the closed-loop poles of "
                                    "LQR with the mechanism's default weights.")
     p.add_argument("name", help="mechanism name")
@@ -30,12 +33,12 @@ def _poles(p):
 
 
 def report(mech, at, friction=True) -> dict:
-    lin = linearize_mechanism(mech, at, friction=friction)
-    Q, R = default_weights(mech)
+    lin, Q, R = design_linearization(mech, at, friction=friction)
     design = lqr(lin, Q, R)
     ol, cl = lin.poles(), design.closed_loop_poles(lin)
     return {"mechanism": mech.name, "variant": mech.variant, "equilibrium": at, "friction": friction,
             "A_shape": list(lin.A.shape), "B_shape": list(lin.B.shape),
+            "state": list(getattr(lin, "state_names", ())) or "(pin.difference(q_eq, q), v)",
             "controllability_rank": lin.controllability_rank(), "state_dimension": lin.nx,
             "open_loop_poles": _poles(ol), "unstable_poles": count_unstable(ol, ZERO_TOL),
             "zero_poles": int(np.sum(np.abs(ol.real) <= ZERO_TOL)),
@@ -61,7 +64,8 @@ def run(args):
         return 0
     for r in reports:
         print(f"{r['mechanism']} at {r['equilibrium']} ({r['variant']}, friction {'on' if r['friction'] else 'off'}): "
-              f"A {r['A_shape'][0]}x{r['A_shape'][1]}, B {r['B_shape'][0]}x{r['B_shape'][1]}, state (dq, v)")
+              f"A {r['A_shape'][0]}x{r['A_shape'][1]}, B {r['B_shape'][0]}x{r['B_shape'][1]}, state "
+              f"{'(' + ', '.join(r['state']) + ')' if isinstance(r['state'], list) else '(dq, v)'}")
         print(f"  controllability rank {r['controllability_rank']} of {r['state_dimension']}"
               f" ({'controllable' if r['controllability_rank'] == r['state_dimension'] else 'NOT controllable'})")
         print(f"  open-loop poles [1/s]: {_fmt(r['open_loop_poles'])}")

@@ -256,3 +256,32 @@ def reduced_balance_controller(mech, at=None, input_limits=None, period=None, re
         Q, R = (Q0 if Q is None else Q), (R0 if R is None else R)
     design = lqr(lin, Q, R, period)
     return ReducedStateFeedback(mech, lin, design.K, limits, reference, friction), lin, design
+
+
+def design_linearization(mech, at: str, friction: bool = True):
+    """(lin, Q, R) for an LQR design about equilibrium ``at``, whatever the mechanism.
+
+    Unconstrained: Pinocchio's state (``linearize_mechanism``, x = (dq, v)) with ``default_weights``.
+    Constrained (velocity constraints, e.g. rolling wheels): x = (dq, v) has one uncontrollable
+    (constant) direction per constraint row, so the plant is linearised in its reduced state
+    x = (C (p - p_eq), nu) (``linearize_reduced``, coordinates and Bryson scales from
+    ``SPEC.extras["control"]["reduced"]`` if declared, else every paper coordinate and Q = I),
+    R = diag(1 / input_limits^2) (``extras["control"]["input_limits"]``, else R = I)."""
+    from .linearize import linearize_mechanism
+    from .recipes import default_weights
+    if not mech.plant(friction=friction).constraints:
+        lin = linearize_mechanism(mech, at, friction=friction)
+        Q, R = default_weights(mech)
+        return lin, Q, R
+    if not mech.spec.reduced_velocities:
+        raise ModelError(f"{mech.name} has velocity constraints but declares no reduced velocities "
+                         f"(SPEC.reduced_velocities): it cannot be linearised in reduced coordinates")
+    data = mech.spec.extras.get("control") or {}
+    red = data.get("reduced", {})
+    coords = red.get("coordinates")
+    coords = coords(mech) if callable(coords) else coords
+    lin = linearize_reduced(mech, at, coordinates=coords, friction=friction)
+    limits = data.get("input_limits")
+    limits = np.ones(lin.nu) if limits is None else check_limits(limits, lin.nu)
+    Q, R = reduced_weights(lin, red.get("scales", {}), limits)
+    return lin, Q, R

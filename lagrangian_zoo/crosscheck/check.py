@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError, ZooError
-from .classify import TOLERANCE, classify_term, compare, error, scale
+from .classify import TOLERANCE, Verdict, classify_term, compare, error, scale
 from .paper_model import PaperModel
 from .pinocchio_terms import PinocchioTerms, urdf_terms
 from .report import AssumptionSize, CoriolisForm, CrossCheckReport, EntryForm, TermResult
@@ -295,7 +295,13 @@ def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float
         c = compare(v.printed, v.corrected, v.energy, v.urdf, scales[v.group], labels)
         verdict = classify_term(c, v.has_correction, assumption_of, tolerance, unreadable=bool(v.unreadable))
         corr = pt.correction(v.source_term) if v.has_correction else None
-        shown_corrected = verdict.status in ("paper typo", "unreadable")
+        if verdict.status == "paper typo" and corr is not None and corr.kind == "modelling assumption":
+            # the printed form is the paper's model, not a slip of its pen: the correction is what
+            # the zoo's model does instead (its reason says why)
+            verdict = Verdict("modelling assumption", verdict.variant,
+                              verdict.why + " (the printed form is a modelling assumption of the paper)")
+        shown_corrected = verdict.status in ("paper typo", "unreadable") or (
+            verdict.status == "modelling assumption" and corr is not None and corr.kind == "modelling assumption")
         results.append(TermResult(
             term=name, kind=v.kind, status=verdict.status, max_abs_err=c.printed_urdf.max_abs,
             max_rel_err=c.printed_urdf.max_rel, note="; ".join(x for x in (v.note, verdict.why) if x),

@@ -60,11 +60,20 @@ class Correction:
     """The corrected form of a printed term: ``replace`` pairs (printed fragment, corrected fragment),
     each fragment occurring exactly once in the printed text, or a whole expression ``expr``.
     reason: why this is a transcription error (which equation or argument shows it), or for an
-    unreadable term, from which definitions it is reconstructed."""
+    unreadable term, from which definitions it is reconstructed.
+    kind: "paper typo" (default) or "modelling assumption": the printed form is what the paper's
+    model says, but the model the zoo uses differs on purpose (e.g. a constant inertia the paper
+    lumps); a term whose correction of that kind agrees is then classified "modelling assumption"."""
     term: str
     reason: str
     replace: tuple = ()
     expr: str | None = None
+    kind: str = "paper typo"
+
+    def __post_init__(self):
+        if self.kind not in ("paper typo", "modelling assumption"):
+            raise ModelError(f"correction of {self.term}: kind {self.kind!r} is not allowed; allowed: "
+                             f"'paper typo', 'modelling assumption'")
 
     def apply(self, printed: str | None) -> str:
         if self.expr is not None:

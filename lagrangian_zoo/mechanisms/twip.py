@@ -82,7 +82,7 @@ VARIANTS = {"consistent": {"variant": "consistent"}, "body_motors": {"variant": 
             # its reference quantities as the slides do (planar decoupling: see PLANAR)
             "slides_yaw": {"variant": "slides_yaw"}, "slides_planar": {"variant": "slides_yaw"}}
 VARIANT_ALLOW = {v: frozenset({"wheel_left", "wheel_right", "body"}) for v in ("slides_yaw", "slides_planar")}
-MOTORS_IN_BODY = {"consistent": False, "body_motors": True, "slides": False, "slides_yaw": False,
+MOTORS_IN_BODY = {"consistent": True, "body_motors": True, "slides": False, "slides_yaw": False,
                   "slides_planar": False}
 
 
@@ -96,6 +96,13 @@ def input_map(mech) -> np.ndarray:
         if MOTORS_IN_BODY[mech.variant]:
             B[pitch, k] = -1.0
     return B
+
+
+def supports(mech) -> list:
+    """What holds the robot in the world: the floor, at each wheel's contact point (lagrangian_zoo.supports)."""
+    from ..supports import WheelContact
+    r = mech.params["r"]
+    return [WheelContact("wheel_right_joint", r), WheelContact("wheel_left_joint", r)]
 
 
 def plant_extras(mech) -> dict:
@@ -439,6 +446,8 @@ _TERMS = (
     Term("y3dot", "quantity", printed="y4", equation=_DE, reference="y3dot"),
     Term("y4dot", "quantity", printed="2*d*(tau_l/r - tau_r/r + d_l - d_r)/(Ip + 2*(Mw + Iw/r**2)*d**2)",
          equation=_DE, reference="y4dot"),
+    Term("y6", "quantity", printed="dv", equation=_DE, reference="y6",
+         note="the slides' state vector y = (alpha, alpha', theta, omega, x, v'): its sixth entry"),
     Term("y5dot", "quantity", printed="y6", equation=_DE, reference="y5dot",
          note="the slides define y6 = v' but use it as v (y5' = y6 = x' = v): read as v"),
     Term("y6dot", "quantity", printed="((l**2*m + IM)*(-m*l*y2**2*sin(y1) - tau_l/r - tau_l/r - d_l - d_r)"
@@ -470,6 +479,8 @@ _CORRECTIONS = (
                replace=(("cos(y1)*IM*", "cos(y1)*m*l*"), ("- tau_l/r - tau_l/r", "- tau_r/r - tau_l/r"),
                         ("2*Iw/r))/", "2*Iw/r**2))/"))),
     Correction("y4dot", "As EOM_omega.", expr="d/2*(tau_r/r - tau_l/r + d_r - d_l)/(Ip + (Mw + Iw/r**2)*d**2/2)"),
+    Correction("y6", "The sixth state is the speed v, not its rate: the slides' own first-order equations use it "
+               "so (y5' = y6 = x' = v, and y6' is v').", expr="v"),
     Correction("y6dot", "Solving EOM_v, EOM_alpha for v': the numerator's sign is reversed and tau_l is printed "
                "twice.", expr="((l**2*m + IM)*(m*l*y2**2*sin(y1) + tau_r/r + tau_l/r + d_l + d_r)"
                               " - m**2*g*l**2*sin(y1)*cos(y1))/" + _DEN),
@@ -483,6 +494,17 @@ YAW_INERTIA = Assumption(
                 "spin (K_w, K_p); the body's own rotational inertia about the vertical (Jyaw cos^2 alpha + "
                 "Jroll sin^2 alpha) and each wheel's inertia about its diameter Mw (3 r^2 + w^2)/12 are "
                 "absent. Variant slides_yaw: those inertias are zero.")
+MOTORS_ON_PLATFORM = Assumption(
+    name=("the motors react on the non-pitching platform (Q_alpha = 0: the root joint must supply the moment "
+          "tau_r + tau_l about the axle)"),
+    variant="slides",
+    description="The slides' generalised forces put no input on the pitch (Q_alpha = 0): each motor torque acts "
+                "between its wheel and the platform, which the planar root keeps level. The reaction "
+                "-(tau_r + tau_l) on the platform then has to be supplied from outside: the root joint applies "
+                "the moment tau_r + tau_l about the axle (0.2 N m at tau_r = tau_l = 0.1 N m; "
+                "lagrangian_zoo.supports), which no wheel bearing or floor contact can (a sky-hook). The "
+                "default model puts the motors' stators in the pitching body (NXTway-GS): Q_alpha = "
+                "-(tau_r + tau_l). Variant slides.")
 PLANAR_SPLIT = Assumption(
     name="the planar split: Lagrange's equations in the quasi-velocities v, omega",
     variant="slides_planar",
@@ -642,6 +664,16 @@ def _contact_rows(mech, values):
     return lateral, right, left
 
 
+def _forward_speed(mech, values):
+    """The axle midpoint's forward speed [m/s] from Pinocchio at the sampled state (the planar
+    root's body-frame x velocity for nu = (v, omega, alpha'))."""
+    import pinocchio as pin
+    plant, basis, q, nu = _state(mech, values)
+    model, data = plant.model, plant.data
+    pin.forwardKinematics(model, data, q, basis.matrix(plant, q) @ nu)
+    return float(data.v[model.getJointId("root_joint")].linear[0])
+
+
 def _reference_value(mech, name, values):
     if name.startswith("C_"):
         lat, right, left = _contact_rows(mech, values)
@@ -661,6 +693,8 @@ def _reference_value(mech, name, values):
         return _generalised_forces(mech, values)[{"Q_v": 0, "Q_omega": 1, "Q_alpha": 2}[name]]
     if name.startswith("EOM_"):
         return _residual(mech, values)[{"EOM_v": 0, "EOM_omega": 1, "EOM_alpha": 2}[name]]
+    if name == "y6":
+        return _forward_speed(mech, values)
     if name in ("y1dot", "y3dot", "y5dot"):
         return values[{"y1dot": "y2", "y3dot": "y4", "y5dot": "y6"}[name]]
     if name in ("y2dot", "y4dot", "y6dot"):
@@ -674,7 +708,7 @@ PRINTED_TERMS = PrintedTerms(
     terms=_TERMS,
     inputs=("tau_r", "tau_l"),
     corrections=_CORRECTIONS,
-    assumptions=(YAW_INERTIA, PLANAR_SPLIT),
+    assumptions=(MOTORS_ON_PLATFORM, YAW_INERTIA, PLANAR_SPLIT),
     references={t.reference: _reference(t.reference) for t in _TERMS},
     ranges={"alpha": (-1.0, 1.0), "v": (-1.0, 1.0), "dv": (-3.0, 3.0), "d_l": (-1.0, 1.0), "d_r": (-1.0, 1.0),
             "tau_r": (-0.4, 0.4), "tau_l": (-0.4, 0.4), "y1": (-1.0, 1.0), "y2": (-3.0, 3.0),
@@ -703,6 +737,7 @@ SPEC = MechanismSpec(
     equilibria={"upright": [0.0] * 6},
     relations=((lambda p: p["w"] < p["d"], "the wheels (width w) must not overlap: w < d"),),
     input_map=input_map,
+    supports=supports,
     reduced_velocities=REDUCED_VELOCITIES,
     printed_terms=PRINTED_TERMS,
     replay_traces=("base_footprint",),

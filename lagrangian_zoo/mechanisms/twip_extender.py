@@ -316,6 +316,42 @@ STOP_K = 1e5       # N/m
 STOP_C = 460.0     # N s/m: 2 * 0.7 * sqrt(1e5 * 1.1)
 
 
+# Where the motors' stators sit (the input map B, u = (TL, TR, Tm, Fa)):
+#   consistent   the wheel motors sit on link 1 (a real chassis-less two-wheeler: the motor housings
+#                pitch with the body), so each wheel torque reacts on theta1: B column e_wheel - e_link1
+#                (power T (delta' - theta1')); the link-2 motor acts across link2_joint (theta2 - theta1):
+#                Q_theta1 = -(TL + TR + Tm), Q_theta2 = Tm
+#   paper        eqs. 25-29 as printed (Q3 = 0): every stator reacts on the level chassis, which only
+#                the planar root holds (a sky-hook: lagrangian_zoo.supports): wheel columns e_wheel, the
+#                link-2 motor's column e_link1 + e_link2 (Q_theta1 = 0, Q_theta2 = Tm)
+VARIANTS = {"consistent": {}, "paper": {}}
+ACTUATED = ("wheel_left_joint", "wheel_right_joint", "link2_joint", "payload_joint")
+
+
+def input_map(mech) -> np.ndarray:
+    """B (nv x 4) for u = (TL, TR, Tm, Fa) (see VARIANTS above)."""
+    model = mech.model
+    B = np.zeros((model.nv, len(ACTUATED)))
+
+    def iv(joint):
+        return model.joints[model.getJointId(joint)].idx_v
+    for k, joint in enumerate(ACTUATED):
+        B[iv(joint), k] = 1.0
+    wheels_on_link1 = mech.variant != "paper"
+    for k in (0, 1):
+        B[iv("link1_joint"), k] = -1.0 if wheels_on_link1 else 0.0
+    if not wheels_on_link1:
+        B[iv("link1_joint"), 2] = 1.0
+    return B
+
+
+def supports(mech) -> list:
+    """The floor, at each wheel's contact point (lagrangian_zoo.supports)."""
+    from ..supports import WheelContact
+    rw = mech.params["RW"]
+    return [WheelContact("wheel_left_joint", rw), WheelContact("wheel_right_joint", rw)]
+
+
 def plant_extras(mech) -> dict:
     from ..forces import EndStop
     p = mech.params
@@ -372,12 +408,19 @@ SPEC = MechanismSpec(
     xacro=robots_dir() / "twip_extender" / "twip_extender.urdf.xacro",
     parameters=PARAMETERS,
     coordinates=COORDINATES,
-    actuated=("wheel_left_joint", "wheel_right_joint", "link2_joint", "payload_joint"),
+    actuated=ACTUATED,
+    input_map=input_map,
+    supports=supports,
+    variants=VARIANTS,
     scenarios={"passive": passive},
     default_scenario="passive",
     demo_scenarios=("passive",),
     root_joint="planar",
     plant_extras=plant_extras,
+    # the joints' velocities are independent under rolling (the root's follow from the wheels'); the
+    # link-2 one is relative: theta2' - theta1'
+    reduced_velocities=(("wheel_left_joint", 0, "ddeltaL"), ("wheel_right_joint", 0, "ddeltaR"),
+                        ("link1_joint", 0, "dtheta1"), ("link2_joint", 0, "dtheta21"), ("payload_joint", 0, "dQ")),
     equilibria=EQUILIBRIA,
     relations=_relations(),
     citation=CITATION,
@@ -419,9 +462,10 @@ ENERGY_PRINTED = {
     "T_vphi": ("eq. 6", "1/2*(2*JW + JIB)*dphi**2"),
     "T_1": ("eq. 7", _planar_ke("M1", "L1", None, "J1", "dtheta1")),
     "T_m": ("eq. 8", _planar_ke("Mm", "2*L1", None, "Jm", "dtheta1")),
-    # eq. 9 prints 1/2 J_2L theta2'^2 inside M_2l's bracket
-    "T_2l": ("eq. 9", f"1/2*M2l*(({S_CART} + 2*L1*dtheta1*cos(theta1) + L2l*dtheta2*cos(theta2))**2"
-                      f" + (2*L1*dtheta1*sin(theta1) + L2l*dtheta2*sin(theta2))**2 + 1/2*J2l*dtheta2**2)"),
+    # eq. 9's transcription opens a bracket before M_2l's velocity terms and never closes it; read
+    # with 1/2 J_2L theta2'^2 outside it, as eqs. 10-12 print their J terms (the other reading, J
+    # inside, is T_2L_INSIDE below and in the model card)
+    "T_2l": ("eq. 9", _planar_ke("M2l", "2*L1", "L2l", "J2l", "dtheta2")),
     "T_a": ("eq. 10", _planar_ke("Ma", "2*L1", "2*L2l", "Ja", "dtheta2")),
     "T_2u": ("eq. 11", _planar_ke("M2u", "2*L1", L2UT, "J2u", "dtheta2", q_dot=True)),
     "T_M": ("eq. 12", _planar_ke("M", "2*L1", LMT, "JM", "dtheta2", q_dot=True)),
@@ -432,6 +476,11 @@ ENERGY_PRINTED = {
     "V_2u": ("eq. 17", f"M2u*g*(2*L1*cos(theta1) + 2*{L2UT}*cos(theta2))"),
     "V_M": ("eq. 18", f"M*g*(2*L1*cos(theta1) + 2*{LMT}*cos(theta2))"),
 }
+# The other reading of eq. 9's unclosed bracket: 1/2 J_2L theta2'^2 inside M_2l's bracket (then
+# multiplied by M_2l: not an energy). It makes T_2l a typo and C20 demand M_2l J_2l / 2 (see
+# ``reading_counts``).
+T_2L_INSIDE = (f"1/2*M2l*(({S_CART} + 2*L1*dtheta1*cos(theta1) + L2l*dtheta2*cos(theta2))**2"
+               f" + (2*L1*dtheta1*sin(theta1) + L2l*dtheta2*sin(theta2))**2 + 1/2*J2l*dtheta2**2)")
 KINETIC_PARTS = ("T_c", "T_vphi", "T_1", "T_m", "T_2l", "T_a", "T_2u", "T_M")   # eq. 3
 POTENTIAL_PARTS = ("V_1", "V_m", "V_2l", "V_a", "V_2u", "V_M")                  # eq. 4
 
@@ -449,8 +498,6 @@ UNUSED_CONSTANTS = ("C11", "C17", "C19")   # in the paper's range C8 ... C22 but
 ENERGY_CORRECTIONS = {
     "T_c": ("1/2*(MW*RW**2 + JW)*(ddeltaL**2 + ddeltaR**2)",
             "Missing 1/2: each wheel's energy is 1/2 M_W (R_W delta')^2 + 1/2 J_W delta'^2."),
-    "T_2l": (_planar_ke("M2l", "2*L1", "L2l", "J2l", "dtheta2"),
-             "1/2 J_2l theta2'^2 printed inside M_2l's bracket (it would be multiplied by the mass)."),
     "T_2u": (f"1/2*M2u*(({S_CART} + 2*L1*dtheta1*cos(theta1) + {L2UT}*dtheta2*cos(theta2) + dQ*sin(theta2))**2"
              f" + (2*L1*dtheta1*sin(theta1) + {L2UT}*dtheta2*sin(theta2) - dQ*cos(theta2))**2)"
              " + 1/2*J2u*dtheta2**2",
@@ -633,13 +680,13 @@ def printed_terms() -> list[dict]:
     rows = []
     for name, (eq, text) in ENERGY_PRINTED.items():
         corr, reason = ENERGY_CORRECTIONS.get(name, (None, ""))
-        kind = "paper typo"
+        kind = "modelling assumption" if name in Q_CROSS_OMITTED else "paper typo"
         if name == "T_vphi":
             corr, reason, kind = YAW_CORRECTION[0], YAW_CORRECTION[1], "modelling assumption"
         rows.append(dict(name=name, equation=eq, printed=text, corrected=corr, reason=reason, status=kind))
     rows.append(dict(name="T", equation="eq. 21", printed=T_PRINTED, corrected=T_CORRECTED, status="paper typo",
-                     reason="With the constants of the corrected energies (C21 with 1/2 J_W, C20 without M_2l J_2l/2, "
-                            "C15 = C10) eq. 21 still lacks the payload's Q' cross terms " + _T_CROSS +
+                     reason="With the constants of the corrected energies (C21 with 1/2 J_W, C15 = C10) eq. 21 still "
+                            "lacks the payload's Q' cross terms " + _T_CROSS +
                             " (no constants can supply them) and has eq. 6's constant yaw inertia."))
     rows.append(dict(name="V", equation="eq. 22", printed=V_PRINTED, corrected=V_PRINTED, status="paper typo",
                      reason="Form right; with the constants of the printed energies C15 carries the doubled "
@@ -648,7 +695,8 @@ def printed_terms() -> list[dict]:
                      reason="T - V of eqs. 21-22, corrected as those."))
     el = exact_reduced_eom()
     for k, (name, (eq, text)) in enumerate(EOM_PRINTED.items()):
-        rows.append(dict(name=name, equation=eq, printed=text, corrected=str(el[k]), status="paper typo",
+        rows.append(dict(name=name, equation=eq, printed=text, corrected=str(el[k]),
+                         status="modelling assumption" if name in Q_CROSS_OMITTED else "paper typo",
                          unreadable=EOM_UNREADABLE.get(name),
                          reason=("Reconstructed by Lagrange-d'Alembert from the corrected energies (eqs. 5-20 "
                                  "corrected, the exact yaw inertia) with the rolling constraint: "
@@ -660,15 +708,16 @@ def printed_terms() -> list[dict]:
                                      "EOM2": " As eq. 40. " + NONHOLONOMIC_NOTE,
                                      "EOM5": " As printed it is eq. 39's Euler-Lagrange equation exactly, so it "
                                              "inherits eq. 11-12's missing Q' cross terms: C8 (s' sin theta2 + 2 L1 "
-                                             "(theta1'' sin(theta2 - theta1) - theta1'^2 cos(theta2 - theta1)))."}
+                                             "(theta1'' sin(theta2 - theta1) - theta1'^2 cos(theta2 - theta1))). "
+                                             + Q_CROSS_NOTE}
                                  .get(name, ""))))
     for name, text in Q_PRINTED.items():
         corr, reason = None, ""
+        kind = "paper typo"
         if name == "Q3":
-            corr, reason = "-Tm", ("The motor driving link 2 sits on link 1 (Table I, section II): its reaction "
-                                   "-T_m acts on theta1 (the generalised force of a torque on theta2 - theta1).")
+            corr, reason, kind = "-(TL + TR + Tm)", Q3_NOTE, "modelling assumption"
         rows.append(dict(name=name, equation="eq. 25", printed=text, corrected=corr, reason=reason,
-                         status="paper typo"))
+                         status=kind))
     for name, (eq, text) in COM_PRINTED.items():
         rows.append(dict(name=name, equation=eq, printed=text, corrected=None, reason="", status="agrees"))
     for r in rows:
@@ -678,11 +727,54 @@ def printed_terms() -> list[dict]:
     return rows
 
 
+# Eqs. 11-12 give the upper part and the payload the velocity Q' as if it were orthogonal to the
+# rest (Q'^2 added, cross terms dropped), and eqs. 21 and 44 carry that through: one consistent
+# omission of the paper's model, so every term that shows only it is labelled the same way.
+Q_CROSS_OMITTED = ("T_2u", "T_M", "EOM5")
+Q_CROSS_NOTE = ("Modelling assumption (an omission of the paper's model, consistent over eqs. 11, 12, 21 and 44, "
+                "not a slip): Q' is treated as orthogonal to the other velocities of the upper part and the payload.")
+PAPER_MOTORS = ("every motor stator reacts on the level chassis (eq. 25: Q3 = 0: the root joint must supply the "
+                "moment TL + TR + Tm about the axle)")
+Q3_NOTE = ("Modelling assumption: eq. 25's Q3 = 0 puts no motor reaction on link 1, i.e. every motor stator reacts "
+           "on the level chassis, which only the planar root holds: the root must then supply the moment "
+           "TL + TR + Tm about the axle from outside (a sky-hook; lagrangian_zoo.supports; variant `paper`). "
+           "In the default model the wheel motors and the motor driving link 2 sit on link 1 (Table I, "
+           "section II): each wheel torque reacts on theta1 (power T (delta' - theta1')) and T_m acts on "
+           "theta2 - theta1, so Q3 = -(TL + TR + Tm).")
 NONHOLONOMIC_NOTE = ("Eqs. 40-41 apply Euler-Lagrange to the wheel angles, which are not coordinates of a "
                      "yawing vehicle (its position is not a function of delta_L, delta_R: the rolling "
                      "constraint is nonholonomic): even corrected, eq. 39's Euler-Lagrange equations of the "
                      "wheels miss terms proportional to the yaw rate (about 1 % of the row's scale at the "
                      "random states), which Lagrange-d'Alembert supplies.")
+
+
+def reading_counts(n_states: int = 20) -> dict:
+    """The rule for an ambiguous transcription: {reading: {status: count}} of ``check_terms`` for each
+    reading of eq. 9's unclosed bracket ("J outside" = the transcription used, "J inside" =
+    ``T_2L_INSIDE`` with its correction), so that the model card can list both."""
+    outside = ENERGY_PRINTED["T_2l"]
+    out = {}
+    try:
+        for label, text, corr in (("J outside", outside[1], None),
+                                  ("J inside", T_2L_INSIDE, (outside[1], "1/2 J_2l theta2'^2 inside M_2l's bracket "
+                                                                         "(it would be multiplied by the mass)."))):
+            ENERGY_PRINTED["T_2l"] = (outside[0], text)
+            if corr is None:
+                ENERGY_CORRECTIONS.pop("T_2l", None)
+            else:
+                ENERGY_CORRECTIONS["T_2l"] = corr
+            infer_constants.cache_clear()
+            _numeric.cache_clear()
+            counts: dict = {}
+            for r in check_terms(n_states=n_states):
+                counts[r["status"]] = counts.get(r["status"], 0) + 1
+            out[label] = counts
+    finally:
+        ENERGY_PRINTED["T_2l"] = outside
+        ENERGY_CORRECTIONS.pop("T_2l", None)
+        infer_constants.cache_clear()
+        _numeric.cache_clear()
+    return out
 
 
 def _inertias(mech) -> dict:
@@ -894,7 +986,7 @@ def generate_printed_terms() -> dict:
     out = []
     for r in printed_terms():
         out.append({"name": r["name"], "equation": r["equation"], "printed": plain(r["printed"], "printed"),
-                    "corrected": plain(r["corrected"], "corrected"), "reason": r["reason"],
+                    "corrected": plain(r["corrected"], "corrected"), "reason": r["reason"], "status": r["status"],
                     "unreadable": r["unreadable"] or "", "transcribed": r["printed"]})
     return {"source": "K. M. Goher and M. O. Tokhi, eqs. 5-22, 25-29, 39-48; constants inferred by "
                       "twip_extender.infer_constants", "terms": out}
@@ -930,7 +1022,7 @@ def _reference(name):
 
 def _build_printed_terms():
     import json
-    from ..crosscheck import Correction, PrintedTerms, Term
+    from ..crosscheck import Assumption, Correction, PrintedTerms, Term
     if not TERMS_FILE.exists():
         return None
     data = json.loads(TERMS_FILE.read_text())
@@ -939,9 +1031,11 @@ def _build_printed_terms():
         terms.append(Term(r["name"], "quantity", printed=r["printed"], equation=r["equation"], reference=r["name"],
                           unreadable=r["unreadable"]))
         if r["corrected"] is not None:
-            corrections.append(Correction(r["name"], r["reason"], expr=r["corrected"]))
+            kind = "modelling assumption" if r.get("status") == "modelling assumption" else "paper typo"
+            corrections.append(Correction(r["name"], r["reason"], expr=r["corrected"], kind=kind))
     return PrintedTerms(
         source=data["source"], terms=tuple(terms), corrections=tuple(corrections), inputs=("TL", "TR", "Tm", "Fa"),
+        assumptions=(Assumption(name=PAPER_MOTORS, variant="paper", description=Q3_NOTE),),
         # near upright, where the paper's arctan (eq. 48) is the COM's angle; Q within the stroke
         ranges={"theta1": (-0.8, 0.8), "theta2": (-0.8, 0.8), "Q": (0.0, 0.2), "deltaL": (-3.0, 3.0),
                 "deltaR": (-3.0, 3.0)},
@@ -1101,6 +1195,13 @@ class PaperLQR:
 # Bryson's rule: allowed deviations (wheels 0.5 rad = 2.5 cm, links 0.05 rad, payload 1 cm; rates
 # 5 rad/s, 0.5 rad/s, 0.1 m/s) and inputs at their limits
 LQR_SCALES = (0.5, 0.5, 0.05, 0.05, 0.01, 5.0, 5.0, 0.5, 0.5, 0.1)
+
+
+# control data for the generic tools (`lagrangian-zoo linearize`): the reduced state (paper
+# coordinates, joint rates), Bryson scales as LQR_SCALES, limits INPUT_LIMITS
+SPEC.extras["control"] = {"target": "upright", "input_limits": INPUT_LIMITS,
+                          "reduced": {"coordinates": None, "scales": dict(zip(
+                              NAMES + ("ddeltaL", "ddeltaR", "dtheta1", "dtheta21", "dQ"), LQR_SCALES))}}
 
 
 def lqr_gain(mech, rate=CONTROL_RATE, scales=LQR_SCALES, limits=INPUT_LIMITS, lin=None):
