@@ -2,6 +2,7 @@
 sympy without Pinocchio and integrated by a plain RK4 written here, reproduce the simulator's run of
 the URDF variant that makes the paper's assumptions. Two independent routes to the same motion."""
 import numpy as np
+import pytest
 
 import lagrangian_zoo as lz
 from lagrangian_zoo.crosscheck import paper_equations
@@ -34,3 +35,59 @@ def test_paper_equations_reproduce_the_paper_variant():
     # and the consistent model really is a different motion (the paper's neglect matters)
     other = lz.run_scenario(lz.load("rotary_pendulum"), "paper_torque_test", t_final=0.5, dt=1e-3)
     assert np.abs(other.p[-1] - p).max() > 1e-3
+
+
+def test_twip_paper_equations_are_the_slides_planar_split():
+    """twip (issue 19: paper_equations raised ZooError): the slides' first-order system, corrected,
+    against Pinocchio's KKT accelerations of the variant with the slides' energies and motors
+    (slides_yaw): the sagittal rows (v', alpha'') at omega = 0, every row at alpha = 0 (where the
+    slides' planar split is exact); 1e-9 relative (solves of 3 x 3 and KKT systems)."""
+    from lagrangian_zoo.mechanisms import twip
+    mech = lz.load("twip", variant="slides_yaw")
+    f = paper_equations(mech)
+    plant = mech.plant(friction=False)
+    pitch = mech.model.joints[mech.model.getJointId("pitch")].idx_v
+    r = mech.params["r"]
+    rng = np.random.default_rng(0)
+    for k in range(6):
+        straight = k % 2 == 0
+        p, pd = twip.paper_state(mech, x=rng.uniform(-1, 1), theta=rng.uniform(-3, 3),
+                                 alpha=rng.uniform(-0.8, 0.8) if straight else 0.0, v=rng.uniform(-1, 1),
+                                 omega=0.0 if straight else rng.uniform(-2, 2), alpha_dot=rng.uniform(-2, 2))
+        u = rng.uniform(-0.3, 0.3, 2)
+        q, v = mech.to_model(p, pd)
+        a = plant.acceleration(q, v, u)
+        g = f(p, pd, u)
+        ours = np.array([(g[3] + g[4]) * r / 2, g[2], g[5]])   # v', omega', alpha''
+        ref = np.array([a[0], a[2], a[pitch]])                  # planar root: body-frame v', yaw rate'
+        rows = [0, 2] if straight else [0, 1, 2]
+        np.testing.assert_allclose(ours[rows], ref[rows], rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+        # and the kinematics of the paper coordinates: x'' = v' cos(theta) - v omega sin(theta)
+        th, vv, w = p[2], pd[0] * np.cos(p[2]) + pd[1] * np.sin(p[2]), pd[2]
+        assert g[0] == pytest.approx((g[3] + g[4]) * r / 2 * np.cos(th) - vv * w * np.sin(th), rel=1e-12, abs=1e-12)
+
+
+def test_twip_extender_paper_equations_are_the_paper_variant():
+    """twip_extender (issue 19: paper_equations raised ZooError): eqs. 40-44 corrected with eq. 25's
+    forces as printed (Q3 = 0) against Pinocchio's KKT accelerations of the variant `paper` (every
+    stator on the level chassis) with the chassis's inertia removed (the paper's energy has none),
+    friction off; 1e-9 relative."""
+    import pinocchio as pin
+
+    from lagrangian_zoo.plant import Plant
+    mech = lz.load("twip_extender", variant="paper")
+    f = paper_equations(mech)
+    model = pin.Model(mech.model)
+    model.inertias[model.getJointId("root_joint")] = pin.Inertia.Zero()
+    plant = Plant(model, B=mech.input_matrix(), friction=False,
+                  constraints=mech.spec.plant_extras(mech)["constraints"])
+    J = mech.coordinates.jacobian(mech.model)     # constant: a = J p''
+    rng = np.random.default_rng(1)
+    for _ in range(4):
+        p = np.array([*rng.uniform(-3, 3, 2), *rng.uniform(-0.6, 0.6, 2), rng.uniform(0.0, 0.2)])
+        pd, u = rng.uniform(-1, 1, 5), rng.uniform(-3, 3, 4)
+        q, v = mech.to_model(p, pd)
+        a = plant.acceleration(q, v, u)
+        ref = np.linalg.lstsq(J, a, rcond=None)[0]
+        np.testing.assert_allclose(J @ ref, a, atol=1e-9 * np.abs(a).max())
+        np.testing.assert_allclose(f(p, pd, u), ref, rtol=0, atol=1e-9 * np.abs(ref).max())

@@ -99,6 +99,11 @@ def paper_equations(mech):
     pt = mech.spec.printed_terms
     if pt is None:
         raise ZooError(f"{mech.name} has no printed terms, so no paper equations")
+    if pt.equations is not None:
+        if callable(pt.equations):
+            return pt.equations(mech)
+        return _equations_of_terms(mech, pt, tuple(pt.equations["lhs"]), tuple(pt.equations["rhs"]),
+                                   tuple(pt.equations.get("as_printed", ())))
     if not (pt.kinetic or pt.potential):
         raise ZooError(f"{mech.name}: the printed terms give no energies (kinetic, potential), so no paper equations")
     sym = PaperModel(pt, mech.coordinates.names, mech.params)
@@ -113,4 +118,38 @@ def paper_equations(mech):
     def acceleration(p, pd, uu):
         M = np.asarray(M_f(list(p), values), dtype=float)
         return np.linalg.solve(M, np.asarray(r_f(list(p), list(pd), list(uu), values), dtype=float).ravel())
+    return acceleration
+
+
+def _equations_of_terms(mech, pt, lhs_names, rhs_names, as_printed=()):
+    """pdd = M(p)^-1 (rhs(p, pd, u) - rest(p, pd)) from printed EOM rows lhs = M pdd + rest (their
+    corrected texts, linear in the accelerations) and generalised forces rhs (corrected texts; the
+    terms in ``as_printed`` as printed: the paper's assumptions its equations keep)."""
+    import sympy as sp
+    sym = PaperModel(pt, mech.coordinates.names, mech.params)
+    if len(lhs_names) != len(sym.coords) or len(rhs_names) != len(sym.coords):
+        raise ModelError(f"{mech.name}: paper equations need one EOM row and one force per coordinate "
+                         f"({len(sym.coords)}); got {len(lhs_names)} and {len(rhs_names)}")
+    accs = [sym.ns[a] for a in sym.accs]
+    def text(n):
+        return sym.printed[n] if n in as_printed else sym.corrected[n]
+    lhs = sp.Matrix([text(n) for n in lhs_names])
+    rhs = sp.Matrix([text(n) for n in rhs_names])
+    M = lhs.jacobian(accs)
+    rest = lhs.subs({a: 0 for a in accs})
+    if any(e.has(*accs) for e in M):
+        raise ModelError(f"{mech.name}: the EOM rows {list(lhs_names)} are not linear in the accelerations")
+    q, qd, u = [sym.ns[c] for c in sym.coords], [sym.ns[c] for c in sym.vels], [sym.ns[i] for i in pt.inputs]
+    params = [sym.ns[k] for k in sym.params]
+    free = (M.free_symbols | rest.free_symbols | rhs.free_symbols) - set(q + qd + u + params)
+    if free:
+        raise ModelError(f"{mech.name}: the paper equations use symbols that are not coordinates, rates, inputs "
+                         f"or parameters: {sorted(map(str, free))}")
+    M_f = sp.lambdify([q, params], M, modules="numpy", cse=True)
+    r_f = sp.lambdify([q, qd, u, params], rhs - rest, modules="numpy", cse=True)
+    values = list(sym.params.values())
+
+    def acceleration(p, pd, uu):
+        Mv = np.asarray(M_f(list(p), values), dtype=float)
+        return np.linalg.solve(Mv, np.asarray(r_f(list(p), list(pd), list(uu), values), dtype=float).ravel())
     return acceleration

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..errors import ModelError, ZooError
 
@@ -136,6 +137,12 @@ class PrintedTerms:
     reference: tuple | None = None
     ranges: dict = field(default_factory=dict)
     references: dict = field(default_factory=dict)
+    # the paper's equations of motion when they are not derived from energies printed in the
+    # paper's coordinates (``paper_equations``): {"lhs": EOM term names (linear in the accelerations),
+    # "rhs": generalised-force term names, optional "as_printed": terms taken as printed (the paper's
+    # assumptions its equations keep)}, in the paper's coordinates (otherwise the corrected texts are
+    # used), or fn(mech) -> acceleration(p, pd, u) for a paper written in other variables
+    equations: Any = None
 
     def term(self, name: str) -> Term:
         for t in self.terms:

@@ -702,6 +702,39 @@ def _reference_value(mech, name, values):
     raise KeyError(name)
 
 
+def paper_equations(mech):
+    """The slides' own equations of motion (crosscheck.paper_equations): their first-order system
+    y2dot, y4dot, y6dot, corrected, with no external forces (d_l = d_r = 0), as p'' = f(p, p', u) in
+    the paper coordinates (x, y, theta, theta_r, theta_l, alpha): v = x' cos(theta) + y' sin(theta),
+    omega = theta', and the accelerations of x, y and the wheels follow from rolling. It is the
+    slides' planar split (the sagittal equations hold at omega = 0, the yaw one at alpha = 0) with
+    the motors of `slides` (Q_alpha = 0)."""
+    import sympy as sp
+
+    from ..symbolic import parse
+    names = [p.name for p in PARAMETERS] + ["y1", "y2", "y3", "y4", "y5", "y6", "tau_r", "tau_l", "d_l", "d_r"]
+    ns = {n: sp.Symbol(n, real=True) for n in names}
+    fixes = {c.term: c for c in _CORRECTIONS}
+    exprs = []
+    for name in ("y2dot", "y4dot", "y6dot"):
+        term = next(t for t in _TERMS if t.name == name)
+        text = fixes[name].apply(term.printed) if name in fixes else term.printed
+        exprs.append(parse(text, ns, name).subs({ns["d_l"]: 0, ns["d_r"]: 0}))
+    args = [ns["y1"], ns["y2"], ns["y4"], ns["y6"], ns["tau_r"], ns["tau_l"]] + [ns[p.name] for p in PARAMETERS]
+    f = sp.lambdify(args, exprs, "numpy")
+    values = [mech.params[p.name] for p in PARAMETERS]
+    r, d = mech.params["r"], mech.params["d"]
+
+    def acceleration(p, pd, u):
+        th, al = p[2], p[5]
+        c, s_ = math.cos(th), math.sin(th)
+        v, w, ad = pd[0] * c + pd[1] * s_, pd[2], pd[5]
+        add, wd, vd = (float(x) for x in f(al, ad, w, v, u[0], u[1], *values))
+        return np.array([vd * c - v * w * s_, vd * s_ + v * w * c, wd, (vd + d / 2 * wd) / r, (vd - d / 2 * wd) / r,
+                         add])
+    return acceleration
+
+
 PRINTED_TERMS = PrintedTerms(
     source="E. Lew, 'Modeling the Two-Wheeled Self-Balancing Robot' (slides, 2019): 'Approach' (constraints, S), "
            "'Energy Expressions', 'Lagrangian Method', 'DE System Conversion for TWIP'",
@@ -710,6 +743,7 @@ PRINTED_TERMS = PrintedTerms(
     corrections=_CORRECTIONS,
     assumptions=(MOTORS_ON_PLATFORM, YAW_INERTIA, PLANAR_SPLIT),
     references={t.reference: _reference(t.reference) for t in _TERMS},
+    equations=paper_equations,
     ranges={"alpha": (-1.0, 1.0), "v": (-1.0, 1.0), "dv": (-3.0, 3.0), "d_l": (-1.0, 1.0), "d_r": (-1.0, 1.0),
             "tau_r": (-0.4, 0.4), "tau_l": (-0.4, 0.4), "y1": (-1.0, 1.0), "y2": (-3.0, 3.0),
             "y3": (-3.0, 3.0), "y4": (-3.0, 3.0), "y5": (-1.0, 1.0), "y6": (-1.0, 1.0)},

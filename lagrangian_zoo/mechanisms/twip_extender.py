@@ -1036,6 +1036,10 @@ def _build_printed_terms():
     return PrintedTerms(
         source=data["source"], terms=tuple(terms), corrections=tuple(corrections), inputs=("TL", "TR", "Tm", "Fa"),
         assumptions=(Assumption(name=PAPER_MOTORS, variant="paper", description=Q3_NOTE),),
+        # the paper's equations (crosscheck.paper_equations): eqs. 40-44 corrected = eq. 25's forces
+        # as printed (Q3 = 0: the variant `paper`), friction (eqs. 30-33) left out
+        equations={"lhs": ("EOM1", "EOM2", "EOM3", "EOM4", "EOM5"), "rhs": ("Q1", "Q2", "Q3", "Q4", "Q5"),
+                   "as_printed": ("Q3",)},
         # near upright, where the paper's arctan (eq. 48) is the COM's angle; Q within the stroke
         ranges={"theta1": (-0.8, 0.8), "theta2": (-0.8, 0.8), "Q": (0.0, 0.2), "deltaL": (-3.0, 3.0),
                 "deltaR": (-3.0, 3.0)},
