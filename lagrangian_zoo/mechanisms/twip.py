@@ -18,12 +18,13 @@ root's body-frame x velocity), yaw rate [rad/s], pitch rate [rad/s]. Rolling (th
   r theta_r' = v + d/2 omega,   r theta_l' = v - d/2 omega,   no lateral velocity,
 so d is the FULL track (wheel mid-plane to mid-plane): see the model card.
 Inputs u = (tau_r, tau_l) [N m], the motor torques on the wheels. Variants:
-  slides       the torques act between each wheel and the platform, which does not pitch: the
-               pitch equation has no input (the slides' EOM_alpha = 0)
-  body_motors  the motors sit in the pitching body (the real NXTway-GS): each torque reacts on the
-               body, B column = e_wheel - e_pitch (power tau (theta_w' - alpha'))
-  consistent   = slides (the default of every tool). Both structures are physically consistent
-               rigid-body models; they differ in where the motor stators sit.
+  consistent   = body_motors (the default): the motors sit in the pitching body (the real
+               NXTway-GS): each torque reacts on the body, B column = e_wheel - e_pitch (power
+               tau (theta_w' - alpha'))
+  slides       the slides' assumption: the torques act between each wheel and the platform, which
+               does not pitch: the pitch equation has no input (EOM_alpha = 0). Not realisable: the
+               planar root must then supply the moment tau_r + tau_l about the axle (a sky-hook;
+               lagrangian_zoo.supports)
 The URDF is the same for all three; only the input map differs.
 """
 from __future__ import annotations

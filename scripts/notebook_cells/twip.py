@@ -17,9 +17,10 @@ This notebook builds the model, simulates the figure-eight `drive` (balance + tr
 contact points do not slip, prints the slides' term table and the controllability analysis, and writes an
 offline replay page."""),
     new_code_cell(SETUP),
-    new_markdown_cell("## Build\nVariants `slides` (= `consistent`: motors between wheel and non-pitching "
-                      "platform) and `body_motors` (motors in the pitching body). Rolling is one "
-                      "`RollingWheel` constraint per wheel; the reduced velocities are (v, omega, alpha_dot)."),
+    new_markdown_cell("## Build\nVariants `consistent` (= `body_motors`, the default: motors in the pitching "
+                      "body, as NXTway-GS) and `slides` (the slides' assumption: motors between wheel and the "
+                      "non-pitching platform). Rolling is one `RollingWheel` constraint per wheel; the reduced "
+                      "velocities are (v, omega, alpha_dot)."),
     new_code_cell('''mech = lz.load("twip")
 plant = mech.plant()
 print(mech.model.nq, mech.model.nv, mech.joint_names)
@@ -44,6 +45,16 @@ ax.set_aspect("equal")
 ax.set_xlabel("x [m]")
 ax.set_ylabel("y [m]")
 ax.legend()'''),
+    new_markdown_cell("## Where the motors react: the root wrench\nAt rest upright with 0.1 N m at each "
+                      "wheel, the wrench the planar root must supply (`lagrangian_zoo.supports`) and the part "
+                      "the floor contacts cannot: none for the default, the moment tau_r + tau_l about the "
+                      "axle for the slides' arrangement (a sky-hook)."),
+    new_code_cell('''from lagrangian_zoo import supports
+
+for variant in ("consistent", "slides"):
+    m = lz.load("twip", variant=variant)
+    q, v = m.to_model([0.0] * 6)
+    print(variant, "->", supports.root_wrench(m, q, v, [0.1, 0.1], friction=False).describe())'''),
     new_markdown_cell("## The slides' terms against Pinocchio\nEvery printed term (constraint rows, S, "
                       "energies, generalised forces, the three reduced equations, the first-order form) "
                       "against Pinocchio's null-space dynamics. Same table: `lagrangian-zoo check twip`."),

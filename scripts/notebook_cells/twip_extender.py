@@ -28,6 +28,17 @@ p = [0, 0, 0.1, -0.05, 0.1]
 q, _ = mech.to_model(p)
 Mp = J.T @ dynamics.mass_matrix(mech.model, mech.data, q) @ J
 print("J^T M J vs the sympy derivation:", np.abs(Mp - te.symbolic_mass_matrix(mech.params, p)).max())'''),
+    new_markdown_cell("## Where the motors react: the root wrench\nAt rest upright, 1 N m at the left wheel "
+                      "(F_a holding the load): the wrench the planar root must supply and the part the floor "
+                      "contacts cannot (`lagrangian_zoo.supports`): none with the motors on link 1 (the "
+                      "default), the moment TL + TR + Tm about the axle in the paper's arrangement (Q3 = 0)."),
+    new_code_cell('''from lagrangian_zoo import supports
+
+for variant in ("consistent", "paper"):
+    m = lz.load("twip_extender", variant=variant)
+    q, v = m.to_model([0.0, 0.0, 0.0, 0.0, 0.1])
+    u = [1.0, 0.0, 0.0, (m.params["M2u"] + m.params["M"]) * m.params["g"]]
+    print(variant, "->", supports.root_wrench(m, q, v, u, friction=False).describe())'''),
     new_markdown_cell("## lift_and_hold\nBalance, drive 1 m, raise the payload from 0.02 to 0.18 m and hold it, "
                       "with a 10 N push at L_d on link 2 at 6.5 s. The paper's five PID loops against an LQR on "
                       "the linearised model in paper coordinates."),
