@@ -1137,7 +1137,7 @@ class LiftAndHoldReference:
     Q_start to Q_target [m] (minimum jerk over [t_lift, t_lift + T_lift]); links upright throughout.
     ``__call__(t)`` -> (p_ref (5,), pd_ref (5,))."""
 
-    def __init__(self, mech, distance=1.0, Q_start=0.02, Q_target=0.18, t_drive=0.0, T_drive=3.0, t_lift=4.0,
+    def __init__(self, mech, distance=1.0, Q_start=0.02, Q_target=0.18, t_drive=0.0, T_drive=4.0, t_lift=4.0,
                  T_lift=1.5):
         for name, Q in (("commanded payload height Q_target", Q_target), ("payload start Q_start", Q_start)):
             _check_payload(mech, Q, name)
@@ -1198,7 +1198,9 @@ class PaperLQR:
 
 # Bryson's rule: allowed deviations (wheels 0.5 rad = 2.5 cm, links 0.05 rad, payload 1 cm; rates
 # 5 rad/s, 0.5 rad/s, 0.1 m/s) and inputs at their limits
-LQR_SCALES = (0.5, 0.5, 0.05, 0.05, 0.01, 5.0, 5.0, 0.5, 0.5, 0.1)
+# Bryson scales of x = (p - p_eq, p'): links 0.03 and 0.015 rad (with the wheel motors on link 1 the
+# body must lean to accelerate; 0.05 rad let link 2 swing 0.06 rad in lift_and_hold)
+LQR_SCALES = (0.5, 0.5, 0.03, 0.015, 0.01, 5.0, 5.0, 0.5, 0.5, 0.1)
 
 
 # control data for the generic tools (`lagrangian-zoo linearize`): the reduced state (paper
@@ -1286,11 +1288,14 @@ def pid_feedback_matrix(g) -> np.ndarray:
 
 
 # PD gains of the five loops, tuned by minimising the spectral abscissa of the linearised closed
-# loop (``pid_feedback_matrix``, Nelder-Mead from several starts; the result -2.43 1/s at the
-# defaults); integral action only on the payload loop (Ti = 1 s): on the wheel and link loops it
-# would add slow unstable modes to a position loop of the wrong sign (see FiveLoopPID)
+# loop (``pid_feedback_matrix``, Nelder-Mead from several starts; -2.43 1/s for the plant whose wheel
+# motors reacted on the level chassis), then kc raised 1.5 times for the realisable plant (wheel
+# motors on link 1): -1.54 1/s (the tuned kc gives -0.47 1/s there, and the spectral-abscissa
+# optimum on this plant, -3.58 1/s, leans link 1 by 0.30 rad while driving lift_and_hold);
+# integral action only on the payload loop (Ti = 1 s): on the wheel and link loops it would add
+# slow unstable modes to a position loop of the wrong sign (see FiveLoopPID)
 PID_GAINS = {"kpw": 0.4901, "kdw": 0.1036, "kiw": 0.0, "kp1": 11.994, "kd1": 2.6652, "ki1": 0.0,
-             "kc": 0.0554, "kcv": 0.0228, "kp2": 166.66, "kd2": 1.9444, "ki2": 0.0,
+             "kc": 0.0831, "kcv": 0.0228, "kp2": 166.66, "kd2": 1.9444, "ki2": 0.0,
              "kpQ": 49.503, "kdQ": 7.7813, "kiQ": 49.503}
 
 
@@ -1298,7 +1303,7 @@ def lift_and_hold(mech, controller: str = "pid", distance: float = 1.0, Q_target
                   Q_start: float = 0.02, push_force: float = 10.0, push_time: float = 6.5,
                   push_duration: float = 0.1, limits=INPUT_LIMITS, rate: float = CONTROL_RATE,
                   t_final: float = 9.0, dt: float = 2.5e-3, coulomb: str = "regularised") -> Scenario:
-    """Balance upright, drive `distance` m forward (0-3 s), raise the payload from Q_start to
+    """Balance upright, drive `distance` m forward (0-4 s), raise the payload from Q_start to
     Q_target m (4-5.5 s) and hold it, with a push F_d = push_force N backwards (-x) at L_d on
     link 2 for push_duration s at push_time s; controller "pid" (the paper's five loops) or "lqr"
     (sampled LQR on the linearised model in paper coordinates); limits (T_L, T_R, T_m [N m], F_a
