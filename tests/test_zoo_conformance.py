@@ -287,6 +287,11 @@ def _independent_work(mech, tr, inputs_hold: bool, friction: bool, scenario=None
     B = np.zeros((model.nv, len(mech.spec.actuated)))
     for k, jn in enumerate(mech.spec.actuated):
         B[model.joints[model.getJointId(jn)].idx_v, k] = 1.0
+    if mech.spec.input_map is not None:
+        # motors whose torque reacts on a moving body (twip's body, twip_extender's link 1): the spec's
+        # own map, called directly (not through the plant); each is checked against a hand virtual
+        # power in its mechanism's tests (test_twip hand_B, test_twip_extender virtual power)
+        B = np.asarray(mech.spec.input_map(mech), dtype=float)
     dq = np.array([pin.difference(model, a, b) for a, b in zip(tr.q[:-1], tr.q[1:])])
     u = tr.u[:-1] if inputs_hold else 0.5 * (tr.u[:-1] + tr.u[1:])
     w_in = np.concatenate([[0.0], np.cumsum(np.einsum("ij,ij->i", u @ B.T, dq))])

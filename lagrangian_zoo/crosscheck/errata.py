@@ -58,6 +58,19 @@ def errata_markdown(report: CrossCheckReport) -> str:
             where = f" ({t.equation})" if t.equation else ""
             lines.append(f"| {t.term}{where} | {t.unreadable} | {_code(t.corrected)} | {t.reason} "
                          f"The reconstruction agrees with {_against(t)}. |")
+    # modelling assumptions stated as a correction of kind "modelling assumption" (no URDF variant
+    # reproduces them): the printed form is the paper's model, the correction the zoo's
+    chosen = [t for t in report.terms if t.status == "modelling assumption" and t.corrected is not None
+              and not t.variant and t.kind != "Cqdot"]
+    if chosen:
+        lines += ["", "Modelling assumptions of the paper that no URDF variant reproduces (the printed form is the "
+                  "paper's model; the zoo's model differs on purpose):", "",
+                  "| term | as printed | the zoo's model | why |", "|---|---|---|---|"]
+        for t in chosen:
+            where = f" ({t.equation})" if t.equation else ""
+            lines.append(f"| {t.term}{where} | {_code(t.printed)} | {_code(t.corrected)} | {t.reason} As printed it "
+                         f"differs from Pinocchio on {_against(t)} by up to {_printed_off(t):.2g} (relative); the "
+                         f"zoo's form agrees with it. |")
     rows = [t for t in report.terms if t.kind == "Cqdot"]
     if rows:
         lines += ["", "Rows of C(q, q')q' with every entry as printed (not-printed entries as 0): "

@@ -1302,7 +1302,7 @@ PID_GAINS = {"kpw": 0.4901, "kdw": 0.1036, "kiw": 0.0, "kp1": 11.994, "kd1": 2.6
 def lift_and_hold(mech, controller: str = "pid", distance: float = 1.0, Q_target: float = 0.18,
                   Q_start: float = 0.02, push_force: float = 10.0, push_time: float = 6.5,
                   push_duration: float = 0.1, limits=INPUT_LIMITS, rate: float = CONTROL_RATE,
-                  t_final: float = 9.0, dt: float = 2.5e-3, coulomb: str = "regularised") -> Scenario:
+                  t_final: float = 9.0, dt: float = 1.25e-3, coulomb: str = "regularised") -> Scenario:
     """Balance upright, drive `distance` m forward (0-4 s), raise the payload from Q_start to
     Q_target m (4-5.5 s) and hold it, with a push F_d = push_force N backwards (-x) at L_d on
     link 2 for push_duration s at push_time s; controller "pid" (the paper's five loops) or "lqr"
