@@ -10,7 +10,9 @@ ZERO_TOL = 1e-9  # |Re p| below this counts as a zero pole (free rotations); rou
 def add_parser(sub):
     p = sub.add_parser("linearize", help="(A, B) about an equilibrium: controllability, open- and closed-loop poles",
                        description="Linearise a mechanism about its equilibria (Pinocchio's analytical ABA "
-                                   "derivatives, friction included) and report the size of (A, B), the "
+                                   "derivatives, friction included; a plant with velocity constraints, such "
+                                   "as rolling wheels, in its reduced state: paper coordinates and reduced "
+                                   "velocities) and report the size of (A, B), the "
                                    "controllability rank, the open-loop poles and the closed-loop poles of "
                                    "LQR with the mechanism's default weights.")
     p.add_argument("name", help="mechanism name")
@@ -27,15 +29,16 @@ def _poles(p):
 
 def report(mech, at, friction=True) -> dict:
     import numpy as np
-    from ..control import count_unstable, default_weights, linearize_mechanism, lqr
+    from ..control import count_unstable, lqr
+    from ..control.reduced import design_linearization
     from ..modes import velocity_names
-    lin = linearize_mechanism(mech, at, friction=friction)
-    Q, R = default_weights(mech)
+    lin, Q, R = design_linearization(mech, at, friction=friction)
     design = lqr(lin, Q, R)
     ol, cl = lin.poles(), design.closed_loop_poles(lin)
     return {"mechanism": mech.name, "variant": mech.variant, "equilibrium": at, "friction": friction,
             "A_shape": list(lin.A.shape), "B_shape": list(lin.B.shape),
-            "state": [f"dq_{n}" for n in velocity_names(mech.model)] + [f"v_{n}" for n in velocity_names(mech.model)],
+            "state": (list(getattr(lin, "state_names", ())) or
+                      [f"dq_{n}" for n in velocity_names(mech.model)] + [f"v_{n}" for n in velocity_names(mech.model)]),
             "inputs": list(mech.spec.actuated), "A": lin.A.tolist(), "B": lin.B.tolist(),
             "controllability_rank": lin.controllability_rank(), "state_dimension": lin.nx,
             "open_loop_poles": _poles(ol), "unstable_poles": count_unstable(ol, ZERO_TOL),
@@ -81,8 +84,8 @@ def run(args):
         return 0
     for r in reports:
         print(f"{r['mechanism']} at {r['equilibrium']} ({r['variant']}, friction {'on' if r['friction'] else 'off'}): "
-              f"A {r['A_shape'][0]}x{r['A_shape'][1]}, B {r['B_shape'][0]}x{r['B_shape'][1]}, state x = (dq, v), "
-              f"dq = pin.difference(q_eq, q); x' = A x + B (u - u_eq)")
+              f"A {r['A_shape'][0]}x{r['A_shape'][1]}, B {r['B_shape'][0]}x{r['B_shape'][1]}, state "
+              f"({', '.join(r['state'])}); x' = A x + B (u - u_eq)")
         _print_matrices(r)
         print(f"  controllability rank {r['controllability_rank']} of {r['state_dimension']}"
               f" ({'controllable' if r['controllability_rank'] == r['state_dimension'] else 'NOT controllable'})")
