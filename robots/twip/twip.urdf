@@ -105,7 +105,7 @@
     <inertial>
       <origin rpy="0 0 0" xyz="0 0 0.072"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0020167999999999996" ixy="0" ixz="0" iyy="0.0010367999999999998" iyz="0" izz="0.00106"/>
+      <inertia ixx="0.0020167999999999996" ixy="0" ixz="0" iyy="0.0010367999999999998" iyz="0" izz="0.0010600000000000002"/>
     </inertial>
     <visual>
       <origin rpy="0 0 0" xyz="0 0 0.072"/>
