@@ -3,10 +3,12 @@
     res = simulate_batch(plants, Q0, V0, t_final, inputs=..., dt=1e-3, integrator="rk4", threads=2)
 
 **Compiled path.** With the compiled kernel available (``lagrangian_zoo.kernel``), fixed-step RK4 on
-plain plants (ABA + joint friction, no force elements, constraints or prescribed coordinates) with
-held inputs runs entirely in C++: inputs are evaluated once per held segment for the whole batch, as
-below, then each dynamics group advances its rows in OpenMP threads with no per-step
-synchronisation (``_rk4_kernel``). Everything below is the Python path, used for all other cases.
+plants the kernel describes (ABA + joint friction, the force elements, rolling constraints and
+prescribed motion of ``kernel.elements``; ``kernel.eligible`` names what it lacks) with held inputs
+runs entirely in C++ (``info["paths"]`` says which path ran, and why not the kernel): inputs are
+evaluated once per held segment for the whole batch, as below, then each dynamics group advances
+its rows in OpenMP threads with no per-step synchronisation (``_rk4_kernel``). Everything below is
+the Python path, used for all other cases.
 
 Each stage of the integrator is one batched evaluation of the right-hand side of all B
 trajectories (rows). What runs where:
@@ -620,18 +622,30 @@ class _Recorder:
 # the compiled kernel (lagrangian_zoo.kernel): the RK4 loop without Python per step
 # ------------------------------------------------------------------------------------------------
 def _kernel_groups(rhs, plants, u_obj):
-    """[(rows or None, kernel model)] per dynamics group when the compiled kernel can run this
-    batch (every plant eligible, inputs held over each step), else None (the Python loop)."""
+    """([(rows or None, kernel model, description, per-row parameters, prescribed plant or None)] per
+    dynamics group, None) when the compiled kernel can run this batch (every plant eligible, inputs
+    held over each step), else (None, why not: the Python loop runs, and the result says so)."""
     from . import kernel
-    if not u_obj.hold or any(kernel.eligible(p) is not None for p in {id(p): p for p in plants}.values()):
-        return None
+    unique = {id(p): p for p in plants}.values()
+    for p in unique:
+        if kernel.mode() == "off" or not u_obj.hold or kernel.eligible(p) is not None:
+            return None, kernel.why_not(p, u_obj.hold)
     out = []
     for g in rhs.groups:
         km = kernel.for_plant(g.plants[0])
         if km is None:
-            return None
-        out.append((None if rhs.single_group else g.rows, km))
-    return out
+            return None, kernel.why_not(g.plants[0])
+        descs = [kernel.describe(p) for p in g.plants]
+        if any(not np.array_equal(d.ints, descs[0].ints) for d in descs):
+            return None, "rows with different force elements or constraints in one dynamics group"
+        pm = None
+        if descs[0].prescribed:
+            fns = {id(p.prescribed.motion_fn) for p in g.plants}
+            if len(fns) > 1:
+                return None, "rows with different prescribed motions"
+            pm = g.plants[0]
+        out.append((None if rhs.single_group else g.rows, km, descs[0], np.array([d.par for d in descs]), pm))
+    return out, None
 
 
 def _record_steps(steps, times):
@@ -662,8 +676,10 @@ def _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress, energ
             hs = np.diff(steps[k:k1 + 1])
             rel = np.flatnonzero(keep[k:k1])
             j0, m = rec.j, rel.size
-            for rows, km in compiled:
+            ts = steps[k:k1]
+            for rows, km, desc, par, pm_plant in compiled:
                 sel = slice(None) if rows is None else rows
+                pm = None if pm_plant is None else kernel.prescribed_table(pm_plant, ts, hs)
                 Q = np.ascontiguousarray(state["Q"][sel], dtype=float)
                 V = np.ascontiguousarray(state["V"][sel], dtype=float)
                 W = np.ascontiguousarray(state["W"][sel], dtype=float)
@@ -673,7 +689,7 @@ def _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress, energ
                 Qr, Vr, Wr, Er, fail = km.rk4(
                     Q, V, W, tau[sel], rhs.damping[sel], None if rhs.coulomb is None else rhs.coulomb[sel],
                     rhs.v_eps[sel, 0], hs, rel, threads=min(rhs.threads, n_rows), energy=energy, max_speed=np.inf,
-                    out=direct)
+                    out=direct, desc=desc, par=par, ts=ts, pm=pm)
                 if np.any(fail >= 0):
                     i = int(np.argmax(fail >= 0))
                     bad = i if rows is None else int(rows[i])
@@ -721,7 +737,7 @@ def _integrate(rhs, plants, Q0, V0, t_final, u_obj, dt, integrator, rtol, atol, 
         bad = int(np.argmax(~np.all(np.isfinite(Y), axis=1)))
         raise ZooError(f"simulation of trajectory {bad} diverged at t = {t:.6g} s (non-finite state); reduce dt")
 
-    compiled = _kernel_groups(rhs, plants, u_obj) if integrator == "rk4" else None
+    compiled, no_kernel = _kernel_groups(rhs, plants, u_obj) if integrator == "rk4" else (None, None)
     if compiled is not None:
         segment = np.searchsorted(breaks_arr, steps + TIME_EPS, side="right") - 1
         _rk4_kernel(compiled, rhs, steps, segment, rec, state, u_of, progress, energy)
@@ -766,7 +782,8 @@ def _integrate(rhs, plants, Q0, V0, t_final, u_obj, dt, integrator, rtol, atol, 
             E[j, i] = plants[i].energy(rec.q[j, i], rec.v[j, i])
     return BatchResult(t=rec.times, q=rec.q, v=rec.v, u=rec.u, work=rec.work, energy=E, tau=tau,
                        q_final=state["Q"], v_final=state["V"],
-                       info={"paths": ("compiled RK4 kernel, " if compiled is not None else "") + rhs.describe(),
+                       info={"paths": ("compiled RK4 kernel, " if compiled is not None else "") + rhs.describe()
+                             + (f"; Python RK4 ({no_kernel})" if no_kernel else ""),
                              "threads": rhs.threads, "integrator": integrator})
 
 

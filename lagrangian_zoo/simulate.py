@@ -59,11 +59,26 @@ def is_vector_space(model) -> bool:
 class _RHS:
     """Right-hand side in the chart at q_a: y = (delta, v, W_in, W_fr, W_ext)."""
 
-    def __init__(self, plant):
+    def __init__(self, plant, compiled=None):
         self.plant = plant
         self.model = plant.model
         self.nv = plant.nv
         self.chart_jac = needs_chart_jacobian(plant.model)
+        # the compiled kernel's right-hand side (kernel.Model.rhs), one ctypes call per evaluation
+        self.compiled = compiled
+        if compiled is not None:
+            self.desc = kernel.describe(plant)
+            damping, coulomb, self.v_eps = kernel.friction_arrays(plant)
+            self.damping, self.coulomb = damping[None], None if coulomb is None else coulomb[None]
+
+    def evaluate(self, q, v, u, t):
+        """(a, p_in, p_fr, p_ext): ``Plant.evaluate``, in C++ when compiled."""
+        if self.compiled is None:
+            return self.plant.evaluate(q, v, u, t)
+        pm = np.concatenate(self.plant.prescribed.motion(t)) if self.desc.prescribed else None
+        A, P, _ = self.compiled.rhs(q, v, t, self.plant.B @ u, self.damping, self.coulomb, self.v_eps,
+                                    desc=self.desc, pm=pm)
+        return A[0], P[0, 0], P[0, 1], P[0, 2]
 
     def __call__(self, t, y, q_a, u_fn, mode=None):
         nv = self.nv
@@ -71,7 +86,7 @@ class _RHS:
         q = pin.integrate(self.model, q_a, delta)
         u = u_fn(t, q, v)
         a, p_in, p_fr, p_ext = self.plant.evaluate(q, v, u, t, mode) if mode is not None else \
-            self.plant.evaluate(q, v, u, t)
+            self.evaluate(q, v, u, t)
         if self.chart_jac:
             Jint = pin.dIntegrate(self.model, q_a, delta, pin.ArgumentPosition.ARG1)
             ddelta = np.linalg.solve(Jint, v)
@@ -179,6 +194,7 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
     check_balance: also count as divergence an energy balance off by more than BALANCE_LIMIT of the
     energy scale (a run that stays finite but is no solution); False to study such runs anyway.
     Returns a dict of arrays: t, q, v, u, tau (= B u), energy, and the work integrals [J]
+    (and "path": which integrator core ran, with the reason when the compiled kernel did not)
     work_input (of B u), work_friction (joint friction), work_external (non-conservative force
     elements: dampers, external forces, pushes); E(t) - E(0) = their sum.
     """
@@ -204,6 +220,8 @@ def simulate(plant, q0, v0, t_final, inputs=None, dt=1e-3, integrator="rk4", rto
         try:
             result = _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_step,
                                 input_breaks, step_breaks, box=box)
+            # which integrator core ran: nothing switches paths silently
+            result["path"] = box["path"]
         except (_Stop, np.linalg.LinAlgError, scipy.linalg.LinAlgWarning) as exc:
             return _stopped(plant, box, exc, keep_partial)
     kinetic = result.pop("kinetic")
@@ -312,6 +330,7 @@ def _stopped(plant, box, exc, keep_partial):
         remedy = "give the bodies these coordinates move a mass and an inertia, or constrain them"
     partial = _finish(plant, record) if len(record["t"]) else None
     if partial is not None:
+        partial["path"] = box.get("path")
         found = _breach(plant, partial, partial.pop("kinetic"))  # the samples before the blow-up may already be garbage
         if found is not None:
             partial = _head(partial, max(found[0], 1))
@@ -521,6 +540,7 @@ def _kernel_segment(compiled, plant, steps, segment, on_grid, k, u_held, state, 
     are then those before that step (state["step"]), which the Python loop redoes to report it."""
     k_end = segment_end(segment, k)
     damping, coulomb, v_eps = kernel.friction_arrays(plant)
+    desc = kernel.describe(plant)
     tau = (plant.B @ u_held)[None]
     Q = np.ascontiguousarray(state["q"], dtype=float)[None].copy()
     V = np.ascontiguousarray(state["v"], dtype=float)[None].copy()
@@ -528,9 +548,12 @@ def _kernel_segment(compiled, plant, steps, segment, on_grid, k, u_held, state, 
     while k < k_end:
         k1 = min(k_end, k + kernel.CHUNK)
         hs = np.diff(steps[k:k1 + 1])
+        ts = steps[k:k1]
         rel = np.flatnonzero(on_grid[k:k1])
+        pm = kernel.prescribed_table(plant, ts, hs) if desc.prescribed else None
         Qr, Vr, Wr, Er, fail = compiled.rk4(Q, V, W, tau, damping[None], None if coulomb is None else coulomb[None],
-                                            v_eps, hs, rel, energy=True, max_speed=MAX_SPEED)
+                                            v_eps, hs, rel, energy=True, max_speed=MAX_SPEED, desc=desc, ts=ts,
+                                            pm=pm)
         bad = int(fail[0])
         keep = slice(None) if bad < 0 else rel < bad
         idx = rel[keep]
@@ -579,6 +602,8 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
     if integrator == "rk4":
         current_seg = -1
         compiled = kernel.for_plant(plant, inputs.hold)   # None: the Python loop below does every step
+        box["path"] = ("compiled RK4 kernel" if compiled is not None
+                       else f"Python RK4 ({kernel.why_not(plant, inputs.hold)})")
         k = -1
         while k < len(steps) - 1:
             k += 1
@@ -617,6 +642,12 @@ def _integrate(plant, q0, v0, t_final, inputs, dt, integrator, rtol, atol, max_s
             state["v"] = y1[nv:2 * nv]
             state["W"] = y1[2 * nv:]
     else:
+        # scipy's DOP853 drives the compiled right-hand side when the plant is eligible
+        compiled = kernel.for_plant(plant)
+        if compiled is not None:
+            rhs = _RHS(plant, compiled)
+        box["path"] = ("Python DOP853, compiled right-hand side" if compiled is not None
+                       else f"Python DOP853 ({kernel.why_not(plant)})")
         exact = getattr(plant, "exact_coulomb", False)
         mode = np.sign(v0) if exact else None  # stuck (0) where v0 = 0: decided at the first restart
         if exact:

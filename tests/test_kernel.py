@@ -24,7 +24,7 @@ from lagrangian_zoo import kernel
 from lagrangian_zoo.batch import BatchZeroOrderHold, simulate_batch
 from lagrangian_zoo.bench import Pair, comparable
 from lagrangian_zoo.errors import DivergenceError, ZooError
-from lagrangian_zoo.forces import JointSpring
+from lagrangian_zoo.forces import ExternalForce
 from lagrangian_zoo.inputs import PiecewiseConstant, ZeroOrderHold
 from lagrangian_zoo.mechanism import list_mechanisms
 from lagrangian_zoo.plant import Plant
@@ -160,12 +160,14 @@ def test_kernel_divergence_reports_like_the_python_path(monkeypatch):
 
 
 def test_ineligible_plants_use_the_python_path():
+    """A component without a compiled description (a force given as a Python function): refused by
+    name, and the run says it took the Python path."""
     mech = lz.load("rotary_pendulum")
-    spring = mech.plant(elements=[JointSpring(mech.model.names[1], k=1.0)])
-    assert kernel.eligible(spring) == "force elements" and kernel.for_plant(spring) is None
+    push = mech.plant(elements=[ExternalForce(mech.model.frames[-1].name, lambda t, q, v: np.array([0.1, 0, 0]))])
+    assert "ExternalForce" in kernel.eligible(push) and kernel.for_plant(push) is None
     q0, v0 = mech.to_model([0.1, 0.0, 0.2], [0.0, 0.0, 0.0])
-    res = simulate(spring, q0, v0, 0.05)
-    assert np.isfinite(res["q"]).all()
+    res = simulate(push, q0, v0, 0.05)
+    assert np.isfinite(res["q"]).all() and res["path"].startswith("Python RK4")
 
 
 def test_a_plant_run_by_the_kernel_still_pickles_and_copies():

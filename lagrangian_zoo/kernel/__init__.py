@@ -16,11 +16,13 @@ keyed by the source, the pin version and the compiler; a build takes 1-2 min of 
 
 When it is used. ``LAGRANGIAN_ZOO_KERNEL``: ``auto`` (default: build on first need, then use; on any
 failure, say why once and use the Python path), ``off`` (never), ``require`` (fail if unavailable).
-A plant is eligible when the batch engine would vectorise it and it has no force elements: a plain
-``Plant`` (ABA + viscous + regularised Coulomb friction), no velocity constraints or prescribed
-coordinates, inputs held over each step (schedules, zero-order holds). Everything else runs the
-Python path, unchanged. Before a model is used, its rebuilt C++ copy must give the Python model's
-ABA at random states to 1e-12 relative (else the Python path is used, and the reason given).
+A plant is eligible when it is a plain ``Plant`` (ABA + viscous + regularised Coulomb friction)
+whose force elements, velocity constraints and prescribed motion all have a compiled description
+(``elements.py``: JointSpring, SpringDamper, EndStop, Bushing, GroundContact, a mechanism's element
+with ``kernel_item``, RollingWheel, PrescribedMotion), with inputs held over each step (schedules,
+zero-order holds). ``eligible`` names what is missing otherwise, and that plant runs the Python
+path. Before a model is used, its rebuilt C++ copy must give the Python model's ABA at random
+states to 1e-12 relative (else the Python path is used, and the reason given).
 """
 from __future__ import annotations
 
@@ -41,9 +43,10 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ZooError
+from .elements import describe, prescribed_table  # noqa: F401 - the kernel's plant descriptions
 
 SOURCE = Path(__file__).with_name("rk4_kernel.cpp")
-ABI_VERSION = 1
+ABI_VERSION = 2
 MODES = ("auto", "off", "require")
 
 # pinocchio's joint kinds (JointModel.shortname()) -> the kernel's codes (enum Kind in rk4_kernel.cpp)
@@ -198,7 +201,10 @@ def _load(path: Path):
     lib.lz_free.argtypes = [P]
     lib.lz_aba.argtypes = [P] * 5
     lib.lz_rk4.restype = I
-    lib.lz_rk4.argtypes = ([P, I, I] + [P] * 4 + [I, P, I, P, I, P, I, I, P, I] + [P] * 5 + [D, P])
+    lib.lz_rk4.argtypes = ([P, I, I] + [P] * 4 + [I, P, I, P, I, P, I] + [P, I, P, I, I, P] + [I, P, P, I]
+                           + [P] * 5 + [D, P, P, I])
+    lib.lz_rhs.restype = I
+    lib.lz_rhs.argtypes = [P, I, P, P, D, P, I, P, I, P, I, P, I, P, I, P, I, I, P, P, P, P, P, I]
     return lib
 
 
@@ -308,13 +314,16 @@ class Model:
             pass
 
     def rk4(self, Q, V, W, tau_in, damping, coulomb, v_eps, hs, rec_idx, threads=1, energy=False,
-            max_speed=1e6, out=None):
+            max_speed=1e6, out=None, desc=None, par=None, ts=None, pm=None):
         """Advance B rows (Q (B, nq), V (B, nv), W (B, 3), modified in place) by the steps ``hs``,
         inputs held (tau_in (1 or B, nv) [N m or N]); friction -damping v - coulomb tanh(v / v_eps)
         (damping, coulomb: (1 or B, nv), coulomb None for none; v_eps (1 or B,)). Records the state
         after rec_idx[j] steps, into ``out`` = (Qrec, Vrec, Wrec) when given (C-contiguous float64
         arrays of shapes (nrec, B, nq), (nrec, B, nv), (nrec, B, 3): a recorder's own buffers, so
-        nothing is copied), else into new arrays. Returns (Qrec, Vrec, Wrec, Erec (or None), fail
+        nothing is copied), else into new arrays. desc: the plant's components (``elements.describe``;
+        None: none), par their doubles (1 or B, len) (default desc.par); ts (len(hs),) the steps' start
+        times [s] (elements and prescribed motion depend on t); pm the prescribed motion's table
+        (``elements.prescribed_table``). Returns (Qrec, Vrec, Wrec, Erec (or None), fail
         (B,): the step a row diverged at, before which it stopped, else -1)."""
         B = Q.shape[0]
         hs = np.ascontiguousarray(hs, dtype=float)
@@ -334,30 +343,93 @@ class Model:
         for a, name in ((Q, "Q"), (V, "V"), (W, "W")):
             if not (a.flags.c_contiguous and a.dtype == np.float64):
                 raise ZooError(f"kernel state {name} must be a C-contiguous float64 array")
-        self.lib.lz_rk4(self.handle, B, int(threads), _ptr(Q), _ptr(V), _ptr(W), _ptr(arrs[0]), arrs[0].shape[0],
-                        _ptr(arrs[1]), arrs[1].shape[0], _ptr(mu), 0 if mu is None else mu.shape[0], _ptr(eps),
-                        eps.shape[0], hs.size, _ptr(hs), nrec, _ptr(rec_idx), _ptr(Qrec), _ptr(Vrec), _ptr(Wrec),
-                        _ptr(Erec), float(max_speed), _ptr(fail))
+        ints, par, ts, pm = _components(desc, par, ts, pm, hs.size)
+        err = ctypes.create_string_buffer(512)
+        rc = self.lib.lz_rk4(self.handle, B, int(threads), _ptr(Q), _ptr(V), _ptr(W), _ptr(arrs[0]), arrs[0].shape[0],
+                             _ptr(arrs[1]), arrs[1].shape[0], _ptr(mu), 0 if mu is None else mu.shape[0], _ptr(eps),
+                             eps.shape[0], _ptr(ints), 0 if ints is None else ints.size, _ptr(par),
+                             0 if par is None else par.shape[0], 0 if par is None else par.shape[1], _ptr(pm),
+                             hs.size, _ptr(ts), _ptr(hs), nrec, _ptr(rec_idx), _ptr(Qrec), _ptr(Vrec), _ptr(Wrec),
+                             _ptr(Erec), float(max_speed), _ptr(fail), err, 512)
+        if rc < 0:
+            raise ZooError(f"the kernel refused the plant's description: {err.value.decode()}")
         return Qrec, Vrec, Wrec, Erec, fail
 
 
+    def rhs(self, Q, V, t, tau_in, damping, coulomb, v_eps, desc=None, par=None, pm=None, energy=False):
+        """The right-hand side at B states (Q (B, nq), V (B, nv)) and time t [s]: (A (B, nv) the
+        accelerations, P (B, 3) the powers (input, friction, external) [W], E (B, 2) (kinetic,
+        potential + stored) [J] or None). Arguments as ``rk4``; pm: the prescribed (q_b, v_b, a_b) at t.
+        A row where the right-hand side is undefined (a wheel lying flat) gets NaN accelerations."""
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=float)
+        V = np.ascontiguousarray(np.atleast_2d(V), dtype=float)
+        B = Q.shape[0]
+        A, P = np.empty((B, self.nv)), np.empty((B, 3))
+        E = np.empty((B, 2)) if energy else None
+        tau = np.ascontiguousarray(np.atleast_2d(tau_in), dtype=float)
+        b = np.ascontiguousarray(np.atleast_2d(damping), dtype=float)
+        mu = None if coulomb is None else np.ascontiguousarray(np.atleast_2d(coulomb), dtype=float)
+        eps = np.ascontiguousarray(np.atleast_1d(v_eps), dtype=float)
+        if desc is not None and desc.prescribed:
+            pm = np.ascontiguousarray(pm, dtype=float)[None]
+        ints, par, _, pm = _components(desc, par, None, pm, 1)
+        err = ctypes.create_string_buffer(512)
+        rc = self.lib.lz_rhs(self.handle, B, _ptr(Q), _ptr(V), float(t), _ptr(tau), tau.shape[0], _ptr(b), b.shape[0],
+                             _ptr(mu), 0 if mu is None else mu.shape[0], _ptr(eps), eps.shape[0], _ptr(ints),
+                             0 if ints is None else ints.size, _ptr(par), 0 if par is None else par.shape[0],
+                             0 if par is None else par.shape[1], _ptr(pm), _ptr(A), _ptr(P), _ptr(E), err, 512)
+        if rc < 0:
+            raise ZooError(f"the kernel refused the plant's description: {err.value.decode()}")
+        return A, P, E
+
+
+def _components(desc, par, ts, pm, nsteps):
+    """The C arrays of a description (or Nones), checked for shape."""
+    ts = None if ts is None else np.ascontiguousarray(ts, dtype=float)
+    if ts is not None and ts.shape != (nsteps,):
+        raise ZooError(f"kernel step times of shape {ts.shape}, expected ({nsteps},)")
+    if desc is None:
+        return None, None, ts, None
+    par = np.ascontiguousarray(np.atleast_2d(desc.par if par is None else par), dtype=float)
+    if par.shape[1] == 0:                 # constraints or prescribed motion without doubles: a valid pointer
+        par = np.zeros((par.shape[0], 1))
+    if desc.prescribed:
+        if pm is None or pm.shape[0] != nsteps:
+            raise ZooError("prescribed motion needs its table at every step (elements.prescribed_table)")
+        pm = np.ascontiguousarray(pm, dtype=float)
+    return np.ascontiguousarray(desc.ints, dtype=np.int32), par, ts, pm
+
+
 def eligible(plant) -> str | None:
-    """None when the kernel can integrate this plant, else why not (one line)."""
+    """None when the kernel can integrate this plant, else why not (one line): a component without
+    a compiled description (``elements.describe``), exact stick-slip friction, an unknown joint kind."""
     from ..plant import Plant
+    from .elements import reason
     if type(plant) is not Plant:
         return f"a {type(plant).__name__}, not a plain Plant"
-    if plant.constraints:
-        return "velocity constraints"
-    if plant.prescribed is not None:
-        return "prescribed coordinates"
-    if plant.elements:
-        return "force elements"
+    why = reason(plant)
+    if why is not None:
+        return why
     if plant.coulomb != "regularised" and plant.exact_coulomb:
         return "exact stick-slip Coulomb friction"
     bad = sorted({j.shortname() for j in plant.model.joints[1:]} - set(KIND_CODES))
     if bad:
         return f"joints of kind {', '.join(bad)}"
     return None
+
+
+def why_not(plant, inputs_hold: bool = True) -> str:
+    """Why ``for_plant`` gives no kernel for this plant (one line, for the result's "path")."""
+    if mode() == "off":
+        return "LAGRANGIAN_ZOO_KERNEL=off"
+    if not inputs_hold:
+        return "inputs not held over each step"
+    why = eligible(plant)
+    if why is not None:
+        return f"not eligible for the compiled kernel: {why}"
+    if _state.get("error"):
+        return f"the compiled kernel is unavailable: {_state['error']}"
+    return "the compiled kernel's copy of the model failed its check"
 
 
 def for_plant(plant, inputs_hold: bool = True):

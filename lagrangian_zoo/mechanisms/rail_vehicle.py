@@ -289,6 +289,22 @@ class WheelRailContact:
             return 0.0
         return 0.5 * self.kc * data.oMf[self._f].translation[2] ** 2
 
+    def kernel_item(self, model):
+        """The compiled kernel's description (lagrangian_zoo.kernel.elements): kind "rail_contact",
+        ints (parent joint, rail profile), doubles (side, y_nominal, kc, f11, f22, speed, conicity,
+        r0, profile h, L, X0, frame placement). Flat rails and RaisedCosine profiles only."""
+        from ..kernel.elements import PROFILES, NotCompiled, frame_item
+        if self.track is None:
+            profile, shape = PROFILES[None], [0.0, 1.0, 0.0]
+        elif isinstance(self.track, RaisedCosine):
+            profile, shape = PROFILES["raised_cosine"], [self.track.h, self.track.L, self.track.X0]
+        else:
+            raise NotCompiled(f"a WheelRailContact on a rail profile {type(self.track).__name__} (a Python "
+                              f"function; the kernel has flat rails and RaisedCosine)")
+        joint, placement = frame_item(model, self._f)
+        return "rail_contact", [joint, profile], [self.side, self.y_nominal, self.kc, self.f11, self.f22,
+                                                  self.speed, self.conicity, self.r0, *shape, *placement]
+
 
 BOLSTERS = {2: 4, 3: 5}           # bolster -> bogie below it
 BOGIES = {4: (6, 7), 5: (8, 9)}   # bogie -> its wheelsets (front, rear)
