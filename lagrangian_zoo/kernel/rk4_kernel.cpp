@@ -28,6 +28,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 #ifdef _OPENMP
@@ -46,6 +48,21 @@ enum Kind {
 struct Kernel {
   Model model;
   bool chart_jac = false;
+  // a pool of Pinocchio workspaces: a Data of a 37-dof model costs ~1 ms to allocate, more than a
+  // short call's work (a zero-order-hold segment of two steps, one adaptive-integrator evaluation)
+  std::mutex mu;
+  std::vector<std::unique_ptr<Data>> pool;
+  std::unique_ptr<Data> take() {
+    std::lock_guard<std::mutex> g(mu);
+    if (pool.empty()) return std::unique_ptr<Data>(new Data(model));
+    std::unique_ptr<Data> p = std::move(pool.back());
+    pool.pop_back();
+    return p;
+  }
+  void give(std::unique_ptr<Data> p) {
+    std::lock_guard<std::mutex> g(mu);
+    pool.push_back(std::move(p));
+  }
 };
 
 static void set_err(char *err, int errlen, const std::string &msg) {
@@ -512,16 +529,16 @@ struct Rhs {
   const Model &m;
   const Plan &plan;
   bool chart, has_el, has_con, has_pm, has_mu = false;
-  Data d;
+  Data &d;
   Scratch sc;
   Vec q, tin, b, mu, tau, tfr, ve, zero, drift;
   Eigen::MatrixXd A, J;
   double eps = 1.0;
   const double *P = nullptr;
 
-  Rhs(const Model &m_, const Plan &plan_, bool chart_)
+  Rhs(const Model &m_, const Plan &plan_, bool chart_, Data &d_)
       : m(m_), plan(plan_), chart(chart_), has_el(!plan_.els.empty()), has_con(!plan_.cons.empty()),
-        has_pm(plan_.pm), d(m_) {
+        has_pm(plan_.pm), d(d_) {
     const int nv = m.nv;
     sc.init(nv);
     q.resize(m.nq);
@@ -674,7 +691,8 @@ int lz_rk4(void *h, int B, int nthreads, double *Q, double *V, double *W, const 
 #pragma omp parallel num_threads(nthreads) reduction(+ : nfail)
 #endif
   {
-    Rhs f(m, plan, k->chart_jac);
+    std::unique_ptr<Data> data = k->take();
+    Rhs f(m, plan, k->chart_jac, *data);
     Vec qa(nq), qn(nq), v(nv), dl(nv), vv(nv), Wv(3), dk[4], vk[4];
     double wk[4][3];
     for (int s = 0; s < 4; ++s) {
@@ -744,6 +762,7 @@ int lz_rk4(void *h, int B, int nthreads, double *Q, double *V, double *W, const 
       Eigen::Map<Vec>(V + (size_t)r * nv, nv) = v;
       Eigen::Map<Vec>(W + (size_t)r * 3, 3) = Wv;
     }
+    k->give(std::move(data));
   }
   return nfail;
 }
@@ -762,7 +781,8 @@ int lz_rhs(void *h, int B, const double *Q, const double *V, double t, const dou
   const int nq = m.nq, nv = m.nv;
   Plan plan;
   if (!check_plan(ints, nints, nv, par_len, pm, plan, err, errlen)) return -1;
-  Rhs f(m, plan, false);
+  std::unique_ptr<Data> data = k->take();
+  Rhs f(m, plan, false, *data);
   Vec qa(nq), v(nv), dl = Vec::Zero(nv), dd(nv), a(nv);
   int bad = 0;
   for (int r = 0; r < B; ++r) {
@@ -783,6 +803,7 @@ int lz_rhs(void *h, int B, const double *Q, const double *V, double t, const dou
       Eout[2 * r + 1] = f.d.potential_energy + f.stored(qa, v);
     }
   }
+  k->give(std::move(data));
   return bad;
 }
 
