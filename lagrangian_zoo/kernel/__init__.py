@@ -241,7 +241,9 @@ def status() -> dict:
 
 
 def _ptr(a):
-    return None if a is None else a.ctypes.data_as(ctypes.c_void_p)
+    # the address as an int (ctypes passes it as void *): data_as() costs ~25 us a call, 18 calls per
+    # kernel call, which a zero-order-hold segment of two steps felt
+    return None if a is None else a.ctypes.data
 
 
 class Model:
