@@ -26,6 +26,7 @@
 #include <Eigen/SVD>
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -116,7 +117,15 @@ struct Item {
   int nI;
   int doff;
   int nD;
+  std::vector<int> cols;   // velocity indices where the item's frame Jacobians can be nonzero
 };
+
+// the velocity indices of the joints supporting joint j (its Jacobian's possibly nonzero columns)
+static void support_columns(const Model &m, int j, std::vector<int> &cols) {
+  for (JointIndex s : m.supports[j])
+    if (s > 0)
+      for (int c = 0; c < m.joints[s].nv(); ++c) cols.push_back(m.joints[s].idx_v() + c);
+}
 
 struct Plan {
   std::vector<Item> els, cons;
@@ -126,7 +135,7 @@ struct Plan {
   int ndbl = 0;
 };
 
-static bool parse_plan(const int *ints, int nints, int nv, Plan &plan, std::string &err) {
+static bool parse_plan(const Model &m, const int *ints, int nints, int nv, Plan &plan, std::string &err) {
   if (!ints || nints == 0) return true;
   int n = ints[0], pos = 1, doff = 0;
   for (int i = 0; i < n; ++i) {
@@ -135,6 +144,14 @@ static bool parse_plan(const int *ints, int nints, int nv, Plan &plan, std::stri
     pos += 3 + it.nI;
     doff += it.nD;
     if (pos > nints) { err = "truncated item table"; return false; }
+    if (it.kind == E_BUSHING || it.kind == E_WHEEL_RAIL) {   // frame elements evaluated on their columns
+      for (int f = 0; f < (it.kind == E_BUSHING ? 2 : 1); ++f) {
+        if (it.I[f] < 0 || it.I[f] >= m.njoints) { err = "joint index out of range"; return false; }
+        support_columns(m, it.I[f], it.cols);
+      }
+      std::sort(it.cols.begin(), it.cols.end());
+      it.cols.erase(std::unique(it.cols.begin(), it.cols.end()), it.cols.end());
+    }
     if (it.kind >= E_JOINT_SPRING && it.kind <= E_FRAME_PUSH) plan.els.push_back(it);
     else if (it.kind == C_ROLLING_WHEEL) plan.cons.push_back(it);
     else if (it.kind == P_PRESCRIBED) {
@@ -157,12 +174,22 @@ typedef Eigen::Matrix<double, 6, Eigen::Dynamic> Mat6x;
 
 // per-thread scratch of the right-hand side
 struct Scratch {
-  Mat6x Ja, Jb;
+  Mat6x Ja, Jb, Ca, Cb;                        // full Jacobians; their support columns, compacted
+  Eigen::Matrix<double, 3, Eigen::Dynamic> R3, T3, W3;
+  Vec vc, fc, gc;
   Eigen::MatrixXd M, A, Ar, K;
   Vec h, drift, driftr, fel, tmp;
   void init(int nv) {
     Ja = Mat6x::Zero(6, nv);
     Jb = Mat6x::Zero(6, nv);
+    Ca = Mat6x::Zero(6, nv);
+    Cb = Mat6x::Zero(6, nv);
+    R3.resize(3, nv);
+    T3.resize(3, nv);
+    W3.resize(3, nv);
+    vc.resize(nv);
+    fc.resize(nv);
+    gc.resize(nv);
     fel.resize(nv);
     tmp.resize(nv);
     M.resize(nv, nv);
@@ -247,29 +274,45 @@ static double el_bushing(const Model &m, Data &d, const Item &it, const double *
   Eigen::Map<const Eigen::Vector3d> K(P), C(P + 3), Kr(P + 6), Cr(P + 9);
   SE3 Ma = frame_kin(m, d, it.I[0], P + 12, s.Ja);
   SE3 Mb = frame_kin(m, d, it.I[1], P + 24, s.Jb);
+  // on the columns of the joints supporting a or b only (the others are zero): a 37-dof vehicle's
+  // bushing touches 8 of them
+  const int k = (int)it.cols.size();
+  auto Jac = s.Ca.leftCols(k);
+  auto Jbc = s.Cb.leftCols(k);
+  auto vc = s.vc.head(k);
+  for (int j = 0; j < k; ++j) {
+    Jac.col(j) = s.Ja.col(it.cols[j]);
+    Jbc.col(j) = s.Jb.col(it.cols[j]);
+    vc[j] = v[it.cols[j]];
+  }
   const Eigen::Matrix3d &Ra = Ma.rotation();
   Eigen::Vector3d dd = Mb.translation() - Ma.translation();
   // relative velocity of b's origin against a's material point there: v_b - (v_a + w_a x d)
-  Eigen::MatrixXd Jrel = s.Jb.topRows<3>() - s.Ja.topRows<3>();
-  for (int j = 0; j < Jrel.cols(); ++j) Jrel.col(j) -= s.Ja.col(j).tail<3>().cross(dd);
-  Eigen::MatrixXd Jt = Ra.transpose() * Jrel;
-  Eigen::Vector3d delta = Ra.transpose() * dd, ddelta = Jt * v;
-  Vec fs = -Jt.transpose() * K.cwiseProduct(delta);
-  Vec fd = -Jt.transpose() * C.cwiseProduct(ddelta);
+  auto Jrel = s.R3.leftCols(k);
+  Jrel = Jbc.topRows<3>() - Jac.topRows<3>();
+  for (int j = 0; j < k; ++j) Jrel.col(j) -= Jac.col(j).tail<3>().cross(dd);
+  auto Jt = s.T3.leftCols(k);
+  Jt.noalias() = Ra.transpose() * Jrel;
+  Eigen::Vector3d delta = Ra.transpose() * dd, ddelta = Jt * vc;
+  auto fs = s.fc.head(k);
+  auto fd = s.gc.head(k);
+  fs.noalias() = -Jt.transpose() * K.cwiseProduct(delta);
+  fd.noalias() = -Jt.transpose() * C.cwiseProduct(ddelta);
   double V = 0.5 * delta.dot(K.cwiseProduct(delta));
   if (it.I[2]) {
     Eigen::Matrix3d Rrel = Ra.transpose() * Mb.rotation();
     Eigen::Matrix3d Jl;
     Jlog3(Rrel, Jl);
     Eigen::Vector3d r = log3(Rrel);
-    Eigen::MatrixXd Jr = Jl * (Mb.rotation().transpose() * (s.Jb.bottomRows<3>() - s.Ja.bottomRows<3>()));
-    Eigen::Vector3d dr = Jr * v;
-    fs -= Jr.transpose() * Kr.cwiseProduct(r);
-    fd -= Jr.transpose() * Cr.cwiseProduct(dr);
+    auto Jr = s.W3.leftCols(k);
+    Jr.noalias() = Jl * (Mb.rotation().transpose() * (Jbc.bottomRows<3>() - Jac.bottomRows<3>()));
+    Eigen::Vector3d dr = Jr * vc;
+    fs.noalias() -= Jr.transpose() * Kr.cwiseProduct(r);
+    fd.noalias() -= Jr.transpose() * Cr.cwiseProduct(dr);
     V += 0.5 * r.dot(Kr.cwiseProduct(r));
   }
-  f += fs + fd;
-  p_nc += fd.dot(v);
+  for (int j = 0; j < k; ++j) f[it.cols[j]] += fs[j] + fd[j];
+  p_nc += fd.dot(vc);
   return V;
 }
 
@@ -308,10 +351,17 @@ static double el_wheel_rail(const Model &m, Data &d, const Item &it, const doubl
   const double side = P[0], ynom = P[1], kc = P[2], f11 = P[3], f22 = P[4], speed = P[5], lam = P[6], r0 = P[7];
   const int profile = it.I[1];
   SE3 Mf = frame_kin(m, d, it.I[0], P + 11, s.Ja);
+  const int k = (int)it.cols.size();          // the support columns of the wheelset's joint
+  auto J = s.R3.leftCols(k);
+  auto vc = s.vc.head(k);
+  for (int j = 0; j < k; ++j) {
+    J.col(j) = s.Ja.col(it.cols[j]).head<3>();
+    vc[j] = v[it.cols[j]];
+  }
   const Eigen::Vector3d &p = Mf.translation();
   const double zr = profile ? rail_height(profile, P + 8, p[0] + speed * t) : 0.0;
   Eigen::Vector3d F(0.0, 0.0, kc * (zr - p[2]));
-  Eigen::Vector3d vel = s.Ja.topRows<3>() * v;
+  Eigen::Vector3d vel = J * vc;
   if (speed > 0) {
     const double r = r0 + side * lam * (p[1] - ynom);
     Eigen::Vector3d slip = vel - speed * (r / r0) * Mf.rotation().col(0);
@@ -319,7 +369,9 @@ static double el_wheel_rail(const Model &m, Data &d, const Item &it, const doubl
     F[0] = -f11 * slip[0] / speed;
     F[1] = -f22 * slip[1] / speed;
   }
-  f += s.Ja.topRows<3>().transpose() * F;
+  auto g = s.fc.head(k);
+  g.noalias() = J.transpose() * F;
+  for (int j = 0; j < k; ++j) f[it.cols[j]] += g[j];
   if (profile) {
     p_nc += F.dot(vel);
     return 0.0;
@@ -651,10 +703,10 @@ struct Rhs {
   }
 };
 
-static bool check_plan(const int *ints, int nints, int nv, int par_len, const double *pm, Plan &plan, char *err,
-                       int errlen) {
+static bool check_plan(const Model &m, const int *ints, int nints, int nv, int par_len, const double *pm, Plan &plan,
+                       char *err, int errlen) {
   std::string perr;
-  if (!parse_plan(ints, nints, nv, plan, perr) || plan.ndbl > par_len || (plan.pm && !pm)) {
+  if (!parse_plan(m, ints, nints, nv, plan, perr) || plan.ndbl > par_len || (plan.pm && !pm)) {
     set_err(err, errlen, perr.empty() ? "item table needs more parameters than given" : perr);
     return false;
   }
@@ -683,7 +735,7 @@ int lz_rk4(void *h, int B, int nthreads, double *Q, double *V, double *W, const 
   const Model &m = k->model;
   const int nq = m.nq, nv = m.nv;
   Plan plan;
-  if (!check_plan(ints, nints, nv, par_len, pm, plan, err, errlen)) return -1;
+  if (!check_plan(m, ints, nints, nv, par_len, pm, plan, err, errlen)) return -1;
   const int pm_len = plan.pm_nq + 2 * plan.pm_nv;
   int nfail = 0;
 #ifdef _OPENMP
@@ -780,7 +832,7 @@ int lz_rhs(void *h, int B, const double *Q, const double *V, double t, const dou
   const Model &m = k->model;
   const int nq = m.nq, nv = m.nv;
   Plan plan;
-  if (!check_plan(ints, nints, nv, par_len, pm, plan, err, errlen)) return -1;
+  if (!check_plan(m, ints, nints, nv, par_len, pm, plan, err, errlen)) return -1;
   std::unique_ptr<Data> data = k->take();
   Rhs f(m, plan, false, *data);
   Vec qa(nq), v(nv), dl = Vec::Zero(nv), dd(nv), a(nv);
