@@ -1,7 +1,6 @@
 """lagrangian-zoo sweep NAME --scenario S --vary KEY=START:STOP:NUM ... -o results.csv"""
 from pathlib import Path
 
-from .. import kernel
 from .common import add_set_option, parse_options, parse_overrides, plot_output, writable_output
 
 
@@ -46,6 +45,7 @@ def add_parser(sub):
 
 def run(args):
     from ..errors import ZooError
+    from .. import kernel
     from ..sweep import sweep
     path = writable_output(args.output, "results table")
     if path.suffix.lower() != ".csv":
