@@ -31,8 +31,9 @@ def _rate(plant, q_a, delta, v, u, t):
     return np.linalg.solve(np.atleast_2d(J), v), np.asarray(a), np.array([p_in, p_fr, p_ext])
 
 
-def rk4_step(plant, q, v, u, t, h):
+def rk4_step(plant, q, v, u, t, h, law=None):
     """One RK4 step of size h [s] from (q, v) with the input u held: (q1, v1, work increments (3,)).
+    law(t, q, v) -> u: a continuous-time input instead, evaluated at every stage's state.
 
     The last stage is evaluated just inside the step (at the float below t + h), as the library does,
     so an element that switches exactly at t + h does not act on this step."""
@@ -45,19 +46,21 @@ def rk4_step(plant, q, v, u, t, h):
             dd, dv, _ = ks[-1]
             d, w = C[i] * h * dd, v + C[i] * h * dv
         ti = t + C[i] * h if i < 3 else np.nextafter(t + h, t)
-        ks.append(_rate(plant, q, d, w, u, ti))
+        ui = u if law is None else np.asarray(law(ti, pin.integrate(plant.model, q, d), w), dtype=float).reshape(-1)
+        ks.append(_rate(plant, q, d, w, ui, ti))
     delta = h * sum(b * k[0] for b, k in zip(B, ks))
     v1 = v + h * sum(b * k[1] for b, k in zip(B, ks))
     dW = h * sum(b * k[2] for b, k in zip(B, ks))
     return pin.integrate(plant.model, q, delta), v1, dW
 
 
-def rk4_run(plant, q0, v0, t_final, dt, u_of=None, hold=None):
+def rk4_run(plant, q0, v0, t_final, dt, u_of=None, hold=None, continuous=False):
     """Fixed-step RK4 from (q0, v0) over n = round(t_final / dt) steps.
 
     u_of(t, q, v) -> u: the input, evaluated once at each step's start and held over it when
     ``hold`` is None; with ``hold`` (a period [s], a multiple of dt) it is re-evaluated only at
-    multiples of the period (a zero-order-hold controller). None: zero input.
+    multiples of the period (a zero-order-hold controller); with ``continuous`` at every stage
+    (a continuous-time law; the recorded u is its value at the samples). None: zero input.
     Returns dict t, q, v, u, W (n + 1 samples; W the cumulative work integrals (in, friction, external))."""
     n = int(round(t_final / dt))
     q, v = np.array(q0, dtype=float), np.array(v0, dtype=float)
@@ -73,6 +76,6 @@ def rk4_run(plant, q0, v0, t_final, dt, u_of=None, hold=None):
             out[key].append(np.copy(val))
         if k == n:
             break
-        q, v, dW = rk4_step(plant, q, v, u, t, dt)
+        q, v, dW = rk4_step(plant, q, v, u, t, dt, law=u_of if continuous else None)
         W = W + dW
     return {k: np.array(x) for k, x in out.items()}

@@ -1,6 +1,13 @@
-"""Batch engine (lagrangian_zoo.batch): B trajectories in lockstep equal B runs of ``simulate``.
+"""Batch engine (lagrangian_zoo.batch): B trajectories in lockstep equal B runs of ``simulate``, and
+both equal the independent reference RK4 (tests/reference_step.py).
 
-The independent value is the single-trajectory integrator itself (pin.aba, pin.integrate, the
+Why the reference: ``simulate`` and the batch both run the compiled kernel on many paths
+(``info["paths"]``), so batch = simulate alone cannot see a wrong stage weight in the kernel (nor
+in the batch's own numpy RK4 where both take it). The reference is a textbook RK4 written in the
+tests, on Plant.evaluate; RK4 rows are compared with it at RK4_TOL (round-off: measured <= 3e-14
+relative on rotary_pendulum over 200 steps; a stage weight 2 -> 1.99 gives ~1e-6).
+
+The independent value of batch = simulate is the single-trajectory integrator itself (pin.aba, pin.integrate, the
 Plant's own friction, elements and constraints, one trajectory at a time); the batch computes the
 same quantities by other code (abaInParallel, numpy manifold maps, vectorised friction and
 elements). Tolerances:
@@ -19,6 +26,7 @@ import pinocchio as pin
 import pytest
 
 import _generic_models as G
+from reference_step import rk4_run
 import lagrangian_zoo as lz
 from lagrangian_zoo.batch import (BatchContinuous, BatchZeroOrderHold, PerTrajectory, check_threads,
                                   simulate_batch)
@@ -46,6 +54,22 @@ def assert_same(single, batch_row, tol, keys=KEYS):
         scale = 1.0 + np.abs(single[k]).max()
         err = np.abs(np.asarray(batch_row[k]) - single[k]).max()
         assert err <= tol * scale, f"{k}: batch differs from simulate by {err:.3g} (scale {scale:.3g})"
+
+
+def assert_reference(row, plant, q0, v0, t_final, dt, tol=RK4_TOL, **inputs):
+    """A recorded trajectory (every sample, or every k-th: matched by time) equals the reference
+    RK4 (tests/reference_step.py) run here from (q0, v0); inputs: u_of, hold, continuous."""
+    ref = rk4_run(plant, q0, v0, t_final, dt, **inputs)
+    idx = np.rint(np.asarray(row["t"]) / dt).astype(int)
+    np.testing.assert_allclose(ref["t"][idx], row["t"], rtol=0, atol=1e-12)
+    got = {"q": row["q"], "v": row["v"], "work_input": row["work_input"], "work_friction": row["work_friction"],
+           "work_external": row["work_external"]}
+    want = {"q": ref["q"][idx], "v": ref["v"][idx], "work_input": ref["W"][idx, 0],
+            "work_friction": ref["W"][idx, 1], "work_external": ref["W"][idx, 2]}
+    for k in got:
+        scale = 1.0 + np.abs(want[k]).max()
+        err = np.abs(np.asarray(got[k]) - want[k]).max()
+        assert err <= tol * scale, f"{k}: differs from the reference RK4 by {err:.3g} (scale {scale:.3g})"
 
 
 def spherical_model():
@@ -128,6 +152,10 @@ def test_batch_rk4_equals_simulate_for_every_mechanism(name, scenario):
     for i, (plant, q0, v0, _, _, _) in enumerate(rows):
         single = simulate(plant, q0, v0, t_final, inputs=fresh[i][3], dt=dt)
         assert_same(single, res.trajectory(i), RK4_TOL)
+    ref_in = _scenario_rows(name, scenario, n=1)[0][3]
+    if ref_in is None or getattr(ref_in, "hold", True):      # held inputs: one value per step
+        assert_reference(res.trajectory(0), rows[0][0], rows[0][1], rows[0][2], t_final, dt,
+                         u_of=ref_in, hold=getattr(ref_in, "period", None))
     # distinct runs, not one copied (the mass row may coincide: e.g. a body whose motion is prescribed)
     assert len({r.tobytes() for r in res.q_final}) >= 2
 
@@ -175,6 +203,8 @@ def test_free_flyer_with_frame_spring_and_joint_spring(integrator, tol):
         single = simulate(plant, Q[i], V[i], 0.1, inputs=inputs, dt=1e-3, integrator=integrator,
                           check_stiffness=False)
         assert_same(single, res.trajectory(i), tol)
+        if integrator == "rk4":
+            assert_reference(res.trajectory(i), plant, Q[i], V[i], 0.1, 1e-3, u_of=inputs)
 
 
 def test_vectorised_joint_springs_and_constraints():
@@ -188,6 +218,7 @@ def test_vectorised_joint_springs_and_constraints():
     assert res.info["paths"] == "1 dynamics group(s)"                       # all vectorised
     for i, p in enumerate(plants):
         assert_same(simulate(p, Q[i], V[i], 0.3, dt=1e-3), res.trajectory(i), RK4_TOL)
+        assert_reference(res.trajectory(i), p, Q[i], V[i], 0.3, 1e-3)
     A = np.array([[1.0, -1.0, 0.0]])                                          # x' = y'
     cplant = Plant(G.skate(), constraints=[LinearVelocityConstraint(A)])
     V[:, 1] = V[:, 0]
@@ -195,6 +226,7 @@ def test_vectorised_joint_springs_and_constraints():
     assert "per-row Plant.evaluate" in res.info["paths"]
     for i in range(3):
         assert_same(simulate(cplant, Q[i], V[i], 0.3, dt=1e-3), res.trajectory(i), RK4_TOL)
+        assert_reference(res.trajectory(i), cplant, Q[i], V[i], 0.3, 1e-3)
         assert abs(res.v_final[i] @ A[0]) < 1e-12
 
 
@@ -222,11 +254,13 @@ def test_batched_controller_equals_per_row_law(rotary):
     def law(t, q, v):          # works on (nv,) and (B, nv) alike
         return -K * v[..., :2]
 
-    for batch_in, single_in in ((BatchContinuous(law), Continuous(law)),
-                                (BatchZeroOrderHold(law, 0.01), ZeroOrderHold(law, 0.01))):
+    for batch_in, single_in, ref_in in ((BatchContinuous(law), Continuous(law), {"continuous": True}),
+                                        (BatchZeroOrderHold(law, 0.01), ZeroOrderHold(law, 0.01), {"hold": 0.01})):
         res = simulate_batch(plant, Q, V, 0.2, inputs=batch_in, dt=1e-3)
         for i in range(len(Q)):
-            assert_same(simulate(plant, Q[i], V[i], 0.2, inputs=single_in, dt=1e-3), res.trajectory(i), RK4_TOL)
+            single = simulate(plant, Q[i], V[i], 0.2, inputs=single_in, dt=1e-3)
+            assert_same(single, res.trajectory(i), RK4_TOL)
+            assert_reference(single, plant, Q[i], V[i], 0.2, 1e-3, u_of=law, **ref_in)
 
 
 class _CountingController:
@@ -254,6 +288,7 @@ def test_rows_with_their_own_switch_times(rotary):
     for i, p in enumerate(periods):
         single = simulate(plant, Q[i], V[i], 0.2, inputs=ZeroOrderHold(_CountingController(), p), dt=1e-3)
         assert_same(single, res.trajectory(i), RK4_TOL)
+        assert_reference(single, plant, Q[i], V[i], 0.2, 1e-3, u_of=_CountingController(), hold=p)
         assert res.u[-1, i, 0] == pytest.approx(1e-3 * round(0.2 / p))   # sampled at t = 0, p, ..., 0.2 - p
 
 
@@ -268,6 +303,9 @@ def test_threads_and_decimation_change_nothing(rotary):
     np.testing.assert_array_equal(two.t, full.t[::10])
     np.testing.assert_array_equal(final_only.q_final, full.q_final)
     assert final_only.q.shape == (1, 64, plant.nq) and final_only.energy is None
+    dt = float(full.t[1] - full.t[0])
+    for i in (0, 63):
+        assert_reference(full.trajectory(i), plant, Q[i], V[i], 0.3, dt, u_of=sc.inputs)
 
 
 @pytest.mark.parametrize("bad", [0, -1, 1.5, True, "2"])

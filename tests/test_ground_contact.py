@@ -81,3 +81,39 @@ def test_bad_contact_parameters():
     for kw in ({"k": -1.0}, {"k": 0.0}, {"k": 1.0, "mu": -0.1}, {"k": 1.0, "v_eps": 0.0}, {"k": float("nan")}):
         with pytest.raises(ParameterError):
             GroundContact("tip", **kw).bind(_model())
+
+
+def test_sliding_foot_decelerates_against_its_slip():
+    """Friction direction and size, fast: the ball rests on its tip (static depth m g / k, F_n = m g)
+    and slides at 1 m/s along (0.8, 0.6). (1) At t = 0 the tangential force is -mu F_n v_t /
+    sqrt(|v_t|^2 + v_eps^2): antiparallel to the slip, to round-off. (2) Over 50 ms, Newton's law
+    for the centre of mass gives the horizontal velocity change -mu (integral of F_n) v_hat with
+    integral of F_n = m (g T + dv_z) (vertical momentum); the slip stays along v_hat (the friction
+    torque about the centre turns the tip along the slip) and far above v_eps, so the regularised
+    law is Coulomb's to (v_eps / |v_t|)^2 / 2 = 5e-7. Tolerance 1e-5 of |dv|: the adaptive
+    integrator's error at rtol 1e-10 (a flipped friction direction gives a relative error of 2)."""
+    model = _model()
+    data = model.createData()
+    m, g, k, mu = 0.5, 9.81, 1e4, 0.5
+    gc = GroundContact("tip", k=k, c=20.0, mu=mu, v_eps=1e-3)
+    plant = Plant(model, elements=[gc])
+    q0 = pin.neutral(model)
+    q0[2] = 0.05 - m * g / k                      # the tip (5 cm below the centre) at its static depth
+    slip = np.array([0.8, 0.6])
+    v0 = np.zeros(6)
+    v0[:2] = slip                                  # no rotation: the tip slides with the body
+    _kin(model, data, q0)
+    gc.bind(model)
+    f = gc.force(model, data, v0)
+    np.testing.assert_allclose(f[2], m * g, rtol=1e-12)
+    np.testing.assert_allclose(f[:2], -mu * m * g * slip / np.hypot(1.0, 1e-3), rtol=1e-12)
+    T = 0.05
+    res = simulate(plant, q0, v0, T, dt=1e-3, integrator="adaptive")
+    vcom = []
+    for q, v in zip(res["q"][[0, -1]], res["v"][[0, -1]]):
+        pin.centerOfMass(model, data, q, v)
+        vcom.append(data.vcom[0].copy())
+    dv = vcom[1] - vcom[0]
+    expected = -mu * (g * T + dv[2]) * slip
+    assert np.linalg.norm(dv[:2] - expected) <= 1e-5 * np.linalg.norm(expected), (dv, expected)
+    assert np.linalg.norm(vcom[1][:2]) < np.linalg.norm(vcom[0][:2]) - 0.2   # it decelerated by ~mu g T

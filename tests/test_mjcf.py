@@ -156,7 +156,37 @@ def test_mujoco_and_zoo_per_mechanism(mech):
         assert res["distance"] < SLIP_DISTANCE_M, res
         assert res["slip_speed"] < SLIP_SPEED_M_S, res
     else:
-        assert exp.omitted or exp.approximated, f"{mech.name}: no exact scenario yet nothing listed as left out"
+        assert exp.omitted, f"{mech.name}: no exact scenario yet nothing listed as left out"
+        # what MJCF does carry (bodies, joints, inertias, gravity, joint damping) must still be right
+        _assert_rigid_bodies_agree(mech, exp)
+
+
+def _assert_rigid_bodies_agree(mech, exp, n_states=3):
+    """With the left-out elements absent on both sides, MuJoCo's forward dynamics of the exported
+    file (limits and Coulomb friction off: MuJoCo's soft constraints, the library has none) equals
+    Pinocchio's ABA with the URDF's damping, at random states: qacc = T a for the (constant,
+    scalar joints only) velocity map T of StateMap. 1e-9 relative: both exact rigid-body algorithms
+    (measured ~1e-13 on rail_vehicle); a 1e-6 change of one mass shows at ~1e-7."""
+    import mujoco
+    import pinocchio as pin
+
+    from lagrangian_zoo.mjcf import StateMap
+    m, warnings = compile_mjcf(exp.xml)
+    assert warnings == []
+    smap, d = StateMap(mech, m, exp), mujoco.MjData(m)
+    assert all(kind == "scalar" for kind, *_ in smap.slots), "a floating root: the velocity map is not constant"
+    m.dof_frictionloss[:] = 0.0
+    m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+    model, data = mech.model, mech.model.createData()
+    T = np.column_stack([smap.to_mujoco(pin.neutral(model), e)[1] for e in np.eye(model.nv)])
+    rng = np.random.default_rng(2)
+    for _ in range(n_states):
+        q = pin.neutral(model) + rng.uniform(-0.05, 0.05, model.nq)
+        v = rng.uniform(-1, 1, model.nv)
+        d.qpos[:], d.qvel[:] = smap.to_mujoco(q, v)
+        mujoco.mj_forward(m, d)
+        a = pin.aba(model, data, q, v, -model.damping * v)
+        np.testing.assert_allclose(d.qacc, T @ a, rtol=0, atol=1e-9 * np.abs(a).max())
 
 
 def _assert_agreement(mech, sc_name):
@@ -291,21 +321,24 @@ def test_cli_export_bad_input(tmp_path, capsys, argv, message):
 
 
 def test_cli_export_unwritable_output(tmp_path, capsys):
+    """Outputs no one can write, root included (CI runs as root, for whom a read-only folder is
+    writable): a file standing where a parent folder should be, one level and two levels up, a
+    folder given as the output file, and /dev/full."""
     blocker = tmp_path / "file"
     blocker.write_text("")
-    assert run_cli("export", "rotary_pendulum", "-f", "mjcf", "-o", str(blocker / "x.xml")) == 2
-    assert f"{blocker} is a file, not a folder" in capsys.readouterr().err
-    ro = tmp_path / "ro"
-    ro.mkdir()
-    ro.chmod(0o500)
-    try:
-        if not __import__("os").access(ro, __import__("os").W_OK):     # root may write anyway
-            assert run_cli("export", "rotary_pendulum", "-o", str(ro / "x.urdf")) == 2
-            assert "is not writable" in capsys.readouterr().err
-        assert run_cli("export", "rotary_pendulum", "-o", str(tmp_path)) == 2
-        assert "is a folder; give a file name" in capsys.readouterr().err
-    finally:
-        ro.chmod(0o700)
+    for fmt, out in (("mjcf", blocker / "x.xml"), ("urdf", blocker / "sub" / "x.urdf")):
+        assert run_cli("export", "rotary_pendulum", "-f", fmt, "-o", str(out)) == 2
+        err = capsys.readouterr().err
+        assert f"{blocker} is a file, not a folder" in err and err.count("\n") == 1, err
+        assert not out.exists() and blocker.read_text() == ""
+    assert run_cli("export", "rotary_pendulum", "-o", str(tmp_path)) == 2
+    assert "is a folder; give a file name" in capsys.readouterr().err
+    # a device every write to fails (ENOSPC), root or not: one line, and no temporary file left beside it
+    before = set(Path("/dev").iterdir())
+    assert run_cli("export", "rotary_pendulum", "-o", "/dev/full") == 2
+    err = capsys.readouterr().err
+    assert "No space left on device" in err and err.count("\n") == 1, err
+    assert set(Path("/dev").iterdir()) == before
 
 
 def test_springs_become_tendons_and_joint_stiffness(tmp_path):
@@ -343,8 +376,11 @@ def test_springs_become_tendons_and_joint_stiffness(tmp_path):
         pin.computeAllTerms(mech.model, mech.data, q, v)
         pin.updateFramePlacements(mech.model, mech.data)
         zoo = sum(el.bind(mech.model).generalized_force(mech.model, mech.data, q, v, 0.0) for el in elements)
-        # compare as power (invariant of the velocity bases): qfrc_passive . qvel = tau . v
-        assert float(d.qfrc_passive @ d.qvel) == pytest.approx(float(zoo @ v), rel=1e-10, abs=1e-12)
+        # compare the force vectors: qvel = T v (T from StateMap, linear in v), so by virtual work the
+        # library's generalised force is T^T qfrc_passive (a power alone would hide a force
+        # orthogonal to v)
+        T = np.column_stack([smap.to_mujoco(q, e)[1] for e in np.eye(mech.model.nv)])
+        np.testing.assert_allclose(T.T @ d.qfrc_passive, zoo, rtol=0, atol=1e-10 * np.abs(zoo).max())
     spec2 = replace(spec, plant_extras=lambda mech: {"elements": [SpringDamper("base", "arm_joint", k=1.0)]})
     exp2 = export_mjcf(lz.load(spec2))
     assert any("SpringDamper" in s for s in exp2.omitted)

@@ -108,13 +108,30 @@ def check_result(res, plant_=None, rtol=1e-6):
             assert np.abs(plant_.constraint_matrix(q) @ v).max() < 1e-6
 
 
-def check_error(exc, *names):
-    """A refusal: a ZooError of one line that names at least one of ``names`` (keys or values)."""
-    assert isinstance(exc, ZooError), f"not a ZooError: {type(exc).__name__}: {exc}"
+def check_error(exc, *names, kind=ZooError):
+    """A refusal: a ``kind`` (a ZooError subclass) of one line that names at least one of ``names``:
+    the inputs that were bad (their keys or values), never just any name."""
+    assert isinstance(exc, kind), f"not a {kind.__name__}: {type(exc).__name__}: {exc}"
     msg = str(exc)
     assert "\n" not in msg.strip(), msg
     shown = [n for n in names if n is not None and str(n) in msg]
     assert shown, f"message names none of {names}: {msg}"
+
+
+def rk4_balance_converges(run, dt):
+    """RK4's energy balance E - E0 - W is its own truncation error: halving dt must shrink it by at
+    least 8 (4th order gives 16..32; 8 leaves room for the pre-asymptotic stiff mechanisms), unless
+    it is at round-off already (the floor of ``check_result``). A wrong stage weight (first order) or a
+    work integral on other stages than the state's gives a ratio near 2 or none. Returns the finer run."""
+    def imbalance(res):
+        get_ = (lambda k: res[k]) if isinstance(res, dict) else (lambda k: getattr(res, k))
+        works = [get_("work_input"), get_("work_friction"), get_("work_external")]
+        err = np.abs(get_("energy") - get_("energy")[0] - sum(works)).max()
+        return err, 1e-8 * (1.0 + np.abs(get_("energy")).max())
+    coarse, fine = run(dt), run(dt / 2)
+    (e1, floor), (e2, _) = imbalance(coarse), imbalance(fine)
+    assert e2 <= floor or e2 <= e1 / 8, f"RK4 balance error {e1:.3g} at dt, {e2:.3g} at dt/2: not 4th order"
+    return fine
 
 
 def _reprs(value):
@@ -137,8 +154,9 @@ def test_parameter_overrides(name, data):
     try:
         mech = lz.load(name, **overrides)
     except ZooError as exc:
+        # the message names one of the overridden parameters or its value (a relation between
+        # parameters names the overridden one among the related ones), not just any parameter
         names = list(chosen) + [r for v in overrides.values() for r in _reprs(v)]
-        names += list(keys)  # a relation between parameters names the related ones
         check_error(exc, *names)
         return
     for k, v in overrides.items():
@@ -194,19 +212,26 @@ def test_states(name, data):
         res = simulate(pl, q, v, 5 * dt, dt=dt)
     except DivergenceError as exc:  # allowed: a state so fast it leaves every step's accuracy
         assert mutation == "huge_v", exc
-        check_error(exc, "diverged")
+        check_error(exc, "diverged", kind=DivergenceError)
         return
     except ZooError as exc:
         assert mutation != "none", exc  # a valid state is simulated
-        check_error(exc, "configuration q", "velocity v", "initial velocity", "velocity constraints", "zero")
+        # each invalid state is refused naming what is wrong with it
+        expected = {"nan_q": ["configuration q"], "short_q": ["configuration q"], "off_manifold": ["configuration q"],
+                    "text": ["zero"], "inf_v": ["velocity v"], "long_v": ["velocity v"],
+                    "violate_constraint": ["velocity constraints", "initial velocity"],
+                    "huge_v": ["velocity v", "stability limit"]}[mutation]
+        check_error(exc, *expected)
         return
     valid_anyway = {"none", "huge_v", "violate_constraint" if not pl.constraints else None,
                     "off_manifold" if mech.model.nq == mech.model.nv else None}
     assert mutation in valid_anyway, f"{mutation} was accepted"
     # five RK4 steps from an arbitrary state: the balance against the (small) energy change of so
-    # short a run is RK4's local error, 1e-4..1e-3 of it for the stiff compliant mechanisms (it falls
-    # as dt^4); the accuracy of full runs is the conformance suite's; here: no blow-up, no NaN
+    # short a run is RK4's local error, 1e-4..1e-3 of it for the stiff compliant mechanisms; so no
+    # fixed bound: the balance must converge at RK4's order (dt and dt/2 over the same time)
     check_result(res, pl, rtol=1e-2)
+    if mutation == "none":
+        rk4_balance_converges(lambda h: simulate(pl, q, v, 5 * dt, dt=h), dt)
 
 
 @pytest.mark.parametrize("name", MECHANISMS)
@@ -228,6 +253,20 @@ def test_paper_coordinates(name, data):
 
 
 # ------------------------------------------------------------------------------ scenario options
+def _plain_like(value, default) -> bool:
+    """value is of the kind the near() strategy draws for an option with this default (a finite
+    number, or a list of them of the default's length), so that refusing it needs a reason."""
+    if default is None or isinstance(default, bool) or isinstance(value, bool):
+        return False
+    if isinstance(default, (int, float)):
+        return isinstance(value, (int, float)) and math.isfinite(value) and (
+            default == 0 or 0.5 * abs(default) <= abs(value) <= 2 * abs(default))
+    if isinstance(default, (tuple, list)):
+        return (isinstance(value, (tuple, list)) and len(value) == len(default)
+                and all(_plain_like(x, d) for x, d in zip(value, default)))
+    return False
+
+
 def _options(spec, scenario):
     factory = spec.scenarios[scenario]
     return {k: prm.default for k, prm in inspect.signature(factory).parameters.items()
@@ -247,8 +286,15 @@ def test_scenario_options(name, data):
     integrator = data.draw(st.sampled_from(["rk4", "adaptive"]), label="integrator")
     try:
         traj = lz.run_scenario(mech, scenario, options=opts, t_final=0.02, integrator=integrator)
+    except DivergenceError as exc:
+        # documented only for an option outside the scenario's physical range (not drawn by near())
+        odd = [k for k, v in opts.items() if not _plain_like(v, known.get(k))]
+        assert odd, f"an in-range option diverged: {opts}: {exc}"
+        check_error(exc, "diverged", kind=DivergenceError)
+        return
     except ZooError as exc:
-        check_error(exc, *keys, *[r for v in opts.values() for r in _reprs(v)], "diverged")
+        odd = [k for k, v in opts.items() if not _plain_like(v, known.get(k))]
+        check_error(exc, *odd, *[r for k in odd for r in _reprs(opts[k])])
         return
     check_result(traj, None, rtol=1e-3 if integrator == "rk4" else 1e-6)
     assert np.all(np.isfinite(traj.p)) and np.all(np.isfinite(traj.pd))
@@ -268,15 +314,44 @@ def test_integrator_settings(name, t_final, dt, integrator, rtol, max_step):
     q0, v0 = mech.to_model(sc.p0, sc.pd0)
     if isinstance(t_final, (int, float)) and isinstance(dt, (int, float)) and not isinstance(dt, bool):
         assume(not (0 < dt < math.inf and 0 < t_final < math.inf) or t_final / dt < 2e3)  # keep examples quick
+    def run(h):
+        return simulate(pl, q0, v0, t_final, inputs=sc.inputs, dt=h, integrator=integrator, rtol=rtol,
+                        max_step=max_step)
+    bad = _bad_settings(t_final=t_final, dt=dt, integrator=integrator, rtol=rtol, max_step=max_step)
     try:
-        res = simulate(pl, q0, v0, t_final, inputs=sc.inputs, dt=dt, integrator=integrator, rtol=rtol,
-                       max_step=max_step)
-    except ZooError as exc:
-        check_error(exc, "t_final", "dt", "integrator", "rtol", "max_step", "stability limit", "samples", "diverged")
+        res = run(dt)
+    except DivergenceError as exc:
+        # documented for an RK4 step near its stability limit or a loose adaptive tolerance
+        assert integrator == "rk4" or rtol > 1e-8, exc
+        check_error(exc, "diverged", kind=DivergenceError)
         return
-    tight = integrator == "adaptive" and rtol <= 1e-8
-    check_result(res, pl, rtol=1e-6 if tight else 1e-2)  # RK4 at dt up to 1e-2 s, or a loose rtol: 1 %
+    except ZooError as exc:
+        # a bad setting is named; valid settings are refused only for dt > t_final and for RK4's
+        # stability limit, and the message says which (t_final / dt stays below MAX_SAMPLES here)
+        if not bad:
+            bad = ["larger than t_final"] if dt > t_final else ["stability limit"] if integrator == "rk4" else []
+        check_error(exc, *bad)
+        return
+    assert not bad, f"accepted {bad}"
     assert res["t"][-1] == pytest.approx(float(t_final), abs=1e-12)
+    if integrator == "adaptive":
+        # the balance follows the tolerance: 1e-6 at rtol <= 1e-8, and 1e2 rtol at a looser one
+        check_result(res, pl, rtol=max(1e-6, 1e2 * rtol) if rtol > 1e-8 else 1e-6)
+    else:
+        check_result(res, pl, rtol=1e-2)
+        rk4_balance_converges(run, dt)
+
+
+def _bad_settings(**settings_) -> list:
+    """The names of the settings the strategies drew outside their valid ranges."""
+    def number(x):
+        return isinstance(x, (int, float)) and not isinstance(x, bool)
+    ok = {"t_final": lambda x: number(x) and 0 < x < math.inf,
+          "dt": lambda x: number(x) and 0 < x < math.inf,
+          "integrator": lambda x: x in ("rk4", "adaptive"),
+          "rtol": lambda x: number(x) and 1e-14 <= x < 1,       # simulate's documented range
+          "max_step": lambda x: number(x) and 0 < x}
+    return [k for k, v in settings_.items() if not ok[k](v)]
 
 
 # ------------------------------------------------------------------------------ the CLI
@@ -417,6 +492,12 @@ def test_cli_other_commands(name, data, tmp_path_factory, capsys):
     if code == 2:
         assert len(err.strip().splitlines()) == 1 and err.startswith(f"lagrangian-zoo {command}: error: "), err
     else:
-        assert code in (0, 1) and (out or command == "replay")
+        # exit 1 is documented only for `check` with an unexplained term (its JSON says so)
+        if code == 1:
+            import json
+            assert command == "check" and json.loads(out)["totals"]["unexplained"] > 0, (code, out[:300])
+        else:
+            assert code == 0, code
+        assert out or command == "replay"
         if command == "linearize":
             assert "nan" not in out.lower() and "inf" not in out.lower()

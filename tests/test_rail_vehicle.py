@@ -156,6 +156,9 @@ def test_free_wheelset_kinematic_wavelength():
         assert np.min(np.abs(np.abs(low.imag) - w_kin)) < 1e-4 * w_kin
 
 
+CRITICAL_SPEED_REGRESSION = 82.30     # [m/s] at lam = 0.15, default parameters (regression value, see below)
+
+
 @pytest.mark.slow
 def test_critical_speed_cli_and_lateral_kick_bracket(tmp_path, capsys):
     """The critical speed on a coarse grid with the CLI; the scenarios' speeds lie below and above it."""
@@ -166,9 +169,25 @@ def test_critical_speed_cli_and_lateral_kick_bracket(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     vc = out["critical_speed"]
     assert rv.V_BELOW < vc < rv.V_ABOVE and plot.stat().st_size > 1000
-    assert vc == pytest.approx(82.30, abs=0.5)  # the value the scenarios were set from (model card)
+    # a regression value, not an independent one: what this model gave when the scenarios' speeds
+    # were set (model card, 2026); it guards against unnoticed changes of the linearisation
+    assert vc == pytest.approx(CRITICAL_SPEED_REGRESSION, abs=0.5)
     d = [r["min_damping_ratio"] for r in out["sweep"]]
     assert d[0] > 0 > d[-1]
+    # the independent check beside it: the mode that loses its damping at vc is kinematic hunting.
+    # A wheelset guided by its bogie cannot sway faster than a free one (Klingel 1883: angular
+    # frequency V sqrt(lam / (r0 l0))) and, the bogie frame being nearly rigid in yaw (2 kx_p b1^2 =
+    # 63 MN m/rad), no slower than a rigid bogie of semi-wheelbase a (Wickens, "Fundamentals of Rail
+    # Vehicle Dynamics", 2003: V sqrt(lam / (r0 l0 (1 + a^2 / l0^2)))). Creep forces and inertia move
+    # the frequency between these bounds, not outside them.
+    mech = lz.load("rail_vehicle", lam=0.15)
+    p = mech.params
+    row = M.stability_sweep(mech, "V", [1.001 * vc])[0]
+    s = row["eigenvalues"]
+    f_hunt = abs(s[np.argmax(s.real)].imag) / (2 * math.pi)
+    f_free = vc * math.sqrt(0.15 / (p["r0"] * p["l0"])) / (2 * math.pi)
+    f_bogie = f_free / math.sqrt(1 + p["a"] ** 2 / p["l0"] ** 2)
+    assert row["max_real"] > 0 and f_bogie < f_hunt < f_free, (f_bogie, f_hunt, f_free)
 
 
 @pytest.mark.slow

@@ -20,6 +20,7 @@ import pinocchio as pin
 import pytest
 
 import _generic_models as G
+import lagrangian_zoo as lz
 from lagrangian_zoo import dynamics
 from lagrangian_zoo.constraints import RollingWheel, constrained_acceleration
 from lagrangian_zoo.errors import ParameterError, StateError, UnknownNameError
@@ -259,3 +260,41 @@ def test_planar_base_coordinate_map_round_trip_and_jacobian():
         e[2] = 1e-6
         fd = (cmap.jacobian(model, p + e) - cmap.jacobian(model, p - e)) / 2e-6
         np.testing.assert_allclose(cmap.jacobian_derivatives(model, p)[:, :, 2], fd, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["twip", "twip_extender"])
+def test_wheeled_drift_turning_while_pitching(name):
+    """The wheeled mechanisms' rolling drift Adot v in states that turn while they roll and pitch
+    (yaw rate, wheel rates and pitch rate all ~1-10 rad/s), against a central difference of A(q(t)) v
+    along q' = v (step 1e-5: truncation ~1e-10 |v|^2, round-off ~1e-11; bound 1e-7 |v|^2 as for the
+    disc). In Pinocchio's planar velocities (body axes) these A(q) are constant, so the true drift is
+    0; the analytic drift reaches it only by cancellation: the axle's centripetal acceleration
+    (checked here to be >= 0.005 r |v|^2, measured >= 0.014 r |v|^2: the states are not special)
+    against the wheel's gyroscopic term w' x r. A dropped or mis-signed term shows at that size."""
+    mech = lz.load(name)
+    plant = mech.plant()
+    model, data = plant.model, plant.data
+    rng = np.random.default_rng(11)
+    n = mech.coordinates.size
+    h = 1e-5
+    for _ in range(8):
+        p = rng.uniform(-0.4, 0.4, n)
+        pd = rng.uniform(-8.0, 8.0, n)
+        q, v = mech.to_model(p, pd)
+        v = plant.project_velocity(q, v)
+        drift = np.concatenate([c.drift(model, data, q, v) for c in plant.constraints])
+        fd = (plant.constraint_matrix(pin.integrate(model, q, v * h))
+              - plant.constraint_matrix(pin.integrate(model, q, -v * h))) / (2 * h) @ v
+        scale = np.abs(v).max() ** 2
+        np.testing.assert_allclose(drift, fd, rtol=0, atol=1e-7 * scale)
+        # the axle's classical acceleration at a = 0 (world axes): what the gyroscopic term cancels
+        c = plant.constraints[0]
+        pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+        pin.updateFramePlacements(model, data)
+        fid = model.addFrame(pin.Frame("axle_probe", c.joint_id, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME)) \
+            if not model.existFrame("axle_probe") else model.getFrameId("axle_probe")
+        data = model.createData() if fid >= len(data.oMf) else data
+        pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+        pin.updateFramePlacements(model, data)
+        centripetal = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
+        assert np.linalg.norm(centripetal[:2]) >= 0.005 * c.radius * scale, "a special state: nothing to cancel"

@@ -312,7 +312,11 @@ def test_stance_carries_the_supported_weight_through_the_sprung_foot(mech, scena
     tr = scenario_run(mech, "stance")
     F = _contact_forces(mech, tr, sc.elements[0])
     F_des = sc.extras["supported_force"]
-    assert abs(F_des - 7.303) < 1e-3
+    # statics by hand: the leg's weight plus a quarter of the body's (load_fraction 0.25, one of four
+    # legs), with Solo-12's link masses [kg] (example-robot-data solo12.urdf, as in the parameter table:
+    # FL_SHOULDER, FL_UPPER_LEG, FL_LOWER_LEG, FL_FOOT; base_link) and g = 9.81 m/s^2
+    leg, body = 0.15 + 0.14853845 + 0.03070001 + 0.00693606, 1.63315091
+    assert F_des == pytest.approx((leg + body / 4) * 9.81, rel=1e-12)       # 7.3031 N
     assert abs(F[-1, 2] - F_des) < 5e-3 * F_des
     assert np.all(np.hypot(F[:, 0], F[:, 1]) <= W.CONTACT["mu"] * F[:, 2] + 1e-12)
     assert np.all(F[tr.t < 0.2] == 0) and F[-1, 2] > 0              # in the air before touchdown

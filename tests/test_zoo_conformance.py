@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
+import _element_power as EP
 from _zoo_toy import TOY, make_repo, spec
 
 import lagrangian_zoo as lz
@@ -46,6 +47,7 @@ from lagrangian_zoo.mechanism import Mechanism
 from lagrangian_zoo.model_card import (card_path, generated_card, generated_readme, mechanism_row,
                                        mechanism_table_markdown, read_section)
 from lagrangian_zoo.paths import notebooks_dir, readme_path, robots_dir
+from lagrangian_zoo.run import scenario_setup
 from lagrangian_zoo.simulate import as_inputs
 from lagrangian_zoo.validation import check_inertia
 
@@ -306,6 +308,72 @@ def _independent_work(mech, tr, inputs_hold: bool, friction: bool, scenario=None
     return w_in, w_fr
 
 
+def _simpson(t, power):
+    """Cumulative integral of power [W] over the samples by Simpson's rule, at the even samples."""
+    h = np.diff(t)
+    w = np.zeros(len(t))
+    for k in range(2, len(t), 2):
+        w[k] = w[k - 2] + (h[k - 2] + h[k - 1]) / 6 * (power[k - 2] + 4 * power[k - 1] + power[k])
+    return w
+
+
+def _independent_element_work(mech, sc, tr):
+    """Work [J] of the force elements (and of the drive of prescribed coordinates) at the samples,
+    from each element's declared law and frame velocities computed here (tests/_element_power.py),
+    not from the plant's work_external."""
+    mech, plant, _, _ = scenario_setup(mech, sc)          # the elements the scenario declares
+    model = mech.model
+    data = model.createData()
+    power = np.zeros(len(tr.t))
+    left = np.zeros(len(tr.t))       # the drive's power with the input held over the interval before
+    for k, (t, q, v) in enumerate(zip(tr.t, tr.q, tr.v)):
+        EP.kinematics(model, data, q, v)
+        terms = [EP.element_terms(model, data, e, q, v, t) for e in plant.elements]
+        elements = sum(P for _, P in terms)
+        power[k] = left[k] = elements
+        if plant.prescribed is not None:
+            Q = [Q for Q, _ in terms]
+            power[k] += _drive_power(mech, plant, sc, model, data, q, v, tr.u[k], t, Q)
+            switched = k > 0 and np.any(tr.u[k] != tr.u[k - 1])
+            left[k] = elements + _drive_power(mech, plant, sc, model, data, q, v, tr.u[k - 1], t, Q) \
+                if switched else power[k]
+    if plant.prescribed is None:
+        return _simpson(tr.t, power)
+    # the drive's force follows the held input, which switches at samples: Simpson's rule on each pair
+    # of intervals with the value at its right end taken before the switch (exact quadrature needs a
+    # smooth integrand on each pair; a switch inside a pair, at an odd sample, is refused)
+    assert not any(np.any(tr.u[k] != tr.u[k - 1]) for k in range(1, len(tr.t), 2)), "input switch at an odd sample"
+    h = np.diff(tr.t)
+    w = np.zeros(len(tr.t))
+    for k in range(2, len(tr.t), 2):
+        w[k] = w[k - 2] + (h[k - 2] + h[k - 1]) / 6 * (power[k - 2] + 4 * power[k - 1] + left[k])
+    return w
+
+
+def _drive_power(mech, plant, sc, model, data, q, v, u, t, element_forces):
+    """f_b . v_b of the drive that imposes the prescribed coordinates b: a_b is given, the free
+    coordinates obey M_ff a_f = tau_f - h_f - M_fb a_b (Pinocchio's crba and rnea here), and
+    f_b = (M a + h - tau)_b, with tau from the actuated joints' names, the URDF's damping and the
+    elements' laws (tests/_element_power.py)."""
+    assert all(Q is not None for Q in element_forces), "an element without a generalised force law here"
+    pm = plant.prescribed
+    _, _, ab = pm.motion(t)
+    B = np.zeros((model.nv, len(mech.spec.actuated)))
+    for i, jn in enumerate(mech.spec.actuated):
+        B[model.joints[model.getJointId(jn)].idx_v, i] = 1.0
+    tau = B @ u + sum(element_forces, np.zeros(model.nv))
+    if sc.friction:      # the library's regularised Coulomb law (the exact one is not used with a drive)
+        tau = tau - model.damping * v - model.friction * np.tanh(v / plant.v_eps)
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    h = pin.rnea(model, data, q, v, np.zeros(model.nv))
+    b, f = pm.idx_v, pm.free
+    a = np.zeros(model.nv)
+    a[b] = ab
+    a[f] = np.linalg.solve(M[np.ix_(f, f)], tau[f] - h[f] - M[np.ix_(f, b)] @ ab)
+    return float((M[b] @ a + h[b] - tau[b]) @ v[b])
+
+
 def check_scenarios(name):
     mech0 = lz.load(name)
     for sc_name in mech0.spec.scenarios:
@@ -323,8 +391,9 @@ def check_scenarios(name):
             T = max(pin.computeKineticEnergy(mech.model, data, q, v) for q, v in zip(tr.q, tr.v))
             dE = tr.energy - tr.energy[0]
             even = slice(0, None, 2)
-            W = w_in + w_fr + tr.work_external      # element work (dampers, pushes): the plant's own
-            scale = max(np.abs(dE).max(), np.abs(w_in).max(), np.abs(w_fr).max(), np.abs(tr.work_external).max(), T)
+            w_el = _independent_element_work(mech, sc, tr)
+            W = w_in + w_fr + w_el      # element work (dampers, contacts, pushes, a prescribed drive): from here
+            scale = max(np.abs(dE).max(), np.abs(w_in).max(), np.abs(w_fr).max(), np.abs(w_el).max(), T)
             assert scale > 0, f"{what}: nothing moves"
             err = np.abs(dE - W)[even].max() / scale
             assert err <= BALANCE_TOL, (f"{what}: |E - E0 - W| = {err:.2e} of the energy scale {scale:.3g} J, with W "

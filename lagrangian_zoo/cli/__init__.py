@@ -57,7 +57,11 @@ def _silence_stdout():
         sys.stdout.flush()
     except OSError:
         pass
-    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    try:
+        fd = sys.stdout.fileno()
+    except (OSError, ValueError):      # a stream without a descriptor (captured, notebook): nothing to flush at exit
+        return
+    os.dup2(os.open(os.devnull, os.O_WRONLY), fd)
 
 
 if __name__ == "__main__":
