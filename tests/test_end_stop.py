@@ -72,6 +72,11 @@ def test_end_stop_forces_and_bad_input():
     assert f[0] == 0.0  # separating fast: the damper would pull, the stop does not
     f, fc = stop.generalized_forces(model, data, np.array([-0.52]), np.array([0.0]), 0.0)
     assert f[0] == pytest.approx(2.0) and fc[0] == pytest.approx(2.0)
+    # the lower stop's damper, by hand: moving into it at 1 m/s, f = k d - c x' = 2 + 10 N (spring part
+    # 2 N); separating at 5 m/s the damper would pull (2 - 50 < 0): nothing
+    f, fc = stop.generalized_forces(model, data, np.array([-0.52]), np.array([-1.0]), 0.0)
+    assert f[0] == pytest.approx(12.0) and fc[0] == pytest.approx(2.0)
+    assert stop.generalized_forces(model, data, np.array([-0.52]), np.array([5.0]), 0.0)[0][0] == 0.0
     assert stop.generalized_forces(model, data, np.array([0.1]), np.array([3.0]), 0.0)[0][0] == 0.0
     assert stop.potential_energy(model, data, np.array([0.6])) == pytest.approx(0.5)
     with pytest.raises(ModelError, match="k = -1"):

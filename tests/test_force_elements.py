@@ -313,3 +313,43 @@ def test_plant_falls_back_to_two_calls_without_generalized_forces():
         np.testing.assert_allclose(f1, f2, rtol=0, atol=1e-12 * max(1.0, np.abs(f1).max()))
         assert p1 == pytest.approx(p2, rel=1e-12, abs=1e-12)
         assert p1 <= 0.0  # dampers only dissipate
+
+
+def test_bushing_spring_is_minus_gradient_and_damper_is_rayleigh():
+    """Bushing between two moving bodies of the free-flyer toy (frame_a on the rotating base, so the
+    moment arm of the force on a's material point matters), anisotropic translational and
+    rotational springs and dampers: the conservative part is -dV/dq (finite differences, FD_TOL),
+    and the damper's part is -dD/dv of Rayleigh's dissipation function D = 1/2 Delta'^T C Delta' +
+    1/2 r'^T C_rot r', with Delta' and r' taken here by central differences of Delta(q(t)), r(q(t))
+    along q' = v (so D is independent of the element's own velocity formulas): -dD/dv by the
+    quadratic form's polarisation, f_damper . w = -(D(v + w) - D(v - w)) / 2 for w = e_i."""
+    from lagrangian_zoo.forces import Bushing
+    model = G.free_flyer()
+    data = model.createData()
+    el = Bushing("base_anchor", "arm_tip", k=(30.0, 50.0, 80.0), c=(0.4, 0.7, 1.1), k_rot=(2.0, 3.0, 5.0),
+                 c_rot=(0.05, 0.08, 0.02))
+    Plant(model, friction=False, elements=[el])  # binds it
+    V = _potential(model, model.createData(), el)
+    work = model.createData()
+
+    def deflection(q):
+        pin.forwardKinematics(model, work, q)
+        pin.updateFramePlacements(model, work)
+        return np.concatenate(el.deflection(model, work))
+
+    def D(q, v):
+        rate = (deflection(pin.integrate(model, q, H * v)) - deflection(pin.integrate(model, q, -H * v))) / (2 * H)
+        return 0.5 * float(rate @ (np.concatenate([el.c, el.c_rot]) * rate))
+
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        q = G.random_configuration(model, rng, box=0.5)
+        v = rng.normal(size=model.nv)
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        total, cons = el.generalized_forces(model, data, q, v, 0.0)
+        scale = max(1.0, np.abs(total).max())
+        np.testing.assert_allclose(cons, -_fd_gradient(model, q, V), rtol=0, atol=FD_TOL * scale)
+        eye = np.eye(model.nv)
+        polar = np.array([-(D(q, v + w) - D(q, v - w)) / 2 for w in eye])
+        np.testing.assert_allclose(total - cons, polar, rtol=0, atol=FD_TOL * scale)

@@ -133,3 +133,34 @@ def test_every_model_card_states_the_licence_of_its_sources():
         assert "\n## Licences\n" in card, hint
         section = card.split("\n## Licences\n", 1)[1].split("\n## ", 1)[0]
         assert "| what | source | licence |" in section and section.count("\n|") >= 3, hint
+
+
+def test_minimum_versions_file_pins_every_floor():
+    """ci/min-versions.txt (the minimum-versions check, scripts/check_min_versions.sh) pins every
+    runtime dependency of pyproject.toml at exactly the floor of its range, and nothing else but
+    the test tools the check's subset needs (pinned at their floors in the test extra)."""
+    import re
+    import tomllib
+    root = Path(__file__).resolve().parents[1]
+    project = tomllib.loads((root / "pyproject.toml").read_text())["project"]
+
+    def floors(reqs):
+        out = {}
+        for r in reqs:
+            name = re.match(r"[A-Za-z0-9_.-]+", r).group(0)
+            m = re.search(r">=\s*([0-9][0-9.]*)", r)
+            assert m, f"{r!r} has no lower bound: the minimum-versions check needs one"
+            out[name] = m.group(1)
+        return out
+    runtime, test = floors(project["dependencies"]), floors(project["optional-dependencies"]["test"])
+    pins = dict(re.match(r"([A-Za-z0-9_.-]+)==(\S+)", line).groups()
+                for line in (root / "ci" / "min-versions.txt").read_text().splitlines()
+                if line.strip() and not line.startswith("#"))
+
+    def same(pin, floor):      # 4.1.0 pins the floor 4.1
+        a, b = pin.split("."), floor.split(".")
+        return a[:len(b)] == b and all(x == "0" for x in a[len(b):])
+    for name, floor in runtime.items():
+        assert name in pins and same(pins[name], floor), f"{name}: pinned {pins.get(name)}, floor {floor}"
+    for name in set(pins) - set(runtime):
+        assert name in test and same(pins[name], test[name]), f"{name}: pinned {pins[name]}, floor {test.get(name)}"

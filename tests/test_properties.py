@@ -91,14 +91,17 @@ def energy_scale(energy, works) -> float:
 
 
 def check_result(res, plant_=None, rtol=1e-6):
-    """A success: every array finite, E(t) - E(0) = W(t) to ``rtol`` of the energy scale, and the
-    velocity constraints held (|A v| stays at its start value, 0 up to round-off)."""
+    """A success: every array finite, E(t) - E(0) = W(t) to ``rtol`` of the energy scale (rtol None:
+    the caller checks the balance otherwise, see ``rk4_balance_converges``), and the velocity
+    constraints held (|A v| stays at its start value, 0 up to round-off)."""
     for k in ("t", "q", "v", "u", "energy", "work_input", "work_friction", "work_external"):
         a = np.asarray(res[k] if isinstance(res, dict) else getattr(res, k))
         assert np.all(np.isfinite(a)), f"{k} has NaN/inf in a successful result"
     get_ = (lambda k: res[k]) if isinstance(res, dict) else (lambda k: getattr(res, k))
     works = [get_("work_input"), get_("work_friction"), get_("work_external")]
     balance = np.abs(get_("energy") - get_("energy")[0] - sum(works)).max()
+    if rtol is None:
+        balance = 0.0
     # floor: round-off and the drift of a passive run, ~1e-8 of the energy itself (walking_leg at rest:
     # 4e-9 J of 0.3 J, with no change to measure it against)
     floor = 1e-8 * (1.0 + np.abs(get_("energy")).max())
@@ -227,11 +230,16 @@ def test_states(name, data):
                     "off_manifold" if mech.model.nq == mech.model.nv else None}
     assert mutation in valid_anyway, f"{mutation} was accepted"
     # five RK4 steps from an arbitrary state: the balance against the (small) energy change of so
-    # short a run is RK4's local error, 1e-4..1e-3 of it for the stiff compliant mechanisms; so no
-    # fixed bound: the balance must converge at RK4's order (dt and dt/2 over the same time)
-    check_result(res, pl, rtol=1e-2)
+    # short a run is RK4's local error (1e-4..1e-3 of it for the stiff compliant mechanisms, more
+    # than the round-off floor at a fast spin), so no fixed bound: the balance must converge at
+    # RK4's order (dt and dt/2 over the same time). An odd state the integrator accepts anyway
+    # (huge rates, a violated constraint on a plant without constraints) is outside RK4's asymptotic
+    # range: there only finite results and a balance within 1 % (no blow-up) are documented.
     if mutation == "none":
+        check_result(res, pl, rtol=None)
         rk4_balance_converges(lambda h: simulate(pl, q, v, 5 * dt, dt=h), dt)
+    else:
+        check_result(res, pl, rtol=1e-2)
 
 
 @pytest.mark.parametrize("name", MECHANISMS)
@@ -337,8 +345,8 @@ def test_integrator_settings(name, t_final, dt, integrator, rtol, max_step):
     if integrator == "adaptive":
         # the balance follows the tolerance: 1e-6 at rtol <= 1e-8, and 1e2 rtol at a looser one
         check_result(res, pl, rtol=max(1e-6, 1e2 * rtol) if rtol > 1e-8 else 1e-6)
-    else:
-        check_result(res, pl, rtol=1e-2)
+    else:                    # RK4: its balance error is its truncation error; it must converge at its order
+        check_result(res, pl, rtol=None)
         rk4_balance_converges(run, dt)
 
 

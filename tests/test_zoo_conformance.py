@@ -18,7 +18,10 @@ Checks (the functions ``check_*``):
   loaders          yourdfpy, MuJoCo (same joints, types, damping; same M(q) on fixed bases) and
                    Pinocchio with the spec's root joint;
   scenarios        every scenario runs 0.2 s with rk4 and adaptive without NaN, and its energy
-                   balance |E(t) - E(0) - W(t)| holds with W from an independent source;
+                   balance |E(t) - E(0) - W(t)| holds with W from independent sources: the URDF's
+                   damping, the actuated joints, each force element's declared law with frame
+                   velocities computed here (tests/_element_power.py), a prescribed drive's power
+                   from Pinocchio's CRBA/RNEA here; never the plant's own work integrals;
   passive          a "passive" scenario exists: no input, no friction, energy drift < 1e-8 (adaptive);
   printed_terms    with printed terms: 0 unexplained in ``check``, every term classified;
   notebook         notebooks/<name>.ipynb exists, equals its cells module if it has one, executes.
@@ -325,36 +328,48 @@ def _independent_element_work(mech, sc, tr):
     model = mech.model
     data = model.createData()
     power = np.zeros(len(tr.t))
-    left = np.zeros(len(tr.t))       # the drive's power with the input held over the interval before
     for k, (t, q, v) in enumerate(zip(tr.t, tr.q, tr.v)):
         EP.kinematics(model, data, q, v)
-        terms = [EP.element_terms(model, data, e, q, v, t) for e in plant.elements]
-        elements = sum(P for _, P in terms)
-        power[k] = left[k] = elements
-        if plant.prescribed is not None:
-            Q = [Q for Q, _ in terms]
-            power[k] += _drive_power(mech, plant, sc, model, data, q, v, tr.u[k], t, Q)
-            switched = k > 0 and np.any(tr.u[k] != tr.u[k - 1])
-            left[k] = elements + _drive_power(mech, plant, sc, model, data, q, v, tr.u[k - 1], t, Q) \
-                if switched else power[k]
-    if plant.prescribed is None:
-        return _simpson(tr.t, power)
-    # the drive's force follows the held input, which switches at samples: Simpson's rule on each pair
-    # of intervals with the value at its right end taken before the switch (exact quadrature needs a
-    # smooth integrand on each pair; a switch inside a pair, at an odd sample, is refused)
-    assert not any(np.any(tr.u[k] != tr.u[k - 1]) for k in range(1, len(tr.t), 2)), "input switch at an odd sample"
-    h = np.diff(tr.t)
+        power[k] = sum(P for _, P in (EP.element_terms(model, data, e, q, v, t) for e in plant.elements))
+    work = _simpson(tr.t, power)
+    if plant.prescribed is not None:
+        work = work + _drive_work(mech, plant, sc, tr)
+    return work
+
+
+def _drive_work(mech, plant, sc, tr, eps=1e-6):
+    """Work [J] of the drive of the prescribed coordinates at the samples. Its force follows the held
+    input, which may switch at every sample, so each interval [t_k, t_k+1] is integrated on its own
+    with u_k held: the trapezoid with its end corrections (Euler-Maclaurin), h/2 (P_k + P_k+1) +
+    h^2/12 (P'_k - P'_k+1), error ~h^5 per interval; P' by a forward difference along the state's
+    own derivative (v, a), step eps (its error ~eps P'' is negligible after the factor h^2/12)."""
+    model = mech.model
+    data = model.createData()
+
+    def power(q, v, u, t):
+        EP.kinematics(model, data, q, v)
+        Q = [Q for Q, _ in (EP.element_terms(model, data, e, q, v, t) for e in plant.elements)]
+        return _drive_power(mech, plant, sc, model, data, q, v, u, t, Q)
+
+    def value_and_slope(k, u):
+        q, v, t = tr.q[k], tr.v[k], tr.t[k]
+        P, a = power(q, v, u, t)
+        P1, _ = power(pin.integrate(model, q, eps * v), v + eps * a, u, t + eps)
+        return P, (P1 - P) / eps
+
     w = np.zeros(len(tr.t))
-    for k in range(2, len(tr.t), 2):
-        w[k] = w[k - 2] + (h[k - 2] + h[k - 1]) / 6 * (power[k - 2] + 4 * power[k - 1] + left[k])
+    for k in range(len(tr.t) - 1):
+        h = tr.t[k + 1] - tr.t[k]
+        (P0, D0), (P1, D1) = value_and_slope(k, tr.u[k]), value_and_slope(k + 1, tr.u[k])
+        w[k + 1] = w[k] + h / 2 * (P0 + P1) + h ** 2 / 12 * (D0 - D1)
     return w
 
 
 def _drive_power(mech, plant, sc, model, data, q, v, u, t, element_forces):
-    """f_b . v_b of the drive that imposes the prescribed coordinates b: a_b is given, the free
-    coordinates obey M_ff a_f = tau_f - h_f - M_fb a_b (Pinocchio's crba and rnea here), and
-    f_b = (M a + h - tau)_b, with tau from the actuated joints' names, the URDF's damping and the
-    elements' laws (tests/_element_power.py)."""
+    """(f_b . v_b, a): the power of the drive that imposes the prescribed coordinates b, and the
+    acceleration. a_b is given, the free coordinates obey M_ff a_f = tau_f - h_f - M_fb a_b
+    (Pinocchio's crba and rnea here), and f_b = (M a + h - tau)_b, with tau from the actuated joints'
+    names, the URDF's damping and the elements' laws (tests/_element_power.py)."""
     assert all(Q is not None for Q in element_forces), "an element without a generalised force law here"
     pm = plant.prescribed
     _, _, ab = pm.motion(t)
@@ -371,7 +386,7 @@ def _drive_power(mech, plant, sc, model, data, q, v, u, t, element_forces):
     a = np.zeros(model.nv)
     a[b] = ab
     a[f] = np.linalg.solve(M[np.ix_(f, f)], tau[f] - h[f] - M[np.ix_(f, b)] @ ab)
-    return float((M[b] @ a + h[b] - tau[b]) @ v[b])
+    return float((M[b] @ a + h[b] - tau[b]) @ v[b]), a
 
 
 def check_scenarios(name):
@@ -397,7 +412,8 @@ def check_scenarios(name):
             assert scale > 0, f"{what}: nothing moves"
             err = np.abs(dE - W)[even].max() / scale
             assert err <= BALANCE_TOL, (f"{what}: |E - E0 - W| = {err:.2e} of the energy scale {scale:.3g} J, with W "
-                                        f"from the URDF's damping and the actuated joints (plant's own balance: "
+                                        f"from the URDF's damping, the actuated joints and the elements' laws "
+                                        f"(plant's own balance: "
                                         f"{np.abs(dE - tr.work()).max() / scale:.2e})")
 
 
