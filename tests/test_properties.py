@@ -100,12 +100,12 @@ def check_result(res, plant_=None, rtol=1e-6):
     get_ = (lambda k: res[k]) if isinstance(res, dict) else (lambda k: getattr(res, k))
     works = [get_("work_input"), get_("work_friction"), get_("work_external")]
     balance = np.abs(get_("energy") - get_("energy")[0] - sum(works)).max()
-    if rtol is None:
-        balance = 0.0
     # floor: round-off and the drift of a passive run, ~1e-8 of the energy itself (walking_leg at rest:
     # 4e-9 J of 0.3 J, with no change to measure it against)
     floor = 1e-8 * (1.0 + np.abs(get_("energy")).max())
-    assert balance <= rtol * energy_scale(get_("energy"), works) + floor, (balance, energy_scale(get_("energy"), works))
+    if rtol is not None:
+        assert balance <= rtol * energy_scale(get_("energy"), works) + floor, (balance,
+                                                                               energy_scale(get_("energy"), works))
     if plant_ is not None and plant_.constraints:
         for q, v in zip(get_("q"), get_("v")):
             assert np.abs(plant_.constraint_matrix(q) @ v).max() < 1e-6
@@ -121,11 +121,14 @@ def check_error(exc, *names, kind=ZooError):
     assert shown, f"message names none of {names}: {msg}"
 
 
-def rk4_balance_converges(run, dt):
+def rk4_balance_converges(run, dt, plant_):
     """RK4's energy balance E - E0 - W is its own truncation error: halving dt must shrink it by at
     least 8 (4th order gives 16..32; 8 leaves room for the pre-asymptotic stiff mechanisms), unless
     it is at round-off already (the floor of ``check_result``). A wrong stage weight (first order) or a
-    work integral on other stages than the state's gives a ratio near 2 or none. Returns the finer run."""
+    work integral on other stages than the state's gives a ratio near 2 or none. Where a force law
+    changes branch during the run (an end stop or contact engaging: a kink in the right-hand side,
+    seen as a sign change of ``Plant.switching``) RK4 is first order across the kink: then the ratio
+    must exceed 2 (measured 5.7 for twip_extender's payload hitting its stop). Returns the finer run."""
     def imbalance(res):
         get_ = (lambda k: res[k]) if isinstance(res, dict) else (lambda k: getattr(res, k))
         works = [get_("work_input"), get_("work_friction"), get_("work_external")]
@@ -133,7 +136,12 @@ def rk4_balance_converges(run, dt):
         return err, 1e-8 * (1.0 + np.abs(get_("energy")).max())
     coarse, fine = run(dt), run(dt / 2)
     (e1, floor), (e2, _) = imbalance(coarse), imbalance(fine)
-    assert e2 <= floor or e2 <= e1 / 8, f"RK4 balance error {e1:.3g} at dt, {e2:.3g} at dt/2: not 4th order"
+    get_ = (lambda k: fine[k]) if isinstance(fine, dict) else (lambda k: getattr(fine, k))
+    sides = np.sign([plant_.switching(q, v) for q, v in zip(get_("q"), get_("v"))]).reshape(len(get_("q")), -1)
+    kink = sides.size > 0 and bool(np.any(sides != sides[0]))
+    need = 2 if kink else 8
+    assert e2 <= floor or e2 <= e1 / need, (f"RK4 balance error {e1:.3g} at dt, {e2:.3g} at dt/2: converges "
+                                            f"slower than {'1st order across a kink' if kink else '3rd order'}")
     return fine
 
 
@@ -237,7 +245,7 @@ def test_states(name, data):
     # range: there only finite results and a balance within 1 % (no blow-up) are documented.
     if mutation == "none":
         check_result(res, pl, rtol=None)
-        rk4_balance_converges(lambda h: simulate(pl, q, v, 5 * dt, dt=h), dt)
+        rk4_balance_converges(lambda h: simulate(pl, q, v, 5 * dt, dt=h), dt, pl)
     else:
         check_result(res, pl, rtol=1e-2)
 
@@ -347,7 +355,7 @@ def test_integrator_settings(name, t_final, dt, integrator, rtol, max_step):
         check_result(res, pl, rtol=max(1e-6, 1e2 * rtol) if rtol > 1e-8 else 1e-6)
     else:                    # RK4: its balance error is its truncation error; it must converge at its order
         check_result(res, pl, rtol=None)
-        rk4_balance_converges(run, dt)
+        rk4_balance_converges(run, dt, pl)
 
 
 def _bad_settings(**settings_) -> list:

@@ -21,7 +21,8 @@ Checks (the functions ``check_*``):
                    balance |E(t) - E(0) - W(t)| holds with W from independent sources: the URDF's
                    damping, the actuated joints, each force element's declared law with frame
                    velocities computed here (tests/_element_power.py), a prescribed drive's power
-                   from Pinocchio's CRBA/RNEA here; never the plant's own work integrals;
+                   from Pinocchio's CRBA/RNEA here; never the plant's own work integrals (a
+                   contact or end stop idle over 0.2 s is run on to LONG_HORIZON, so its law is checked);
   passive          a "passive" scenario exists: no input, no friction, energy drift < 1e-8 (adaptive);
   printed_terms    with printed terms: 0 unexplained in ``check``, every term classified;
   notebook         notebooks/<name>.ipynb exists, equals its cells module if it has one, executes.
@@ -61,6 +62,9 @@ HORIZON = 0.2            # [s] per scenario and integrator: enough to move, chea
 # integrators' own balance: 5e-16 .. 4e-9). A 1 % error in a damping coefficient or a wrong
 # sign in B gives >= 1e-4.
 BALANCE_TOL = 1e-6
+# a scenario whose contact or end stop has not engaged by HORIZON is run on to this [s] (or its end),
+# so that the element's law is checked (walking_leg's stance touches down at ~0.25 s)
+LONG_HORIZON = 0.5
 PASSIVE_DRIFT = 1e-8     # the issue's bound, relative to the run's largest kinetic energy, adaptive
 SAME = 1e-10             # MuJoCo vs Pinocchio mass matrices, relative: both are exact rigid-body algorithms
 
@@ -321,20 +325,25 @@ def _simpson(t, power):
 
 
 def _independent_element_work(mech, sc, tr):
-    """Work [J] of the force elements (and of the drive of prescribed coordinates) at the samples,
-    from each element's declared law and frame velocities computed here (tests/_element_power.py),
-    not from the plant's work_external."""
+    """(work [J] at the samples, idle) of the force elements (and of the drive of prescribed
+    coordinates), from each element's declared law and frame velocities computed here
+    (tests/_element_power.py), not from the plant's work_external. idle: the unilateral elements
+    (contacts, end stops: those with switching functions) that never engaged in the run."""
     mech, plant, _, _ = scenario_setup(mech, sc)          # the elements the scenario declares
     model = mech.model
     data = model.createData()
     power = np.zeros(len(tr.t))
+    acted = np.zeros(len(plant.elements), dtype=bool)
     for k, (t, q, v) in enumerate(zip(tr.t, tr.q, tr.v)):
         EP.kinematics(model, data, q, v)
-        power[k] = sum(P for _, P in (EP.element_terms(model, data, e, q, v, t) for e in plant.elements))
+        terms = [EP.element_terms(model, data, e, q, v, t) for e in plant.elements]
+        power[k] = sum(P for _, P in terms)
+        acted |= [P != 0 or (Q is not None and np.any(Q)) for Q, P in terms]
     work = _simpson(tr.t, power)
     if plant.prescribed is not None:
         work = work + _drive_work(mech, plant, sc, tr)
-    return work
+    idle = [type(e).__name__ for e, a in zip(plant.elements, acted) if hasattr(e, "switching") and not a]
+    return work, idle
 
 
 def _drive_work(mech, plant, sc, tr, eps=1e-6):
@@ -358,10 +367,14 @@ def _drive_work(mech, plant, sc, tr, eps=1e-6):
         return P, (P1 - P) / eps
 
     w = np.zeros(len(tr.t))
+    ends = value_and_slope(0, tr.u[0])
     for k in range(len(tr.t) - 1):
         h = tr.t[k + 1] - tr.t[k]
-        (P0, D0), (P1, D1) = value_and_slope(k, tr.u[k]), value_and_slope(k + 1, tr.u[k])
+        if k and np.any(tr.u[k] != tr.u[k - 1]):          # the input switched at t_k
+            ends = value_and_slope(k, tr.u[k])
+        (P0, D0), (P1, D1) = ends, value_and_slope(k + 1, tr.u[k])
         w[k + 1] = w[k] + h / 2 * (P0 + P1) + h ** 2 / 12 * (D0 - D1)
+        ends = (P1, D1)
     return w
 
 
@@ -393,10 +406,16 @@ def check_scenarios(name):
     mech0 = lz.load(name)
     for sc_name in mech0.spec.scenarios:
         for integrator in ("rk4", "adaptive"):
-            sc = mech0.spec.scenario(sc_name, mech0)
-            tr = lz.run_scenario(mech0, sc, t_final=min(HORIZON, sc.t_final), integrator=integrator)
-            what = f"{name}/{sc_name}/{integrator}"
-            assert tr.t[-1] == pytest.approx(min(HORIZON, sc.t_final), abs=1e-12), what
+            horizon = min(HORIZON, mech0.spec.scenario(sc_name, mech0).t_final)
+            while True:
+                sc = mech0.spec.scenario(sc_name, mech0)
+                tr, w_el, idle = _run_with_element_work(mech0, sc, horizon, integrator)
+                # a contact or end stop that never engaged was not checked: run on, up to LONG_HORIZON
+                if not idle or horizon >= min(LONG_HORIZON, sc.t_final):
+                    break
+                horizon = min(LONG_HORIZON, sc.t_final)
+            what = f"{name}/{sc_name}/{integrator} over {horizon:g} s"
+            assert tr.t[-1] == pytest.approx(horizon, abs=1e-12), what
             for field in ("q", "v", "u", "energy", "work_input", "work_friction", "work_external"):
                 assert np.all(np.isfinite(getattr(tr, field))), f"{what}: {field} has NaN/inf"
             mech = mech0 if tr.variant == mech0.variant else mech0.with_variant(tr.variant)
@@ -406,7 +425,6 @@ def check_scenarios(name):
             T = max(pin.computeKineticEnergy(mech.model, data, q, v) for q, v in zip(tr.q, tr.v))
             dE = tr.energy - tr.energy[0]
             even = slice(0, None, 2)
-            w_el = _independent_element_work(mech, sc, tr)
             W = w_in + w_fr + w_el      # element work (dampers, contacts, pushes, a prescribed drive): from here
             scale = max(np.abs(dE).max(), np.abs(w_in).max(), np.abs(w_fr).max(), np.abs(w_el).max(), T)
             assert scale > 0, f"{what}: nothing moves"
@@ -415,6 +433,12 @@ def check_scenarios(name):
                                         f"from the URDF's damping, the actuated joints and the elements' laws "
                                         f"(plant's own balance: "
                                         f"{np.abs(dE - tr.work()).max() / scale:.2e})")
+
+
+def _run_with_element_work(mech0, sc, horizon, integrator):
+    tr = lz.run_scenario(mech0, sc, t_final=horizon, integrator=integrator)
+    mech = mech0 if tr.variant == mech0.variant else mech0.with_variant(tr.variant)
+    return (tr, *_independent_element_work(mech, sc, tr))
 
 
 def check_passive(name):
