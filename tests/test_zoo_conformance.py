@@ -21,8 +21,7 @@ Checks (the functions ``check_*``):
                    balance |E(t) - E(0) - W(t)| holds with W from independent sources: the URDF's
                    damping, the actuated joints, each force element's declared law with frame
                    velocities computed here (tests/_element_power.py), a prescribed drive's power
-                   from Pinocchio's CRBA/RNEA here; never the plant's own work integrals (a
-                   contact or end stop idle over 0.2 s is run on to LONG_HORIZON, so its law is checked);
+                   from Pinocchio's CRBA/RNEA here; never the plant's own work integrals;
   passive          a "passive" scenario exists: no input, no friction, energy drift < 1e-8 (adaptive);
   printed_terms    with printed terms: 0 unexplained in ``check``, every term classified;
   notebook         notebooks/<name>.ipynb exists, equals its cells module if it has one, executes.
@@ -62,9 +61,6 @@ HORIZON = 0.2            # [s] per scenario and integrator: enough to move, chea
 # integrators' own balance: 5e-16 .. 4e-9). A 1 % error in a damping coefficient or a wrong
 # sign in B gives >= 1e-4.
 BALANCE_TOL = 1e-6
-# a scenario whose contact or end stop has not engaged by HORIZON is run on to this [s] (or its end),
-# so that the element's law is checked (walking_leg's stance touches down at ~0.25 s)
-LONG_HORIZON = 0.5
 PASSIVE_DRIFT = 1e-8     # the issue's bound, relative to the run's largest kinetic energy, adaptive
 SAME = 1e-10             # MuJoCo vs Pinocchio mass matrices, relative: both are exact rigid-body algorithms
 
@@ -406,14 +402,12 @@ def check_scenarios(name):
     mech0 = lz.load(name)
     for sc_name in mech0.spec.scenarios:
         for integrator in ("rk4", "adaptive"):
-            horizon = min(HORIZON, mech0.spec.scenario(sc_name, mech0).t_final)
-            while True:
-                sc = mech0.spec.scenario(sc_name, mech0)
-                tr, w_el, idle = _run_with_element_work(mech0, sc, horizon, integrator)
-                # a contact or end stop that never engaged was not checked: run on, up to LONG_HORIZON
-                if not idle or horizon >= min(LONG_HORIZON, sc.t_final):
-                    break
-                horizon = min(LONG_HORIZON, sc.t_final)
+            sc = mech0.spec.scenario(sc_name, mech0)
+            horizon = min(HORIZON, sc.t_final)
+            tr, w_el, idle = _run_with_element_work(mech0, sc, horizon, integrator)
+            # idle: contacts and end stops that did not engage within the horizon (walking_leg's foot
+            # lands at ~0.25 s; twip_extender's scenarios keep the payload inside its stroke), so their
+            # laws are checked by their own tests (test_ground_contact.py, test_end_stop.py), not here
             what = f"{name}/{sc_name}/{integrator} over {horizon:g} s"
             assert tr.t[-1] == pytest.approx(horizon, abs=1e-12), what
             for field in ("q", "v", "u", "energy", "work_input", "work_friction", "work_external"):
