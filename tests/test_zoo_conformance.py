@@ -321,25 +321,21 @@ def _simpson(t, power):
 
 
 def _independent_element_work(mech, sc, tr):
-    """(work [J] at the samples, idle) of the force elements (and of the drive of prescribed
-    coordinates), from each element's declared law and frame velocities computed here
-    (tests/_element_power.py), not from the plant's work_external. idle: the unilateral elements
-    (contacts, end stops: those with switching functions) that never engaged in the run."""
+    """Work [J] at the samples of the force elements (and of the drive of prescribed coordinates),
+    from each element's declared law and frame velocities computed here (tests/_element_power.py),
+    not from the plant's work_external."""
     mech, plant, _, _ = scenario_setup(mech, sc)          # the elements the scenario declares
     model = mech.model
     data = model.createData()
     power = np.zeros(len(tr.t))
-    acted = np.zeros(len(plant.elements), dtype=bool)
     for k, (t, q, v) in enumerate(zip(tr.t, tr.q, tr.v)):
         EP.kinematics(model, data, q, v)
         terms = [EP.element_terms(model, data, e, q, v, t) for e in plant.elements]
         power[k] = sum(P for _, P in terms)
-        acted |= [P != 0 or (Q is not None and np.any(Q)) for Q, P in terms]
     work = _simpson(tr.t, power)
     if plant.prescribed is not None:
         work = work + _drive_work(mech, plant, sc, tr)
-    idle = [type(e).__name__ for e, a in zip(plant.elements, acted) if hasattr(e, "switching") and not a]
-    return work, idle
+    return work
 
 
 def _drive_work(mech, plant, sc, tr, eps=1e-6):
@@ -404,10 +400,10 @@ def check_scenarios(name):
         for integrator in ("rk4", "adaptive"):
             sc = mech0.spec.scenario(sc_name, mech0)
             horizon = min(HORIZON, sc.t_final)
-            tr, w_el, idle = _run_with_element_work(mech0, sc, horizon, integrator)
-            # idle: contacts and end stops that did not engage within the horizon (walking_leg's foot
-            # lands at ~0.25 s; twip_extender's scenarios keep the payload inside its stroke), so their
-            # laws are checked by their own tests (test_ground_contact.py, test_end_stop.py), not here
+            tr, w_el = _run_with_element_work(mech0, sc, horizon, integrator)
+            # contacts and end stops that do not engage within the horizon (walking_leg's foot lands at
+            # ~0.25 s; twip_extender's scenarios keep the payload inside its stroke) are checked by their
+            # own tests (test_ground_contact.py, test_end_stop.py), not here
             what = f"{name}/{sc_name}/{integrator} over {horizon:g} s"
             assert tr.t[-1] == pytest.approx(horizon, abs=1e-12), what
             for field in ("q", "v", "u", "energy", "work_input", "work_friction", "work_external"):
@@ -432,7 +428,7 @@ def check_scenarios(name):
 def _run_with_element_work(mech0, sc, horizon, integrator):
     tr = lz.run_scenario(mech0, sc, t_final=horizon, integrator=integrator)
     mech = mech0 if tr.variant == mech0.variant else mech0.with_variant(tr.variant)
-    return (tr, *_independent_element_work(mech, sc, tr))
+    return tr, _independent_element_work(mech, sc, tr)
 
 
 def check_passive(name):
