@@ -19,7 +19,7 @@ Usage:
     python scripts/mutations.py NAME [NAME...]  # only these
     python scripts/mutations.py --full          # the whole fast suite for each (slow: ~the suite x N)
 
-Cost: one pytest run per mutation (10 s to 2 min on 2 cores); a mutation of the compiled kernel's
+Cost: one pytest run per mutation (3-11 s on 2 idle cores, the whole list 4 min); a mutation of the compiled kernel's
 source rebuilds the kernel (~1.5 min CPU) in a temporary cache of its own, so that the developer's
 cache (LAGRANGIAN_ZOO_CACHE) keeps its build for the others.
 """
