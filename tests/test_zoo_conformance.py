@@ -18,7 +18,10 @@ Checks (the functions ``check_*``):
   loaders          yourdfpy, MuJoCo (same joints, types, damping; same M(q) on fixed bases) and
                    Pinocchio with the spec's root joint;
   scenarios        every scenario runs 0.2 s with rk4 and adaptive without NaN, and its energy
-                   balance |E(t) - E(0) - W(t)| holds with W from an independent source;
+                   balance |E(t) - E(0) - W(t)| holds with W from independent sources: the URDF's
+                   damping, the actuated joints, each force element's declared law with frame
+                   velocities computed here (tests/_element_power.py), a prescribed drive's power
+                   from Pinocchio's CRBA/RNEA here; never the plant's own work integrals;
   passive          a "passive" scenario exists: no input, no friction, energy drift < 1e-8 (adaptive);
   printed_terms    with printed terms: 0 unexplained in ``check``, every term classified;
   root_wrench      a planar or free-flyer root supplies only what the declared supports can
@@ -40,6 +43,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
+import _element_power as EP
 from _zoo_toy import TOY, make_repo, spec
 
 import lagrangian_zoo as lz
@@ -50,6 +54,7 @@ from lagrangian_zoo.mechanism import Mechanism
 from lagrangian_zoo.model_card import (card_path, generated_card, generated_readme, mechanism_row,
                                        mechanism_table_markdown, read_section)
 from lagrangian_zoo.paths import notebooks_dir, readme_path, robots_dir
+from lagrangian_zoo.run import scenario_setup
 from lagrangian_zoo.simulate import as_inputs
 from lagrangian_zoo.validation import check_inertia
 
@@ -315,14 +320,101 @@ def _independent_work(mech, tr, inputs_hold: bool, friction: bool, scenario=None
     return w_in, w_fr
 
 
+def _simpson(t, power):
+    """Cumulative integral of power [W] over the samples by Simpson's rule, at the even samples."""
+    h = np.diff(t)
+    w = np.zeros(len(t))
+    for k in range(2, len(t), 2):
+        w[k] = w[k - 2] + (h[k - 2] + h[k - 1]) / 6 * (power[k - 2] + 4 * power[k - 1] + power[k])
+    return w
+
+
+def _independent_element_work(mech, sc, tr):
+    """Work [J] at the samples of the force elements (and of the drive of prescribed coordinates),
+    from each element's declared law and frame velocities computed here (tests/_element_power.py),
+    not from the plant's work_external."""
+    mech, plant, _, _ = scenario_setup(mech, sc)          # the elements the scenario declares
+    model = mech.model
+    data = model.createData()
+    power = np.zeros(len(tr.t))
+    for k, (t, q, v) in enumerate(zip(tr.t, tr.q, tr.v)):
+        EP.kinematics(model, data, q, v)
+        terms = [EP.element_terms(model, data, e, q, v, t) for e in plant.elements]
+        power[k] = sum(P for _, P in terms)
+    work = _simpson(tr.t, power)
+    if plant.prescribed is not None:
+        work = work + _drive_work(mech, plant, sc, tr)
+    return work
+
+
+def _drive_work(mech, plant, sc, tr, eps=1e-6):
+    """Work [J] of the drive of the prescribed coordinates at the samples. Its force follows the held
+    input, which may switch at every sample, so each interval [t_k, t_k+1] is integrated on its own
+    with u_k held: the trapezoid with its end corrections (Euler-Maclaurin), h/2 (P_k + P_k+1) +
+    h^2/12 (P'_k - P'_k+1), error ~h^5 per interval; P' by a forward difference along the state's
+    own derivative (v, a), step eps (its error ~eps P'' is negligible after the factor h^2/12)."""
+    model = mech.model
+    data = model.createData()
+
+    def power(q, v, u, t):
+        EP.kinematics(model, data, q, v)
+        Q = [Q for Q, _ in (EP.element_terms(model, data, e, q, v, t) for e in plant.elements)]
+        return _drive_power(mech, plant, sc, model, data, q, v, u, t, Q)
+
+    def value_and_slope(k, u):
+        q, v, t = tr.q[k], tr.v[k], tr.t[k]
+        P, a = power(q, v, u, t)
+        P1, _ = power(pin.integrate(model, q, eps * v), v + eps * a, u, t + eps)
+        return P, (P1 - P) / eps
+
+    w = np.zeros(len(tr.t))
+    ends = value_and_slope(0, tr.u[0])
+    for k in range(len(tr.t) - 1):
+        h = tr.t[k + 1] - tr.t[k]
+        if k and np.any(tr.u[k] != tr.u[k - 1]):          # the input switched at t_k
+            ends = value_and_slope(k, tr.u[k])
+        (P0, D0), (P1, D1) = ends, value_and_slope(k + 1, tr.u[k])
+        w[k + 1] = w[k] + h / 2 * (P0 + P1) + h ** 2 / 12 * (D0 - D1)
+        ends = (P1, D1)
+    return w
+
+
+def _drive_power(mech, plant, sc, model, data, q, v, u, t, element_forces):
+    """(f_b . v_b, a): the power of the drive that imposes the prescribed coordinates b, and the
+    acceleration. a_b is given, the free coordinates obey M_ff a_f = tau_f - h_f - M_fb a_b
+    (Pinocchio's crba and rnea here), and f_b = (M a + h - tau)_b, with tau from the actuated joints'
+    names, the URDF's damping and the elements' laws (tests/_element_power.py)."""
+    assert all(Q is not None for Q in element_forces), "an element without a generalised force law here"
+    pm = plant.prescribed
+    _, _, ab = pm.motion(t)
+    B = np.zeros((model.nv, len(mech.spec.actuated)))
+    for i, jn in enumerate(mech.spec.actuated):
+        B[model.joints[model.getJointId(jn)].idx_v, i] = 1.0
+    tau = B @ u + sum(element_forces, np.zeros(model.nv))
+    if sc.friction:      # the library's regularised Coulomb law (the exact one is not used with a drive)
+        tau = tau - model.damping * v - model.friction * np.tanh(v / plant.v_eps)
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    h = pin.rnea(model, data, q, v, np.zeros(model.nv))
+    b, f = pm.idx_v, pm.free
+    a = np.zeros(model.nv)
+    a[b] = ab
+    a[f] = np.linalg.solve(M[np.ix_(f, f)], tau[f] - h[f] - M[np.ix_(f, b)] @ ab)
+    return float((M[b] @ a + h[b] - tau[b]) @ v[b]), a
+
+
 def check_scenarios(name):
     mech0 = lz.load(name)
     for sc_name in mech0.spec.scenarios:
         for integrator in ("rk4", "adaptive"):
             sc = mech0.spec.scenario(sc_name, mech0)
-            tr = lz.run_scenario(mech0, sc, t_final=min(HORIZON, sc.t_final), integrator=integrator)
-            what = f"{name}/{sc_name}/{integrator}"
-            assert tr.t[-1] == pytest.approx(min(HORIZON, sc.t_final), abs=1e-12), what
+            horizon = min(HORIZON, sc.t_final)
+            tr, w_el = _run_with_element_work(mech0, sc, horizon, integrator)
+            # contacts and end stops that do not engage within the horizon (walking_leg's foot lands at
+            # ~0.25 s; twip_extender's scenarios keep the payload inside its stroke) are checked by their
+            # own tests (test_ground_contact.py, test_end_stop.py), not here
+            what = f"{name}/{sc_name}/{integrator} over {horizon:g} s"
+            assert tr.t[-1] == pytest.approx(horizon, abs=1e-12), what
             for field in ("q", "v", "u", "energy", "work_input", "work_friction", "work_external"):
                 assert np.all(np.isfinite(getattr(tr, field))), f"{what}: {field} has NaN/inf"
             mech = mech0 if tr.variant == mech0.variant else mech0.with_variant(tr.variant)
@@ -332,13 +424,20 @@ def check_scenarios(name):
             T = max(pin.computeKineticEnergy(mech.model, data, q, v) for q, v in zip(tr.q, tr.v))
             dE = tr.energy - tr.energy[0]
             even = slice(0, None, 2)
-            W = w_in + w_fr + tr.work_external      # element work (dampers, pushes): the plant's own
-            scale = max(np.abs(dE).max(), np.abs(w_in).max(), np.abs(w_fr).max(), np.abs(tr.work_external).max(), T)
+            W = w_in + w_fr + w_el      # element work (dampers, contacts, pushes, a prescribed drive): from here
+            scale = max(np.abs(dE).max(), np.abs(w_in).max(), np.abs(w_fr).max(), np.abs(w_el).max(), T)
             assert scale > 0, f"{what}: nothing moves"
             err = np.abs(dE - W)[even].max() / scale
             assert err <= BALANCE_TOL, (f"{what}: |E - E0 - W| = {err:.2e} of the energy scale {scale:.3g} J, with W "
-                                        f"from the URDF's damping and the actuated joints (plant's own balance: "
+                                        f"from the URDF's damping, the actuated joints and the elements' laws "
+                                        f"(plant's own balance: "
                                         f"{np.abs(dE - tr.work()).max() / scale:.2e})")
+
+
+def _run_with_element_work(mech0, sc, horizon, integrator):
+    tr = lz.run_scenario(mech0, sc, t_final=horizon, integrator=integrator)
+    mech = mech0 if tr.variant == mech0.variant else mech0.with_variant(tr.variant)
+    return tr, _independent_element_work(mech, sc, tr)
 
 
 def check_passive(name):

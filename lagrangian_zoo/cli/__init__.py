@@ -91,9 +91,10 @@ def _silence_stdout():
     except OSError:
         pass
     try:
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-    except (OSError, ValueError):   # a stdout without a file descriptor (captured, io.StringIO)
-        pass
+        fd = sys.stdout.fileno()
+    except (OSError, ValueError):      # a stream without a descriptor (captured, notebook): nothing to flush at exit
+        return
+    os.dup2(os.open(os.devnull, os.O_WRONLY), fd)
 
 
 if __name__ == "__main__":
