@@ -207,15 +207,26 @@ def test_free_flyer_with_frame_spring_and_joint_spring(integrator, tol):
             assert_reference(res.trajectory(i), plant, Q[i], V[i], 0.1, 1e-3, u_of=inputs)
 
 
-def test_vectorised_joint_springs_and_constraints():
-    """Joint springs differing per row (vectorised path), and a velocity constraint (per-row
-    Plant.evaluate) on the skate."""
+@pytest.mark.parametrize("mode", ["off", "require"])
+def test_vectorised_joint_springs_and_constraints(mode):
+    """Joint springs differing per row, and a velocity constraint on the skate: with the kernel off,
+    the Python batch's vectorised path and its per-row Plant.evaluate path; with it required, the
+    compiled kernel (which now covers both). Both against simulate and the independent reference."""
+    from lagrangian_zoo import kernel
+    with kernel.using(mode):
+        _joint_springs_and_constraints(compiled=mode == "require")
+
+
+def _joint_springs_and_constraints(compiled):
     model = G.skate()
     plants = [Plant(model, elements=[JointSpring("yaw", k=k, c=0.05, theta0=0.1)]) for k in (1.0, 2.0, 3.0)]
     Q = np.array([[0.0, 0.0, 0.3], [0.1, 0.0, -0.2], [0.0, 0.2, 0.5]])
     V = np.array([[0.2, 0.1, 1.0], [0.0, 0.3, -1.0], [0.1, 0.1, 0.0]])
     res = simulate_batch(plants, Q, V, 0.3, dt=1e-3)
-    assert res.info["paths"] == "1 dynamics group(s)"                       # all vectorised
+    if compiled:
+        assert res.info["paths"].startswith("compiled RK4 kernel")
+    else:
+        assert res.info["paths"].startswith("1 dynamics group(s);")           # all vectorised
     for i, p in enumerate(plants):
         assert_same(simulate(p, Q[i], V[i], 0.3, dt=1e-3), res.trajectory(i), RK4_TOL)
         assert_reference(res.trajectory(i), p, Q[i], V[i], 0.3, 1e-3)
@@ -223,6 +234,7 @@ def test_vectorised_joint_springs_and_constraints():
     cplant = Plant(G.skate(), constraints=[LinearVelocityConstraint(A)])
     V[:, 1] = V[:, 0]
     res = simulate_batch(cplant, Q, V, 0.3, dt=1e-3)
+    # a LinearVelocityConstraint is not compiled (kernel.eligible names it): per-row Plant.evaluate
     assert "per-row Plant.evaluate" in res.info["paths"]
     for i in range(3):
         assert_same(simulate(cplant, Q[i], V[i], 0.3, dt=1e-3), res.trajectory(i), RK4_TOL)
