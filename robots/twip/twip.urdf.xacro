@@ -23,7 +23,7 @@
   <xacro:arg name="m" default="0.6"/>         <!-- body (pendulum) mass [kg], NXTway-GS M -->
   <xacro:arg name="l" default="0.072"/>       <!-- axle to body COM [m], NXTway-GS L = H/2 -->
   <xacro:arg name="IM" default="0.0010367999999999998"/>  <!-- body pitch inertia about its COM [kg m^2], NXTway-GS J_psi = M L^2/3 -->
-  <xacro:arg name="Jyaw" default="0.00106"/>  <!-- body yaw inertia about its COM [kg m^2], NXTway-GS J_phi = M (W^2 + D^2)/12 -->
+  <xacro:arg name="Jyaw" default="0.0010600000000000002"/>  <!-- body yaw inertia about its COM [kg m^2], NXTway-GS J_phi = M (W^2 + D^2)/12 = 0.6 (0.14^2 + 0.04^2) / 12, written as the float the formula gives (1.06e-3) so that plain xacro equals the derived default -->
   <xacro:arg name="Jroll" default="0.0020167999999999996"/>  <!-- body roll inertia about its COM [kg m^2], chosen: box M (W^2 + H^2)/12 -->
   <xacro:arg name="H" default="0.144"/>       <!-- body height [m], NXTway-GS H (display) -->
   <xacro:arg name="D" default="0.04"/>        <!-- body depth [m], NXTway-GS D (display) -->
