@@ -79,13 +79,15 @@ def joint_friction(model, v, damping=None, coulomb=None, v_eps: float = COULOMB_
     return friction_law(v, b, mu if np.any(mu) else None, v_eps)
 
 
-def friction_stiffness(model, data, q, v_eps: float = COULOMB_V_EPS, basis=None) -> float:
+def friction_stiffness(model, data, q, v_eps: float = COULOMB_V_EPS, basis=None, D=None) -> float:
     """Fastest rate [1/s] of joint friction linearised at v = 0: the largest eigenvalue of
     M^-1 diag(b + mu / v_eps) (b = model.damping, mu = model.friction). With velocity constraints,
     ``basis`` S (nv x k, the admissible velocities v = S nu) gives the rate of the constrained
     motion, (S^T M S)^-1 S^T D S: a rolling wheel's friction acts against the whole vehicle's
-    inertia, not the wheel's own."""
-    D = -friction_law_jacobian(np.zeros(model.nv), np.asarray(model.damping), np.asarray(model.friction), v_eps)
+    inertia, not the wheel's own. ``D``: the damping matrix at rest instead of the URDF's diagonal
+    (``Plant.rest_damping``: with friction elements between joints)."""
+    if D is None:
+        D = -friction_law_jacobian(np.zeros(model.nv), np.asarray(model.damping), np.asarray(model.friction), v_eps)
     M = mass_matrix(model, data, q)
     if basis is not None:
         D, M = basis.T @ D @ basis, basis.T @ M @ basis

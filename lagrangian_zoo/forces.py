@@ -137,6 +137,53 @@ class JointSpring:
 
 
 @dataclass
+class RelativeJointFriction:
+    """Bearing friction on the rate of one 1-dof joint relative to another about the same axis:
+    w = v_joint - v_reference [rad/s or m/s], tau = ``dynamics.friction_law(w, b, mu, v_eps)``
+    [N m or N], applied +tau on ``joint`` and -tau on ``reference`` (action and reaction: the
+    bearing's two races, e.g. a wheel and the body its motor and bearing are mounted on, when both
+    joints hang from the same parent). b [N m s/rad or N s/m], mu [N m or N], v_eps [rad/s or m/s].
+    Its power tau w <= 0 is all dissipated: no stored energy, booked with the elements' power.
+    Coulomb: always the regularised law (a Plant's coulomb="exact" covers the URDF joints only)."""
+    joint: str
+    reference: str
+    b: float
+    mu: float = 0.0
+    v_eps: float | None = None   # None: the Plant's v_eps (the URDF joints' Coulomb width), set by Plant
+    stores_energy = False
+    is_friction = True    # a Plant built with friction=False leaves it out, as the URDF's friction
+
+    def rest_damping(self, nv: int) -> np.ndarray:
+        """d(force)/dv at w = 0, negated (nv x nv): (b + mu / v_eps) (e_a - e_b)(e_a - e_b)^T, for the
+        RK4 stiffness bound (dynamics.friction_stiffness)."""
+        e = np.zeros(nv)
+        e[self._iv], e[self._ir] = 1.0, -1.0
+        return (self.b + (self.mu / self.v_eps if self.mu else 0.0)) * np.outer(e, e)
+
+    def bind(self, model):
+        self._iv = joint_slot(model, self.joint, purpose="RelativeJointFriction").idx_v
+        self._ir = joint_slot(model, self.reference, purpose="RelativeJointFriction").idx_v
+        return self
+
+    def torque(self, v) -> float:
+        """The law on the relative rate [N m or N]: -b w - mu tanh(w / v_eps) (dynamics.friction_law)."""
+        from .dynamics import friction_law
+        w = v[self._iv] - v[self._ir]
+        v_eps = 1e-3 if self.v_eps is None else self.v_eps   # unbound use: dynamics.COULOMB_V_EPS
+        return float(friction_law(np.array([w]), self.b, self.mu if self.mu else None, v_eps)[0])
+
+    def generalized_force(self, model, data, q, v, t) -> np.ndarray:
+        f = np.zeros(model.nv)
+        tau = self.torque(v)
+        f[self._iv] += tau
+        f[self._ir] -= tau
+        return f
+
+    def potential_energy(self, model, data, q) -> float:
+        return 0.0
+
+
+@dataclass
 class ExternalForce:
     """A force or wrench applied at a frame's origin, in world axes: fn(t [s], q, v) returns a
     force (3,) [N] or a wrench (6,: force [N], torque [N m]). Its work is external (not stored)."""

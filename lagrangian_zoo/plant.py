@@ -28,7 +28,8 @@ class Plant:
     """model, data and the forces ABA does not know about.
 
     B: (nv x nu) input map from actuator inputs u to generalised forces.
-    friction: apply the URDF's damping/friction (see ``dynamics.joint_friction``).
+    friction: apply the URDF's damping/friction (see ``dynamics.joint_friction``) and the friction
+    elements (those with ``is_friction``, e.g. ``forces.RelativeJointFriction``).
     elements: force elements (``lagrangian_zoo.forces``); constraints: velocity constraints.
     coulomb: "regularised" (default): Coulomb friction -mu tanh(v / v_eps), smooth, for both
     integrators; "exact": set-valued Coulomb friction with stick-slip, integrated only by the
@@ -45,7 +46,10 @@ class Plant:
         self.B = np.eye(model.nv) if B is None else np.asarray(B, dtype=float)
         self.friction = friction
         self.v_eps = v_eps
-        self.elements = [e.bind(model) for e in elements]
+        # friction elements (``is_friction``: bearing friction between two joints) follow ``friction``
+        # and take the plant's Coulomb width when they state none
+        self.elements = [_with_v_eps(e, v_eps).bind(model) for e in elements
+                         if friction or not getattr(e, "is_friction", False)]
         self.constraints = [c.bind(model) for c in constraints]
         self.nu = self.B.shape[1]
         # snapshot of the URDF's coefficients: reading model.damping converts from Eigen each time
@@ -62,6 +66,18 @@ class Plant:
             from .errors import ZooError
             raise ZooError("a plant with prescribed coordinates cannot also have velocity constraints or exact "
                            "Coulomb friction")
+
+    def rest_damping(self) -> np.ndarray:
+        """The friction's damping matrix at rest (nv x nv) [N m s/rad or N s/m]: the URDF joints'
+        diag(b + mu / v_eps) and the friction elements' (``rest_damping``); zero without friction."""
+        D = np.zeros((self.nv, self.nv))
+        if not self.friction:
+            return D
+        D -= dynamics.friction_law_jacobian(np.zeros(self.nv), self._damping, self._coulomb, self.v_eps)
+        for e in self.elements:
+            if getattr(e, "is_friction", False):
+                D += e.rest_damping(self.nv)
+        return D
 
     @property
     def exact_coulomb(self) -> bool:
@@ -356,3 +372,11 @@ class PrescribedMotion:
         q, v = np.array(q, dtype=float), np.array(v, dtype=float)
         q[self.idx_q], v[self.idx_v] = qb, vb
         return q, v
+
+
+def _with_v_eps(element, v_eps):
+    """A friction element with the plant's Coulomb width when it states none (a copy)."""
+    if getattr(element, "is_friction", False) and getattr(element, "v_eps", 0.0) is None:
+        import dataclasses
+        return dataclasses.replace(element, v_eps=v_eps)
+    return element

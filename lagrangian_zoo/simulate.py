@@ -510,13 +510,19 @@ def _switch_mode(plant, mode, fired, y_end, q_a, t, u_fn, nv):
 def _check_rk4_stiffness(plant, q0, dt):
     """Refuse an RK4 step beyond its stability limit for the joint friction (stiff with Coulomb's
     regularised law: rate ~ mu / (v_eps M)); it would chatter at ~v_eps instead of resting."""
-    if not plant.friction or not (np.any(plant.model.damping) or np.any(plant.model.friction)):
+    if not plant.friction:
+        return
+    D = plant.rest_damping() if hasattr(plant, "rest_damping") else None   # friction elements included
+    if D is None:
+        D = -dynamics.friction_law_jacobian(np.zeros(plant.model.nv), np.asarray(plant.model.damping),
+                                            np.asarray(plant.model.friction), plant.v_eps)
+    if not np.any(D):
         return
     basis = None
     if getattr(plant, "constraints", None):  # the constrained motion's inertia (see friction_stiffness)
         import scipy.linalg
         basis = scipy.linalg.null_space(plant.constraint_matrix(q0))
-    rate = dynamics.friction_stiffness(plant.model, plant.data, q0, plant.v_eps, basis)
+    rate = dynamics.friction_stiffness(plant.model, plant.data, q0, plant.v_eps, basis, D=D)
     if dt * rate > dynamics.RK4_STABILITY:
         raise ZooError(f"dt = {dt:g} s is beyond RK4's stability limit {dynamics.RK4_STABILITY / rate:.3g} s for "
                        f"this joint friction (rate {rate:.3g} 1/s); use a smaller dt, the adaptive integrator, "

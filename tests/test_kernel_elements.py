@@ -28,7 +28,8 @@ from reference_step import rk4_run
 import lagrangian_zoo as lz
 from lagrangian_zoo import kernel
 from lagrangian_zoo.batch import simulate_batch
-from lagrangian_zoo.forces import Bushing, EndStop, ExternalForce, GroundContact, JointSpring, SpringDamper
+from lagrangian_zoo.forces import (Bushing, EndStop, ExternalForce, GroundContact, JointSpring, RelativeJointFriction,
+                                   SpringDamper)
 from lagrangian_zoo.inputs import ZeroOrderHold
 from lagrangian_zoo.plant import Plant
 from lagrangian_zoo.reduced import PartitionBasis, reduced_acceleration
@@ -112,6 +113,9 @@ ELEMENT_CASES = {
     # the tip starts 2 mm above the ground, falling and sliding: touchdown, friction cone, lift-off
     "ground_contact": lambda m, q: [GroundContact("arm_tip", k=3e3, c=10.0, mu=0.6, v_eps=1e-2,
                                                   height=_tip_height(m, q) - 0.002, d_c=1e-3)],
+    # bearing friction between two joints, viscous and Coulomb (v_eps wide enough for RK4 at 1 ms)
+    "relative_friction": lambda m, q: [RelativeJointFriction("arm_joint", "slider_joint", b=0.05, mu=0.02,
+                                                             v_eps=0.1)],
 }
 
 

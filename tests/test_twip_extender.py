@@ -263,6 +263,72 @@ def test_sky_hook_by_centroidal_momentum(variant, moment):
     assert w.representable() == (moment == 0.0)
 
 
+@pytest.mark.parametrize("variant, moment", [("consistent", 0.0), ("paper", 1.0)])
+def test_wheel_friction_sky_hook_by_centroidal_momentum(variant, moment):
+    """The wheel bearings' friction, no input: at rest upright with the left wheel turning at
+    1 rad/s relative to the chassis (link 1 at rest, so also relative to link 1; the other joints
+    at rest: a turn about the right wheel), viscous only
+    (cv = 1 N m s/rad, cc = 0). The friction torque on the wheel is -cv * 1 = -1 N m. Default (the
+    bearing on link 1: the reaction +1 N m on link 1, internal): the momentum about the contact line
+    changes by 0; paper (eqs. 30-33, the reaction on the level chassis): by -1 N m, from the root.
+    Independent of lagrangian_zoo.supports (Pinocchio's centroidal dynamics), and supports agrees."""
+    from lagrangian_zoo import supports
+    mech = lz.load("twip_extender", variant=variant, cv=1.0, cc=0.0)
+    plant = mech.plant(friction=True)
+    q, v = mech.to_model([0.0, 0.0, 0.0, 0.0, 0.1])
+    # an admissible velocity with the left wheel at 1 rad/s relative to the chassis, link 1 at rest
+    iw = mech.model.joints[mech.model.getJointId("wheel_left_joint")].idx_v
+    import scipy.linalg
+    N = scipy.linalg.null_space(plant.constraint_matrix(q))
+    il1 = mech.model.joints[mech.model.getJointId("link1_joint")].idx_v
+    il2 = mech.model.joints[mech.model.getJointId("link2_joint")].idx_v
+    ip = mech.model.joints[mech.model.getJointId("payload_joint")].idx_v
+    ir = mech.model.joints[mech.model.getJointId("wheel_right_joint")].idx_v
+    # rows: left wheel rate 1; right wheel, link 1, link 2 and payload at rest (a turn about the right wheel)
+    E = np.zeros((5, mech.model.nv))
+    E[0, iw], E[1, ir], E[2, il1], E[3, il2], E[4, ip] = 1, 1, 1, 1, 1
+    c, *_ = np.linalg.lstsq(E @ N, [1.0, 0, 0, 0, 0], rcond=None)
+    v = N @ c
+    np.testing.assert_allclose(E @ v, [1.0, 0, 0, 0, 0], atol=1e-12)
+    u = np.array([0.0, 0.0, 0.0, (mech.params["M2u"] + mech.params["M"]) * mech.params["g"]])  # Fa holds the load
+    a = plant.acceleration(q, v, u)
+    model, data = mech.model, mech.model.createData()
+    pin.computeCentroidalMomentumTimeVariation(model, data, q, v, a)
+    com = pin.centerOfMass(model, data, q)
+    dL = data.dhg.angular + np.cross(com, data.dhg.linear)   # about the contact line (world y at the origin)
+    assert abs(com[0]) < 1e-12
+    # about a fixed line the rate of angular momentum is the external moment, whatever the motion;
+    # gravity (COM above the line) and the floor (on the line) give none: it is the root's
+    assert dL[1] == pytest.approx(-moment, abs=1e-12)
+    w = supports.root_wrench(mech, q, v, u, friction=True)
+    assert w.residual_moment[1] == pytest.approx(-moment, abs=1e-12)
+    assert w.representable() == (moment == 0.0)
+
+
+def test_relative_joint_friction_law_by_hand():
+    """forces.RelativeJointFriction against a hand value: w = v_a - v_b = 0.3 - (-0.2) = 0.5 rad/s,
+    b = 0.1, mu = 0.02, v_eps = 1e-3: tau = -0.05 - 0.02 tanh(500) = -0.07 (tanh(500) = 1 to
+    round-off) on a, +0.07 on b; power tau w = -0.035 W. Sticking: at w = 1e-4 rad/s (inside the
+    regularised band) |tau| = 0.1e-4 + 0.02 tanh(0.1) = 2.0034e-3 < mu (it holds, not slides);
+    sliding the other way flips the sign. Equal rates give no torque (a rigid pair)."""
+    from lagrangian_zoo.forces import RelativeJointFriction
+    mech = lz.load("twip_extender")
+    e = RelativeJointFriction("wheel_left_joint", "link1_joint", b=0.1, mu=0.02).bind(mech.model)
+    ia, ib = e._iv, e._ir
+    v = np.zeros(mech.model.nv)
+    v[ia], v[ib] = 0.3, -0.2
+    f = e.generalized_force(mech.model, None, None, v, 0.0)
+    assert f[ia] == pytest.approx(-0.07, abs=1e-12) and f[ib] == pytest.approx(0.07, abs=1e-12)
+    assert np.count_nonzero(f) == 2
+    assert f @ v == pytest.approx(-0.035, abs=1e-12)
+    v[ia], v[ib] = 1e-4, 0.0
+    assert e.torque(v) == pytest.approx(-(0.1e-4 + 0.02 * np.tanh(0.1)), abs=1e-15)
+    v[ia] = -0.3
+    assert e.torque(v) == pytest.approx(0.1 * 0.3 + 0.02, abs=1e-12)
+    v[ia] = v[ib] = 0.7
+    assert e.torque(v) == 0.0
+
+
 def test_generalised_forces_by_virtual_power(mech):
     """B of both arrangements against the hand virtual power: default (wheel motors and the link-2
     motor on link 1) TL (dL' - th1') + TR (dR' - th1') + Tm (th2' - th1') + Fa Q', i.e.

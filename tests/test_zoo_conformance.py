@@ -394,14 +394,14 @@ ROOT_STATES = 4   # the declared equilibria at rest and random admissible states
 
 
 def check_root_wrench(name, variant="consistent"):
-    """No sky-hook: friction off (the URDF's joint friction acts on relative joint rates: a separate
-    question), inputs within +-1 N m or N."""
+    """No sky-hook, friction on (the URDF's joint friction and the friction elements: a bearing's
+    friction must react on the body it is mounted on, as a motor's torque), inputs within +-1 N m or N."""
     from lagrangian_zoo import supports
     mech = lz.load(name, variant=variant)
     if mech.spec.root_joint is None:
         return   # fixed base: bolted to the world by design
     for q, v, u in supports.sample_states(mech, ROOT_STATES, seed=0):
-        w = supports.root_wrench(mech, q, v, u, friction=False)
+        w = supports.root_wrench(mech, q, v, u, friction=True)
         assert w.representable(), f"{name} ({variant}): {w.describe()}"
 
 

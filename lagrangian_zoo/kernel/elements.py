@@ -19,7 +19,8 @@ import numpy as np
 
 # the kernel's item kinds (enum ItemKind in rk4_kernel.cpp)
 KINDS = {"joint_spring": 1, "spring_damper": 2, "end_stop": 3, "bushing": 4, "ground_contact": 5,
-         "rail_contact": 6, "joint_pulse": 7, "frame_push": 8, "rolling_wheel": 101, "prescribed": 201}
+         "rail_contact": 6, "joint_pulse": 7, "frame_push": 8, "relative_friction": 9,
+         "rolling_wheel": 101, "prescribed": 201}
 # rail height profiles of "rail_contact" (rail_height in rk4_kernel.cpp)
 PROFILES = {None: 0, "raised_cosine": 1}
 
@@ -78,6 +79,10 @@ def _frame_push(e, model):
     return "frame_push", [j], [*e.force, e.start, e.duration, *p]
 
 
+def _relative_friction(e, model):
+    return "relative_friction", [e._iv, e._ir], [e.b, e.mu, e.v_eps]
+
+
 def _rolling_wheel(c, model):
     return "rolling_wheel", [int(c.joint_id), int(c.rows)], [c.radius, *c.n, *c.axis_local, *np.ravel(c.T)]
 
@@ -85,10 +90,10 @@ def _rolling_wheel(c, model):
 def _describers():
     from ..constraints import RollingWheel
     from ..control.disturbance import FramePush, JointTorquePulse
-    from ..forces import Bushing, EndStop, GroundContact, JointSpring, SpringDamper
+    from ..forces import Bushing, EndStop, GroundContact, JointSpring, RelativeJointFriction, SpringDamper
     return {JointSpring: _joint_spring, SpringDamper: _spring_damper, EndStop: _end_stop, Bushing: _bushing,
             GroundContact: _ground_contact, JointTorquePulse: _joint_pulse, FramePush: _frame_push,
-            RollingWheel: _rolling_wheel}
+            RollingWheel: _rolling_wheel, RelativeJointFriction: _relative_friction}
 
 
 DESCRIBERS: dict = {}

@@ -108,7 +108,7 @@ static JointIndex add_joint(Model &m, int parent, int kind, const Eigen::Vector3
 // ---------------------------------------------------------------------------------------------
 enum ItemKind {
   E_JOINT_SPRING = 1, E_SPRING_DAMPER = 2, E_END_STOP = 3, E_BUSHING = 4, E_GROUND_CONTACT = 5,
-  E_WHEEL_RAIL = 6, E_JOINT_PULSE = 7, E_FRAME_PUSH = 8, C_ROLLING_WHEEL = 101, P_PRESCRIBED = 201
+  E_WHEEL_RAIL = 6, E_JOINT_PULSE = 7, E_FRAME_PUSH = 8, E_RELATIVE_FRICTION = 9, C_ROLLING_WHEEL = 101, P_PRESCRIBED = 201
 };
 
 struct Item {
@@ -152,7 +152,7 @@ static bool parse_plan(const Model &m, const int *ints, int nints, int nv, Plan 
       std::sort(it.cols.begin(), it.cols.end());
       it.cols.erase(std::unique(it.cols.begin(), it.cols.end()), it.cols.end());
     }
-    if (it.kind >= E_JOINT_SPRING && it.kind <= E_FRAME_PUSH) plan.els.push_back(it);
+    if (it.kind >= E_JOINT_SPRING && it.kind <= E_RELATIVE_FRICTION) plan.els.push_back(it);
     else if (it.kind == C_ROLLING_WHEEL) plan.cons.push_back(it);
     else if (it.kind == P_PRESCRIBED) {
       plan.pm = true;
@@ -403,6 +403,18 @@ static double el_frame_push(const Model &m, Data &d, const Item &it, const doubl
   return 0.0;
 }
 
+// friction on the rate of joint a relative to joint b (forces.RelativeJointFriction): ints (iv_a, iv_b);
+// doubles (b, mu, v_eps); tau = -b w - mu tanh(w / v_eps), w = v_a - v_b, +tau on a, -tau on b; dissipated
+static double el_relative_friction(const Item &it, const double *P, const Vec &v, Vec &f, double &p_nc) {
+  const double w = v[it.I[0]] - v[it.I[1]];
+  double tau = -P[0] * w;
+  if (P[1] != 0.0) tau -= P[1] * std::tanh(w / P[2]);
+  f[it.I[0]] += tau;
+  f[it.I[1]] -= tau;
+  p_nc += tau * w;
+  return 0.0;
+}
+
 // all force elements at (q, v, t): their force into f (zeroed here), non-conservative power into p_nc;
 // returns their stored energy. Needs computeJointJacobians at q.
 static double elements(const Model &m, Data &d, const Plan &plan, const double *par, const Vec &q, const Vec &v,
@@ -421,6 +433,7 @@ static double elements(const Model &m, Data &d, const Plan &plan, const double *
     case E_WHEEL_RAIL: V += el_wheel_rail(m, d, it, P, v, t, f, p_nc, s); break;
     case E_JOINT_PULSE: V += el_joint_pulse(it, P, v, t, f, p_nc); break;
     case E_FRAME_PUSH: V += el_frame_push(m, d, it, P, v, t, f, p_nc, s); break;
+    case E_RELATIVE_FRICTION: V += el_relative_friction(it, P, v, f, p_nc); break;
     }
   }
   return V;

@@ -324,7 +324,11 @@ STOP_C = 460.0     # N s/m: 2 * 0.7 * sqrt(1e5 * 1.1)
 #   paper        eqs. 25-29 as printed (Q3 = 0): every stator reacts on the level chassis, which only
 #                the planar root holds (a sky-hook: lagrangian_zoo.supports): wheel columns e_wheel, the
 #                link-2 motor's column e_link1 + e_link2 (Q_theta1 = 0, Q_theta2 = Tm)
-VARIANTS = {"consistent": {}, "paper": {}}
+# The wheel bearings' friction (cv, cc) follows the same split: in `consistent` it acts on the wheel's
+# rate relative to link 1 (delta' - theta1', the bearing's races: forces.RelativeJointFriction, the
+# URDF's wheel joints carry none); in `paper` on the rate relative to the chassis (eqs. 30-33 on the
+# URDF joints), whose reaction is again a moment only the planar root supplies.
+VARIANTS = {"consistent": {"bearings": "link1"}, "paper": {"bearings": "chassis"}}
 ACTUATED = ("wheel_left_joint", "wheel_right_joint", "link2_joint", "payload_joint")
 
 
@@ -356,7 +360,20 @@ def plant_extras(mech) -> dict:
     from ..forces import EndStop
     p = mech.params
     elements = [EndStop("payload_joint", k=STOP_K, c=STOP_C, lower=p["Qmin"], upper=p["Qmax"])]
+    elements += wheel_bearings(mech)
     return {"elements": elements, "constraints": rolling_constraints(mech)}
+
+
+def wheel_bearings(mech) -> list:
+    """The wheel bearings' friction on delta' - theta1' (variant `consistent`; none otherwise, the
+    URDF's wheel joints carry it relative to the chassis). Both wheel joints and link1_joint hang
+    from the chassis about the same axis, so v_wheel - v_link1 is the wheel's rate relative to link 1."""
+    from ..forces import RelativeJointFriction
+    if mech.variant == "paper":
+        return []
+    p = mech.params
+    return [RelativeJointFriction(w, "link1_joint", b=p["cv"], mu=p["cc"])
+            for w in ("wheel_left_joint", "wheel_right_joint")]
 
 
 def rolling_constraints(mech) -> list:
@@ -1073,7 +1090,11 @@ def control_model(mech, friction: str = "viscous"):
     if friction == "none":
         model.damping[:] = 0.0
     extras = plant_extras(mech)
-    return Plant(model, B=mech.input_matrix(), elements=extras["elements"], constraints=extras["constraints"])
+    elements = [e for e in extras["elements"] if not getattr(e, "is_friction", False)]
+    if friction != "none":   # the bearings' friction as the joints': viscous only unless "all"
+        import dataclasses
+        elements += [e if friction == "all" else dataclasses.replace(e, mu=0.0) for e in wheel_bearings(mech)]
+    return Plant(model, B=mech.input_matrix(), elements=elements, constraints=extras["constraints"])
 
 
 def holding_input(mech, Q: float, theta2: float = 0.0) -> np.ndarray:
@@ -1451,7 +1472,7 @@ def dynamics_friction_rate(plant, q) -> float:
     import scipy.linalg
     from .. import dynamics
     basis = scipy.linalg.null_space(plant.constraint_matrix(q)) if plant.constraints else None
-    return dynamics.friction_stiffness(plant.model, plant.data, q, plant.v_eps, basis)
+    return dynamics.friction_stiffness(plant.model, plant.data, q, plant.v_eps, basis, D=plant.rest_damping())
 
 
 def damping_study(cv_values=(0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0), cc_values=(0.0, 0.02, 0.05, 0.1, 0.2),

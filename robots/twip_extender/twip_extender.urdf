@@ -65,14 +65,14 @@
     <child link="wheel_left"/>
     <origin rpy="0 0 0" xyz="0 0.2 0.05"/>
     <axis xyz="0 1 0"/>
-    <dynamics damping="0.1" friction="0.02"/>
+    <dynamics damping="0" friction="0"/>
   </joint>
   <joint name="wheel_right_joint" type="continuous">
     <parent link="chassis"/>
     <child link="wheel_right"/>
     <origin rpy="0 0 0" xyz="0 -0.2 0.05"/>
     <axis xyz="0 1 0"/>
-    <dynamics damping="0.1" friction="0.02"/>
+    <dynamics damping="0" friction="0"/>
   </joint>
   <!-- link 1 on the axle: theta1, no friction in the paper -->
   <joint name="link1_joint" type="revolute">

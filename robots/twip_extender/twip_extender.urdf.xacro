@@ -48,6 +48,11 @@
   <!-- joint friction (eqs. 30-33): viscous cv [N m s/rad or N s/m], Coulomb cc [N m or N] -->
   <xacro:arg name="cv" default="0.1"/>
   <xacro:arg name="cc" default="0.02"/>
+  <!-- where the wheel bearings' friction acts: "link1" (the default: on the wheel's rate relative to
+       link 1, which carries the bearing and the motor; a force element, lagrangian_zoo.forces.
+       RelativeJointFriction, so the URDF joints carry none) or "chassis" (eqs. 30-33 as printed: on the
+       rate relative to the level chassis, which only the planar root holds) -->
+  <xacro:arg name="bearings" default="link1"/>
   <!-- actuator stroke: Q in [Qmin, Qmax] [m] -->
   <xacro:arg name="Qmin" default="0.0"/>
   <xacro:arg name="Qmax" default="0.2"/>
@@ -64,6 +69,8 @@
   <xacro:property name="r" value="$(arg r_link)"/>
   <xacro:property name="cv" value="$(arg cv)"/>
   <xacro:property name="cc" value="$(arg cc)"/>
+  <xacro:property name="cw" value="${cv if '$(arg bearings)' == 'chassis' else 0}"/>
+  <xacro:property name="ccw" value="${cc if '$(arg bearings)' == 'chassis' else 0}"/>
 
   <xacro:zoo_materials/>
 
@@ -80,14 +87,14 @@
     <child link="wheel_left"/>
     <origin xyz="0 ${H/2} ${RW}" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <dynamics damping="${cv}" friction="${cc}"/>
+    <dynamics damping="${cw}" friction="${ccw}"/>
   </joint>
   <joint name="wheel_right_joint" type="continuous">
     <parent link="chassis"/>
     <child link="wheel_right"/>
     <origin xyz="0 ${-H/2} ${RW}" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <dynamics damping="${cv}" friction="${cc}"/>
+    <dynamics damping="${cw}" friction="${ccw}"/>
   </joint>
 
   <!-- link 1 on the axle: theta1, no friction in the paper -->
