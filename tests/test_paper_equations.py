@@ -91,3 +91,32 @@ def test_twip_extender_paper_equations_are_the_paper_variant():
         ref = np.linalg.lstsq(J, a, rcond=None)[0]
         np.testing.assert_allclose(J @ ref, a, atol=1e-9 * np.abs(a).max())
         np.testing.assert_allclose(f(p, pd, u), ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+
+
+def test_walking_leg_paper_equations_with_a_prescribed_body():
+    """walking_leg: the paper's Newton-Euler equations (eqs. 5-8, eq. 6 corrected) assume the body's
+    motion is prescribed; the leg's accelerations against Pinocchio's joint-space dynamics written
+    here: M_ll a_l = tau - h_l - M_lb a_b (crba, nonLinearEffects on the free-flyer model, the foot
+    spring -k4 (q4 - q40) on the foot row, no ground force, friction off), at random states, body
+    rates and body accelerations; 1e-9 relative (4 x 4 solves)."""
+    import pinocchio as pin
+    mech = lz.load("walking_leg")
+    f = paper_equations(mech)
+    model, data = mech.model, mech.model.createData()
+    co, k4, q40 = mech.coordinates, mech.params["k4"], mech.params["q40"]
+    rng = np.random.default_rng(3)
+    for _ in range(4):
+        p = np.concatenate([rng.uniform(-0.3, 0.3, 3), rng.uniform(-0.5, 0.5, 3), rng.uniform(-1, 1, 4)])
+        pd, body_acc, u = rng.uniform(-1, 1, 10), rng.uniform(-1, 1, 6), rng.uniform(-0.5, 0.5, 3)
+        g = f(p, pd, u, body_acc=body_acc)
+        np.testing.assert_array_equal(g[:6], body_acc)
+        q, v = co.to_model(model, p, pd)
+        # the body's model acceleration for the prescribed paper one: the leg's part set to zero first
+        a_b = co.acceleration_to_model(model, p, pd, np.concatenate([body_acc, np.zeros(4)]))[:6]
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        h = pin.nonLinearEffects(model, data, q, v)
+        tau = np.array([*u, -k4 * (p[9] - q40)])
+        a_l = np.linalg.solve(M[6:, 6:], tau - h[6:] - M[6:, :6] @ a_b)
+        # leg joints: paper q1..q4 are the joint angles (joint rates and accelerations coincide)
+        np.testing.assert_allclose(g[6:], a_l, rtol=1e-9, atol=1e-9 * np.abs(a_l).max())

@@ -396,6 +396,35 @@ def base_motion_terms(params, p, pd, pdd, q4_as_printed: bool = True) -> dict:
     return out
 
 
+def paper_equations(mech):
+    """The paper's equations of motion (eqs. 5-8, ``newton_euler``, eq. 6 corrected) as
+    acceleration(p, pd, u, body_acc=None, F_G=(0, 0, 0)) -> pdd (10,) [m/s^2, rad/s^2].
+
+    The paper's equations assume a prescribed body motion: they give the joint torques for a given
+    motion of the body (R0, phi, theta, psi), not the body's acceleration. So the body's six
+    accelerations are an input (body_acc, default 0: the body at constant rates) returned as given,
+    and the leg's four follow from tau(q'') = (tau1, tau2, tau3, foot spring -k4 (q4 - q40)) with u =
+    (tau1, tau2, tau3) [N m] and the ground force F_G [N, E components] at the foot tip; tau is
+    affine in the leg's accelerations, its matrix formed from five evaluations. Foot damper c4 off
+    (the joint friction's, as the other mechanisms' paper equations)."""
+    params = dict(mech.params)
+
+    def acceleration(p, pd, u, body_acc=None, F_G=(0.0, 0.0, 0.0)):
+        p, pd = np.asarray(p, dtype=float), np.asarray(pd, dtype=float)
+        pdd = np.zeros(10)
+        pdd[:6] = 0.0 if body_acc is None else np.asarray(body_acc, dtype=float)
+        b = newton_euler(params, p, pd, pdd, F_G)
+        H = np.empty((4, 4))
+        for k in range(4):
+            e = pdd.copy()
+            e[6 + k] = 1.0
+            H[:, k] = newton_euler(params, p, pd, e, F_G) - b
+        tau = np.array([*np.asarray(u, dtype=float), -params["k4"] * (p[9] - params["q40"])])
+        pdd[6:] = np.linalg.solve(H, tau - b)
+        return pdd
+    return acceleration
+
+
 def pinocchio_torques(mech, p, pd, pdd, F_G=(0.0, 0.0, 0.0)) -> np.ndarray:
     """Pinocchio's rnea (free-flyer base acceleration included) with the ground force F_G (E
     components [N]) at the foot tip, joint rows only."""
@@ -1221,7 +1250,7 @@ def build_printed_terms(b_basis: str = "joint rates", a_frame: str = "foot frame
                                "beside them, with the gammas (as many agree, more errata: J1 for J2, gamma11 for "
                                "gamma21, I1 for J1)", lambda: build_printed_terms(b_basis, a_frame, READINGS["H"][1])))
     return crosscheck.PrintedTerms(source="eqs. 6, 9, 11-17, 19-24 of the paper", terms=terms,
-                                   corrections=corrections, references=refs,
+                                   corrections=corrections, references=refs, equations=paper_equations,
                                    ranges=GAMMA_RANGES if h_form == "gammas" else TERM_RANGES,
                                    inputs=("tau1", "tau2", "tau3"),
                                    reading=f"eq. 22 in {b_basis}, eq. 23 in the {a_frame}, h23-h34 {h_form}",
