@@ -120,3 +120,26 @@ def test_walking_leg_paper_equations_with_a_prescribed_body():
         a_l = np.linalg.solve(M[6:, 6:], tau - h[6:] - M[6:, :6] @ a_b)
         # leg joints: paper q1..q4 are the joint angles (joint rates and accelerations coincide)
         np.testing.assert_allclose(g[6:], a_l, rtol=1e-9, atol=1e-9 * np.abs(a_l).max())
+
+
+# the variant whose assumptions each paper's equations make (the independent values are the tests above)
+PAPER_VARIANTS = {"rotary_pendulum": "paper_assumptions", "twip": "slides_yaw", "twip_extender": "paper",
+                  "walking_leg": "consistent"}
+
+
+@pytest.mark.parametrize("name", sorted(lz.list_mechanisms()) if hasattr(lz, "list_mechanisms") else
+                         ["rail_vehicle", "rotary_pendulum", "twip", "twip_extender", "walking_leg"])
+def test_paper_equations_on_every_mechanism(name):
+    """README: paper_equations for every mechanism. Where the paper prints its equations they give
+    finite accelerations, one per paper coordinate (their values are checked against Pinocchio above);
+    rail_vehicle's paper prints none: one ZooError saying so."""
+    from lagrangian_zoo.errors import ZooError
+    if name == "rail_vehicle":
+        with pytest.raises(ZooError, match="the paper prints no equations of motion"):
+            paper_equations(lz.load(name))
+        return
+    mech = lz.load(name, variant=PAPER_VARIANTS[name])
+    n = len(mech.coordinates.names)
+    nu = len(mech.spec.printed_terms.inputs)
+    g = paper_equations(mech)(np.full(n, 0.1), np.full(n, 0.2), np.full(nu, 0.05))
+    assert np.shape(g) == (n,) and np.all(np.isfinite(g))

@@ -875,6 +875,15 @@ SMALL_ANGLES = Assumption(
                 "term of eq. 43 vanishes for Fig. 8's forces); the variant's reference is the first-order "
                 "Taylor polynomial of J^T F in the angles.")
 
+def _no_paper_equations(mech):
+    """crosscheck.paper_equations: the paper prints no equations of motion (its Lagrangian method
+    stops at the position vectors, energies and suspension and contact forces, eqs. 4-48), so there
+    is none to integrate: a ZooError saying so."""
+    raise ZooError(f"{mech.name}: the paper prints no equations of motion (only rotations, velocities, energies "
+                   "and suspension and contact forces, eqs. 4-48); its printed terms are checked one by one "
+                   "(crosscheck.run_check), the model's equations are Pinocchio's")
+
+
 PRINTED_TERMS = PrintedTerms(
     source=f"{CITATION.short()}, sections 3-7, eqs. 4-8, 16-20, 27-34, 47-48",
     terms=tuple(Term(d["name"], "quantity", (), _paper_text(d["printed"]), d["equation"], reference=d["name"])
@@ -885,6 +894,7 @@ PRINTED_TERMS = PrintedTerms(
     ranges={"zST1": (-0.3, 0.0), "zST2": (-0.3, 0.0),
             **{f"F_Y{j}": (-2e4, 2e4) for j in range(1, 5)}, **{f"F_Z{j}": (4e4, 7e4) for j in range(1, 5)}},
     references=_REF,
+    equations=lambda mech: _no_paper_equations(mech),
 )
 SPEC.printed_terms = PRINTED_TERMS
 SPEC.variants = {"consistent": {}, "small_angles": {}}
