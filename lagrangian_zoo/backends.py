@@ -50,11 +50,3 @@ def yourdfpy_urdf(mech):
     """A yourdfpy.URDF of ``mech``'s URDF, scene graph built (no meshes to load: primitives only)."""
     yourdfpy = require("yourdfpy")
     return yourdfpy.URDF.load(io.StringIO(mech.urdf), build_scene_graph=True, load_meshes=True)
-
-
-def mujoco_model(mech):
-    """The mujoco.MjModel of ``mech``'s exported MJCF (actuators, floor, gravity; lagrangian_zoo.mjcf)."""
-    from .mjcf import compile_mjcf, export_mjcf
-    require("mujoco")
-    model, _ = compile_mjcf(export_mjcf(mech).xml, mech.name)
-    return model

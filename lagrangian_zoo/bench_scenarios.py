@@ -120,7 +120,7 @@ def path_of(result: dict, plant, inputs) -> str:
 class MujocoScenario:
     """A scenario of a mechanism in MuJoCo on its MJCF export, RK4 at the scenario's step.
 
-    Set up as ``mjcf.run_mujoco`` sets it up (the scenario's variant and parameters, friction off
+    Set up as ``mujoco_compare.run_mujoco`` sets it up (the scenario's variant and parameters, friction off
     when the scenario switches it off, a planar root's vertical slide settled on the floor), but
     what MJCF cannot carry (the scenario's force elements, prescribed motion) is left out and listed
     in ``omits`` instead of refused: only the cost is compared."""
@@ -128,7 +128,8 @@ class MujocoScenario:
     def __init__(self, mech, sc, q0, v0):
         """mech: the mechanism as the scenario runs it (``run.scenario_setup``'s), q0, v0 its start."""
         from .backends import require
-        from .mjcf import StateMap, compile_mjcf, export_mjcf, settle_vertical_slide
+        from .mjcf import compile_mjcf, export_mjcf
+        from .mujoco_compare import StateMap, settle_vertical_slide
         mujoco = self.mujoco = require("mujoco")
         from mujoco import rollout
         self._rollout_mod = rollout

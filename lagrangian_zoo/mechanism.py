@@ -98,7 +98,7 @@ class Mechanism:
 
     def mujoco(self):
         """mujoco.MjModel of the exported MJCF (needs the ``mujoco`` extra)."""
-        from .backends import mujoco_model
+        from .mjcf import mujoco_model
         return mujoco_model(self)
 
     def mjcf(self, **kwargs):
