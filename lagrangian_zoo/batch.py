@@ -69,9 +69,10 @@ from .control.disturbance import JointTorquePulse
 from .errors import StateError, ZooError
 from .forces import JointSpring
 from .inputs import Constant, PiecewiseConstant
+from .joints import dynamic_signature, needs_chart_jacobian
 from .plant import Plant
 from .simulate import (INTEGRATORS, TIME_EPS, _check_args, _check_constraints, _check_rk4_stiffness, _time_grid,
-                       as_inputs, needs_chart_jacobian, segment_end)
+                       as_inputs, segment_end)
 
 
 MIN_ROWS_PER_THREAD = 32
@@ -282,17 +283,6 @@ def single_path_reason(plant) -> str | None:
 
 # ------------------------------------------------------------------------------------------------
 # ------------------------------------------------------------------------------------------------
-def dynamic_signature(model) -> bytes:
-    """What ABA depends on: joint kinds and placements, inertias, gravity, armature. Two models
-    with equal signatures give the same accelerations, so one ModelPool serves both."""
-    parts = [np.array([model.nq, model.nv, model.njoints], dtype=float)]
-    parts += [np.asarray(model.inertias[i].toDynamicParameters()) for i in range(model.njoints)]
-    parts += [np.asarray(model.jointPlacements[i].homogeneous).ravel() for i in range(model.njoints)]
-    parts += [np.asarray(model.gravity.vector), np.asarray(model.armature), np.asarray(model.parents, dtype=float)]
-    kinds = "|".join(j.shortname() + str(getattr(j, "axis", "")) for j in model.joints)
-    return np.concatenate(parts).tobytes() + kinds.encode()
-
-
 @dataclass
 class _Group:
     rows: np.ndarray

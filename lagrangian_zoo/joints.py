@@ -58,3 +58,22 @@ def joint_slot(model: pin.Model, name: str, one_dof: bool = True, purpose: str =
 def one_dof_joints(model: pin.Model) -> list[str]:
     """Names of the model's revolute, continuous and prismatic joints, in model order."""
     return [model.names[i] for i in range(1, model.njoints) if model.joints[i].shortname() in ONE_DOF_JOINTS]
+
+
+def needs_chart_jacobian(model: pin.Model) -> bool:
+    """True when some joint's tangent map is not the identity (continuous, spherical, free-flyer,
+    planar): the integrators then carry the chart Jacobian of ``pin.integrate``."""
+    return any(j.shortname() not in IDENTITY_TANGENT_JOINTS for j in model.joints[1:])
+
+
+def dynamic_signature(model: pin.Model) -> bytes:
+    """What ABA depends on: joint kinds and placements, inertias, gravity, armature. Two models
+    with equal signatures give the same accelerations, so one ModelPool (or compiled kernel model)
+    serves both."""
+    import numpy as np
+    parts = [np.array([model.nq, model.nv, model.njoints], dtype=float)]
+    parts += [np.asarray(model.inertias[i].toDynamicParameters()) for i in range(model.njoints)]
+    parts += [np.asarray(model.jointPlacements[i].homogeneous).ravel() for i in range(model.njoints)]
+    parts += [np.asarray(model.gravity.vector), np.asarray(model.armature), np.asarray(model.parents, dtype=float)]
+    kinds = "|".join(j.shortname() + str(getattr(j, "axis", "")) for j in model.joints)
+    return np.concatenate(parts).tobytes() + kinds.encode()

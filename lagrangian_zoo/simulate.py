@@ -41,14 +41,10 @@ from scipy.integrate import solve_ivp
 from . import dynamics, kernel
 from .errors import DivergenceError, StateError, ZooError
 from .inputs import Constant, Continuous, Zero
-from .joints import IDENTITY_TANGENT_JOINTS
+from .joints import IDENTITY_TANGENT_JOINTS, needs_chart_jacobian  # noqa: F401 - re-exported
 
 CHART_RADIUS = 1.0
 INTEGRATORS = ("rk4", "adaptive")
-
-
-def needs_chart_jacobian(model) -> bool:
-    return any(j.shortname() not in IDENTITY_TANGENT_JOINTS for j in model.joints[1:])
 
 
 def is_vector_space(model) -> bool:

@@ -496,7 +496,7 @@ class Model:
             inertia[i] = [Y.mass, *Y.lever, C[0, 0], C[0, 1], C[0, 2], C[1, 1], C[1, 2], C[2, 2]]
         gravity = np.array(model.gravity.linear, dtype=float)
         armature = np.array(model.armature, dtype=float)
-        from ..simulate import needs_chart_jacobian
+        from ..joints import needs_chart_jacobian
         self.chart_jac = needs_chart_jacobian(model)
         err = ctypes.create_string_buffer(512)
         h = lib.lz_new(n, _ptr(parent), _ptr(kind), _ptr(axis), _ptr(place), _ptr(inertia), _ptr(gravity),
@@ -661,7 +661,7 @@ def for_plant(plant, inputs_hold: bool = True):
     unavailable, or the plant or inputs are not eligible (the Python path is then used)."""
     if mode() == "off" or not inputs_hold or eligible(plant) is not None:
         return None
-    from ..batch import dynamic_signature
+    from ..joints import dynamic_signature
     key = dynamic_signature(plant.model)     # a model edited in place gets a new copy
     cached = _models.get(plant)
     if cached is not None and cached[0] == key:
