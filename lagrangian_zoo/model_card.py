@@ -1,13 +1,15 @@
 """Generated sections of the model cards (robots/<name>/README.md).
 
 A generated section sits between ``<!-- KEY:begin -->`` and ``<!-- KEY:end -->``; tests compare the
-committed text with what the code generates now, so a card cannot drift from the code.
+committed text with what the code generates now, so a card cannot drift from the code. This module
+writes sections and generates those that need only the mechanism (citation, scenario results, the
+README table); the errata section is fed in by the cross-check (``crosscheck.update_model_card``,
+``lagrangian_zoo.card_build.generated_card``), never fetched from here.
 """
 from __future__ import annotations
 
 import re
 from pathlib import Path
-
 
 from .paths import readme_path, robots_dir
 
@@ -45,24 +47,6 @@ def citation_markdown(name: str) -> str:
     """The card's source-paper line, from the spec's citation (or its ``paper`` text)."""
     from .mechanisms import get
     return f"**Source paper:** {get(name).reference_markdown()}\n"
-
-
-def generated_card(name: str, report=None, results: bool = True) -> str:
-    """The model card of ``name`` with every generated section rewritten from the code: citation,
-    scenario results (unless ``results`` is False: the demo scenarios run in full, the costly part),
-    and errata when the mechanism has printed terms (``report``: a cross-check report to reuse, else
-    a fresh ``run_check(name)``), with the verdict counts of the paper's other readings if it has any."""
-    from .mechanisms import get
-    card = ensure_section(card_path(name).read_text(), "citation")
-    card = replace_section(card, "citation", citation_markdown(name))
-    if results:
-        card = replace_section(card, "results", scenario_results_markdown(name))
-    if get(name).printed_terms is not None:
-        from . import crosscheck
-        readings = crosscheck.reading_counts(name) if get(name).printed_terms.readings else None
-        card = replace_section(card, "errata", crosscheck.errata_markdown(report or crosscheck.run_check(name),
-                                                                          readings))
-    return card
 
 
 def mechanism_row(name: str) -> str:

@@ -10,7 +10,8 @@ import sys
 
 from lagrangian_zoo import list_mechanisms, load
 from lagrangian_zoo.atomic import write_text
-from lagrangian_zoo.model_card import card_path, generated_card, generated_readme
+from lagrangian_zoo.card_build import generated_card
+from lagrangian_zoo.model_card import card_path, generated_readme
 from lagrangian_zoo.paths import readme_path, robots_dir
 
 

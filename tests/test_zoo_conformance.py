@@ -47,8 +47,9 @@ from lagrangian_zoo import crosscheck, mechanisms
 from lagrangian_zoo.crosscheck import STATUSES
 from lagrangian_zoo.errors import ZooError
 from lagrangian_zoo.mechanism import Mechanism
-from lagrangian_zoo.model_card import (card_path, generated_card, generated_readme, mechanism_row,
-                                       mechanism_table_markdown, read_section)
+from lagrangian_zoo.card_build import generated_card
+from lagrangian_zoo.model_card import (card_path, generated_readme, mechanism_row, mechanism_table_markdown,
+                                       read_section)
 from lagrangian_zoo.paths import notebooks_dir, readme_path, robots_dir
 from lagrangian_zoo.simulate import as_inputs
 from lagrangian_zoo.validation import check_inertia
