@@ -13,7 +13,7 @@ error, so the initial velocity must satisfy A v = 0 (``simulate`` checks it).
 ``RollingWheel`` is the rolling-without-slipping contact of a wheel on flat ground (A from
 Pinocchio's frame Jacobian at the moving contact point, analytic drift); stacked constraints may be
 redundant (``independent_rows``). The null-space route (v = S(q) nu, reduced dynamics) is
-``lagrangian_zoo.reduced``.
+``lagrangian_zoo.nullspace``.
 """
 from __future__ import annotations
 

@@ -67,7 +67,7 @@ class Mechanism:
     def reduced_basis(self):
         """The null-space basis of the mechanism's velocity constraints whose coordinates are its
         declared reduced velocities (``spec.reduced_velocities``): v = S(q) nu."""
-        from .reduced import PartitionBasis
+        from .nullspace import PartitionBasis
         if not self.spec.reduced_velocities:
             raise ModelError(f"{self.name} declares no reduced velocities (it has no velocity constraints)")
         rv = self.spec.reduced_velocities

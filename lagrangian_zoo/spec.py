@@ -184,7 +184,7 @@ class MechanismSpec:
     # torque reacts on that body): fn(mech) -> B (nv x nu); None: ``Mechanism.input_matrix``'s default
     input_map: Callable | None = None
     # reduced velocities nu of a constrained mechanism, as (joint, velocity component, name) of the
-    # entries of v that are independent under its constraints (lagrangian_zoo.reduced.PartitionBasis)
+    # entries of v that are independent under its constraints (lagrangian_zoo.nullspace.PartitionBasis)
     reduced_velocities: tuple = ()
     # Pinocchio frames whose path the replay draws as a line (e.g. a wheeled robot's footprint)
     replay_traces: tuple = ()

@@ -15,7 +15,7 @@ import lagrangian_zoo as lz
 from lagrangian_zoo.cli import main
 from lagrangian_zoo.control.accessibility import accessibility, accessibility_symbolic, scaled_fields
 from lagrangian_zoo.mechanisms import twip
-from lagrangian_zoo.reduced import reduced_terms
+from lagrangian_zoo.nullspace import reduced_terms
 
 X0 = [0.3, -0.2, 0.5, 0.1, 0.7]
 

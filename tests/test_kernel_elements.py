@@ -31,7 +31,7 @@ from lagrangian_zoo.batch import simulate_batch
 from lagrangian_zoo.forces import Bushing, EndStop, ExternalForce, GroundContact, JointSpring, SpringDamper
 from lagrangian_zoo.inputs import ZeroOrderHold
 from lagrangian_zoo.plant import Plant
-from lagrangian_zoo.reduced import PartitionBasis, reduced_acceleration
+from lagrangian_zoo.nullspace import PartitionBasis, reduced_acceleration
 from lagrangian_zoo.run import scenario_setup
 from lagrangian_zoo.simulate import simulate
 
@@ -207,7 +207,7 @@ def test_a_tilted_rolling_disc_with_a_normal_row():
 
 def test_kkt_and_null_space_accelerations_agree():
     """The kernel's range-space KKT solve (redundant lateral rows of one axle removed) against the
-    null-space route (reduced.py: v = S nu, no multipliers) at random admissible states of twip."""
+    null-space route (nullspace.py: v = S nu, no multipliers) at random admissible states of twip."""
     mech = lz.load("twip")
     plant = mech.plant()
     km = kernel.for_plant(plant)

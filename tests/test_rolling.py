@@ -1,4 +1,4 @@
-"""Rolling without slipping (constraints.RollingWheel) and the null-space route (reduced.py),
+"""Rolling without slipping (constraints.RollingWheel) and the null-space route (nullspace.py),
 on two toys: a two-wheeled cart on a planar root (tests/models/two_wheel_cart.urdf) and a thin disc
 on a free-flyer (tests/models/disc.urdf).
 
@@ -24,7 +24,7 @@ from lagrangian_zoo import dynamics
 from lagrangian_zoo.constraints import RollingWheel, constrained_acceleration
 from lagrangian_zoo.errors import ParameterError, StateError, UnknownNameError
 from lagrangian_zoo.plant import Plant
-from lagrangian_zoo.reduced import (PartitionBasis, max_contact_slip, reduced_acceleration, reduced_terms,
+from lagrangian_zoo.nullspace import (PartitionBasis, max_contact_slip, reduced_acceleration, reduced_terms,
                                     simulate_reduced)
 from lagrangian_zoo.simulate import simulate
 

@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 import lagrangian_zoo as lz
-from lagrangian_zoo.control.reduced import linearize_reduced
+from lagrangian_zoo.control.reduced_linearization import linearize_reduced
 from lagrangian_zoo.errors import ParameterError, StateError, UnknownNameError
 from lagrangian_zoo.mechanisms import twip
-from lagrangian_zoo.reduced import max_contact_slip, reduced_acceleration, simulate_reduced
+from lagrangian_zoo.nullspace import max_contact_slip, reduced_acceleration, simulate_reduced
 from lagrangian_zoo.simulate import simulate
 
 P = dict(r=0.04, d=0.14, w=0.02, Mw=0.03, Iw=2.4e-5, M=0.05, m=0.6, l=0.072, IM=0.6 * 0.072**2 / 3, Jyaw=1.06e-3,

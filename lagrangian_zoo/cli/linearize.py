@@ -30,7 +30,7 @@ def _poles(p):
 def report(mech, at, friction=True) -> dict:
     import numpy as np
     from ..control import count_unstable, lqr
-    from ..control.reduced import design_linearization
+    from ..control.reduced_linearization import design_linearization
     from ..modes import velocity_names
     lin, Q, R = design_linearization(mech, at, friction=friction)
     design = lqr(lin, Q, R)

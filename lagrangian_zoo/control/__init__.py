@@ -15,8 +15,9 @@ from .switching import NearEquilibrium, Outside, Switching
 from .disturbance import FramePush as FramePush, JointTorquePulse  # "as": re-exported
 from .pfl import CollocatedPFL
 from .recipes import balance_controller, bryson_weights, default_weights, swing_up_and_balance
-from .reduced import (ReducedLinearization, ReducedModel, ReducedStateFeedback, coordinate_selection,
-                      linearize_reduced, reduced_balance_controller, reduced_feedforward, reduced_weights)
+from .reduced_linearization import (ReducedLinearization, ReducedModel, ReducedStateFeedback, coordinate_selection,
+                                    linearize_reduced, reduced_balance_controller, reduced_feedforward,
+                                    reduced_weights)
 from .joint_pd import JointPD
 
 __all__ = ["Linearization", "controllability_rank", "count_unstable", "equilibrium_configuration",

@@ -173,11 +173,11 @@ def accessibility_symbolic(fields: dict, state, at: dict | None = None, max_dept
 
 def mechanism_fields(mech, coordinates=None, friction: bool = False):
     """(fields, state names, to_state, C) of a mechanism's flow in x = (z, nu), z = C p (all paper
-    coordinates by default, or combinations as ``control.reduced.coordinate_selection`` takes):
+    coordinates by default, or combinations as ``control.reduced_linearization.coordinate_selection`` takes):
     drift f(x) = flow at u = 0 and input fields g_k(x) = flow(e_k) - flow(0) (exact: the flow is
     affine in u). p is rebuilt from z by the pseudo-inverse of C: valid when the left-out
     directions do not enter the flow (``linearize_reduced`` checks this at the equilibrium)."""
-    from .reduced import ReducedModel, coordinate_selection
+    from .reduced_linearization import ReducedModel, coordinate_selection
     rm = ReducedModel(mech, friction)
     names, C = coordinate_selection(rm.cmap, coordinates)
     Cp = np.linalg.pinv(C)
@@ -219,7 +219,7 @@ def controllability_report(mech, at: str | None = None, n_states: int = 3, seed:
     input_scales) if it has one, else central differences of its flow from Pinocchio.
     """
     from .linearize import linearize_mechanism
-    from .reduced import linearize_reduced
+    from .reduced_linearization import linearize_reduced
     data = mech.spec.extras.get("control") or {}
     at = at or data.get("target") or (sorted(mech.spec.equilibria)[0] if mech.spec.equilibria else None)
     if at is None:
