@@ -67,7 +67,7 @@ class Mechanism:
     def reduced_basis(self):
         """The null-space basis of the mechanism's velocity constraints whose coordinates are its
         declared reduced velocities (``spec.reduced_velocities``): v = S(q) nu."""
-        from .reduced import PartitionBasis
+        from .nullspace import PartitionBasis
         if not self.spec.reduced_velocities:
             raise ModelError(f"{self.name} declares no reduced velocities (it has no velocity constraints)")
         rv = self.spec.reduced_velocities
@@ -98,7 +98,7 @@ class Mechanism:
 
     def mujoco(self):
         """mujoco.MjModel of the exported MJCF (needs the ``mujoco`` extra)."""
-        from .backends import mujoco_model
+        from .mjcf import mujoco_model
         return mujoco_model(self)
 
     def mjcf(self, **kwargs):
