@@ -351,7 +351,11 @@ def test_a_killed_build_leaves_no_compiler_and_no_build_folder(fake_cache, tmp_p
     assert all(_alive(p) for p in pids) and list(cache.glob("tmp*"))
     proc.send_signal(signal.SIGTERM)
     proc.wait(timeout=30)
-    time.sleep(0.5)
+    # the group was signalled before the build returned; a loaded machine may take a moment to end
+    # and reap them (0.5 s was once too short at load 15): poll up to 10 s, never longer
+    deadline = time.monotonic() + 10
+    while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+        time.sleep(0.1)
     assert not any(_alive(p) for p in pids), pids
     assert not list(cache.glob("tmp*")), list(cache.iterdir())
     # what a SIGKILL leaves: this key's folder, and another key's older than a day

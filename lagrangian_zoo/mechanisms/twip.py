@@ -177,7 +177,7 @@ CONTROL = {
 
 
 def _controller(mech, reference=None, torque_limits=None):
-    from ..control.reduced import reduced_balance_controller
+    from ..control.reduced_linearization import reduced_balance_controller
     return reduced_balance_controller(mech, input_limits=torque_limits, period=CONTROL_PERIOD, reference=reference)
 
 
@@ -196,11 +196,11 @@ class FigureEight:
     """Reference path: the lemniscate of Gerono x = a sin(phi), y = a sin(phi) cos(phi), phi = 2 pi t / T
     (one eight per period T [s]; speed a phi' sqrt(cos^2 phi + cos^2 2 phi) > 0 everywhere, so the
     heading is defined along it). Calling it at t gives (p_ref, nu_ref, u_ref) for
-    ``control.reduced.ReducedStateFeedback``: the pose and wheel angles of a robot rolling exactly
+    ``control.reduced_linearization.ReducedStateFeedback``: the pose and wheel angles of a robot rolling exactly
     along the path upright, its (v, omega, 0) and the feed-forward torques of that motion."""
 
     def __init__(self, mech, a: float = 0.5, period: float = 20.0, t_final: float | None = None, grid: float = 1e-3):
-        from ..control.reduced import mechanism_basis
+        from ..control.reduced_linearization import mechanism_basis
         from ..errors import ZooError
         if not (a > 0 and period > 0):
             raise ZooError(f"figure eight: size a = {a!r} m and period = {period!r} s must be > 0")
@@ -242,7 +242,7 @@ class FigureEight:
         p_ref = np.array([x, y, th, (s + d / 2 * dth) / r, (s - d / 2 * dth) / r, 0.0])
         nu_ref = np.array([np.interp(t, self.t, self.speed), np.interp(t, self.t, self.omega), 0.0])
         nu_dot = np.array([np.interp(t, self.t, self.accel), np.interp(t, self.t, self.omega_dot), 0.0])
-        from ..control.reduced import reduced_feedforward
+        from ..control.reduced_linearization import reduced_feedforward
         q_ref, _ = self.mech.to_model(p_ref)
         u_ref = reduced_feedforward(self.plant, self.basis, q_ref, nu_ref, nu_dot)
         return p_ref, nu_ref, u_ref
@@ -583,7 +583,7 @@ def _wheel_forces(mech, plant, basis, q, d_r, d_l):
 
 
 def _generalised_forces(mech, values, q=None):
-    from ..reduced import reduced_terms
+    from ..nullspace import reduced_terms
     plant, basis, q0, nu = _state(mech, values)
     q = q0 if q is None else q
     u = np.array([values["tau_r"], values["tau_l"]])
@@ -597,7 +597,7 @@ _forces_at = _memo_last(lambda mech, values: _generalised_forces(mech, values))
 @_memo_last
 def _residual(mech, values):
     """M_r nu' + b_r - (f_r + forces): the three reduced equations' residuals (v, omega, alpha rows)."""
-    from ..reduced import reduced_terms
+    from ..nullspace import reduced_terms
     nudot = np.array([values["dv"], values["ddtheta"], values["ddalpha"]])
 
     def rows(alpha=None, nu=None):
@@ -616,7 +616,7 @@ def _residual(mech, values):
 @_memo_last
 def _first_order(mech, values):
     """(v', omega', alpha'') at the slides' state y (y1 alpha, y2 alpha', y3 theta, y4 omega, y6 v)."""
-    from ..reduced import reduced_terms
+    from ..nullspace import reduced_terms
     vals = dict(values, alpha=values["y1"], theta=values["y3"], v=values["y6"], dtheta=values["y4"],
                 dalpha=values["y2"])
     u = np.array([values["tau_r"], values["tau_l"]])

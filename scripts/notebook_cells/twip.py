@@ -30,7 +30,7 @@ S = mech.reduced_basis().matrix(plant, q0)
 print("A S = 0:", np.abs(plant.constraint_matrix(q0) @ S).max())'''),
     new_markdown_cell("## Drive a figure eight\nLQR in (s, theta, alpha, v, omega, alpha_dot) at 4 ms with "
                       "feed-forward torques; 20 s, one eight."),
-    new_code_cell('''from lagrangian_zoo.reduced import max_contact_slip
+    new_code_cell('''from lagrangian_zoo.nullspace import max_contact_slip
 
 sc = mech.spec.scenario("drive", mech)
 traj = lz.run_scenario(mech, sc)
