@@ -36,6 +36,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from lagrangian_zoo.atomic import write_text  # the copy's files too: an interrupt leaves no half-written source
+
 ROOT = Path(__file__).resolve().parents[1]
 KERNEL_SOURCE = "lagrangian_zoo/kernel/rk4_kernel.cpp"
 
@@ -199,7 +201,7 @@ def run_one(mut: Mutation, tree: Path, full: bool, kernel_cache: Path, timeout: 
     if original.count(mut.snippet) != 1:
         return {"result": "STALE", "by": f"snippet found {original.count(mut.snippet)} times in {mut.file}",
                 "time": 0.0}
-    path.write_text(original.replace(mut.snippet, mut.replacement))
+    write_text(path, original.replace(mut.snippet, mut.replacement))
     env = dict(os.environ, PYTHONPATH=str(tree), PYTHONDONTWRITEBYTECODE="1")
     if mut.file == KERNEL_SOURCE:
         env["LAGRANGIAN_ZOO_CACHE"] = str(kernel_cache)
@@ -212,7 +214,7 @@ def run_one(mut: Mutation, tree: Path, full: bool, kernel_cache: Path, timeout: 
     except subprocess.TimeoutExpired:
         out, code = "", None
     finally:
-        path.write_text(original)
+        write_text(path, original)
     elapsed = time.monotonic() - start
     if code is None:
         return {"result": "TIMEOUT", "by": f"no verdict in {timeout:g} s", "time": elapsed}

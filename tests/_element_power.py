@@ -109,6 +109,19 @@ def _joint_spring(model, data, e, q, v, t):
     return Q, -e.c * v[iv] ** 2
 
 
+def _relative_friction(model, data, e, q, v, t):
+    """Bearing friction on w = v_joint - v_reference: tau = -b w - mu tanh(w / v_eps), +tau on the
+    joint and -tau on the reference (action and reaction); all its power tau w is dissipated."""
+    _, iv = _joint(model, e.joint)
+    _, ir = _joint(model, e.reference)
+    w = v[iv] - v[ir]
+    v_eps = e.v_eps if e.v_eps is not None else 1e-3
+    tau = -e.b * w - e.mu * np.tanh(w / v_eps)
+    Q = np.zeros(model.nv)
+    Q[iv], Q[ir] = tau, -tau
+    return Q, tau * w
+
+
 def _spring_damper(model, data, e, q, v, t):
     """Tension k (l - l0) + c l' along the line a-b; the damper's power -c l'^2."""
     pa, _, va, _ = _vel(model, data, e.frame_a)
@@ -163,7 +176,8 @@ def _wheel_rail(model, data, e, q, v, t):
 
 LAWS = {"Bushing": _bushing, "EndStop": _end_stop, "GroundContact": _ground_contact,
         "JointSpring": _joint_spring, "SpringDamper": _spring_damper, "ExternalForce": _external_force,
-        "JointTorquePulse": _torque_pulse, "FramePush": _frame_push, "WheelRailContact": _wheel_rail}
+        "JointTorquePulse": _torque_pulse, "FramePush": _frame_push, "WheelRailContact": _wheel_rail,
+        "RelativeJointFriction": _relative_friction}
 
 
 def element_terms(model, data, element, q, v, t):
