@@ -917,6 +917,19 @@ _B_JOINT_OMITTED = {"28": "-2*m4*xC4*(gamma11 + gamma12)", "29": "-2*m4*xC4*(gam
 _JOINT_PRODUCTS = {5: (2, 2), 6: (2, 3), 7: (3, 3), 8: (2, 4), 9: (3, 4), 10: (4, 4)}   # (k, l): q_k' q_l'
 
 
+def _velocity_torque(mech, values, i):
+    """qd (4,) -> row i of the leg's velocity torques at the state ``values``, body fixed: Pinocchio's
+    rnea at zero acceleration minus gravity (a quadratic form in the leg's joint rates)."""
+    model, data, q, _ = _pin_state(mech, values)
+
+    def tau(qd):
+        v = np.zeros(model.nv)
+        v[6:] = qd
+        return (pin.rnea(model, data, q, v, np.zeros(model.nv))
+                - pin.computeGeneralizedGravity(model, data, q))[5 + i]
+    return tau
+
+
 def _ref_B_joint(i, j):
     """Coefficient of q_k' q_l' (``_JOINT_PRODUCTS[j]``; columns 1-4 as in ``_ref_B``) in row i of the
     leg's velocity torques, fixed body, by polarisation of Pinocchio's rnea."""
@@ -924,13 +937,7 @@ def _ref_B_joint(i, j):
         return _ref_B(i, j)
 
     def fn(mech, values):
-        model, data, q, _ = _pin_state(mech, values)
-
-        def tau(qd):
-            v = np.zeros(model.nv)
-            v[6:] = qd
-            return (pin.rnea(model, data, q, v, np.zeros(model.nv))
-                    - pin.computeGeneralizedGravity(model, data, q))[5 + i]
+        tau = _velocity_torque(mech, values, i)
         k, l_ = _JOINT_PRODUCTS[j]
         ek, el = np.eye(4)[k - 1], np.eye(4)[l_ - 1]
         return float(tau(ek)) if k == l_ else float(tau(ek + el) - tau(ek) - tau(el))
@@ -941,13 +948,7 @@ def _ref_B(i, j):
     """Coefficient of product j in row i of the leg's velocity torques (fixed body, Pinocchio's
     rnea at zero acceleration minus gravity), by polarisation of the quadratic form."""
     def fn(mech, values):
-        model, data, q, _ = _pin_state(mech, values)
-
-        def tau(qd):
-            v = np.zeros(model.nv)
-            v[6:] = qd
-            return (pin.rnea(model, data, q, v, np.zeros(model.nv))
-                    - pin.computeGeneralizedGravity(model, data, q))[5 + i]
+        tau = _velocity_torque(mech, values, i)
         if j in _B_COLUMNS:
             return float(tau(np.array(_B_COLUMNS[j], dtype=float)))
         e1, ek = np.eye(4)[0], np.eye(4)[j - 1]
