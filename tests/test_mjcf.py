@@ -172,7 +172,7 @@ def _assert_rigid_bodies_agree(mech, exp, n_states=3):
     import mujoco
     import pinocchio as pin
 
-    from lagrangian_zoo.mjcf import StateMap
+    from lagrangian_zoo.mujoco_compare import StateMap
     m, warnings = compile_mjcf(exp.xml)
     assert warnings == []
     smap, d = StateMap(mech, m, exp), mujoco.MjData(m)

@@ -77,7 +77,7 @@ def test_constrained_dynamics_equals_lagrange_dalembert(mech):
     args = list(sm["q"]) + list(sm["qd"]) + list(qdd) + [sm["P"][n] for n in PARAMS]
     eom = sp.lambdify(args, te.exact_reduced_eom(chassis=True), "numpy")
     par = [mech.params[n] for n in PARAMS]
-    plant = mech.plant(elements=())  # the end stops are inactive inside the stroke
+    plant = mech.plant()
     J = mech.coordinates.jacobian(mech.model)
     rng = np.random.default_rng(3)
     for p, pd, pdd in _random_states(mech, 8, seed=1):
@@ -91,7 +91,9 @@ def test_constrained_dynamics_equals_lagrange_dalembert(mech):
         a = plant.acceleration(q, v, u)
         pdd_plant = np.linalg.lstsq(J, a, rcond=None)[0]
         np.testing.assert_allclose(J @ pdd_plant, a, rtol=0, atol=1e-10 * np.abs(a).max())
-        rhs = J.T @ (mech.input_matrix() @ u + plant.friction_force(v))
+        # the wheel bearings' friction (RelativeJointFriction on delta' - theta1') is a plant element
+        # now, not URDF joint friction; the end stops are inactive inside the stroke (zero)
+        rhs = J.T @ (mech.input_matrix() @ u + plant.friction_force(v) + plant.element_force(q, v))
         lhs = np.array(eom(*p, *pd, *pdd_plant, *par), dtype=float)
         np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-10 * max(1.0, np.abs(rhs).max()))
 

@@ -484,8 +484,12 @@ def check_notebook(name, execute):
     cells = Path(__file__).resolve().parent.parent / "scripts" / "notebook_cells" / f"{name}.py"
     if cells.is_file():
         import importlib
+        import copy
+
+        from scripts.make_notebooks import shows_figures    # the generator's one transformation of the cells
         module = importlib.import_module(f"scripts.notebook_cells.{name}")
-        assert [c.source for c in nb.cells] == [c.source for c in module.CELLS], \
+        expected = shows_figures(copy.deepcopy(module.CELLS))
+        assert [c.source for c in nb.cells] == [c.source for c in expected], \
             f"{path} differs from {cells.name}: run python scripts/make_notebooks.py {name}"
     execute(path)
 
