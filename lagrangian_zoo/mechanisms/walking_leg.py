@@ -285,9 +285,7 @@ def newton_euler(params, p, pd, pdd, F_G=(0.0, 0.0, 0.0), eq6_as_printed: bool =
     dphi, dtheta, _ = pd[3:6]
     A0 = A01(*p[3:6])
     W = omega0_matrix(phi, theta)
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-    Wdot = (np.array([[0, 0, 0], [0, -sf, cf * ct], [0, -cf, -sf * ct]]) * dphi
-            + np.array([[0, 0, -ct], [0, 0, -sf * st], [0, 0, -cf * st]]) * dtheta)
+    Wdot = omega0_matrix_rate(phi, theta, dphi, dtheta)
     # body: omega0 and alpha0 = d omega0/dt (eq. 25) in E components
     w = A0.T @ W @ pd[3:6]
     alpha = A0.T @ (W @ pdd[3:6] + Wdot @ pd[3:6])
@@ -334,6 +332,13 @@ def newton_euler(params, p, pd, pdd, F_G=(0.0, 0.0, 0.0), eq6_as_printed: bool =
     return tau
 
 
+def omega0_matrix_rate(phi, theta, dphi, dtheta):
+    """d/dt of ``omega0_matrix(phi, theta)`` (3 x 3) at the Euler rates dphi, dtheta [rad/s]."""
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    return (np.array([[0, 0, 0], [0, -sf, cf * ct], [0, -cf, -sf * ct]]) * dphi
+            + np.array([[0, 0, -ct], [0, 0, -sf * st], [0, 0, -cf * st]]) * dtheta)
+
+
 def _paper_kinematics(params, p, pd, pdd):
     """E components from the paper's definitions (eqs. 9, 11-17): body rate omega0 and its derivative
     alpha0, the frames' unit vectors (rows of A_{i,E}, i = 1..4), the joint axes e11, e23, e33, e43,
@@ -342,9 +347,7 @@ def _paper_kinematics(params, p, pd, pdd):
     dphi, dtheta, _ = pd[3:6]
     A0 = A01(*p[3:6])
     W = omega0_matrix(phi, theta)
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-    Wdot = (np.array([[0, 0, 0], [0, -sf, cf * ct], [0, -cf, -sf * ct]]) * dphi
-            + np.array([[0, 0, -ct], [0, 0, -sf * st], [0, 0, -cf * st]]) * dtheta)
+    Wdot = omega0_matrix_rate(phi, theta, dphi, dtheta)
     frames, A = [], A10(p[6]) @ A0
     frames.append(A)
     for i in (7, 8, 9):
