@@ -13,7 +13,7 @@ from pathlib import Path
 
 from lagrangian_zoo.atomic import write_text
 from lagrangian_zoo.errors import ZooError
-from lagrangian_zoo.mechanisms import twip_extender as te
+from lagrangian_zoo.mechanisms.twip_extender import studies
 
 
 def main(argv=None):
@@ -29,13 +29,13 @@ def main(argv=None):
         print(f"error: cannot create {out}: {exc.strerror}", file=sys.stderr)
         return 2
     try:
-        study = te.damping_study(simulate=not args.linear_only, workers=args.workers)
+        study = studies.damping_study(simulate=not args.linear_only, workers=args.workers)
     except ZooError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    write_text(out / "damping_study.md", te.damping_table(study))
-    te.plot_damping_study(study, out / "damping_study.png")
-    print(te.damping_table(study))
+    write_text(out / "damping_study.md", studies.damping_table(study))
+    studies.plot_damping_study(study, out / "damping_study.png")
+    print(studies.damping_table(study))
     return 0
 
 

@@ -14,9 +14,10 @@ import pytest
 import lagrangian_zoo as lz
 from lagrangian_zoo import dynamics
 from lagrangian_zoo.errors import ParameterError, UnknownNameError, ZooError
-from lagrangian_zoo.mechanisms import twip_extender as te
+from lagrangian_zoo.mechanisms.twip_extender import (control, derivation, linearization, model, paper, paper_terms,
+                                                     studies, term_check, terms_file)
 
-PARAMS = [p.name for p in te.PARAMETERS]
+PARAMS = [p.name for p in model.PARAMETERS]
 
 
 @pytest.fixture(scope="module")
@@ -61,7 +62,7 @@ def test_mass_matrix_by_the_map_equals_the_symbolic_derivation(mech):
     for p, _, _ in _random_states(mech, 20):
         q, _ = mech.to_model(p)
         Mp = J.T @ dynamics.mass_matrix(mech.model, mech.data, q) @ J
-        Ms = te.symbolic_mass_matrix(mech.params, p)
+        Ms = derivation.symbolic_mass_matrix(mech.params, p)
         assert np.abs(Mp - Ms).max() < 1e-12 * np.abs(Ms).max()
         assert np.abs(Ms - Ms.T).max() == 0.0
 
@@ -72,10 +73,10 @@ def test_constrained_dynamics_equals_lagrange_dalembert(mech):
     Lagrange-d'Alembert equations (exact_reduced_eom, chassis included): EOM(p, p', p'') =
     J^T (B u + friction), to 1e-10 relative; and J^T (M J p'' + h) = EOM at arbitrary p''."""
     import sympy as sp
-    sm = te.symbolic_model()
+    sm = derivation.symbolic_model()
     qdd = sp.symbols("dddeltaL dddeltaR ddtheta1 ddtheta2 ddQ", real=True)
     args = list(sm["q"]) + list(sm["qd"]) + list(qdd) + [sm["P"][n] for n in PARAMS]
-    eom = sp.lambdify(args, te.exact_reduced_eom(chassis=True), "numpy")
+    eom = sp.lambdify(args, derivation.exact_reduced_eom(chassis=True), "numpy")
     par = [mech.params[n] for n in PARAMS]
     plant = mech.plant()
     J = mech.coordinates.jacobian(mech.model)
@@ -106,14 +107,14 @@ def test_constants_inferred_from_the_component_energies():
     import sympy as sp
     P = {n: sp.Symbol(n, real=True) for n in PARAMS + ["JIB"]}
     meq = P["M1"] + P["Mm"] + P["M2l"] + P["Ma"] + P["M2u"] + P["M"]
-    pr = te.infer_constants(corrected=False)
+    pr = paper.infer_constants(corrected=False)
     assert set(pr["conflicts"]) == {"C8"}
     c8 = pr["conflicts"]["C8"]
     assert [sp.simplify(v - e) for v, e in zip(c8, (P["M2u"] + P["M"], 2 * (P["M2u"] + P["M"])))] == [0, 0]
     assert sp.simplify(pr["values"]["C21"] - (P["MW"] * P["RW"]**2 + P["JW"] + P["RW"]**2 * meq / 8)) == 0
     assert sp.simplify(pr["values"]["C22"] - P["RW"]**2 * meq / 4) == 0
     assert sp.simplify(pr["values"]["C16"] - (2 * P["JW"] + P["JIB"])) == 0
-    co = te.infer_constants(corrected=True)
+    co = paper.infer_constants(corrected=True)
     v = {k: sp.sympify(x, locals=P) for k, x in co["values"].items()}
     assert co["conflicts"] == {}
     assert sp.simplify(v["C8"] - (P["M2u"] + P["M"])) == 0
@@ -125,18 +126,18 @@ def test_constants_inferred_from_the_component_energies():
     assert sp.simplify(v["C20"] - (P["M2l"] * P["L2l"]**2 + 4 * P["Ma"] * P["L2l"]**2 + P["M2u"] * a2u**2
                                    + P["M"] * aM**2 + P["J2l"] + P["Ja"] + P["J2u"] + P["JM"])) == 0
     assert len(co["unmatched"]) == 4 and all(m.has(sp.Symbol("dQ", real=True)) for m in co["unmatched"])
-    assert te.UNUSED_CONSTANTS == ("C11", "C17", "C19")
+    assert paper_terms.UNUSED_CONSTANTS == ("C11", "C17", "C19")
 
 
 def test_com_formulas_equal_pinocchio_center_of_mass(mech):
     """Eqs. 45-48 (with the inferred C13, C14, C8) against Pinocchio's centerOfMass of the
     link-1 subtree at random states, to round-off; and that subtree is the intermediate body: with
     the wheels and chassis at the axle it recomposes the whole model's COM."""
-    f = {k: te._numeric(te.COM_PRINTED[k][1], "printed") for k in te.COM_PRINTED}
+    f = {k: term_check._numeric(paper_terms.COM_PRINTED[k][1], "printed") for k in paper_terms.COM_PRINTED}
     data = mech.model.createData()
     rest = 2 * mech.params["MW"] + mech.params["Maxle"]
     for p, _pd, _ in _random_states(mech, 20, seed=5):
-        values = {**mech.params, **dict(zip(te.NAMES, p))}
+        values = {**mech.params, **dict(zip(model.NAMES, p))}
         q, _ = mech.to_model(p)
         pin.centerOfMass(mech.model, data, q, True)
         jid = mech.model.getJointId("link1_joint")
@@ -170,7 +171,7 @@ def test_cross_check_explains_every_term():
     assert {k for k, v in status.items() if v == "modelling assumption"} == {"T_vphi", "T_2u", "T_M", "EOM5", "Q3"}
     for name in ("T_c", "V_2u", "V_M", "T", "V", "L", "EOM1", "EOM2"):
         assert status[name] == "paper typo", name
-    module = {r["name"]: r["status"] for r in te.check_terms(n_states=8)}
+    module = {r["name"]: r["status"] for r in term_check.check_terms(n_states=8)}
     assert module == status
     q3 = next(t for t in report.terms if t.term == "Q3")
     assert "TL + TR + Tm about the axle" in q3.note   # the moment the paper's Q3 = 0 needs from outside
@@ -187,8 +188,8 @@ def _straight_state(mech, rng):
 
 def _printed_energy(name):
     from lagrangian_zoo.symbolic import parse
-    ns = te._sympy_namespace()
-    expr = parse(te.ENERGY_PRINTED[name][1], ns)
+    ns = paper_terms._sympy_namespace()
+    expr = parse(paper_terms.ENERGY_PRINTED[name][1], ns)
     syms = sorted(expr.free_symbols, key=str)
     import sympy as sp
     f = sp.lambdify(syms, expr, "numpy")
@@ -212,11 +213,11 @@ def test_eq9_read_with_J_outside_the_bracket_agrees_with_pinocchio(mech):
     t2l, ta = _printed_energy("T_2l"), _printed_energy("T_a")
     for _ in range(5):
         p, pd, q, v = _straight_state(mech, rng)
-        values = {**mech.params, **dict(zip(te.NAMES, p)), **{"d" + n: x for n, x in zip(te.NAMES, pd)}}
+        values = {**mech.params, **dict(zip(model.NAMES, p)), **{"d" + n: x for n, x in zip(model.NAMES, pd)}}
         ref = _body_energy(mech, q, v, "link2_joint")
         assert t2l(values) + ta(values) == pytest.approx(ref, rel=1e-12)
-        ns = te._sympy_namespace()
-        inside = float(parse(te.T_2L_INSIDE, ns).subs({ns[k]: x for k, x in values.items() if k in ns}))
+        ns = paper_terms._sympy_namespace()
+        inside = float(parse(paper_terms.T_2L_INSIDE, ns).subs({ns[k]: x for k, x in values.items() if k in ns}))
         # J inside: M2l J2l theta2'^2 / 4 where J2l theta2'^2 / 2 belongs
         assert inside - t2l(values) == pytest.approx((mech.params["M2l"] - 2) / 4 * mech.params["J2l"] * pd[3] ** 2,
                                                      rel=1e-9)
@@ -231,7 +232,7 @@ def test_eqs11_12_lack_exactly_the_payload_cross_terms(mech):
     P = mech.params
     for _ in range(5):
         p, pd, q, v = _straight_state(mech, rng)
-        values = {**P, **dict(zip(te.NAMES, p)), **{"d" + n: x for n, x in zip(te.NAMES, pd)}}
+        values = {**P, **dict(zip(model.NAMES, p)), **{"d" + n: x for n, x in zip(model.NAMES, pd)}}
         s = P["RW"] * (pd[0] + pd[1]) / 2
         cross = (P["M2u"] + P["M"]) * pd[4] * (s * math.sin(p[3]) + 2 * P["L1"] * pd[2] * math.sin(p[3] - p[2]))
         ref = _body_energy(mech, q, v, "payload_joint")
@@ -349,8 +350,8 @@ def test_generalised_forces_by_virtual_power(mech):
 def test_printed_terms_file_is_current(tmp_path):
     """robots/twip_extender/printed_terms.json is what generate_printed_terms gives now (~30 s)."""
     out = tmp_path / "terms.json"
-    te.write_printed_terms(out)
-    assert out.read_text() == te.TERMS_FILE.read_text()
+    terms_file.write_printed_terms(out)
+    assert out.read_text() == terms_file.TERMS_FILE.read_text()
 
 
 def test_passive_conserves_energy(mech):
@@ -375,7 +376,7 @@ def test_payload_thrown_past_its_stroke_stops_at_the_end_stop(mech):
     m = mech.params["M2u"] + mech.params["M"]
     assert p[:, 4].max() - mech.params["Qmax"] < 0.012
     assert p[:, 4].max() > mech.params["Qmax"]   # it did reach the stop
-    assert 3.0 * math.sqrt(m / te.STOP_K) < 0.012
+    assert 3.0 * math.sqrt(m / model.STOP_K) < 0.012
     assert out["work_external"][-1] < -0.5        # the stop's damper took most of the 4.95 J
     err = np.abs(out["energy"] - out["energy"][0] - out["work_external"]).max()
     assert err < 1e-8 * 0.5 * m * 9.0
@@ -394,7 +395,7 @@ def test_lift_and_hold(mech, controller):
     after = t >= 6.0
     assert np.abs(P[after, 4] - 0.18).max() < 5e-3
     assert P[:, 4].min() > mech.params["Qmin"] - 1e-3 and P[:, 4].max() < mech.params["Qmax"] + 1e-3
-    limits = np.array(te.INPUT_LIMITS)
+    limits = np.array(control.INPUT_LIMITS)
     assert np.all(np.abs(tr.u) <= limits + 1e-12)
     x_end = 0.5 * (P[-1, 0] + P[-1, 1]) * mech.params["RW"]
     assert abs(x_end - 1.0) < 0.02
@@ -431,18 +432,18 @@ def test_damping_study_linear_part():
     (Kelvin-Tait-Chetaev: dissipation cannot stabilise a maximum of the potential energy); the
     same items on two processes (sweep.run_many) give the same numbers."""
     import lagrangian_zoo as lz
-    lin = te.linearize_paper(lz.load("twip_extender", cv=0.0, cc=0.0))
+    lin = linearization.linearize_paper(lz.load("twip_extender", cv=0.0, cc=0.0))
     ev = np.linalg.eigvals(lin.A)
-    ev = ev[np.abs(ev) > te.STRUCTURAL_ZERO]
+    ev = ev[np.abs(ev) > studies.STRUCTURAL_ZERO]
     mirrored = np.sort_complex(-ev)
     np.testing.assert_allclose(np.sort_complex(ev), mirrored, rtol=0, atol=1e-6 * np.abs(ev).max())
-    study = te.damping_study(cv_values=(0.0, 0.1, 0.5, 2.0), simulate=False)
+    study = studies.damping_study(cv_values=(0.0, 0.1, 0.5, 2.0), simulate=False)
     ol = [r["open_loop"].real for r in study["cv"]]
     assert all(x > 0 for x in ol) and all(a > b for a, b in zip(ol, ol[1:]))
     assert study["cv"][1]["pid"].real < 0           # the five loops stabilise it at the default c_v
     from lagrangian_zoo.sweep import run_many
     items = [{"cv": 0.1}, {"cv": 0.5}]
-    assert run_many(te.damping_study_item, items, workers=2) == [te.damping_study_item(i) for i in items]
+    assert run_many(studies.damping_study_item, items, workers=2) == [studies.damping_study_item(i) for i in items]
 
 
 @pytest.mark.slow

@@ -17,7 +17,7 @@ errata, the damping study, and writes an offline replay page."""),
     new_markdown_cell("## Build\nEvery Table I symbol is a parameter (SI units); the model is validated on load. "
                       "The paper's absolute angles map to the URDF's relative joints with a constant Jacobian J "
                       "(rolling without slipping included): M in paper coordinates is J^T M J."),
-    new_code_cell('''from lagrangian_zoo.mechanisms import twip_extender as te
+    new_code_cell('''from lagrangian_zoo.mechanisms.twip_extender import derivation, paper, paper_terms, studies
 from lagrangian_zoo import dynamics
 
 mech = lz.load("twip_extender")
@@ -27,7 +27,7 @@ J = mech.coordinates.jacobian(mech.model)
 p = [0, 0, 0.1, -0.05, 0.1]
 q, _ = mech.to_model(p)
 Mp = J.T @ dynamics.mass_matrix(mech.model, mech.data, q) @ J
-print("J^T M J vs the sympy derivation:", np.abs(Mp - te.symbolic_mass_matrix(mech.params, p)).max())'''),
+print("J^T M J vs the sympy derivation:", np.abs(Mp - derivation.symbolic_mass_matrix(mech.params, p)).max())'''),
     new_markdown_cell("## Where the motors react: the root wrench\nAt rest upright, 1 N m at the left wheel "
                       "(F_a holding the load): the wrench the planar root must supply and the part the floor "
                       "contacts cannot (`lagrangian_zoo.supports`): none with the motors on link 1 (the "
@@ -66,12 +66,12 @@ for c, tr in runs.items():
     new_markdown_cell("## The paper's constants C3 ... C22\nInferred by matching eqs. 21-22 to the sum of the "
                       "component energies (eqs. 5-20). As printed, C8 is demanded with two values; the unused "
                       "C11, C17, C19 cannot be inferred."),
-    new_code_cell('''printed, corrected = te.infer_constants(False), te.infer_constants(True)
-for c in te.CONSTANTS:
+    new_code_cell('''printed, corrected = paper.infer_constants(False), paper.infer_constants(True)
+for c in paper_terms.CONSTANTS:
     print(f"{c:4s} printed: {printed['values'].get(c, printed['conflicts'].get(c))}")
 print("not consistent as printed:", list(printed["conflicts"]))
 print("terms eq. 21 cannot hold (corrected energies):", corrected["unmatched"])
-print("never used:", te.UNUSED_CONSTANTS)'''),
+print("never used:", paper_terms.UNUSED_CONSTANTS)'''),
     new_markdown_cell("## Errata: every printed term against Pinocchio\nThe same as `lagrangian-zoo check "
                       "twip_extender`: energies, totals, the Lagrangian, the five equations of motion, the "
                       "generalised forces and the centre-of-mass formulas."),
@@ -83,9 +83,9 @@ print(report.to_table())'''),
                       "c_v, open loop and under the five PID loops (linearisation; the settling-time sweep over "
                       "c_v and c_c by simulation is `scripts/twip_extender_damping.py`, its results in the "
                       "model card)."),
-    new_code_cell('''study = te.damping_study(cv_values=(0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0), simulate=False)
-print(te.damping_table(study))
-fig = te.plot_damping_study(study, OUT / "damping_study.png")'''),
+    new_code_cell('''study = studies.damping_study(cv_values=(0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0), simulate=False)
+print(studies.damping_table(study))
+fig = studies.plot_damping_study(study, OUT / "damping_study.png")'''),
     new_markdown_cell("## An offline replay page\nOne HTML file; it opens with no server and no network."),
     new_code_cell('''from lagrangian_zoo.replay import write_replay
 

@@ -1,0 +1,147 @@
+"""The damping study the abstract promises: stability of the upright equilibrium against the joint
+damping c_v (linearisation: dominant eigenvalue, open loop and under the five PID loops) and
+against c_v and the Coulomb friction c_c by simulation (settling time of balance_recovery).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ...errors import ZooError
+from .control import PID_GAINS, pid_feedback_matrix
+from .linearization import linearize_paper
+from .model import PARAMETERS
+
+STRUCTURAL_ZERO = 1e-7   # |lambda| below this: the free wheel angles (cyclic coordinates), not a mode
+
+
+def dominant_eigenvalue(A) -> complex:
+    """The eigenvalue of largest real part, the structural zeros (the wheels' angles do not enter
+    the dynamics; the payload at rest under a constant force neither) left out."""
+    ev = np.linalg.eigvals(A)
+    ev = ev[np.abs(ev) > STRUCTURAL_ZERO]
+    return complex(ev[np.argmax(ev.real)])
+
+
+def pid_closed_loop(lin, gains=None) -> np.ndarray:
+    """Closed-loop matrix of the linearised plant under the five loops: the PD part u = -F x plus
+    the integrators of the loops with ki > 0 (state z' = e)."""
+    g = dict(PID_GAINS if gains is None else gains)
+    F = pid_feedback_matrix(g)
+    ki = {"Q": g["kiQ"]}
+    A = lin.A - lin.B @ F
+    if ki["Q"] > 0:   # payload loop integral: F_a += kiQ z, z' = Q_ref - Q
+        n = A.shape[0]
+        Acl = np.zeros((n + 1, n + 1))
+        Acl[:n, :n] = A
+        Acl[:n, n] = lin.B[:, 3] * ki["Q"]
+        Acl[n, 4] = -1.0
+        return Acl
+    return A
+
+
+def damping_study_item(item: dict) -> dict:
+    """One point of the study (module level, so ``sweep.run_many`` can send it to a process):
+    item = {"cv": .., "cc": .., "simulate": bool}. Returns the open-loop and PID closed-loop
+    dominant eigenvalues at upright (Q = 0.1 m) and, if simulated, the PID settling time of
+    balance_recovery (|theta1|, |theta2| < 5 mrad to the end, from a 0.05 rad tilt) [s]."""
+    from ...control.metrics import settle_time
+    from ...mechanism import load
+    from ...run import run_scenario
+    mech = load("twip_extender", cv=item["cv"], cc=item.get("cc", 0.0))
+    lin = linearize_paper(mech, Q=0.1)
+    out = {"cv": item["cv"], "cc": item.get("cc", 0.0),
+           "open_loop": dominant_eigenvalue(lin.A), "pid": dominant_eigenvalue(pid_closed_loop(lin))}
+    if item.get("simulate"):
+        # RK4 step within its stability bound for this friction (rate ~ c_v + c_c / v_eps over the
+        # lightest constrained inertia, the wheels' yaw mode), at most 2.5 ms
+        import scipy.linalg
+        plant = mech.plant()
+        q0, _ = mech.to_model([0, 0, 0, 0, 0.1])
+        rate = dynamics_friction_rate(plant, q0)
+        dt = min(2.5e-3, 2.0 / rate) if rate > 0 else 2.5e-3
+        del scipy
+        try:
+            tr = run_scenario(mech, "balance_recovery", options={"t_final": item.get("t_final", 6.0), "dt": dt})
+            err = np.maximum(np.abs(tr.p[:, 2]), np.abs(tr.p[:, 3]))
+            out["settle"] = settle_time(tr.t, err, 5e-3)
+            out["max_tilt"] = float(np.abs(tr.p[:, 2]).max())
+            out["fell"] = bool(np.abs(tr.p[:, 2]).max() > 1.0)
+        except ZooError as exc:   # a diverging run is a result of the study, not a failure
+            out["settle"], out["max_tilt"], out["fell"], out["error"] = None, None, True, str(exc)
+        out["dt"] = dt
+    return out
+
+
+def dynamics_friction_rate(plant, q) -> float:
+    """The joint friction's fastest rate [1/s] for the plant's constrained motion (as simulate's
+    RK4 check computes it)."""
+    import scipy.linalg
+    from ... import dynamics
+    basis = scipy.linalg.null_space(plant.constraint_matrix(q)) if plant.constraints else None
+    return dynamics.friction_stiffness(plant.model, plant.data, q, plant.v_eps, basis, D=plant.rest_damping())
+
+
+def damping_study(cv_values=(0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0), cc_values=(0.0, 0.02, 0.05, 0.1, 0.2),
+                  simulate: bool = True, workers: int = 1, executor=None) -> dict:
+    """The sweep over c_v (linearisation, and simulation with the default c_c) and over c_c
+    (simulation, default c_v), with ``sweep.run_many``. Returns {"cv": [rows], "cc": [rows]}."""
+    from ...sweep import run_many
+    cv_default = next(p.default for p in PARAMETERS if p.name == "cv")
+    cc_default = next(p.default for p in PARAMETERS if p.name == "cc")
+    items = [{"cv": float(c), "cc": cc_default, "simulate": simulate} for c in cv_values]
+    items += [{"cv": cv_default, "cc": float(c), "simulate": True} for c in cc_values] if simulate else []
+    rows = run_many(damping_study_item, items, workers=workers, executor=executor)
+    return {"cv": rows[:len(cv_values)], "cc": rows[len(cv_values):]}
+
+
+def damping_table(study: dict) -> str:
+    """Markdown tables of a ``damping_study`` result."""
+    def fmt(r):
+        if r.get("settle") is not None:
+            return f"{r['settle']:.2f}"
+        return "falls" if r.get("fell") else "not settled (limit cycle)"
+    lines = ["| c_v [N m s/rad] | open loop: dominant Re(lambda) [1/s] | PID: dominant Re(lambda) [1/s] "
+             "| PID settling time [s] |", "|---|---|---|---|"]
+    for r in study["cv"]:
+        lines.append(f"| {r['cv']:g} | {r['open_loop'].real:.3f} | {r['pid'].real:.3f} | "
+                     f"{fmt(r) if 'settle' in r else '-'} |")
+    if study.get("cc"):
+        lines += ["", "| c_c [N m] (c_v default) | PID settling time [s] | max abs(theta1) [rad] |", "|---|---|---|"]
+        for r in study["cc"]:
+            mt = "-" if r.get("max_tilt") is None else f"{r['max_tilt']:.3f}"
+            lines.append(f"| {r['cc']:g} | {fmt(r)} | {mt} |")
+    return "\n".join(lines) + "\n"
+
+
+def plot_damping_study(study: dict, path=None):
+    """Two panels: dominant Re(lambda) against c_v (open loop and PID), and the PID settling time
+    against c_v and c_c. Saved to ``path`` (PNG) if given; returns the figure."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    cv = [r["cv"] for r in study["cv"]]
+    a.plot(cv, [r["open_loop"].real for r in study["cv"]], "o-", label="open loop")
+    a.plot(cv, [r["pid"].real for r in study["cv"]], "s-", label="five-loop PID")
+    a.axhline(0.0, color="k", lw=0.8)
+    a.set_xlabel("joint viscous damping c_v [N m s/rad]")
+    a.set_ylabel("dominant Re(lambda) [1/s]")
+    a.set_title("upright equilibrium (linearised, Q = 0.1 m)")
+    a.legend()
+    if any("settle" in r for r in study["cv"]):
+        b.plot(cv, [np.nan if r.get("settle") is None else r["settle"] for r in study["cv"]], "o-",
+               label="vs c_v (c_c = 0.02)")
+    if study.get("cc"):
+        b.plot([r["cc"] for r in study["cc"]], [np.nan if r.get("settle") is None else r["settle"]
+                                                for r in study["cc"]], "s-", label="vs c_c [N m] (c_v = 0.1)")
+    b.set_xlabel("friction coefficient")
+    b.set_ylabel("PID settling time to 5 mrad [s]")
+    b.set_title("balance recovery from a 0.05 rad tilt")
+    b.legend()
+    if path is not None:
+        from pathlib import Path
+
+        from ...atomic import atomic_output
+        with atomic_output(path) as f:  # whole or not at all
+            fig.savefig(f, format=Path(path).suffix[1:] or "png", dpi=110)
+    return fig
