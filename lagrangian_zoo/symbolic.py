@@ -33,6 +33,15 @@ def symbols(names) -> dict[str, sp.Symbol]:
     return {name: sp.Symbol(name, real=True) for name in names}
 
 
+def state_namespace(parameters=(), coordinates=(), extra=()) -> dict[str, sp.Symbol]:
+    """Real symbols for a paper's formulas over a state, named as the cross-check samples one:
+    ``parameters`` (names, or objects with a ``name`` such as ``spec.Parameter``), the coordinates q,
+    their rates "d" + q and accelerations "dd" + q, then ``extra`` names (inputs, constants)."""
+    names = [getattr(p, "name", p) for p in parameters] + list(coordinates)
+    names += ["d" + c for c in coordinates] + ["dd" + c for c in coordinates] + list(extra)
+    return symbols(names)
+
+
 def parse(text: str, namespace: dict, what: str = "expression") -> sp.Expr:
     """Parse ``text`` with exactly the names in ``namespace`` (symbols or sub-expressions) plus
     sympy's functions (sin, cos, sqrt, ...) and pi. An unknown name is a ModelError naming it."""

@@ -188,7 +188,7 @@ def _straight_state(mech, rng):
 
 def _printed_energy(name):
     from lagrangian_zoo.symbolic import parse
-    ns = paper_terms._sympy_namespace()
+    ns = paper_terms.sympy_namespace()
     expr = parse(paper_terms.ENERGY_PRINTED[name][1], ns)
     syms = sorted(expr.free_symbols, key=str)
     import sympy as sp
@@ -216,7 +216,7 @@ def test_eq9_read_with_J_outside_the_bracket_agrees_with_pinocchio(mech):
         values = {**mech.params, **dict(zip(model.NAMES, p)), **{"d" + n: x for n, x in zip(model.NAMES, pd)}}
         ref = _body_energy(mech, q, v, "link2_joint")
         assert t2l(values) + ta(values) == pytest.approx(ref, rel=1e-12)
-        ns = paper_terms._sympy_namespace()
+        ns = paper_terms.sympy_namespace()
         inside = float(parse(paper_terms.T_2L_INSIDE, ns).subs({ns[k]: x for k, x in values.items() if k in ns}))
         # J inside: M2l J2l theta2'^2 / 4 where J2l theta2'^2 / 2 belongs
         assert inside - t2l(values) == pytest.approx((mech.params["M2l"] - 2) / 4 * mech.params["J2l"] * pd[3] ** 2,
@@ -380,6 +380,42 @@ def test_payload_thrown_past_its_stroke_stops_at_the_end_stop(mech):
     assert out["work_external"][-1] < -0.5        # the stop's damper took most of the 4.95 J
     err = np.abs(out["energy"] - out["energy"][0] - out["work_external"]).max()
     assert err < 1e-8 * 0.5 * m * 9.0
+
+
+def _hand_five_loop_feedback(g):
+    """The five loops of FiveLoopPID's docstring in linear form, by hand: u - u_ff = -F x with
+    x = (p - p_ref, p' - p_ref'). Wheels: kpw (-e_w) ... ; link 1 (reversed, to both wheels):
+    kp1 (theta1 + kc mean + kcv mean') + kd1 (theta1' + kc mean'); link 2: kp2, kd2; payload kpQ, kdQ."""
+    F = np.zeros((4, 10))
+    for w in (0, 1):
+        F[w, w] += g["kpw"]
+        F[w, 5 + w] += g["kdw"]
+        F[w, 2] -= g["kp1"]
+        F[w, 7] -= g["kd1"]
+        for k in (0, 1):
+            F[w, k] -= g["kp1"] * g["kc"] / 2
+            F[w, 5 + k] -= (g["kp1"] * g["kcv"] + g["kd1"] * g["kc"]) / 2
+    F[2, 3], F[2, 8] = g["kp2"], g["kd2"]
+    F[3, 4], F[3, 9] = g["kpQ"], g["kdQ"]
+    return F
+
+
+def test_five_loop_pid_is_the_papers_wiring(mech):
+    """The five loops' cascade (control.five_loops on the core PIDCascade) against the hand-written
+    linear form: its feedback matrix (round-off of products of gains: 1e-12), and the controller's
+    first sample (no integral yet, no saturation) at a state off the lift_and_hold reference at
+    t = 0.5 s: u = (0, 0, 0, (M2u + M) g) - F x (the reading of (q, v) back to paper coordinates
+    rounds ~1e-15 rad, times gains up to 170: 1e-10)."""
+    g = control.PID_GAINS
+    F = _hand_five_loop_feedback(g)
+    assert control.pid_feedback_matrix(g) == pytest.approx(F, abs=1e-12)
+    ref = control.LiftAndHoldReference(mech)
+    pr, pdr = ref(0.5)
+    x = np.array([0.01, -0.02, 0.005, -0.003, 0.004, 0.05, -0.1, 0.02, 0.03, -0.01])
+    q, v = mech.to_model(pr + x[:5], pdr + x[5:])
+    u = control.FiveLoopPID(mech, ref)(0.5, q, v)
+    ff = (mech.params["M2u"] + mech.params["M"]) * mech.params["g"]
+    assert u == pytest.approx(np.array([0.0, 0.0, 0.0, ff]) - F @ x, abs=1e-10)
 
 
 @pytest.mark.slow

@@ -15,18 +15,6 @@ INPUT_LIMITS = (5.0, 5.0, 5.0, 50.0)
 CONTROL_RATE = 200.0   # Hz, zero-order hold
 
 
-def min_jerk(t, t0, t1, x0, x1):
-    """(x, x') of a minimum-jerk move from x0 at t0 to x1 at t1 (10 s^3 - 15 s^4 + 6 s^5)."""
-    if t <= t0:
-        return x0, 0.0
-    if t >= t1:
-        return x1, 0.0
-    T = t1 - t0
-    s = (t - t0) / T
-    return (x0 + (x1 - x0) * (10 * s**3 - 15 * s**4 + 6 * s**5),
-            (x1 - x0) * (30 * s**2 - 60 * s**3 + 30 * s**4) / T)
-
-
 class LiftAndHoldReference:
     """The lift_and_hold references in paper coordinates: drive ``distance`` [m] forward (both wheels
     by distance / RW, minimum jerk over [t_drive, t_drive + T_drive]), then raise the payload from
@@ -37,13 +25,15 @@ class LiftAndHoldReference:
                  T_lift=1.5):
         for name, Q in (("commanded payload height Q_target", Q_target), ("payload start Q_start", Q_start)):
             check_payload(mech, Q, name)
+        from ...control.references import min_jerk   # here: importing the registry stays free of scipy
+        self.min_jerk = min_jerk
         self.rw = mech.params["RW"]
         self.distance, self.Q_start, self.Q_target = float(distance), float(Q_start), float(Q_target)
         self.t_drive, self.T_drive, self.t_lift, self.T_lift = t_drive, T_drive, t_lift, T_lift
 
     def __call__(self, t):
-        d, dd = min_jerk(t, self.t_drive, self.t_drive + self.T_drive, 0.0, self.distance / self.rw)
-        Q, dQ = min_jerk(t, self.t_lift, self.t_lift + self.T_lift, self.Q_start, self.Q_target)
+        d, dd = self.min_jerk(t, self.t_drive, self.t_drive + self.T_drive, 0.0, self.distance / self.rw)
+        Q, dQ = self.min_jerk(t, self.t_lift, self.t_lift + self.T_lift, self.Q_start, self.Q_target)
         return np.array([d, d, 0.0, 0.0, Q]), np.array([dd, dd, 0.0, 0.0, dQ])
 
 
@@ -115,8 +105,8 @@ def lqr_gain(mech, rate=CONTROL_RATE, scales=LQR_SCALES, limits=INPUT_LIMITS, li
 
 
 class FiveLoopPID:
-    """The paper's control strategy (section V): five PID loops on the control core's ``PID``
-    (back-calculation anti-windup, outputs clipped at the actuators' limits):
+    """The paper's control strategy (section V): five PID loops, a ``control.pid_cascade.PIDCascade``
+    (back-calculation anti-windup, outputs clipped at the actuators' limits); wiring ``five_loops``:
 
       wheel L, wheel R: e = delta_ref - delta (each wheel's angle)          -> T_L, T_R
       link 1:           e = theta1 - theta1_ref, theta1_ref = -kc (mean wheel error) - kcv (its rate)
@@ -132,55 +122,56 @@ class FiveLoopPID:
     """
 
     def __init__(self, mech, reference, gains=None, limits=INPUT_LIMITS, rate=CONTROL_RATE):
-        from ...control import PID
-        g = dict(PID_GAINS if gains is None else gains)
-        self.mech, self.ref, self.g = mech, reference, g
-        self.limits = np.asarray(limits, dtype=float)
-        self.pid = PID(kp=[g["kpw"], g["kpw"], g["kp1"], g["kp2"], g["kpQ"]],
-                       ki=[g["kiw"], g["kiw"], g["ki1"], g["ki2"], g["kiQ"]],
-                       kd=[g["kdw"], g["kdw"], g["kd1"], g["kd2"], g["kdQ"]],
-                       limits=[limits[0], limits[1], limits[0], limits[2], limits[3]])
+        self.mech, self.ref = mech, reference
         self.ff = (mech.params["M2u"] + mech.params["M"]) * mech.params["g"]
+        self.cascade = five_loops(gains, limits=limits, feed_forward=self.ff)
         self.state = PaperState(mech)
 
     def reset(self):
-        self.pid.reset()
+        self.cascade.reset()
         self.state.reset()
 
-    def errors(self, t, q, v):
+    def deviation(self, t, q, v):
+        """(d, d') = (p - p_ref, p' - p'_ref) in paper coordinates (the links' references are upright)."""
         p, pd = self.state(t, q, v)
         pr, pdr = self.ref(t)
-        g = self.g
-        mean_e = 0.5 * ((p[0] - pr[0]) + (p[1] - pr[1]))
-        mean_r = 0.5 * ((pd[0] - pdr[0]) + (pd[1] - pdr[1]))
-        th1_ref = -g["kc"] * mean_e - g["kcv"] * mean_r
-        e = np.array([pr[0] - p[0], pr[1] - p[1], p[2] - th1_ref, -p[3], pr[4] - p[4]])
-        rate = np.array([pdr[0] - pd[0], pdr[1] - pd[1], pd[2] + g["kc"] * mean_r, -pd[3], pdr[4] - pd[4]])
-        return e, rate
+        return p - pr, pd - pdr
 
     def __call__(self, t, q, v):
-        e, rate = self.errors(t, q, v)
-        y = self.pid.step(t, e, rate)
-        u = np.array([y[0] + y[2], y[1] + y[2], y[3], y[4] + self.ff])
-        return np.clip(u, -self.limits, self.limits)
+        return self.cascade.step(t, *self.deviation(t, q, v))
+
+
+def five_loops(gains=None, limits=INPUT_LIMITS, feed_forward: float = 0.0):
+    """The five loops' ``PIDCascade`` over d = p - p_ref (paper coordinates): inner loops on
+    (deltaL, deltaR, theta1, theta2, Q), the link-1 loop reversed (s = -1) with its setpoint shifted
+    by the outer PD loop on the wheels' mean position error (kc, kcv); u = (T_L, T_R, T_m, F_a) with
+    the link-1 loop's output on both wheels and ``feed_forward`` [N] on F_a. limits: (T_L, T_R, T_m
+    [N m], F_a [N]) or None (for the linear design)."""
+    from ...control import PID
+    from ...control.pid_cascade import PIDCascade
+    g = dict(PID_GAINS if gains is None else gains)
+    loop_limits = None if limits is None else [limits[0], limits[1], limits[0], limits[2], limits[3]]
+    pid = PID(kp=[g["kpw"], g["kpw"], g["kp1"], g["kp2"], g["kpQ"]],
+              ki=[g["kiw"], g["kiw"], g["ki1"], g["ki2"], g["kiQ"]],
+              kd=[g["kdw"], g["kdw"], g["kd1"], g["kd2"], g["kdQ"]], limits=loop_limits)
+    column = np.array([[0.0], [0.0], [1.0], [0.0], [0.0]])   # the outer loop shifts link 1's setpoint
+    output_map = [[1, 0, 1, 0, 0], [0, 1, 1, 0, 0], [0, 0, 0, 1, 0], [0, 0, 0, 0, 1]]
+    return PIDCascade(pid, outputs=np.eye(5), signs=[1, 1, -1, 1, 1], outer=[[0.5, 0.5, 0, 0, 0]],
+                      outer_kp=g["kc"] * column, outer_kd=g["kcv"] * column, output_map=output_map,
+                      offset=[0.0, 0.0, 0.0, feed_forward], limits=limits)
 
 
 def pid_feedback_matrix(g) -> np.ndarray:
     """The PD part of ``FiveLoopPID`` as u = -F x (x = (p, p'), paper coordinates, at rest
     references): for the linear design and the damping study."""
-    F = np.zeros((4, 10))
-    for w in (0, 1):
-        F[w, w] += g["kpw"]
-        F[w, 5 + w] += g["kdw"]
-        # link-1 loop output kp1 (theta1 + kc mean + kcv mean') + kd1 (theta1' + kc mean'), to both wheels
-        F[w, 2] -= g["kp1"]
-        F[w, 7] -= g["kd1"]
-        for k in (0, 1):
-            F[w, k] -= g["kp1"] * g["kc"] / 2
-            F[w, 5 + k] -= (g["kp1"] * g["kcv"] + g["kd1"] * g["kc"]) / 2
-    F[2, 3], F[2, 8] = g["kp2"], g["kd2"]
-    F[3, 4], F[3, 9] = g["kpQ"], g["kdQ"]
-    return F
+    return five_loops(g, limits=None).feedback_matrix()
+
+
+def pid_closed_loop(lin, gains=None) -> np.ndarray:
+    """Closed-loop matrix of the linearised plant ``lin`` (``linearize_paper``) under the five loops:
+    the PD part u = -F x plus the integrators of the loops with ki > 0 (with ``PID_GAINS``: the
+    payload loop's, F_a += kiQ z, z' = Q_ref - Q)."""
+    return five_loops(gains, limits=None).closed_loop(lin.A, lin.B)
 
 
 # PD gains of the five loops, tuned by minimising the spectral abscissa of the linearised closed

@@ -11,7 +11,7 @@ from .model import NAMES
 from .paper_terms import (COM_PRINTED, CONSTANTS, ENERGY_CORRECTIONS, ENERGY_PRINTED, EOM_PRINTED, EOM_UNREADABLE,
                           KINETIC_PARTS, L2UT, L_CORRECTED, L_PRINTED, LMT, NONHOLONOMIC_NOTE, POTENTIAL_PARTS,
                           Q3_NOTE, Q_CROSS_NOTE, Q_CROSS_OMITTED, Q_PRINTED, T_CORRECTED, T_CROSS, T_PRINTED,
-                          V_PRINTED, YAW_CORRECTION, _parse, _sympy_namespace)
+                          V_PRINTED, YAW_CORRECTION, sympy_namespace)
 
 CITATION = Citation(
     title="A New Configuration of Two-Wheeled Inverted Pendulum: A Lagrangian-Based Mathematical Approach",
@@ -33,29 +33,48 @@ def infer_constants(corrected: bool = False) -> dict:
     "undetermined": constants that appear in no matched equation}.
     C13 and C14 (eqs. 47-48) come from eq. 45 (the COM moment) the same way.
     """
+    ns = sympy_namespace()
+    consts = [ns[c] for c in CONSTANTS]
+    eqs, gens = _coefficient_equations(ns, corrected)
+    values, pending = _solve_one_at_a_time([(m, e, e) for m, e in eqs if e != 0], consts)
+    conflicts, unmatched = _conflicts(pending, values, consts, gens)
+    for name in conflicts:
+        values.pop(ns[name], None)
+    used = {str(c) for c in values} | set(conflicts)
+    return {"values": {str(k): v for k, v in values.items()}, "conflicts": conflicts,
+            "unmatched": unmatched, "undetermined": [c for c in CONSTANTS if c not in used]}
+
+
+def _coefficient_equations(ns, corrected):
+    """[(monomial exponents, coefficient)] of (component energies - eqs. 21-22) and of (eq. 45 -
+    eq. 47's moment) as polynomials in the rates, Q, the sines and cosines and g; and those gens."""
     import sympy as sp
-    ns = _sympy_namespace()
+    from ...symbolic import parse
     table = dict(ENERGY_PRINTED)
     if corrected:
         table.update({k: (table[k][0], v[0]) for k, v in ENERGY_CORRECTIONS.items()})
-    T = sum(_parse(table[k][1], ns) for k in KINETIC_PARTS)
-    V = sum(_parse(table[k][1], ns) for k in POTENTIAL_PARTS)
+    T = sum(parse(table[k][1], ns) for k in KINETIC_PARTS)
+    V = sum(parse(table[k][1], ns) for k in POTENTIAL_PARTS)
     c1, s1, c2, s2 = sp.symbols("c1 s1 c2 s2")
     trig = {sp.cos(ns["theta1"]): c1, sp.sin(ns["theta1"]): s1, sp.cos(ns["theta2"]): c2, sp.sin(ns["theta2"]): s2}
     gens = [ns["d" + n] for n in NAMES] + [ns["dphi"], ns["Q"], c1, s1, c2, s2, ns["g"]]
-    consts = [ns[c] for c in CONSTANTS]
     # eq. 45 (and 46 by cos): the IB's moment about the axle as printed, against C13, C14 of eq. 47
-    moment = _parse(f"(M1*L1 + Mm*(2*L1) + 2*L1*(M2l + Ma + M2u + M))*sin(theta1)"
-                    f" + (L2l*M2l + 2*L2l*Ma + M2u*{L2UT} + M*{LMT})*sin(theta2)", ns)
-    moment_c = _parse("C13*sin(theta1) + (C14 + C8*Q)*sin(theta2)", ns)
+    moment = parse(f"(M1*L1 + Mm*(2*L1) + 2*L1*(M2l + Ma + M2u + M))*sin(theta1)"
+                   f" + (L2l*M2l + 2*L2l*Ma + M2u*{L2UT} + M*{LMT})*sin(theta2)", ns)
+    moment_c = parse("C13*sin(theta1) + (C14 + C8*Q)*sin(theta2)", ns)
     eqs = []
-    for lhs, rhs in ((T, _parse(T_PRINTED, ns)), (V, _parse(V_PRINTED, ns)), (moment, moment_c)):
+    for lhs, rhs in ((T, parse(T_PRINTED, ns)), (V, parse(V_PRINTED, ns)), (moment, moment_c)):
         diff = sp.expand(sp.expand(sp.expand_trig(lhs - rhs)).subs(trig).subs({s1**2: 1 - c1**2, s2**2: 1 - c2**2}))
         poly = sp.Poly(diff, *gens)
         eqs += [(mon, sp.expand(coef)) for mon, coef in poly.terms()]
-    values, conflicts, unmatched = {}, {}, []
-    pending = [(m, e, e) for m, e in eqs if e != 0]
-    # solve one-unknown equations first, substitute, repeat (the system is triangular in practice)
+    return eqs, gens
+
+
+def _solve_one_at_a_time(pending, consts):
+    """Solve the equations with one unknown first, substitute, repeat (the system is triangular in
+    practice). pending: [(monomial, equation as matched, equation now)]; returns (values, the rest)."""
+    import sympy as sp
+    values = {}
     for _ in range(len(consts) + 1):
         progress = False
         rest = []
@@ -74,6 +93,13 @@ def infer_constants(corrected: bool = False) -> dict:
         pending = rest
         if not progress:
             break
+    return values, pending
+
+
+def _conflicts(pending, values, consts, gens):
+    """({C: [values demanded]} for the equations left unsatisfied, [monomials no constant can absorb])."""
+    import sympy as sp
+    conflicts, unmatched = {}, []
     for mon, e0, _ in pending:
         involved = [c for c in consts if e0.has(c)]
         if not involved:   # a term of the energies that eqs. 21-22 have no place for
@@ -82,11 +108,7 @@ def infer_constants(corrected: bool = False) -> dict:
         for c in involved:  # the value this coefficient demands, the others as determined
             sol = sp.solve(e0.subs({k: v for k, v in values.items() if k != c}), c)
             conflicts.setdefault(str(c), [values.get(c)]).extend(sp.factor(x) for x in sol)
-    for name in conflicts:
-        values.pop(ns[name], None)
-    used = {str(c) for c in values} | set(conflicts)
-    return {"values": {str(k): v for k, v in values.items()}, "conflicts": conflicts,
-            "unmatched": unmatched, "undetermined": [c for c in CONSTANTS if c not in used]}
+    return conflicts, unmatched
 
 
 def printed_terms() -> list[dict]:

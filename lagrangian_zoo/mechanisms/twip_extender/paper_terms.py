@@ -89,16 +89,14 @@ ENERGY_CORRECTIONS = {
 }
 
 
-def _sympy_namespace(extra=()):
-    import sympy as sp
-    names = [p.name for p in PARAMETERS] + list(NAMES) + ["d" + n for n in NAMES] + ["dd" + n for n in NAMES]
-    names += ["TL", "TR", "Tm", "Fa", "Fd", "JIB", "dphi"] + list(CONSTANTS) + list(UNUSED_CONSTANTS) + list(extra)
-    return {n: sp.Symbol(n, real=True) for n in names}
+# the names of the transcriptions' symbols besides the parameters and the state
+INPUTS_AND_CONSTANTS = ("TL", "TR", "Tm", "Fa", "Fd", "JIB", "dphi") + CONSTANTS + UNUSED_CONSTANTS
 
 
-def _parse(text, ns):
-    from ...symbolic import parse
-    return parse(text, ns)
+def sympy_namespace() -> dict:
+    """Real sympy symbols of every name the transcriptions use (``symbolic.state_namespace``)."""
+    from ...symbolic import state_namespace   # here: sympy is imported only when a term is parsed
+    return state_namespace(PARAMETERS, NAMES, INPUTS_AND_CONSTANTS)
 
 
 def jib_definition() -> str:

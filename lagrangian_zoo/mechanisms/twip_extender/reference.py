@@ -50,7 +50,26 @@ def reference_quantities(mech, values: dict, inertias=None) -> dict:
     pd = np.array([values["d" + n] for n in NAMES])
     pdd = np.array([values.get("dd" + n, 0.0) for n in NAMES])
     q, v = mech.to_model(p, pd)
+    out = _kinetic_energies(model, data, inertias, q, v)
+    out.update(_potential_energies(model, data, inertias, q, mech.params["g"], mech.params["RW"]))
+    out["L"] = out["T"] - out["V"]
+    out.update(_centre_of_mass(model, data, q))
     J = mech.coordinates.jacobian(model)
+    Mq = pin.crba(model, data, q)
+    Mq = np.triu(Mq) + np.triu(Mq, 1).T
+    h = pin.nonLinearEffects(model, data, q, v)
+    eom = J.T @ (Mq @ (J @ pdd) + h)
+    for i in range(5):
+        out[f"EOM{i + 1}"] = float(eom[i])
+    u = np.array([values.get(k, 0.0) for k in ("TL", "TR", "Tm", "Fa")])
+    Qf = J.T @ (mech.input_matrix() @ u)
+    for i in range(5):
+        out[f"Q{i + 1}"] = float(Qf[i])
+    return out
+
+
+def _kinetic_energies(model, data, inertias, q, v) -> dict:
+    """T_1 ... T_M (planar: yaw rate zero), T_c, T_vphi and the total T [J] (see reference_quantities)."""
     iv_yaw = model.joints[model.getJointId("root_joint")].idx_v + 2
 
     def ke(link, vv):
@@ -72,33 +91,29 @@ def reference_quantities(mech, values: dict, inertias=None) -> dict:
     out["T_c"] = tc
     out["T_vphi"] = total - sum(out[k] for k in PART_LINKS) - tc
     out["T"] = total
+    return out
+
+
+def _potential_energies(model, data, inertias, q, g, rw) -> dict:
+    """V_1 ... V_M and V [J], gravity g [m/s^2] from the axle height rw [m] (the paper's zero)."""
     pin.forwardKinematics(model, data, q)
     pin.updateFramePlacements(model, data)
-    g, rw = mech.params["g"], mech.params["RW"]
+    out = {}
     for name, link in POTENTIAL_LINKS.items():
         fid = model.getFrameId(link)
         z = (data.oMf[fid].act(inertias[link].lever))[2]
         out[name] = inertias[link].mass * g * (z - rw)
     out["V"] = sum(out[k] for k in POTENTIAL_LINKS)
-    out["L"] = out["T"] - out["V"]
-    # centre of mass of the intermediate body, about the axle, in the chassis's heading frame
+    return out
+
+
+def _centre_of_mass(model, data, q) -> dict:
+    """Eqs. 45-48: the intermediate body's COM about the axle, in the chassis's heading frame."""
     pin.centerOfMass(model, data, q, True)
     jid = model.getJointId("link1_joint")
     # data.com[i] (i > 0) is the subtree's COM in joint i's frame; link1_joint's frame is at the axle
     # and pitched by theta1: rotate back to the (level) chassis frame
     rel = model.jointPlacements[jid].rotation @ (data.liMi[jid].rotation @ data.com[jid])
     meq = data.mass[jid]
-    out["LgMeq_sin"], out["LgMeq_cos"] = meq * rel[0], meq * rel[2]
-    out["Lg"] = float(np.hypot(rel[0], rel[2]))
-    out["alpha"] = float(np.arctan2(rel[0], rel[2]))
-    Mq = pin.crba(model, data, q)
-    Mq = np.triu(Mq) + np.triu(Mq, 1).T
-    h = pin.nonLinearEffects(model, data, q, v)
-    eom = J.T @ (Mq @ (J @ pdd) + h)
-    for i in range(5):
-        out[f"EOM{i + 1}"] = float(eom[i])
-    u = np.array([values.get(k, 0.0) for k in ("TL", "TR", "Tm", "Fa")])
-    Qf = J.T @ (mech.input_matrix() @ u)
-    for i in range(5):
-        out[f"Q{i + 1}"] = float(Qf[i])
-    return out
+    return {"LgMeq_sin": meq * rel[0], "LgMeq_cos": meq * rel[2], "Lg": float(np.hypot(rel[0], rel[2])),
+            "alpha": float(np.arctan2(rel[0], rel[2]))}

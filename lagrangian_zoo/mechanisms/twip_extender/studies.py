@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import ZooError
-from .control import PID_GAINS, pid_feedback_matrix
+from .control import pid_closed_loop
 from .linearization import linearize_paper
 from .model import PARAMETERS
 
@@ -20,23 +20,6 @@ def dominant_eigenvalue(A) -> complex:
     ev = np.linalg.eigvals(A)
     ev = ev[np.abs(ev) > STRUCTURAL_ZERO]
     return complex(ev[np.argmax(ev.real)])
-
-
-def pid_closed_loop(lin, gains=None) -> np.ndarray:
-    """Closed-loop matrix of the linearised plant under the five loops: the PD part u = -F x plus
-    the integrators of the loops with ki > 0 (state z' = e)."""
-    g = dict(PID_GAINS if gains is None else gains)
-    F = pid_feedback_matrix(g)
-    ki = {"Q": g["kiQ"]}
-    A = lin.A - lin.B @ F
-    if ki["Q"] > 0:   # payload loop integral: F_a += kiQ z, z' = Q_ref - Q
-        n = A.shape[0]
-        Acl = np.zeros((n + 1, n + 1))
-        Acl[:n, :n] = A
-        Acl[:n, n] = lin.B[:, 3] * ki["Q"]
-        Acl[n, 4] = -1.0
-        return Acl
-    return A
 
 
 def damping_study_item(item: dict) -> dict:
@@ -84,64 +67,55 @@ def dynamics_friction_rate(plant, q) -> float:
 def damping_study(cv_values=(0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0), cc_values=(0.0, 0.02, 0.05, 0.1, 0.2),
                   simulate: bool = True, workers: int = 1, executor=None) -> dict:
     """The sweep over c_v (linearisation, and simulation with the default c_c) and over c_c
-    (simulation, default c_v), with ``sweep.run_many``. Returns {"cv": [rows], "cc": [rows]}."""
-    from ...sweep import run_many
+    (simulation, default c_v; none without ``simulate``), with ``parameter_study.run_axes``.
+    Returns {"cv": [rows], "cc": [rows]} (rows: ``damping_study_item``)."""
+    from ...parameter_study import Axis, run_axes
     cv_default = next(p.default for p in PARAMETERS if p.name == "cv")
     cc_default = next(p.default for p in PARAMETERS if p.name == "cc")
-    items = [{"cv": float(c), "cc": cc_default, "simulate": simulate} for c in cv_values]
-    items += [{"cv": cv_default, "cc": float(c), "simulate": True} for c in cc_values] if simulate else []
-    rows = run_many(damping_study_item, items, workers=workers, executor=executor)
-    return {"cv": rows[:len(cv_values)], "cc": rows[len(cv_values):]}
+    axes = [Axis("cv", tuple(cv_values), {"cc": cc_default, "simulate": simulate}),
+            Axis("cc", tuple(cc_values) if simulate else (), {"cv": cv_default, "simulate": True})]
+    return run_axes(damping_study_item, axes, workers=workers, executor=executor)
+
+
+def _settle_text(r) -> str:
+    if r.get("settle") is not None:
+        return f"{r['settle']:.2f}"
+    return "falls" if r.get("fell") else "not settled (limit cycle)"
 
 
 def damping_table(study: dict) -> str:
     """Markdown tables of a ``damping_study`` result."""
-    def fmt(r):
-        if r.get("settle") is not None:
-            return f"{r['settle']:.2f}"
-        return "falls" if r.get("fell") else "not settled (limit cycle)"
-    lines = ["| c_v [N m s/rad] | open loop: dominant Re(lambda) [1/s] | PID: dominant Re(lambda) [1/s] "
-             "| PID settling time [s] |", "|---|---|---|---|"]
-    for r in study["cv"]:
-        lines.append(f"| {r['cv']:g} | {r['open_loop'].real:.3f} | {r['pid'].real:.3f} | "
-                     f"{fmt(r) if 'settle' in r else '-'} |")
+    from ...parameter_study import markdown_table
+    tables = [markdown_table(study["cv"], [
+        ("c_v [N m s/rad]", lambda r: f"{r['cv']:g}"),
+        ("open loop: dominant Re(lambda) [1/s]", lambda r: f"{r['open_loop'].real:.3f}"),
+        ("PID: dominant Re(lambda) [1/s]", lambda r: f"{r['pid'].real:.3f}"),
+        ("PID settling time [s]", lambda r: _settle_text(r) if "settle" in r else "-")])]
     if study.get("cc"):
-        lines += ["", "| c_c [N m] (c_v default) | PID settling time [s] | max abs(theta1) [rad] |", "|---|---|---|"]
-        for r in study["cc"]:
-            mt = "-" if r.get("max_tilt") is None else f"{r['max_tilt']:.3f}"
-            lines.append(f"| {r['cc']:g} | {fmt(r)} | {mt} |")
-    return "\n".join(lines) + "\n"
+        tables.append(markdown_table(study["cc"], [
+            ("c_c [N m] (c_v default)", lambda r: f"{r['cc']:g}"),
+            ("PID settling time [s]", _settle_text),
+            ("max abs(theta1) [rad]", lambda r: "-" if r.get("max_tilt") is None else f"{r['max_tilt']:.3f}")]))
+    return "\n\n".join(tables) + "\n"
 
 
 def plot_damping_study(study: dict, path=None):
     """Two panels: dominant Re(lambda) against c_v (open loop and PID), and the PID settling time
     against c_v and c_c. Saved to ``path`` (PNG) if given; returns the figure."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    cv = [r["cv"] for r in study["cv"]]
-    a.plot(cv, [r["open_loop"].real for r in study["cv"]], "o-", label="open loop")
-    a.plot(cv, [r["pid"].real for r in study["cv"]], "s-", label="five-loop PID")
-    a.axhline(0.0, color="k", lw=0.8)
-    a.set_xlabel("joint viscous damping c_v [N m s/rad]")
-    a.set_ylabel("dominant Re(lambda) [1/s]")
-    a.set_title("upright equilibrium (linearised, Q = 0.1 m)")
-    a.legend()
-    if any("settle" in r for r in study["cv"]):
-        b.plot(cv, [np.nan if r.get("settle") is None else r["settle"] for r in study["cv"]], "o-",
-               label="vs c_v (c_c = 0.02)")
-    if study.get("cc"):
-        b.plot([r["cc"] for r in study["cc"]], [np.nan if r.get("settle") is None else r["settle"]
-                                                for r in study["cc"]], "s-", label="vs c_c [N m] (c_v = 0.1)")
-    b.set_xlabel("friction coefficient")
-    b.set_ylabel("PID settling time to 5 mrad [s]")
-    b.set_title("balance recovery from a 0.05 rad tilt")
-    b.legend()
-    if path is not None:
-        from pathlib import Path
+    from ...parameter_study import Panel, plot_panels
 
-        from ...atomic import atomic_output
-        with atomic_output(path) as f:  # whole or not at all
-            fig.savefig(f, format=Path(path).suffix[1:] or "png", dpi=110)
-    return fig
+    def settle(rows):
+        return [np.nan if r.get("settle") is None else r["settle"] for r in rows]
+
+    cv = [r["cv"] for r in study["cv"]]
+    stability = Panel("joint viscous damping c_v [N m s/rad]", "dominant Re(lambda) [1/s]",
+                      "upright equilibrium (linearised, Q = 0.1 m)", zero_line=True,
+                      curves=[(cv, [r["open_loop"].real for r in study["cv"]], "o-", "open loop"),
+                              (cv, [r["pid"].real for r in study["cv"]], "s-", "five-loop PID")])
+    settling = Panel("friction coefficient", "PID settling time to 5 mrad [s]",
+                     "balance recovery from a 0.05 rad tilt")
+    if any("settle" in r for r in study["cv"]):
+        settling.curves.append((cv, settle(study["cv"]), "o-", "vs c_v (c_c = 0.02)"))
+    if study.get("cc"):
+        settling.curves.append(([r["cc"] for r in study["cc"]], settle(study["cc"]), "s-", "vs c_c [N m] (c_v = 0.1)"))
+    return plot_panels([stability, settling], path)

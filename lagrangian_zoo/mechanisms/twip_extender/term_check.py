@@ -9,7 +9,7 @@ import numpy as np
 
 from .model import NAMES
 from .paper import infer_constants, printed_terms
-from .paper_terms import DPHI, ENERGY_CORRECTIONS, ENERGY_PRINTED, T_2L_INSIDE, _parse, _sympy_namespace, jib_definition
+from .paper_terms import DPHI, ENERGY_CORRECTIONS, ENERGY_PRINTED, T_2L_INSIDE, jib_definition, sympy_namespace
 from .reference import _inertias, reference_quantities
 
 TERM_TOLERANCE = 1e-9   # relative to the term's largest reference magnitude over the states
@@ -21,12 +21,13 @@ def _numeric(text, which: str):
     inferred from the printed energies (``which`` = "printed"; C8 takes eq. 21's value, the first of
     its conflict) or from the corrected ones ("corrected"); J_IB and dphi as in the transcription."""
     import sympy as sp
-    ns = _sympy_namespace()
+    from ...symbolic import parse
+    ns = sympy_namespace()
     inf = infer_constants(corrected=(which == "corrected"))
     consts = {ns[k]: v for k, v in inf["values"].items()}
     consts.update({ns[k]: v[0] for k, v in inf["conflicts"].items()})
-    expr = _parse(text, ns).subs(consts).subs({ns["JIB"]: _parse(jib_definition(), ns),
-                                               ns["dphi"]: _parse(DPHI, ns)})
+    expr = parse(text, ns).subs(consts).subs({ns["JIB"]: parse(jib_definition(), ns),
+                                               ns["dphi"]: parse(DPHI, ns)})
     syms = sorted(expr.free_symbols, key=str)
     f = sp.lambdify(syms, expr, "numpy")
     names = [str(s) for s in syms]

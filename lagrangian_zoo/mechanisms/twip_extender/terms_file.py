@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from ...paths import robots_dir
 from .paper import infer_constants, printed_terms
-from .paper_terms import DPHI, PAPER_MOTORS, Q3_NOTE, _parse, _sympy_namespace, jib_definition
+from .paper_terms import DPHI, PAPER_MOTORS, Q3_NOTE, jib_definition, sympy_namespace
 from .reference import reference_quantities
 
 TERMS_FILE = robots_dir() / "twip_extender" / "printed_terms.json"
@@ -18,7 +18,8 @@ def generate_printed_terms() -> dict:
     values inferred from the printed energies (printed texts) or the corrected ones (corrections),
     J_IB and dphi by their definitions."""
     import sympy as sp
-    ns = _sympy_namespace()
+    from ...symbolic import parse
+    ns = sympy_namespace()
     inf = {w: infer_constants(corrected=(w == "corrected")) for w in ("printed", "corrected")}
 
     def plain(text, which):
@@ -26,7 +27,7 @@ def generate_printed_terms() -> dict:
             return None
         c = {ns[k]: v for k, v in inf[which]["values"].items()}
         c.update({ns[k]: v[0] for k, v in inf[which]["conflicts"].items()})
-        e = _parse(text, ns).subs(c).subs({ns["JIB"]: _parse(jib_definition(), ns), ns["dphi"]: _parse(DPHI, ns)})
+        e = parse(text, ns).subs(c).subs({ns["JIB"]: parse(jib_definition(), ns), ns["dphi"]: parse(DPHI, ns)})
         return sp.sstr(e)
 
     out = []
