@@ -92,11 +92,13 @@ LQR_SCALES = (0.5, 0.5, 0.03, 0.015, 0.01, 5.0, 5.0, 0.5, 0.5, 0.1)
 # control data for the generic tools (`lagrangian-zoo linearize`): the reduced state (paper
 # coordinates, joint rates), Bryson scales as LQR_SCALES, limits INPUT_LIMITS
 CONTROL_EXTRAS = {"target": "upright", "input_limits": INPUT_LIMITS,
-                          "reduced": {"coordinates": None, "scales": dict(zip(
-                              NAMES + ("ddeltaL", "ddeltaR", "dtheta1", "dtheta21", "dQ"), LQR_SCALES))}}
+                  "reduced": {"coordinates": None, "scales": dict(zip(
+                      NAMES + ("ddeltaL", "ddeltaR", "dtheta1", "dtheta21", "dQ"), LQR_SCALES))}}
 
 
 def lqr_gain(mech, rate=CONTROL_RATE, scales=LQR_SCALES, limits=INPUT_LIMITS, lin=None):
+    """The sampled-data LQR (``control.lqr``, period 1/rate [s]) of ``linearize_paper`` with Bryson
+    weights: state scales ``scales`` (x = (p - p_eq, p')), inputs at ``limits``."""
     from ...control import lqr
     lin = lin or linearize_paper(mech)
     Qw = np.diag(1.0 / np.asarray(scales, dtype=float) ** 2)

@@ -116,7 +116,6 @@ def printed_terms() -> list[dict]:
     equation, printed (sympy text; None: unreadable), corrected (text or None), reason, status if
     the correction agrees ("paper typo" or "modelling assumption"), and the sampling ("all" states,
     or "straight": delta_L' = delta_R', delta_L'' = delta_R'', where the yaw terms vanish)."""
-    import sympy as sp
     rows = []
     for name, (eq, text) in ENERGY_PRINTED.items():
         corr, reason = ENERGY_CORRECTIONS.get(name, (None, ""))
@@ -163,5 +162,4 @@ def printed_terms() -> list[dict]:
     for r in rows:
         r.setdefault("unreadable", None)
         r["sampling"] = "all"
-    del sp
     return rows

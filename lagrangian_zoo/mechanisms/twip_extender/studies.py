@@ -37,12 +37,10 @@ def damping_study_item(item: dict) -> dict:
     if item.get("simulate"):
         # RK4 step within its stability bound for this friction (rate ~ c_v + c_c / v_eps over the
         # lightest constrained inertia, the wheels' yaw mode), at most 2.5 ms
-        import scipy.linalg
         plant = mech.plant()
         q0, _ = mech.to_model([0, 0, 0, 0, 0.1])
         rate = dynamics_friction_rate(plant, q0)
         dt = min(2.5e-3, 2.0 / rate) if rate > 0 else 2.5e-3
-        del scipy
         try:
             tr = run_scenario(mech, "balance_recovery", options={"t_final": item.get("t_final", 6.0), "dt": dt})
             err = np.maximum(np.abs(tr.p[:, 2]), np.abs(tr.p[:, 3]))
