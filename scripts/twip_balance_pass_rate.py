@@ -30,7 +30,7 @@ def pass_rate(mech, n: int = 20, limit: float = 0.3, seed: int = 0, t_final: flo
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     n = int(argv[0]) if argv else 20
-    from lagrangian_zoo.mechanisms.twip import BALANCE_LIMIT
+    from lagrangian_zoo.mechanisms.twip.control import BALANCE_LIMIT
     limit = float(argv[1]) if len(argv) > 1 else BALANCE_LIMIT
     for variant in ("slides", "body_motors"):
         rate, results = pass_rate(load("twip", variant=variant), n, limit)

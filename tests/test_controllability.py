@@ -14,7 +14,8 @@ import sympy as sp
 import lagrangian_zoo as lz
 from lagrangian_zoo.cli import main
 from lagrangian_zoo.control.accessibility import accessibility, accessibility_symbolic, scaled_fields
-from lagrangian_zoo.mechanisms import twip
+from lagrangian_zoo.mechanisms.twip import controllability as twip_controllability
+from lagrangian_zoo.mechanisms.twip import derivation as twip_derivation
 from lagrangian_zoo.nullspace import reduced_terms
 
 X0 = [0.3, -0.2, 0.5, 0.1, 0.7]
@@ -45,13 +46,13 @@ def slides():
 
 
 def test_hand_derived_reduced_model_equals_pinocchio(slides):
-    """The sympy derivation (twip.symbolic_reduced_model: energies of the four bodies, projected
+    """The sympy derivation (twip_derivation.symbolic_reduced_model: energies of the four bodies, projected
     by S) and Pinocchio's null-space terms (CRBA, RNEA on the URDF, S from the contact Jacobians)
     agree at 10 random states, both variants: two independent routes, round-off 1e-12."""
     rng = np.random.default_rng(3)
     for mech in (slides, slides.with_variant("body_motors")):
-        Mr, br, Br, sy = twip.symbolic_reduced_model(mech.variant)
-        vals = {sp.Symbol(k): v for k, v in twip.symbolic_parameters(mech).items()}
+        Mr, br, Br, sy = twip_derivation.symbolic_reduced_model(mech.variant)
+        vals = {sp.Symbol(k): v for k, v in twip_derivation.symbolic_parameters(mech).items()}
         args = [sy[k] for k in ("theta", "alpha", "v", "omega", "alpha_dot")]
         f = sp.lambdify(args, [Mr.subs(vals), br.subs(vals), Br.subs(vals)], "numpy")
         plant, basis = mech.plant(), mech.reduced_basis()
@@ -70,7 +71,7 @@ def test_twip_accessibility_full_at_generic_states_not_at_rest(slides):
     """State (x, y, theta, s, alpha, v, omega, alpha_dot): rank 8 of 8 at two generic states
     (smallest relative singular value ~3e-3, against round-off ~1e-8 of the depth-4 differences);
     at rest upright the brackets up to depth 4 span only 7 (the eighth singular value is ~1e-17)."""
-    am = twip.accessibility_model(slides)
+    am = twip_controllability.accessibility_model(slides)
     sf = scaled_fields(am["fields"], am["scales"], am["time_scale"], am["input_scales"])
     for p, nu in (([0.1, -0.2, 0.7, 1.0, -0.5, 0.2], [0.3, 0.4, -0.2]), ([0.5, 0.3, -2.0, 3.0, 1.0, -0.3],
                                                                         [-0.2, 1.0, 0.5])):

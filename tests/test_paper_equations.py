@@ -42,7 +42,7 @@ def test_twip_paper_equations_are_the_slides_planar_split():
     against Pinocchio's KKT accelerations of the variant with the slides' energies and motors
     (slides_yaw): the sagittal rows (v', alpha'') at omega = 0, every row at alpha = 0 (where the
     slides' planar split is exact); 1e-9 relative (solves of 3 x 3 and KKT systems)."""
-    from lagrangian_zoo.mechanisms import twip
+    from lagrangian_zoo.mechanisms.twip import model as twip_model
     mech = lz.load("twip", variant="slides_yaw")
     f = paper_equations(mech)
     plant = mech.plant(friction=False)
@@ -51,7 +51,7 @@ def test_twip_paper_equations_are_the_slides_planar_split():
     rng = np.random.default_rng(0)
     for k in range(6):
         straight = k % 2 == 0
-        p, pd = twip.paper_state(mech, x=rng.uniform(-1, 1), theta=rng.uniform(-3, 3),
+        p, pd = twip_model.paper_state(mech, x=rng.uniform(-1, 1), theta=rng.uniform(-3, 3),
                                  alpha=rng.uniform(-0.8, 0.8) if straight else 0.0, v=rng.uniform(-1, 1),
                                  omega=0.0 if straight else rng.uniform(-2, 2), alpha_dot=rng.uniform(-2, 2))
         u = rng.uniform(-0.3, 0.3, 2)

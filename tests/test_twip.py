@@ -17,7 +17,8 @@ import pytest
 import lagrangian_zoo as lz
 from lagrangian_zoo.control.reduced_linearization import linearize_reduced
 from lagrangian_zoo.errors import ParameterError, StateError, UnknownNameError
-from lagrangian_zoo.mechanisms import twip
+from lagrangian_zoo.mechanisms.twip import control as twip_control
+from lagrangian_zoo.mechanisms.twip import model as twip_model
 from lagrangian_zoo.nullspace import max_contact_slip, reduced_acceleration, simulate_reduced
 from lagrangian_zoo.simulate import simulate
 
@@ -37,7 +38,7 @@ def mechs():
 
 
 def _random_state(mech, rng):
-    p, pd = twip.paper_state(mech, *rng.uniform(-1, 1, 2), rng.uniform(-3, 3), rng.uniform(-1, 1),
+    p, pd = twip_model.paper_state(mech, *rng.uniform(-1, 1, 2), rng.uniform(-3, 3), rng.uniform(-1, 1),
                              *rng.normal(size=3), *rng.uniform(-3, 3, 2))
     return mech.to_model(p, pd)
 
@@ -52,7 +53,7 @@ def test_bad_input():
     with pytest.raises(UnknownNameError, match=r"unknown variant .* 'paper'.*allowed: body_motors, consistent, slides"):
         lz.load("twip", variant="paper")
     mech = lz.load("twip")
-    p, pd = twip.paper_state(mech, v=0.3)
+    p, pd = twip_model.paper_state(mech, v=0.3)
     pd[1] = 0.2  # sideways at heading 0: the wheels would slip
     with pytest.raises(StateError, match="violates rolling without slipping"):
         mech.spec.scenario("passive", mech, p0=p, pd0=pd)
@@ -94,7 +95,7 @@ def test_upright_linearisation_matches_the_hand_cart_pendulum(mechs):
     ml = P["m"] * P["l"]
     hand_B = {"slides": (J_P / (r * DET), -ml / (r * DET)),
               "body_motors": ((J_P / r + ml) / DET, -(ml / r + M_T) / DET)}
-    coords = twip.lqr_coordinates(mechs["slides"])
+    coords = twip_control.lqr_coordinates(mechs["slides"])
     for name, mech in mechs.items():
         lin = linearize_reduced(mech, "upright", coordinates=coords)
         assert lin.state_names == ("s", "theta", "alpha", "v", "omega", "alpha_dot")
@@ -167,7 +168,7 @@ def test_balance_pass_rate_from_seeded_tilts(mechs):
     scenario's criterion: |alpha| < 1e-3 rad after 3 s)."""
     from scripts.twip_balance_pass_rate import pass_rate
     for mech in mechs.values():
-        rate, results = pass_rate(mech, n=20, limit=twip.BALANCE_LIMIT, seed=0, t_final=3.0)
+        rate, results = pass_rate(mech, n=20, limit=twip_control.BALANCE_LIMIT, seed=0, t_final=3.0)
         assert rate == 1.0, results
 
 

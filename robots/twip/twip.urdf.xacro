@@ -7,7 +7,7 @@
   planar root joint (x, y, heading theta of base_footprint); two wheels on the axle (continuous joints about the platform's
   y axis, at y = +-d/2: d is the full track); the body (pendulum) pitching about the axle (joint
   `pitch`, alpha = 0 upright, alpha > 0 tilts it forward, towards the platform's +x).
-  Rolling without slipping is not expressible in URDF: lagrangian_zoo/mechanisms/twip.py adds it.
+  Rolling without slipping is not expressible in URDF: lagrangian_zoo/mechanisms/twip/model.py adds it.
   Generated URDF: twip.urdf (lagrangian-zoo urdf twip -o ...).
 -->
 <robot name="twip" xmlns:xacro="http://www.ros.org/wiki/xacro">
