@@ -158,7 +158,25 @@ def load(name: "str | MechanismSpec", variant: str = "consistent", **overrides) 
         model.gravity.linear = np.array([0.0, 0.0, -params["g"]])
     mech = Mechanism(spec=spec, variant=variant, params=params, urdf=urdf, model=model, data=model.createData())
     mech._overrides = tuple(overrides)
+    apply_armature(mech)
     return mech
+
+
+def apply_armature(mech: Mechanism) -> None:
+    """Write the spec's joint armature (``MechanismSpec.armature``: fn(mech) -> {joint: value}) into
+    ``mech.model.armature``; ModelError naming the joint for a value that is not a finite number >= 0."""
+    if mech.spec.armature is None:
+        return
+    for joint, value in mech.spec.armature(mech).items():
+        slot = joint_slot(mech.model, joint, purpose="a joint armature")
+        try:
+            x = float(value)
+        except (TypeError, ValueError):
+            x = float("nan")
+        if not (np.isfinite(x) and x >= 0):
+            raise ModelError(f"{mech.name}: armature of joint {joint!r} = {value!r}; allowed: a finite number >= 0 "
+                             f"(kg m^2, kg for a prismatic joint)")
+        mech.model.armature[slot.idx_v] = x
 
 
 def list_mechanisms() -> list[str]:

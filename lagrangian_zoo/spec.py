@@ -201,6 +201,11 @@ class MechanismSpec:
     # inverse kinematics for `lagrangian-zoo ik`: an object with solve(mech, target, **options) -> dict
     # (see lagrangian_zoo.cli.ik), or None
     ik: Any = None
+    # joint armature: the reflected inertia of a rotor that turns with a 1-dof joint at the joint's own
+    # rate (Pinocchio's model.armature: CRBA, ABA, RNEA and the kinetic energy add it to that joint's
+    # diagonal entry, so every plant, kernel, batch and linearisation sees it): fn(mech) -> {joint
+    # name: value [kg m^2, or kg for a prismatic joint], >= 0}; None: none. Set by the loader
+    armature: Callable | None = None
 
     def reference(self) -> str:
         """The paper's bibliographic reference as one line of text."""

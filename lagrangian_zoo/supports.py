@@ -104,6 +104,30 @@ class RootWrench:
 _FF: dict = {}
 
 
+# revolute and continuous joints, and their axes in the joint frame (the *Unaligned ones carry theirs)
+_AXES = {"JointModelRX": (1.0, 0.0, 0.0), "JointModelRY": (0.0, 1.0, 0.0), "JointModelRZ": (0.0, 0.0, 1.0),
+         "JointModelRUBX": (1.0, 0.0, 0.0), "JointModelRUBY": (0.0, 1.0, 0.0), "JointModelRUBZ": (0.0, 0.0, 1.0),
+         "JointModelRevoluteUnaligned": None, "JointModelRevoluteUnboundedUnaligned": None}
+
+
+def _armature_as_rotors(model) -> None:
+    """Book each revolute joint's armature A as a rotor on the joint's child body (inertia A about the
+    joint axis, no mass), in place. Armature alone is inertia in joint space only: it carries no
+    momentum, so the root rows of RNEA would miss the rotor's rate of angular momentum A q'' and
+    report it as a wrench from outside. A rotor turning with the child (``MechanismSpec.armature``)
+    has the same joint-space inertia while the parent does not rotate about the axis, and also its
+    momentum. Prismatic joints keep their armature."""
+    for j in range(2, model.njoints):
+        joint = model.joints[j]
+        kind = joint.shortname()
+        if kind not in _AXES or model.armature[joint.idx_v] == 0.0:
+            continue
+        axis = np.asarray(_AXES[kind] or joint.extract().axis, dtype=float)
+        A = float(model.armature[joint.idx_v])
+        model.inertias[j] = model.inertias[j] + pin.Inertia(0.0, np.zeros(3), A * np.outer(axis, axis))
+        model.armature[joint.idx_v] = 0.0
+
+
 def _free_flyer_plant(mech, friction: bool):
     """(Plant on the mechanism with a free-flyer root, its supports): same URDF, same elements."""
     from .mechanism import build_model
@@ -119,6 +143,8 @@ def _free_flyer_plant(mech, friction: bool):
         model = build_model(mech.urdf, "free_flyer", mech.name)
         model.gravity = pin.Motion(mech.model.gravity)
     nroot, nroot_ff = mech.model.joints[1].nv, model.joints[1].nv
+    model.armature = np.concatenate([np.zeros(nroot_ff), np.asarray(mech.model.armature)[nroot:]])
+    _armature_as_rotors(model)
     B = mech.input_matrix()
     if np.abs(B[:nroot]).max(initial=0.0) > 0:
         raise ModelError(f"{mech.name}: an input acts on the root joint (B rows {list(range(nroot))}); a root "

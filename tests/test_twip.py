@@ -4,10 +4,12 @@ Hand values (NXTway-GS defaults; r = 0.04, d = 0.14, Mw = 0.03, Iw = 2.4e-5, M =
 l = 0.072, IM = m l^2/3, Jyaw = 1.06e-3, wheel diametral inertia Mw (3 r^2 + w^2)/12, w = 0.02):
 the upright, linearised sagittal dynamics are the cart-pendulum
     m_t v' + m l alpha'' = F,      m l v' + J alpha'' - m g l alpha = Q_alpha,
-with m_t = M + 2 Mw + m + 2 Iw/r^2, J = m l^2 + IM, F = (tau_r + tau_l)/r and Q_alpha = 0 (slides:
+with m_t = M + 2 Mw + m + 2 (Iw + Jm)/r^2, J = m l^2 + IM, F = (tau_r + tau_l)/r and Q_alpha = 0 (slides:
 torques between wheel and platform) or -(tau_r + tau_l) (body_motors: the motors react on the body);
 open-loop poles +-sqrt(m_t m g l / (m_t J - (m l)^2)). The yaw is decoupled at upright:
-I_z omega' = d/2 (tau_r - tau_l)/r, I_z = Ip + 2 (Mw + Iw/r^2)(d/2)^2 + 2 Mw (3 r^2 + w^2)/12 + Jyaw.
+I_z omega' = d/2 (tau_r - tau_l)/r, I_z = Ip + 2 (Mw + (Iw + Jm)/r^2)(d/2)^2 + 2 Mw (3 r^2 + w^2)/12 + Jyaw.
+Jm = 1e-5 kg m^2 is NXTway-GS's motor rotor (gear ratio 1): stator in the body, rotor turning at the
+wheel's rate relative to the body, so at the wheel's absolute rate: it adds to Iw.
 """
 import math
 
@@ -23,12 +25,13 @@ from lagrangian_zoo.nullspace import max_contact_slip, reduced_acceleration, sim
 from lagrangian_zoo.simulate import simulate
 
 P = dict(r=0.04, d=0.14, w=0.02, Mw=0.03, Iw=2.4e-5, M=0.05, m=0.6, l=0.072, IM=0.6 * 0.072**2 / 3, Jyaw=1.06e-3,
-         g=9.81)
+         g=9.81, Jm=1e-5)
 P["Ip"] = P["M"] * P["d"] ** 2 / 12
-M_T = P["M"] + 2 * P["Mw"] + P["m"] + 2 * P["Iw"] / P["r"] ** 2
+M_T0 = P["M"] + 2 * P["Mw"] + P["m"] + 2 * P["Iw"] / P["r"] ** 2     # without the rotors
+M_T = M_T0 + 2 * P["Jm"] / P["r"] ** 2
 J_P = P["m"] * P["l"] ** 2 + P["IM"]
 DET = M_T * J_P - (P["m"] * P["l"]) ** 2
-I_Z = (P["Ip"] + 2 * (P["Mw"] + P["Iw"] / P["r"] ** 2) * (P["d"] / 2) ** 2
+I_Z = (P["Ip"] + 2 * (P["Mw"] + (P["Iw"] + P["Jm"]) / P["r"] ** 2) * (P["d"] / 2) ** 2
        + 2 * P["Mw"] * (3 * P["r"] ** 2 + P["w"] ** 2) / 12 + P["Jyaw"])
 
 
@@ -50,7 +53,10 @@ def test_bad_input():
                 lz.load("twip", **{key: bad})
     with pytest.raises(ParameterError, match="w < d"):
         lz.load("twip", d=0.015)
-    with pytest.raises(UnknownNameError, match=r"unknown variant .* 'paper'.*allowed: body_motors, consistent, slides"):
+    with pytest.raises(ParameterError, match=r"'Jm' = -1e-05 kg m\^2 is not physical; allowed: >= 0"):
+        lz.load("twip", Jm=-1e-5)
+    with pytest.raises(UnknownNameError,
+                       match=r"unknown variant .* 'paper'.*allowed: body_motors, consistent, no_rotor, slides"):
         lz.load("twip", variant="paper")
     mech = lz.load("twip")
     p, pd = twip_model.paper_state(mech, v=0.3)
@@ -87,10 +93,10 @@ def test_null_space_basis_is_the_slides_S_and_kkt_equals_null_space(mechs):
 
 
 def test_upright_linearisation_matches_the_hand_cart_pendulum(mechs):
-    """Open-loop poles +-16.148 1/s for both variants (A is the same; only B differs) and the input
+    """Open-loop poles +-15.944 1/s for both variants (A is the same; only B differs) and the input
     columns of both variants against the hand model (central differences: 1e-7 relative)."""
     pole = math.sqrt(M_T * P["m"] * P["g"] * P["l"] / DET)
-    assert pole == pytest.approx(16.1479, abs=1e-4)
+    assert pole == pytest.approx(15.9437, abs=1e-4)
     r = P["r"]
     ml = P["m"] * P["l"]
     hand_B = {"slides": (J_P / (r * DET), -ml / (r * DET)),
@@ -256,24 +262,33 @@ def test_sky_hook_by_centroidal_momentum(variant, tau, moment):
     com = pin.centerOfMass(model, data, q)
     assert abs(com[0]) < 1e-12 and abs(com[1]) < 1e-12   # above the contact line (world y, on the floor)
     dL = data.dhg.angular + np.cross(com, data.dhg.linear)
+    # the rotors are armature, not bodies: their angular momentum about the axle (+y), Jm theta_w' each
+    # (gear ratio 1: they turn with the wheels), is not in Pinocchio's centroidal momentum
+    wheels = [model.joints[model.getJointId(j)].idx_v for j in ("wheel_right_joint", "wheel_left_joint")]
+    dL[1] += P["Jm"] * a[wheels].sum()
     assert dL[1] == pytest.approx(moment, abs=1e-12)
     w = supports.root_wrench(mech, q, v, tau, friction=False)
     assert w.residual_moment[1] == pytest.approx(moment, abs=1e-12)
     assert w.representable() == (moment == 0.0)
 
 
-def _hand_upright_poles(Jm=0.0):
+def _hand_upright_poles(rotor="coaxial", Jm=P["Jm"]):
     """Open-loop poles at upright of the planar pitch-drive (sympy, written here): x the distance
-    rolled, alpha the pitch; L = 1/2 m_t x'^2 + m l cos(alpha) x' alpha' + 1/2 J alpha'^2 - m g l
-    cos(alpha) + Jm (x'/r - alpha')^2 (two rotors spinning at theta_w' - alpha' relative to the body,
-    NXTway-GS's 1/2 n^2 Jm (theta' - psi')^2 with n = 1); the yaw (theta, omega) adds two zeros."""
+    rolled, alpha the pitch; L = 1/2 m_t0 x'^2 + m l cos(alpha) x' alpha' + 1/2 J alpha'^2 - m g l
+    cos(alpha) + T_rotors, m_t0 without the rotors, and the two rotors' energy T_rotors read as
+      "coaxial":  each rotor's absolute rate alpha' + n (x'/r - alpha') with n = 1 (stator in the body,
+                  rotor on the wheel's axis): Jm (x'/r)^2, the rotor turning with its wheel;
+      "yamamoto": NXTway-GS's 1/2 n^2 Jm (theta' - psi')^2 per motor, n = 1: Jm (x'/r - alpha')^2;
+      "none":     0.
+    The yaw (theta, omega) adds two zeros."""
     import sympy as sp
     t = sp.Symbol("t")
     x, al = sp.Function("x")(t), sp.Function("alpha")(t)
     m, l, g, r = P["m"], P["l"], P["g"], P["r"]
-    L = (sp.Rational(1, 2) * M_T * x.diff(t) ** 2 + m * l * sp.cos(al) * x.diff(t) * al.diff(t)
-         + sp.Rational(1, 2) * J_P * al.diff(t) ** 2 - m * g * l * sp.cos(al)
-         + Jm * (x.diff(t) / r - al.diff(t)) ** 2)
+    rotor_rate = {"coaxial": al.diff(t) + (x.diff(t) / r - al.diff(t)), "yamamoto": x.diff(t) / r - al.diff(t),
+                  "none": 0}[rotor]
+    L = (sp.Rational(1, 2) * M_T0 * x.diff(t) ** 2 + m * l * sp.cos(al) * x.diff(t) * al.diff(t)
+         + sp.Rational(1, 2) * J_P * al.diff(t) ** 2 - m * g * l * sp.cos(al) + Jm * rotor_rate ** 2)
     eqs = [sp.diff(L.diff(c.diff(t)), t) - L.diff(c) for c in (x, al)]
     qdd = sp.solve(eqs, [x.diff(t, 2), al.diff(t, 2)])
     X = [x, al, x.diff(t), al.diff(t)]
@@ -285,11 +300,66 @@ def _hand_upright_poles(Jm=0.0):
     return np.sort_complex(np.array(poles + [0j] * 2))
 
 
+def test_rotor_inertia_poles_against_the_hand_linearisation():
+    """Issue 19: the motor rotors (Jm = 1e-5 kg m^2, n = 1) are the wheel joints' armature. The
+    upright poles of the reduced linearisation equal the hand (sympy) model with the coaxial rotor,
+    +-15.944 1/s, not NXTway-GS's relative-rate reading (+-15.587) nor the model without rotors
+    (+-16.148, also what Jm = 0 and variant no_rotor give). 1e-6 absolute on the poles: central
+    differences of the KKT flow; the three readings differ by more than 0.2 1/s."""
+    hand = {k: _hand_upright_poles(k)[-1].real for k in ("coaxial", "yamamoto", "none")}
+    assert hand["coaxial"] == pytest.approx(15.9437, abs=1e-4)
+    assert hand["yamamoto"] == pytest.approx(15.5875, abs=1e-4)
+    assert hand["none"] == pytest.approx(16.1479, abs=1e-4)
+    coords = twip_control.lqr_coordinates(lz.load("twip"))
+    for kwargs, reading in (({}, "coaxial"), ({"variant": "slides"}, "coaxial"), ({"Jm": 0.0}, "none"),
+                            ({"variant": "no_rotor"}, "none")):
+        mech = lz.load("twip", **kwargs)
+        poles = np.sort_complex(linearize_reduced(mech, "upright", coordinates=coords, friction=False).poles())
+        np.testing.assert_allclose(poles.real, _hand_upright_poles(reading).real, atol=1e-6, err_msg=str(kwargs))
+        np.testing.assert_allclose(poles.imag, 0.0, atol=1e-6)
+
+
+def test_passive_with_rotors_conserves_the_hand_energy():
+    """Passive run with the rotors (no friction, no input): the energy written here, the bodies'
+    1/2 v_i^T I_i v_i (Pinocchio's spatial inertias, no armature) + 1/2 Jm (theta_r'^2 + theta_l'^2)
+    + the potential, is conserved only if the integrators use ABA with the armature (without the
+    rotor term the same runs drift by 3.8 % of E0 = 0.73 J: the wheels spin up as the body falls).
+    Adaptive (Python ABA): 1e-8 relative, as the plain passive test (measured 2.6e-10); RK4 at 1 ms,
+    single run and batch (both the compiled kernel): 1e-6 relative (measured 4.9e-8, RK4's truncation
+    error over the fall)."""
+    import pinocchio as pin
+
+    from lagrangian_zoo.batch import simulate_batch
+    mech = lz.load("twip", variant="body_motors")
+    model, data = mech.model, mech.model.createData()
+    wheels = [model.joints[model.getJointId(j)].idx_v for j in ("wheel_right_joint", "wheel_left_joint")]
+
+    def energy(q, v):
+        pin.forwardKinematics(model, data, q, v)
+        bodies = sum(0.5 * model.inertias[i].vtiv(data.v[i]) for i in range(1, model.njoints))
+        return bodies + 0.5 * P["Jm"] * float(v[wheels] @ v[wheels]) + pin.computePotentialEnergy(model, data, q)
+
+    sc = mech.spec.scenario("passive", mech, t_final=1.0)
+    q0, v0 = mech.to_model(sc.p0, sc.pd0)
+    plant = mech.plant(friction=False)
+    runs = {"adaptive": simulate(plant, q0, v0, 1.0, dt=1e-3, integrator="adaptive"),
+            "rk4": simulate(plant, q0, v0, 1.0, dt=1e-3)}
+    batch = simulate_batch(plant, q0, v0, 1.0, dt=1e-3)
+    runs["batch"] = {"q": batch.q[:, 0], "v": batch.v[:, 0]}
+    assert runs["rk4"]["path"].startswith("compiled") and batch.info["paths"].startswith("compiled")
+    E0 = energy(q0, v0)
+    assert 0.5 * P["Jm"] * float(v0[wheels] @ v0[wheels]) > 1e-4 * abs(E0)
+    for name, res in runs.items():
+        E = np.array([energy(q, v) for q, v in zip(res["q"], res["v"])])
+        tol = 1e-8 if name == "adaptive" else 1e-6
+        assert np.abs(E - E0).max() < tol * abs(E0), name
+
+
 def test_cli_linearize_twip_in_reduced_coordinates(capsys):
     """`lagrangian-zoo linearize twip --json` (issue 19: it failed with 'not stabilisable (rank 6 of
     12)'): the constrained plant is linearised in its reduced state, the LQR is designed on it, and the
-    open-loop poles ([re, im] pairs) are the hand model's +-16.148 1/s and four zeros (1e-6: central
-    differences of the KKT flow)."""
+    open-loop poles ([re, im] pairs) are the hand model's +-15.944 1/s (with the coaxial rotors) and four
+    zeros (1e-6: central differences of the KKT flow)."""
     import json
 
     from lagrangian_zoo.cli import main
@@ -298,8 +368,23 @@ def test_cli_linearize_twip_in_reduced_coordinates(capsys):
     assert r["state"] == ["s", "theta", "alpha", "v", "omega", "alpha_dot"]
     assert r["controllability_rank"] == 6 and r["unstable_poles"] == 1
     ol = np.sort_complex(np.array([complex(a, b) for a, b in r["open_loop_poles"]]))
-    hand = _hand_upright_poles()
-    assert hand[-1].real == pytest.approx(16.1479, abs=1e-4)
+    hand = _hand_upright_poles("coaxial")
+    assert hand[-1].real == pytest.approx(15.9437, abs=1e-4)
     np.testing.assert_allclose(ol.real, hand.real, atol=1e-6)
     np.testing.assert_allclose(ol.imag, 0.0, atol=1e-6)
     assert max(z[0] for z in r["lqr_closed_loop_poles"]) < 0
+
+
+def test_armature_hook_rejects_bad_values():
+    """MechanismSpec.armature: one clear error naming the joint and what is allowed."""
+    import dataclasses
+
+    from lagrangian_zoo.errors import ModelError
+    spec = lz.load("twip").spec
+    with pytest.raises(UnknownNameError, match=r"unknown joint 'axle'"):
+        lz.load(dataclasses.replace(spec, armature=lambda mech: {"axle": 1e-5}))
+    for bad in (-1e-5, float("nan"), "a lot"):
+        with pytest.raises(ModelError, match=r"armature of joint 'wheel_left_joint' = .*allowed: a finite number >= 0"):
+            lz.load(dataclasses.replace(spec, armature=lambda mech, b=bad: {"wheel_left_joint": b}))
+    with pytest.raises(ModelError, match=r"'root_joint' .* is not a 1-dof joint; a joint armature needs"):
+        lz.load(dataclasses.replace(spec, armature=lambda mech: {"root_joint": 1e-5}))

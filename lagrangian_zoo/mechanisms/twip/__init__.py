@@ -16,8 +16,8 @@ from __future__ import annotations
 from ...paths import robots_dir
 from ...spec import MechanismSpec
 from .control import CONTROL
-from .model import (ACTUATED, COORDINATES, PARAMETERS, REDUCED_VELOCITIES, VARIANT_ALLOW, VARIANTS, input_map,
-                    plant_extras, supports)
+from .model import (ACTUATED, COORDINATES, PARAMETERS, REDUCED_VELOCITIES, VARIANT_ALLOW, VARIANTS, armature,
+                    input_map, plant_extras, supports)
 from .paper import CITATION, PRINTED_TERMS
 from .scenarios import balance, drive, passive
 
@@ -44,6 +44,7 @@ SPEC = MechanismSpec(
     relations=((lambda p: p["w"] < p["d"], "the wheels (width w) must not overlap: w < d"),),
     input_map=input_map,
     supports=supports,
+    armature=armature,
     reduced_velocities=REDUCED_VELOCITIES,
     printed_terms=PRINTED_TERMS,
     replay_traces=("base_footprint",),

@@ -28,7 +28,9 @@ Inputs u = (tau_r, tau_l) [N m], the motor torques on the wheels. Variants:
                does not pitch: the pitch equation has no input (EOM_alpha = 0). Not realisable: the
                planar root must then supply the moment tau_r + tau_l about the axle (a sky-hook;
                lagrangian_zoo.supports)
-The URDF is the same for all three; only the input map differs.
+  no_rotor     the default without the motor rotors (Jm = 0), as the slides (cross-check)
+The URDF is the same for all of them; the input map and the armature differ. The motor rotors
+(NXTway-GS Jm, gear ratio 1) turn with their wheels: an armature Jm on each wheel joint.
 """
 from __future__ import annotations
 
@@ -50,6 +52,12 @@ PARAMETERS = (
     Parameter("Mw", 0.03, "kg", "positive", f"{NXT}: m", "mass of each wheel (the slides' M_w)"),
     Parameter("Iw", lambda p: p["Mw"] * p["r"] ** 2 / 2, "kg m^2", "positive", f"{NXT}: Jw = m R^2/2",
               "wheel inertia about its axle (the slides' I_w)"),
+    # the motor rotor (issue 19): NXTway-GS's Jm with gear ratio n = 1 (its table of parameters). Each rotor
+    # turns relative to its stator (in the body) at the wheel's rate relative to the body, so its absolute
+    # rate is alpha' + n (theta_w' - alpha') = theta_w', the wheel joint's own rate (the joint's parent is
+    # the platform, which does not pitch): exactly an armature Jm on each wheel joint (see ``armature``)
+    Parameter("Jm", 1e-5, "kg m^2", "nonnegative", f"{NXT}: Jm (DC motor rotor inertia; gear ratio n = 1)",
+              "rotor inertia of each wheel motor about the axle (0: no rotor)", target="plant"),
     Parameter("M", 0.05, "kg", "positive", "chosen: NXTway-GS has no non-pitching part; a light axle carrier",
               "platform mass (the slides' M): yaws with the robot, does not pitch, COM on the axle"),
     Parameter("Ip", lambda p: p["M"] * p["d"] ** 2 / 12, "kg m^2", "positive",
@@ -79,10 +87,27 @@ VARIANTS = {"consistent": {"variant": "consistent"}, "body_motors": {"variant": 
             # cross-check variants (see the model card): the slides' energies (no yaw inertia of the body,
             # no diametral inertia of the wheels), with the motors of `slides`; slides_planar also forms
             # its reference quantities as the slides do (planar decoupling: see references.PLANAR)
-            "slides_yaw": {"variant": "slides_yaw"}, "slides_planar": {"variant": "slides_yaw"}}
+            "slides_yaw": {"variant": "slides_yaw"}, "slides_planar": {"variant": "slides_yaw"},
+            # the slides have no motor rotor: the default model with Jm = 0 (slides_yaw, slides_planar have none
+            # either, see ``rotor_inertia``)
+            "no_rotor": {"variant": "consistent"}}
 VARIANT_ALLOW = {v: frozenset({"wheel_left", "wheel_right", "body"}) for v in ("slides_yaw", "slides_planar")}
 MOTORS_IN_BODY = {"consistent": True, "body_motors": True, "slides": False, "slides_yaw": False,
-                  "slides_planar": False}
+                  "slides_planar": False, "no_rotor": True}
+# variants that reproduce the slides' energies, which have no motor rotor
+WITHOUT_ROTOR = frozenset({"no_rotor", "slides_yaw", "slides_planar"})
+
+
+def rotor_inertia(mech) -> float:
+    """Jm [kg m^2] of each wheel motor's rotor in this variant: 0 in the slides' variants."""
+    return 0.0 if mech.variant in WITHOUT_ROTOR else mech.params["Jm"]
+
+
+def armature(mech) -> dict:
+    """The rotors as joint armature (SPEC.armature): Jm on each wheel joint. Exact for n = 1: the rotor's
+    kinetic energy 1/2 Jm (alpha' + n (theta_w' - alpha'))^2 is then 1/2 Jm theta_w'^2 (model card)."""
+    Jm = rotor_inertia(mech)
+    return {"wheel_right_joint": Jm, "wheel_left_joint": Jm}
 
 
 def input_map(mech) -> np.ndarray:

@@ -149,6 +149,17 @@ MOTORS_ON_PLATFORM = Assumption(
                 "lagrangian_zoo.supports), which no wheel bearing or floor contact can (a sky-hook). The "
                 "default model puts the motors' stators in the pitching body (NXTway-GS): Q_alpha = "
                 "-(tau_r + tau_l). Variant slides.")
+ROTOR_INERTIA = Assumption(
+    name="the motor rotors' inertia",
+    variant="no_rotor",
+    neglected="Jm/2*(dtheta_r**2 + dtheta_l**2)",
+    description="The slides' energies have no motor rotor. The default model has NXTway-GS's rotor on each wheel "
+                "motor (Jm = 1e-5 kg m^2, gear ratio n = 1): it turns relative to its stator in the body at "
+                "theta_w' - alpha', so its absolute rate is theta_w' and its energy 1/2 Jm theta_w'^2, an armature "
+                "Jm on each wheel joint (whose parent, the platform, does not pitch). Variant no_rotor: Jm = 0 "
+                "(the variants slides_yaw and slides_planar, which reproduce the slides' energies, have none "
+                "either). NXTway-GS's own energy 1/2 n^2 Jm (theta_w' - alpha')^2 uses the rotor's rate relative "
+                "to the body, which for n = 1 misses the stator's rotation (model card).")
 PLANAR_SPLIT = Assumption(
     name="the planar split: Lagrange's equations in the quasi-velocities v, omega",
     variant="slides_planar",
@@ -202,7 +213,7 @@ PRINTED_TERMS = PrintedTerms(
     terms=_TERMS,
     inputs=("tau_r", "tau_l"),
     corrections=_CORRECTIONS,
-    assumptions=(MOTORS_ON_PLATFORM, YAW_INERTIA, PLANAR_SPLIT),
+    assumptions=(MOTORS_ON_PLATFORM, ROTOR_INERTIA, YAW_INERTIA, PLANAR_SPLIT),
     references={t.reference: reference(t.reference) for t in _TERMS},
     equations=paper_equations,
     ranges={"alpha": (-1.0, 1.0), "v": (-1.0, 1.0), "dv": (-3.0, 3.0), "d_l": (-1.0, 1.0), "d_r": (-1.0, 1.0),
