@@ -271,7 +271,7 @@ def test_ineligible_components_are_refused_with_the_reason():
     assert not batch.info["paths"].startswith("compiled") and "ExternalForce" in batch.info["paths"]
     # a rail profile that is a Python function (not one the kernel tabulates)
     rail = lz.load("rail_vehicle")
-    from lagrangian_zoo.mechanisms.rail_vehicle import contact_elements
+    from lagrangian_zoo.mechanisms.rail_vehicle.model import contact_elements
     bumpy = rail.plant(elements=[], friction=False)
     bumpy.elements = [e.bind(rail.model) for e in contact_elements(rail.params, track=lambda X: 0.0)]
     assert "rail profile" in kernel.eligible(bumpy)

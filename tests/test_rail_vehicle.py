@@ -18,7 +18,7 @@ from lagrangian_zoo import modes as M
 from lagrangian_zoo.cli import main
 from lagrangian_zoo.errors import ParameterError, ZooError
 from lagrangian_zoo.forces import Bushing
-from lagrangian_zoo.mechanisms import rail_vehicle as rv
+from lagrangian_zoo.mechanisms.rail_vehicle import model as rv
 from lagrangian_zoo.plant import Plant
 
 

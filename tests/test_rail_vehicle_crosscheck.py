@@ -18,7 +18,7 @@ import pytest
 import sympy
 
 import lagrangian_zoo as lz
-from lagrangian_zoo.mechanisms import rail_vehicle as rv
+from lagrangian_zoo.mechanisms.rail_vehicle import model as rv
 
 PRINTED = {d["name"]: d for d in rv.PRINTED_QUANTITIES}
 

@@ -17,7 +17,7 @@ speed."""),
     new_code_cell(SETUP),
     new_code_cell('''import pinocchio as pin
 from lagrangian_zoo import modes
-from lagrangian_zoo.mechanisms import rail_vehicle as rv
+from lagrangian_zoo.mechanisms.rail_vehicle import model as rv
 
 mech = lz.load("rail_vehicle")            # V = 30 m/s, conicity 0.15
 print(mech.model.nq, "coordinates:", ", ".join(mech.coordinates.names))

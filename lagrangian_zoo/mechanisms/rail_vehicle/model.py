@@ -27,12 +27,12 @@ from typing import Callable
 import numpy as np
 import pinocchio as pin
 
-from ..coordinates import JointCoordinateMap
-from ..crosscheck import Assumption, Correction, PrintedTerms, Term
-from ..errors import ZooError
-from ..forces import Bushing, _frame_id, _frame_jacobian
-from ..paths import robots_dir
-from ..spec import Citation, MechanismSpec, Parameter, Scenario
+from ...coordinates import JointCoordinateMap
+from ...crosscheck import Assumption, Correction, PrintedTerms, Term
+from ...errors import ZooError
+from ...forces import Bushing, _frame_id, _frame_jacobian
+from ...paths import robots_dir
+from ...spec import Citation, MechanismSpec, Parameter, Scenario
 
 CITATION = Citation(
     title="Rail Vehicle Modelling and Simulation using Lagrangian Method", kind="journal article",
@@ -295,7 +295,7 @@ class WheelRailContact:
         """The compiled kernel's description (lagrangian_zoo.kernel.elements): kind "rail_contact",
         ints (parent joint, rail profile), doubles (side, y_nominal, kc, f11, f22, speed, conicity,
         r0, profile h, L, X0, frame placement). Flat rails and RaisedCosine profiles only."""
-        from ..kernel.elements import PROFILES, NotCompiled, frame_item
+        from ...kernel.elements import PROFILES, NotCompiled, frame_item
         if self.track is None:
             profile, shape = PROFILES[None], [0.0, 1.0, 0.0]
         elif isinstance(self.track, RaisedCosine):
@@ -388,7 +388,7 @@ def index(name: str) -> int:
 
 def static_state(mech) -> np.ndarray:
     """Paper coordinates of the static equilibrium under gravity (lagrangian_zoo.modes)."""
-    from ..modes import static_equilibrium
+    from ...modes import static_equilibrium
     q = static_equilibrium(mech.plant(), pin.neutral(mech.model))
     return mech.from_model(q)[0]
 

@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import math
 
-from ..coordinates import JointCoordinateMap
-from ..crosscheck import Assumption, Correction, PrintedTerms, Term
-from ..inputs import PiecewiseConstant
-from ..paths import robots_dir
-from ..spec import Citation, MechanismSpec, Parameter, Scenario
+from ...coordinates import JointCoordinateMap
+from ...crosscheck import Assumption, Correction, PrintedTerms, Term
+from ...inputs import PiecewiseConstant
+from ...paths import robots_dir
+from ...spec import Citation, MechanismSpec, Parameter, Scenario
 
 # The transcription names only the title: no authors, venue, year or DOI, so none is given here.
 CITATION = Citation(
@@ -257,10 +257,10 @@ def swing_up_and_balance_scenario(mech, torque_limits=PAPER_TORQUES, rate: float
     0.6 rad/s of pendulum rate with the arms held); push_torque = 0: no push. swing_up_options: overrides of
     CONTROL["swing_up"] (e.g. a lower "accel_limits" to go with lower torque limits).
     """
-    from ..control import JointTorquePulse, swing_up_and_balance  # control imports the mechanism registry
-    from ..inputs import ZeroOrderHold
+    from ...control import JointTorquePulse, swing_up_and_balance  # control imports the mechanism registry
+    from ...inputs import ZeroOrderHold
     if not (math.isfinite(rate) and rate > 0):
-        from ..errors import ZooError
+        from ...errors import ZooError
         raise ZooError(f"control rate {rate!r} Hz is not allowed; it must be > 0")
     controller = swing_up_and_balance(mech, input_limits=torque_limits, period=1.0 / rate,
                                       swing_up=swing_up_options)

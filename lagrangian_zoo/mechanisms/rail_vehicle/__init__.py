@@ -1,0 +1,4 @@
+"""rail_vehicle (being split into one file per concern)."""
+from .model import SPEC
+
+__all__ = ["SPEC"]
