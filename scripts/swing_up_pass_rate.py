@@ -18,7 +18,8 @@ import numpy as np
 
 import lagrangian_zoo as lz
 from lagrangian_zoo.control.metrics import settle_time
-from lagrangian_zoo.mechanisms.rotary_pendulum.model import PAPER_TORQUES, swing_up_and_balance_scenario
+from lagrangian_zoo.mechanisms.rotary_pendulum.control import PAPER_TORQUES
+from lagrangian_zoo.mechanisms.rotary_pendulum.scenarios import swing_up_and_balance_scenario
 from lagrangian_zoo.simulate import simulate
 from lagrangian_zoo.sweep import default_workers, run_many
 

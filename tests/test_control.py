@@ -19,7 +19,7 @@ from lagrangian_zoo.control.linearize import Linearization, acceleration_jacobia
 from lagrangian_zoo.errors import UnknownNameError, ZooError
 from lagrangian_zoo.forces import JointSpring, SpringDamper
 from lagrangian_zoo.inputs import Continuous, ZeroOrderHold
-from lagrangian_zoo.mechanisms.rotary_pendulum.model import swing_up_and_balance_scenario
+from lagrangian_zoo.mechanisms.rotary_pendulum.scenarios import swing_up_and_balance_scenario
 from lagrangian_zoo.plant import Plant
 from lagrangian_zoo.simulate import simulate
 
