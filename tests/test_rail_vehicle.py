@@ -18,7 +18,10 @@ from lagrangian_zoo import modes as M
 from lagrangian_zoo.cli import main
 from lagrangian_zoo.errors import ParameterError, ZooError
 from lagrangian_zoo.forces import Bushing
-from lagrangian_zoo.mechanisms.rail_vehicle import model as rv
+from lagrangian_zoo.mechanisms.rail_vehicle import studies
+from lagrangian_zoo.mechanisms.rail_vehicle.contact import hertz_ellipse, kalker
+from lagrangian_zoo.mechanisms.rail_vehicle.model import contact_elements, index, suspension_elements
+from lagrangian_zoo.mechanisms.rail_vehicle.scenarios import V_ABOVE, V_BELOW
 from lagrangian_zoo.plant import Plant
 
 
@@ -41,7 +44,7 @@ def test_bushing_forces_are_virtual_work_of_its_energy_and_dissipation(mech):
     the secondary's rotational (anti-roll) part included, at random configurations and rates."""
     model, data = mech.model, mech.model.createData()
     rng = np.random.default_rng(1)
-    els = [e.bind(model) for e in rv.suspension_elements({**mech.params, "cz_cb": 3e4, "cy_cb": 2e4})]
+    els = [e.bind(model) for e in suspension_elements({**mech.params, "cz_cb": 3e4, "cy_cb": 2e4})]
     h = 1e-6
     for _ in range(2):
         q = _random_q(model, rng)
@@ -80,7 +83,7 @@ def test_static_equilibrium_wheel_loads_sum_to_the_weight(mech, q_static):
     model, data = mech.model, mech.model.createData()
     pin.computeJointJacobians(model, data, q_static)
     pin.updateFramePlacements(model, data)
-    contacts = [e.bind(model) for e in rv.contact_elements(mech.params)]
+    contacts = [e.bind(model) for e in contact_elements(mech.params)]
     Fz = np.array([e.forces(model, data, np.zeros(model.nv), 0.0)[0][2] for e in contacts])
     p = mech.params
     weight = p["g"] * (p["m_c"] + 2 * p["m_b"] + 2 * p["m_bf"] + 4 * p["m_w"])
@@ -90,7 +93,7 @@ def test_static_equilibrium_wheel_loads_sum_to_the_weight(mech, q_static):
     np.testing.assert_allclose(Fz, p["N0"], rtol=1e-6)
     # sag by hand: the car body and bolsters sink through 4 secondary and 8 primary springs in series
     # (plus the side bearings and the Hertz springs, the springs being linear along z)
-    z1 = lz.load("rail_vehicle").from_model(q_static)[0][rv.index("z1")]
+    z1 = lz.load("rail_vehicle").from_model(q_static)[0][index("z1")]
     W_top = p["g"] * (p["m_c"] + 2 * p["m_b"])
     W_bogie = W_top + 2 * p["g"] * p["m_bf"]
     W_car = p["g"] * p["m_c"]   # only the car body's weight passes the side bearings
@@ -103,15 +106,15 @@ def test_hertz_circle_limit_and_kalker_table():
     """Equal curvatures: Hertz's closed form for a sphere on a plane, a^3 = 3 N R / (4 E*),
     delta = a^2 / R, E* = E / (2 (1 - nu^2)) (Johnson 1985, eqs. 4.22-4.23)."""
     N, R, E, nu = 5e4, 0.4, 2.1e11, 0.25
-    h = rv.hertz_ellipse(N, 1 / (2 * R), 1 / (2 * R), E, nu)
+    h = hertz_ellipse(N, 1 / (2 * R), 1 / (2 * R), E, nu)
     a = (3 * N * R / (4 * E / (2 * (1 - nu ** 2)))) ** (1 / 3)
     assert h["a"] == pytest.approx(a, rel=1e-12) and h["b"] == pytest.approx(a, rel=1e-12)
     assert h["delta"] == pytest.approx(a * a / R, rel=1e-12)
     # nearly equal curvatures: continuous with the circle (the elliptic branch), to first order
-    h2 = rv.hertz_ellipse(N, 1 / (2 * R), 1.001 / (2 * R), E, nu)
+    h2 = hertz_ellipse(N, 1 / (2 * R), 1.001 / (2 * R), E, nu)
     assert h2["a"] > h2["b"] and h2["a"] * h2["b"] == pytest.approx(a * a, rel=2e-3)
     # benchmark wheel: Kalker's C at a/b ~ 1.33 lies between the table's 1.25 and 1.43 columns
-    k = rv.kalker(lz.load("rail_vehicle").params)
+    k = kalker(lz.load("rail_vehicle").params)
     assert 1.25 < k["a_over_b"] < 1.43 and 4.36 < k["C11"] < 4.54 and 3.99 < k["C22"] < 4.21
 
 
@@ -147,7 +150,7 @@ def test_free_wheelset_kinematic_wavelength():
     p = lz.load("rail_vehicle").params
     model = pin.buildModelFromXML(WHEELSET_URDF.format(m=p["m_w"], I=p["Izz_w"], r0=p["r0"], l0=p["l0"]))
     for lam, V in ((0.1, 5.0), (0.2, 3.0)):
-        els = [e for e in rv.contact_elements({**p, "lam": lam, "V": V}) if e.frame.startswith("wheelset6")]
+        els = [e for e in contact_elements({**p, "lam": lam, "V": V}) if e.frame.startswith("wheelset6")]
         plant = Plant(model, B=np.zeros((model.nv, 0)), elements=els)
         q = M.static_equilibrium(plant, pin.neutral(model))
         s = M.second_order(plant, q).eigenvalues()
@@ -168,7 +171,7 @@ def test_critical_speed_cli_and_lateral_kick_bracket(tmp_path, capsys):
     import json
     out = json.loads(capsys.readouterr().out)
     vc = out["critical_speed"]
-    assert rv.V_BELOW < vc < rv.V_ABOVE and plot.stat().st_size > 1000
+    assert V_BELOW < vc < V_ABOVE and plot.stat().st_size > 1000
     # a regression value, not an independent one: what this model gave when the scenarios' speeds
     # were set (model card, 2026); it guards against unnoticed changes of the linearisation
     assert vc == pytest.approx(CRITICAL_SPEED_REGRESSION, abs=0.5)
@@ -190,9 +193,25 @@ def test_critical_speed_cli_and_lateral_kick_bracket(tmp_path, capsys):
     assert row["max_real"] > 0 and f_bogie < f_hunt < f_free, (f_bogie, f_hunt, f_free)
 
 
+def test_studies_critical_speed_and_hunting_frequency():
+    """studies.critical_speed bisected between the lateral_kick scenarios' speeds finds the sign change
+    inside (the slow test below shows by simulation that the kick decays at V_BELOW and grows at
+    V_ABOVE), and studies.hunting_frequency just above it lies between the two textbook bounds of
+    kinematic hunting: Wickens' rigid bogie V sqrt(lam / (r0 l0 (1 + a^2 / l0^2))) and Klingel's
+    free wheelset V sqrt(lam / (r0 l0)) (divided by 2 pi; measured 4.37 < 4.86 < 8.64 Hz)."""
+    mech = lz.load("rail_vehicle", lam=0.15)
+    p = mech.params
+    vc, _ = studies.critical_speed(mech, [V_BELOW, V_ABOVE])
+    assert vc is not None and V_BELOW < vc < V_ABOVE
+    f_hunt = studies.hunting_frequency(mech, 1.001 * vc)
+    f_free = 1.001 * vc * math.sqrt(0.15 / (p["r0"] * p["l0"])) / (2 * math.pi)
+    f_bogie = f_free / math.sqrt(1 + p["a"] ** 2 / p["l0"] ** 2)
+    assert f_bogie < f_hunt < f_free, (f_bogie, f_hunt, f_free)
+
+
 @pytest.mark.slow
 def test_lateral_kick_decays_below_and_grows_above_critical_speed(mech, scenario_run):
-    y6 = rv.index("y6")
+    y6 = index("y6")
     below = lz.run_scenario(mech, "lateral_kick_below")
     above = scenario_run(mech, "lateral_kick_above")   # a demo scenario: its run is shared (conftest)
     n = len(below.t) // 5
@@ -213,10 +232,10 @@ def test_static_scenario_settles_to_the_equilibrium(mech, q_static):
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
     Fz = sum(e.bind(model).forces(model, data, np.zeros(model.nv), 0.0)[0][2]
-             for e in rv.contact_elements(mech.params))
+             for e in contact_elements(mech.params))
     p = mech.params
     assert Fz == pytest.approx(p["g"] * (p["m_c"] + 2 * p["m_b"] + 2 * p["m_bf"] + 4 * p["m_w"]), rel=1e-2)
-    z1 = rv.index("z1")
+    z1 = index("z1")
     assert tr.p[-1, z1] == pytest.approx(mech.from_model(q_static)[0][z1], abs=1e-3)
 
 

@@ -1,10 +1,10 @@
 """rail_vehicle: the paper's printed quantities (sections 3-7) against Pinocchio, term by term.
 
 Until the generic "quantity" kind of the cross-check is on main, every printed quantity of
-``rail_vehicle.PRINTED_QUANTITIES`` (and the energies E12, D12, E24, D24) is checked here directly:
+``rail_vehicle.paper.PRINTED_QUANTITIES`` (and the energies E12, D12, E24, D24) is checked here directly:
 as printed it agrees with the reference, or it is one of the named corrections, whose corrected
 expression agrees. References: Pinocchio on this model (rotation matrices, sweeping matrix, the
-force elements' energies) or on the paper's own relative tree (``rail_vehicle.paper_tree``).
+force elements' energies) or on the paper's own relative tree (``rail_vehicle.paper_tree.paper_tree``).
 
 Tolerances: 1e-12 for the rotation identities (round-off of products of sines); the energies and
 the generalised forces are compared by their order of agreement (error ratios as the
@@ -18,9 +18,13 @@ import pytest
 import sympy
 
 import lagrangian_zoo as lz
-from lagrangian_zoo.mechanisms.rail_vehicle import model as rv
+from lagrangian_zoo.mechanisms.rail_vehicle.model import index, suspension_elements
+from lagrangian_zoo.mechanisms.rail_vehicle.paper import (CORRECTIONS, E12_PRINTED, E24_PRINTED, EQ26,
+                                                         PRINTED_QUANTITIES, REFERENCES, SUSPENSION_TERMS,
+                                                         suspension_text)
+from lagrangian_zoo.mechanisms.rail_vehicle.paper_tree import paper_symbols, paper_tree, paper_tree_state
 
-PRINTED = {d["name"]: d for d in rv.PRINTED_QUANTITIES}
+PRINTED = {d["name"]: d for d in PRINTED_QUANTITIES}
 
 
 def _expr(text):
@@ -47,7 +51,7 @@ def _classify(names, reference, samples, tol):
         if printed < tol:
             out[name] = "agrees"
             continue
-        fix = rv.CORRECTIONS.get(name)
+        fix = CORRECTIONS.get(name)
         ok = fix is not None and max(abs(_eval(fix[0], v) - reference(name, v)) for v in samples) < tol
         out[name] = "corrected" if ok else "unexplained"
     return out
@@ -61,7 +65,7 @@ def _car_body_rotations(mech, v):
     model, data = mech.model, mech.model.createData()
     p = np.zeros(mech.coordinates.size)
     for k in ("psi1", "phi1", "theta1"):
-        p[rv.index(k)] = v[k]
+        p[index(k)] = v[k]
     q, _ = mech.to_model(p)
     pin.framesForwardKinematics(model, data, q)
     R = {n: data.oMf[model.getFrameId(n)].rotation for n in ("car_body_yaw_link", "car_body_pitch_link", "car_body")}
@@ -102,7 +106,7 @@ def test_sweeping_matrix_S1_against_pinocchio(mech):
     for v in _angles(rng, 8):
         p = np.zeros(mech.coordinates.size)
         for k, x in v.items():
-            p[rv.index(k)] = x
+            p[index(k)] = x
         q, _ = mech.to_model(p)
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
@@ -116,7 +120,7 @@ def test_bolster_angular_velocity_eq20_against_the_paper_tree(mech):
     """Eqs. 17-20: the bolster rolls by theta2 relative to the car body (the paper's tree): its
     body-axis angular velocity from Pinocchio on that tree. As printed eq. 20 multiplies by
     (theta1' + theta2', phi1', phi1'); the third entry must be psi1' (eq. 17)."""
-    tree = rv.paper_tree(mech, "eq. 31")
+    tree = paper_tree(mech, "eq. 31")
     data = tree.createData()
     fid = tree.getFrameId("bolster2")
     rng = np.random.default_rng(2)
@@ -127,7 +131,7 @@ def test_bolster_angular_velocity_eq20_against_the_paper_tree(mech):
         samples.append(v)
 
     def ref(name, v):
-        q, qd = rv.paper_tree_state(tree, v)
+        q, qd = paper_tree_state(tree, v)
         pin.forwardKinematics(tree, data, q, qd)
         return pin.getFrameVelocity(tree, data, fid, pin.ReferenceFrame.LOCAL).angular[int(name[-1]) - 1]
 
@@ -144,8 +148,8 @@ def test_potentials_eqs_27_to_34(mech):
     p = mech.params
     model, data = mech.model, mech.model.createData()
     rng = np.random.default_rng(3)
-    sym = rv.paper_symbols(p)
-    trees = {k: rv.paper_tree(mech, k) for k in ("eq. 31", "eq. 39")}
+    sym = paper_symbols(p)
+    trees = {k: paper_tree(mech, k) for k in ("eq. 31", "eq. 39")}
     errors = {"V1": 0.0, "V1_eq28": 0.0, "V1_eq28_fixed": 0.0, "V2_31": 0.0, "V2_39": 0.0}
     for _ in range(8):
         v = {**dict(zip(("psi1", "phi1", "theta1", "theta2"), rng.uniform(-0.5, 0.5, 4))),
@@ -153,17 +157,17 @@ def test_potentials_eqs_27_to_34(mech):
              "m_c": p["m_c"], "m_b": p["m_b"], "g": p["g"]}
         pp = np.zeros(mech.coordinates.size)
         for k in ("z1", "psi1", "phi1", "theta1"):
-            pp[rv.index(k)] = v[k]
+            pp[index(k)] = v[k]
         q, _ = mech.to_model(pp)
         pin.framesForwardKinematics(model, data, q)
         z_world = data.oMf[model.getFrameId("car_body")].translation[2]
         V1_ref = p["m_c"] * p["g"] * (z_world - p["z_c"] - v["zST1"])
         errors["V1"] = max(errors["V1"], abs(_eval(PRINTED["V1"]["printed"], v) - V1_ref))
         errors["V1_eq28"] = max(errors["V1_eq28"], abs(_eval(PRINTED["V1_eq28"]["printed"], v) - V1_ref))
-        errors["V1_eq28_fixed"] = max(errors["V1_eq28_fixed"], abs(_eval(rv.CORRECTIONS["V1_eq28"][0], v) - V1_ref))
+        errors["V1_eq28_fixed"] = max(errors["V1_eq28_fixed"], abs(_eval(CORRECTIONS["V1_eq28"][0], v) - V1_ref))
         for key, tree in trees.items():
             td = tree.createData()
-            pin.framesForwardKinematics(tree, td, rv.paper_tree_state(tree, v)[0])
+            pin.framesForwardKinematics(tree, td, paper_tree_state(tree, v)[0])
             z2 = td.oMf[tree.getFrameId("bolster2")].translation[2] - p["z_c"]
             V2_ref = p["m_b"] * p["g"] * (z2 - v["zST2"])
             e = "V2_31" if key == "eq. 31" else "V2_39"
@@ -177,7 +181,7 @@ def test_potentials_eqs_27_to_34(mech):
 
 def _element_energy(mech, names, p_state, pd_state, params):
     model, data = mech.model, mech.model.createData()
-    els = [e.bind(model) for e in rv.suspension_elements(params) if e.frame_a.rsplit("_", 1)[0] in names]
+    els = [e.bind(model) for e in suspension_elements(params) if e.frame_a.rsplit("_", 1)[0] in names]
     q, v = mech.to_model(p_state, pd_state)
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
@@ -196,7 +200,7 @@ def test_suspension_energies_eqs_35_36_to_second_order(mech, pair, names, dofs, 
     error by ~2). As printed they do not (the missing side, the roll terms): the relative error
     stays of order one. The paper has no anti-roll bar: k_arb = 0 here; side-bearing dampers set."""
     params = {**mech.params, "k_arb": 0.0, "cz_cb": 3.0e4, "cy_cb": 2.0e4}
-    sym = rv.paper_symbols(params)
+    sym = paper_symbols(params)
     rng = np.random.default_rng(4)
     u = {k: rng.uniform(-1, 1) for k in dofs}
     ud = {k: rng.uniform(-1, 1) for k in dofs}
@@ -205,13 +209,13 @@ def test_suspension_energies_eqs_35_36_to_second_order(mech, pair, names, dofs, 
         ps, pds = np.zeros(mech.coordinates.size), np.zeros(mech.coordinates.size)
         values = dict(sym)
         for k in dofs:
-            ps[rv.index(k)] = eps * u[k]
-            pds[rv.index(k)] = ud[k]
+            ps[index(k)] = eps * u[k]
+            pds[index(k)] = ud[k]
             values[k], values["d" + k] = eps * u[k], ud[k]
         V, D = _element_energy(mech, names, ps, pds, params)
-        Vc, Dc = _eval(rv.CORRECTIONS["E" + pair][0], values), _eval(rv.CORRECTIONS["D" + pair][0], values)
+        Vc, Dc = _eval(CORRECTIONS["E" + pair][0], values), _eval(CORRECTIONS["D" + pair][0], values)
         errs.append((abs(V - Vc), abs(D - Dc)))
-        Vp = _eval(getattr(rv, f"E{pair}_PRINTED"), values)
+        Vp = _eval({"12": E12_PRINTED, "24": E24_PRINTED}[pair], values)
         printed_rel.append(abs(V - Vp) / V)
         # the Rayleigh function at a fixed rate and a small displacement: its error is first order
         assert abs(D - Dc) < 0.05 * D
@@ -230,7 +234,7 @@ def test_generalised_forces_eqs_47_48_against_jacobian_transpose(mech, capsys):
     the paper's tree (eq. 39: y2 along the bolster's rolled axes), F_j = (0, F_Yj, F_Zj) (Fig. 8).
     Q_y1 = sum F_Y exactly (y1 is a track-frame translation); Q_y2 of eq. 48 is first order in the
     angles: its error falls by ~4 when all angles halve; at 0.5 rad it is off by more than 5 %."""
-    tree = rv.paper_tree(mech, "eq. 39")
+    tree = paper_tree(mech, "eq. 39")
     data = tree.createData()
     rng = np.random.default_rng(5)
     F = {j: np.array([0.0, rng.uniform(-2e4, 2e4), rng.uniform(4e4, 7e4)]) for j in range(1, 5)}
@@ -240,7 +244,7 @@ def test_generalised_forces_eqs_47_48_against_jacobian_transpose(mech, capsys):
     err = []
     for eps in (0.2, 0.1, 0.05, 0.5):
         v = {n: eps * x for n, x in dirs.items()}
-        q, _ = rv.paper_tree_state(tree, v)
+        q, _ = paper_tree_state(tree, v)
         pin.computeJointJacobians(tree, data, q)
         pin.updateFramePlacements(tree, data)
         Q = sum(pin.getFrameJacobian(tree, data, tree.getFrameId(f"contact{j}"),
@@ -258,7 +262,7 @@ def test_generalised_forces_eqs_47_48_against_jacobian_transpose(mech, capsys):
 # ---- eq. 26 and eqs. 35-36 term by term, as the cross-check classifies them (issue 19) ------------
 
 def _text_value(text, values):
-    return _eval(rv._susp_text(text), values)
+    return _eval(suspension_text(text), values)
 
 
 def test_eq26_kinetic_energy_of_translation_against_pinocchio(mech):
@@ -268,7 +272,7 @@ def test_eq26_kinetic_energy_of_translation_against_pinocchio(mech):
     (round-off), the printed form does not (a position times a velocity)."""
     model, data = mech.model, mech.model.createData()
     rng = np.random.default_rng(26)
-    iy, iz = rv.index("y1"), rv.index("z1")
+    iy, iz = index("y1"), index("z1")
     jid = model.frames[model.getFrameId("car_body")].parentJoint
     printed_err = 0.0
     for _ in range(6):
@@ -279,11 +283,11 @@ def test_eq26_kinetic_energy_of_translation_against_pinocchio(mech):
         pin.forwardKinematics(model, data, q, v)
         K = 0.5 * model.inertias[jid].vtiv(data.v[jid])
         values = {"m_c": mech.params["m_c"], "y1": p[iy], "z1": p[iz], "dy1": pd[iy], "dz1": pd[iz]}
-        assert _eval(rv.EQ26[3], values) == pytest.approx(K, rel=1e-12)
+        assert _eval(EQ26[3], values) == pytest.approx(K, rel=1e-12)
         full = {**{n: p[i] for i, n in enumerate(mech.coordinates.names)},
                 **{"d" + n: pd[i] for i, n in enumerate(mech.coordinates.names)}}
-        assert rv._REF["K1_trans"](mech, full) == pytest.approx(K, rel=1e-12)   # the cross-check's reference
-        printed_err = max(printed_err, abs(_eval(rv.EQ26[1], values) - K) / K)
+        assert REFERENCES["K1_trans"](mech, full) == pytest.approx(K, rel=1e-12)   # the cross-check's reference
+        printed_err = max(printed_err, abs(_eval(EQ26[1], values) - K) / K)
     assert printed_err > 0.5
 
 
@@ -349,7 +353,7 @@ def test_eqs_35_36_term_by_term_against_the_springs_linearised(mech):
     damp = {"cb": (0.0, 1.0, 1.0), "sec": (0.0, p["cy_s"], p["cz_s"])}   # eq. 35's dampers per unit c
 
     def ref(term, x, xd, com):
-        names, comp, what = {t[0]: t[3] for t in rv.SUSPENSION_TERMS}[term]
+        names, comp, what = {t[0]: t[3] for t in SUSPENSION_TERMS}[term]
         total = 0.0
         for e in names:
             kind = e.split("2")[0]
@@ -367,12 +371,12 @@ def test_eqs_35_36_term_by_term_against_the_springs_linearised(mech):
               **{"d" + n: xd[i] for i, n in enumerate(mech.coordinates.names)}}
     for variant, com in (("consistent", False), ("com_attachments", True)):
         m = mech.with_variant(variant)
-        for term, *_ in rv.SUSPENSION_TERMS:
+        for term, *_ in SUSPENSION_TERMS:
             r = ref(term, x, xd, com)
-            assert rv._REF[term](m, values) == pytest.approx(r, rel=1e-7, abs=1e-9 * abs(r) + 1e-30), (variant, term)
-    assert rv._REF["E24_roll"](mech.with_variant("no_anti_roll_bar"), values) == 0.0
+            assert REFERENCES[term](m, values) == pytest.approx(r, rel=1e-7, abs=1e-9 * abs(r) + 1e-30), (variant, term)
+    assert REFERENCES["E24_roll"](mech.with_variant("no_anti_roll_bar"), values) == 0.0
     status = {}
-    for term, printed, _, _, corrected, _ in rv.SUSPENSION_TERMS:
+    for term, printed, _, _, corrected, _ in SUSPENSION_TERMS:
         errs = {"printed": 0.0, "corrected": 0.0, "printed_com": 0.0, "corrected_com": 0.0}
         for _ in range(4):
             x, xd = rng.uniform(-0.01, 0.01, mech.coordinates.size), rng.uniform(-0.1, 0.1, mech.coordinates.size)

@@ -17,7 +17,7 @@ speed."""),
     new_code_cell(SETUP),
     new_code_cell('''import pinocchio as pin
 from lagrangian_zoo import modes
-from lagrangian_zoo.mechanisms.rail_vehicle import model as rv
+from lagrangian_zoo.mechanisms.rail_vehicle.model import contact_elements, index
 
 mech = lz.load("rail_vehicle")            # V = 30 m/s, conicity 0.15
 print(mech.model.nq, "coordinates:", ", ".join(mech.coordinates.names))
@@ -30,12 +30,12 @@ data = mech.model.createData()
 pin.computeJointJacobians(mech.model, data, q_eq)
 pin.updateFramePlacements(mech.model, data)
 Fz = [e.bind(mech.model).forces(mech.model, data, np.zeros(mech.model.nv), 0.0)[0][2]
-      for e in rv.contact_elements(mech.params)]
+      for e in contact_elements(mech.params)]
 p = mech.params
 print("sum of F_Z:", round(sum(Fz), 1), "N; weight:", round(p["g"] * (p["m_c"] + 2 * p["m_b"] + 2 * p["m_bf"]
                                                                        + 4 * p["m_w"]), 1), "N")
 p_eq = mech.from_model(q_eq)[0]
-print("car body sag z1 =", round(p_eq[rv.index("z1")], 4), "m")'''),
+print("car body sag z1 =", round(p_eq[index("z1")], 4), "m")'''),
     new_markdown_cell("## Modes about the static equilibrium\n"
                       "The same table: `lagrangian-zoo modes rail_vehicle`."),
     new_code_cell('''system, table = modes.modal_analysis(mech, q_eq=q_eq)
@@ -65,7 +65,7 @@ print(f"critical speed at conicity 0.15: {vc:.1f} m/s = {3.6 * vc:.0f} km/h")'''
 kick = lz.run_scenario(mech, "lateral_kick_above", t_final=1.5)
 fig, ax = plt.subplots(figsize=(8, 3.5))
 for name in ("y6", "y7", "y4", "y1"):
-    ax.plot(kick.t, 1000 * kick.p[:, rv.index(name)], label=name)
+    ax.plot(kick.t, 1000 * kick.p[:, index(name)], label=name)
 ax.set_xlabel("t [s]")
 ax.set_ylabel("lateral [mm]")
 ax.legend()
