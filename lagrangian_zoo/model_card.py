@@ -43,6 +43,19 @@ def ensure_section(text: str, key: str) -> str:
     return f"{title}\n<!-- {key}:begin -->\n<!-- {key}:end -->\n{rest}"
 
 
+def ensure_section_before_headings(text: str, key: str, heading: str) -> str:
+    """``text`` with a section ``key`` under its own ``## heading`` inserted, if absent, before the
+    first ``## `` heading (at the end if there is none): after the title, the citation and the card's
+    summary table, ahead of the hand-written sections."""
+    if f"<!-- {key}:begin -->" in text:
+        return text
+    block = f"## {heading}\n<!-- {key}:begin -->\n<!-- {key}:end -->\n\n"
+    head, sep, rest = text.partition("\n## ")
+    if not sep:
+        return text.rstrip("\n") + "\n\n" + block.rstrip("\n") + "\n"
+    return head + "\n" + block + "## " + rest
+
+
 def citation_markdown(name: str) -> str:
     """The card's source-paper line, from the spec's citation (or its ``paper`` text)."""
     from .mechanisms import get

@@ -4,6 +4,7 @@ the README's mechanism table.
 
     python scripts/regenerate.py          # rewrite
     python scripts/regenerate.py --check  # exit 1 if anything would change
+    python scripts/regenerate.py twip     # only these mechanisms' URDFs and cards (and the README table)
 """
 import argparse
 import sys
@@ -23,10 +24,14 @@ def generated(name: str, report=None) -> dict:
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true")
+    parser.add_argument("names", nargs="*", metavar="NAME", help="mechanisms to regenerate (default: all)")
     args = parser.parse_args(argv)
+    unknown = sorted(set(args.names) - set(list_mechanisms()))
+    if unknown:
+        parser.error(f"unknown mechanism(s) {', '.join(unknown)}; known: {', '.join(list_mechanisms())}")
     stale = []
     texts = {}
-    for name in list_mechanisms():
+    for name in args.names or list_mechanisms():
         texts.update(generated(name))
     texts[readme_path()] = generated_readme()
     for path, text in texts.items():
