@@ -159,3 +159,15 @@ def test_bracket_notation_in_cards_is_not_a_link():
     from scripts.build_docs import plain_brackets
     html = markdown.markdown(plain_brackets("eq. 7: [θ][φ][ψ], `[a][b]`, [a link](x.md)"))
     assert "[θ][φ][ψ]" in html and "<code>[a][b]</code>" in html and '<a href="x.md">a link</a>' in html
+
+
+def test_contributing_lists_the_conformance_checks():
+    """CONTRIBUTING.md's table "What the conformance suite demands" names exactly the checks that
+    tests/test_zoo_conformance.py documents (and, by its own test, runs), in the same order."""
+    suite = (REPO / "tests" / "test_zoo_conformance.py").read_text()
+    doc = suite.split('"""')[1]
+    documented = re.findall(r"^  (\w+) {2,}", doc, re.M)
+    text = (REPO / "CONTRIBUTING.md").read_text()
+    section = text.split("## What the conformance suite demands", 1)[1].split("\n## ", 1)[0]
+    rows = [line.split("|")[1].strip() for line in section.splitlines() if line.startswith("| ")]
+    assert rows[0] == "check" and rows[1:] == documented, (rows, documented)
