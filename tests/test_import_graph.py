@@ -12,6 +12,13 @@ Rules:
       but a circle there still means two modules that need each other (the three circles issue 23
       names all ran through function-level imports). The three named circles are also checked by
       name, so that the failure says which came back.
+  (c) the mechanism package layout (issue 23): every mechanism under ``lagrangian_zoo/mechanisms/``
+      is a package with ``__init__.py`` (``__all__ = ["SPEC"]``, it builds ``SPEC``), ``model.py``,
+      ``paper.py`` and ``scenarios.py``; one test ID per mechanism.
+  (d) no module of a mechanism package imports its own package's ``__init__`` (``from . import
+      SPEC``) or the registry ``lagrangian_zoo.mechanisms``: ``__init__`` imports its siblings to
+      build SPEC, and the registry imports every package, so either edge is a circle through SPEC.
+  (e) no mechanism imports another mechanism: what two mechanisms share belongs in the core.
   An edge goes to the module an import names: ``from pkg import sub`` to ``pkg.sub``, ``from mod
   import name`` to ``mod``. The parent package's ``__init__``, which Python runs before any of its
   submodules, is not an edge of ``from . import sub``; the package's own imports are its edges.
@@ -21,6 +28,8 @@ from __future__ import annotations
 
 import ast
 from pathlib import Path
+
+import pytest
 
 PKG = "lagrangian_zoo"
 ROOT = Path(__file__).resolve().parents[1] / PKG
@@ -197,3 +206,91 @@ def test_named_circles_are_gone_in_both_graphs():
     for graph in import_graphs():
         closed = [sorted(c) for c in NAMED_CIRCLES if any(c <= set(comp) for comp in cycles(graph))]
         assert not closed, f"circles still closed: {closed}"
+
+
+# ---- the mechanism package layout (issue 23) ----------------------------------------------------------
+
+MECH_DIR = ROOT / "mechanisms"
+REQUIRED = ("__init__.py", "model.py", "paper.py", "scenarios.py")
+
+
+def _mechanism_entries() -> list[str]:
+    """Every mechanism in lagrangian_zoo/mechanisms/: a package folder or (not yet converted) a module."""
+    folders = {p.name for p in MECH_DIR.iterdir() if p.is_dir() and not p.name.startswith(("_", "."))}
+    modules = {p.stem for p in MECH_DIR.glob("*.py") if not p.name.startswith("_")}
+    return sorted(folders | modules)
+
+
+def _mechanism_of(module: str) -> str | None:
+    """The mechanism a module belongs to (``lagrangian_zoo.mechanisms.twip.model`` -> ``twip``)."""
+    if not module.startswith(MECH + "."):
+        return None
+    return module[len(MECH) + 1:].split(".")[0]
+
+
+def sibling_imports_of_init(graph: dict[str, set[str]]) -> list[str]:
+    """Edges from a module of a mechanism to its own package (``__init__``) or to the registry."""
+    bad = []
+    for m, targets in graph.items():
+        mech = _mechanism_of(m)
+        if mech is None:
+            continue
+        package = f"{MECH}.{mech}"
+        forbidden = {MECH} | ({package} if m != package else set())
+        bad += [f"{m} -> {t}" for t in sorted(targets & forbidden)]
+    return bad
+
+
+def cross_mechanism_imports(graph: dict[str, set[str]]) -> list[str]:
+    """Edges from a module of one mechanism to a module of another."""
+    return [f"{m} -> {t}" for m, targets in graph.items() for t in sorted(targets)
+            if _mechanism_of(m) and _mechanism_of(t) and _mechanism_of(m) != _mechanism_of(t)]
+
+
+@pytest.mark.parametrize("name", _mechanism_entries())
+def test_mechanism_is_a_package_with_the_standard_files(name):
+    """Fails for a mechanism still a single module (the other mechanisms until their package
+    branches are merged)."""
+    folder = MECH_DIR / name
+    assert folder.is_dir(), f"{name}: lagrangian_zoo/mechanisms/{name}.py is a module, not a package {name}/"
+    missing = [f for f in REQUIRED if not (folder / f).is_file()]
+    assert not missing, f"{name}: the package lacks {', '.join(missing)}"
+    tree = ast.parse((folder / "__init__.py").read_text())
+    assigned = {t.id for node in tree.body if isinstance(node, ast.Assign) for t in node.targets
+                if isinstance(t, ast.Name)}
+    assert "SPEC" in assigned, f"{name}/__init__.py does not build SPEC"
+    exported = [ast.literal_eval(node.value) for node in tree.body if isinstance(node, ast.Assign)
+                and any(isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets)]
+    assert exported == [["SPEC"]], f"{name}/__init__.py: __all__ must be ['SPEC'], not {exported}"
+    extra = sorted(assigned - {"SPEC", "__all__"})
+    assert not extra, f"{name}/__init__.py defines {extra}: only SPEC belongs there (the rest in its siblings)"
+
+
+def test_no_mechanism_module_imports_its_package_init_or_the_registry():
+    _, full = import_graphs()
+    bad = sibling_imports_of_init(full)
+    assert not bad, "circles through SPEC:\n" + "\n".join(bad)
+
+
+def test_no_mechanism_imports_another():
+    _, full = import_graphs()
+    bad = cross_mechanism_imports(full)
+    assert not bad, "mechanisms importing each other:\n" + "\n".join(bad)
+
+
+def test_layout_rules_see_violations():
+    """The two edge rules on the real graph plus one planted edge each: a rule that cannot fail
+    would pass vacuously (the real graph is clean)."""
+    _, full = import_graphs()
+    packages = sorted(m for m in full if _mechanism_of(m) and m.count(".") == 2 and
+                      any(o.startswith(m + ".") for o in full))
+    assert packages, "no mechanism package found: the walk or the layout changed"
+    pkg = packages[0]
+    sibling = next(o for o in sorted(full) if o.startswith(pkg + "."))
+    planted = {k: set(v) for k, v in full.items()}
+    planted[sibling] |= {pkg}
+    assert sibling_imports_of_init(planted) == [f"{sibling} -> {pkg}"]
+    planted = {k: set(v) for k, v in full.items()}
+    other = next(m for m in sorted(full) if _mechanism_of(m) and _mechanism_of(m) != _mechanism_of(pkg))
+    planted[sibling] |= {other}
+    assert cross_mechanism_imports(planted) == [f"{sibling} -> {other}"]
