@@ -83,7 +83,6 @@ def kalker(p: dict) -> dict:
     return {"f11": gab * c11, "f22": gab * c22, "C11": float(c11), "C22": float(c22), "a_over_b": ab, **h}
 
 
-
 @dataclass
 class WheelRailContact:
     """Forces at one wheel's nominal contact point (a frame fixed to the wheelset), world axes.
@@ -163,7 +162,6 @@ class WheelRailContact:
         joint, placement = frame_item(model, self._f)
         return "rail_contact", [joint, profile], [self.side, self.y_nominal, self.kc, self.f11, self.f22,
                                                   self.speed, self.conicity, self.r0, *shape, *placement]
-
 
 
 @dataclass(frozen=True)

@@ -149,8 +149,8 @@ _SUSP_SYMBOLS = {"kz_CB": "kz_cb", "ky_CB": "ky_cb", "cz_CB": "cz_cb", "cy_CB": 
                  "h4": "(z_sec - z_bf)"}
 
 
-
 def suspension_text(text):
+    """A printed suspension term in this model's parameter names (``_SUSP_SYMBOLS``, ``_paper_text``)."""
     for k, v in _SUSP_SYMBOLS.items():
         text = re.sub(rf"\b{k}\b", v, text)
     return _paper_text(text)
