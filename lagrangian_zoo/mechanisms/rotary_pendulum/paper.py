@@ -1,60 +1,26 @@
-"""Rotary inverted pendulum: two horizontal arms (q1, q2) and a pendulum (q3).
+"""Printed terms of the paper (section 3) for the cross-check, its citation and its errata.
 
-Paper: ``CITATION`` below ("Design of rotary inverted pendulum swinging-up and stabilizing"; for
+Paper: ``CITATION`` ("Design of rotary inverted pendulum swinging-up and stabilizing"; for
 maintainers: transcribed in shared/seeds/003_ca2ebd83a38c0c12.txt).
-Coordinates (model card robots/rotary_pendulum/README.md):
-  q1  arm 1 about the vertical, from the world x axis, counter-clockwise seen from above;
-  q2  arm 2 about the vertical, relative to arm 1;
-  q3  pendulum about arm 2's axis, 0 upright; q3 > 0 tilts it to arm 2's right (-y of arm 2).
-They equal the URDF's joint1..joint3 angles (S = I, no offset).
 """
 from __future__ import annotations
 
 import math
 
-from ..coordinates import JointCoordinateMap
-from ..crosscheck import Assumption, Correction, PrintedTerms, Term
-from ..inputs import PiecewiseConstant
-from ..paths import robots_dir
-from ..spec import Citation, MechanismSpec, Parameter, Scenario
+from ...crosscheck import Assumption, Correction, PrintedTerms, Term
+from ...spec import Citation
 
 # The transcription names only the title: no authors, venue, year or DOI, so none is given here.
 CITATION = Citation(
     title="Design of rotary inverted pendulum swinging-up and stabilizing", kind="article",
     note="authors, venue and year are not given in the transcription the model was built from; no DOI is known")
 
-T1 = "paper Table 1"
-PARAMETERS = (
-    Parameter("L1", 0.1318, "m", "positive", T1, "arm 1 length (joint 1 to joint 2)"),
-    Parameter("L2", 0.09312, "m", "positive", T1, "arm 2 length (joint 2 to pendulum pivot)"),
-    Parameter("L3", 0.49, "m", "positive", T1, "pendulum length"),
-    Parameter("m1", 0.059, "kg", "positive", T1, "arm 1 mass"),
-    Parameter("m2", 0.03946, "kg", "positive", T1, "arm 2 mass"),
-    Parameter("m3", 0.041, "kg", "positive", T1, "pendulum mass"),
-    Parameter("J1", 1.076e-4, "kg m^2", "positive", T1, "arm 1 inertia about its COM (vertical axis)"),
-    Parameter("J2", 3.0381e-5, "kg m^2", "positive", T1, "arm 2 inertia about its COM (vertical axis)"),
-    Parameter("J3", 9.9561e-4, "kg m^2", "positive", T1, "pendulum inertia about its COM (pivot axis)"),
-    Parameter("b1", 0.0002, "N m s/rad", "nonnegative", T1, "viscous damping, joint 1"),
-    Parameter("b2", 0.00017, "N m s/rad", "nonnegative", T1, "viscous damping, joint 2"),
-    Parameter("b3", 0.00027, "N m s/rad", "nonnegative", T1, "viscous damping, joint 3"),
-    Parameter("r1", 0.006, "m", "positive", "chosen: display radius; axial inertia m1 r1^2/2", "arm 1 radius"),
-    Parameter("r2", 0.006, "m", "positive", "chosen: display radius; axial inertia m2 r2^2/2", "arm 2 radius"),
-    Parameter("r3", 0.005, "m", "positive", "chosen: display radius; axial inertia m3 r3^2/2", "pendulum radius"),
-    Parameter("g", 9.81, "m/s^2", "positive", T1, "gravity", target="model"),
-    Parameter("l1", lambda p: p["L1"] / 2, "m", "positive", "paper Table 1: L1/2", "arm 1 COM from joint 1"),
-    Parameter("l2", lambda p: p["L2"] / 2, "m", "positive", "paper Table 1: L2/2", "arm 2 COM from joint 2"),
-    Parameter("l3", lambda p: p["L3"] / 2, "m", "positive", "paper Table 1: L3/2", "pendulum COM from pivot"),
-)
-
-COORDINATES = JointCoordinateMap(names=("q1", "q2", "q3"), joints=("joint1", "joint2", "joint3"))
-
-
 # ==============================================================================================
 # Printed terms of the paper, for the cross-check (lagrangian_zoo.crosscheck; issue 3)
 #
 # Transcribed from section 3 of the paper (CITATION) as printed, typos and all,
 # in sympy syntax: q1..q3 the coordinates, dq1..dq3 their rates (the paper's q1' ...), tau1, tau2
-# the torques, the other names the parameters above. Each correction below is a transcription
+# the torques, the other names the parameters (model.PARAMETERS). Each correction below is a transcription
 # typo shown by the paper's own equations (eq. 15 against eq. 13, dimensions) and checked by
 # `lagrangian-zoo check rotary_pendulum`: the corrected term agrees with the Euler-Lagrange
 # terms of the corrected energies and with Pinocchio on the URDF.
@@ -199,98 +165,3 @@ PRINTED_TERMS = PrintedTerms(
     ranges={"tau1": (-0.2, 0.2), "tau2": (-0.2, 0.2)},
 )
 # ================================ end of the printed terms ====================================
-
-
-def paper_torque_test(mech) -> Scenario:
-    """Section 4: tau1 = 0.15 N m on arm 1 for 1 s, then tau2 = 0.13 N m on arm 2 for 1 s,
-    pendulum upright at rest, damping of Table 1."""
-    schedule = PiecewiseConstant([(0.0, 1.0, [0.15, 0.0]), (1.0, 2.0, [0.0, 0.13])])
-    return Scenario("paper_torque_test", paper_torque_test.__doc__, p0=[0, 0, 0], pd0=[0, 0, 0],
-                    t_final=2.0, inputs=schedule)
-
-
-def passive(mech) -> Scenario:
-    """No input, no damping, released at rest with the pendulum tilted 0.3 rad: energy is conserved."""
-    return Scenario("passive", passive.__doc__, p0=[0.0, 0.4, 0.3], pd0=[0, 0, 0], t_final=5.0,
-                    inputs=None, friction=False)
-
-
-# ====================================== control ===============================================
-# Equilibria at rest (paper coordinates). The arms turn about vertical axes, so any (q1, q2) is an
-# equilibrium; these two fix the arms at zero.
-EQUILIBRIA = {"upright": [0.0, 0.0, 0.0], "hanging": [0.0, 0.0, math.pi]}
-
-# The paper applies 0.15 N m (arm 1) and 0.13 N m (arm 2) in its section 4 test and gives no motor
-# ratings; those torques are taken as the actuators' limits.
-PAPER_TORQUES = (0.15, 0.13)
-
-# What lagrangian_zoo.control.recipes needs; all "chosen" values were tuned in simulation with the
-# default parameters (swing-up in ~2.4 s from hanging, see the model card) and are options.
-CONTROL = {
-    "passive_joint": "joint3",
-    "target": "upright",
-    "input_limits": PAPER_TORQUES,
-    # Bryson's rule, chosen: arm 2 (relative angle) kept within ~0.1 rad because the pivot's lever
-    # arm, hence the control authority, falls as arm 2 folds; arm 1 is free to wander (3 rad)
-    "lqr_scales": {"joint1": (3.0, 3.0), "joint2": (0.1, 3.0), "joint3": (0.1, 3.0)},
-    # Åström and Furuta's law at the arms' acceleration level (see control/swing_up.py), chosen:
-    # 40 rad/s^2 on arm 1 is a pivot acceleration of ~0.9 g at (L1 + L2); the gain saturates the
-    # command until |E0 - E| < 40/3000 J; E0 = 0.01 J (5 % of 2 m3 g l3) above upright makes up for
-    # the damping b3; home PD: arm 1 wn = 2 rad/s, arm 2 wn = 10 rad/s, both critically damped
-    "swing_up": {"accel_limits": 40.0, "gain": 3000.0, "home_gains": ((4.0, 100.0), (4.0, 20.0)),
-                 "target_energy": 0.01},
-    # hand over to LQR within 0.3 rad of upright at < 3 rad/s, arm 2 within 0.5 rad, arms < 10 rad/s
-    "catch": {"joint1": (math.inf, 10.0), "joint2": (0.5, 10.0), "joint3": (0.3, 3.0)},
-    "release_angle": 0.6,
-}
-
-
-def swing_up_and_balance_scenario(mech, torque_limits=PAPER_TORQUES, rate: float = 500.0,
-                                  t_final: float = 10.0, push_torque: float = 0.1, push_time: float = 5.0,
-                                  push_duration: float = 0.02, p0=(0.0, 0.0, math.pi), pd0=(0.0, 0.0, 0.0),
-                                  dt: float = 1e-3, swing_up_options=None) -> Scenario:
-    """Energy swing-up from hanging at rest, LQR balance upright, a push on the pendulum mid-way.
-
-    torque_limits: (arm 1, arm 2) [N m], each > 0; rate: control rate [Hz] (zero-order hold);
-    push: a torque pulse on the pendulum joint of push_torque [N m] for push_duration [s] at
-    push_time [s] (0.1 N m for 20 ms: an impulse of 2e-3 N m s, a tap of 0.2 N at the tip, worth
-    0.6 rad/s of pendulum rate with the arms held); push_torque = 0: no push. swing_up_options: overrides of
-    CONTROL["swing_up"] (e.g. a lower "accel_limits" to go with lower torque limits).
-    """
-    from ..control import JointTorquePulse, swing_up_and_balance  # control imports the mechanism registry
-    from ..inputs import ZeroOrderHold
-    if not (math.isfinite(rate) and rate > 0):
-        from ..errors import ZooError
-        raise ZooError(f"control rate {rate!r} Hz is not allowed; it must be > 0")
-    controller = swing_up_and_balance(mech, input_limits=torque_limits, period=1.0 / rate,
-                                      swing_up=swing_up_options)
-    push = (JointTorquePulse("joint3", push_torque, push_time, push_duration),) if push_torque else ()
-    return Scenario("swing_up_and_balance", swing_up_and_balance_scenario.__doc__, p0=list(p0), pd0=list(pd0),
-                    t_final=t_final, inputs=ZeroOrderHold(controller, 1.0 / rate), dt=dt, elements=push)
-
-
-# ==================================== end of control ==========================================
-
-
-SPEC = MechanismSpec(
-    name="rotary_pendulum",
-    title="Rotary inverted pendulum (two arms and a pendulum, 3 DOF)",
-    paper=CITATION.text(),
-    xacro=robots_dir() / "rotary_pendulum" / "rotary_pendulum.urdf.xacro",
-    parameters=PARAMETERS,
-    coordinates=COORDINATES,
-    actuated=("joint1", "joint2"),
-    scenarios={"paper_torque_test": paper_torque_test, "passive": passive,
-               "swing_up_and_balance": swing_up_and_balance_scenario},
-    default_scenario="paper_torque_test",
-    demo_scenarios=("paper_torque_test", "swing_up_and_balance"),
-    equilibria=EQUILIBRIA,
-    extras={"control": CONTROL},
-    variants={"consistent": {"variant": "consistent"}, "paper_assumptions": {"variant": "paper_assumptions"}},
-    variant_allow={"paper_assumptions": frozenset({"pendulum"})},
-    printed_terms=PRINTED_TERMS,
-    relations=tuple((lambda p, i=i: 0 < p[f"l{i}"] <= p[f"L{i}"],
-                     f"the centre of mass l{i} must lie on the rod: 0 < l{i} <= L{i}") for i in (1, 2, 3)),
-    citation=CITATION,
-    status="model, simulation, replay, cross-check, swing-up and LQR",
-)
