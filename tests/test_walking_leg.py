@@ -8,7 +8,7 @@ import pytest
 
 import lagrangian_zoo as lz
 from lagrangian_zoo.errors import ParameterError, StateError, ZooError
-from lagrangian_zoo.mechanisms import walking_leg as W
+from lagrangian_zoo.mechanisms.walking_leg import kinematics as WK, model as WM, newton_euler as WNE, references as WR
 
 EPS = np.finfo(float).eps
 
@@ -31,13 +31,13 @@ def test_structure_axes_follow_eqs_13_and_15(mech):
     prm = mech.params
     pin.computeJointJacobians(model, data, q)
     S = {n: pin.getJointJacobian(model, data, model.getJointId(n), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[3:, 6 + k]
-         for k, n in enumerate(W.LEG_JOINTS)}
+         for k, n in enumerate(WM.LEG_JOINTS)}
     np.testing.assert_allclose(S["shoulder"], [0, 0, -1], atol=1e-15)
     for n in ("hip", "knee", "foot"):
         np.testing.assert_allclose(S[n], [-1, 0, 0], atol=1e-15)
     tip = data.oMf[model.getFrameId("foot_tip")].translation
     reach = prm["L1"] + prm["L2"] + prm["L3"] + prm["L4"]
-    np.testing.assert_allclose(tip, W.P @ [prm["X01"], prm["X02"], prm["X03"] + reach], atol=1e-15)
+    np.testing.assert_allclose(tip, WM.P @ [prm["X01"], prm["X02"], prm["X03"] + reach], atol=1e-15)
 
 
 def test_committed_urdf_is_current(mech):
@@ -112,13 +112,13 @@ def test_bad_input(mech):
     q[3:7] = [0.0, 0.0, 0.0, 2.0]                       # a quaternion of norm 2
     with pytest.raises(StateError, match="manifold"):
         mech.plant().acceleration(q, v, np.zeros(3))
-    with pytest.raises(W.IKError, match=r"n_d3 = 1.5.*\[-1, 1\]"):
-        W.ik_closed_form(mech.params, [0.0, 0.1, 0.3], foot_angle=1.5)
-    with pytest.raises(W.IKError, match=r"X_d = \(0, 0.1, 0.9\).*out of reach.*\[0, 0.32\]"):
-        W.ik_closed_form(mech.params, [0.0, 0.1, 0.9], foot_angle=1.0)
-    with pytest.raises(W.IKError, match="branch"):
-        W.Branch.parse("knee=up")
-    assert isinstance(W.IKError("x"), ZooError)
+    with pytest.raises(WK.IKError, match=r"n_d3 = 1.5.*\[-1, 1\]"):
+        WK.ik_closed_form(mech.params, [0.0, 0.1, 0.3], foot_angle=1.5)
+    with pytest.raises(WK.IKError, match=r"X_d = \(0, 0.1, 0.9\).*out of reach.*\[0, 0.32\]"):
+        WK.ik_closed_form(mech.params, [0.0, 0.1, 0.9], foot_angle=1.0)
+    with pytest.raises(WK.IKError, match="branch"):
+        WK.Branch.parse("knee=up")
+    assert isinstance(WK.IKError("x"), ZooError)
 
 
 def _sample_for_branch(rng, br):
@@ -134,11 +134,11 @@ def _sample_for_branch(rng, br):
 
 
 def _fk(mech, q):
-    X, n, _ = W._leg_kinematics(mech, q)
+    X, n, _ = WK._leg_kinematics(mech, q)
     return X, n
 
 
-@pytest.mark.parametrize("branch", W.BRANCHES, ids=str)
+@pytest.mark.parametrize("branch", WK.BRANCHES, ids=str)
 def test_ik_round_trip_every_branch(mech, branch):
     """FK(IK(x)) = x to 1e-9 m (Pinocchio's frame placement as FK) over 100 random reachable
     targets per branch, targets generated from joint angles of that branch; the foot angle
@@ -149,7 +149,7 @@ def test_ik_round_trip_every_branch(mech, branch):
     for _ in range(100):
         q_true = _sample_for_branch(rng, branch)
         X, n = _fk(mech, q_true)
-        q = W.ik_closed_form(mech.params, X, n, branch)
+        q = WK.ik_closed_form(mech.params, X, n, branch)
         X2, n2 = _fk(mech, q)
         worst = max(worst, np.linalg.norm(X2 - X))
         assert abs(n2 - n) < 1e-12
@@ -164,12 +164,12 @@ def test_ik_numerical_dls_agrees_with_closed_form(mech):
     targets (from near a branch boundary the iteration may cross to the neighbouring branch)."""
     rng = np.random.default_rng(5)
     for _ in range(20):
-        q_true = _sample_for_branch(rng, W.Branch())
+        q_true = _sample_for_branch(rng, WK.Branch())
         X, n = _fk(mech, q_true)
-        q_num = W.ik_numerical(mech, X, n, q_start=q_true + rng.uniform(-0.1, 0.1, 4))
+        q_num = WK.ik_numerical(mech, X, n, q_start=q_true + rng.uniform(-0.1, 0.1, 4))
         h = 0.16 * math.sin(q_num[1]) + 0.16 * math.sin(q_num[1] + q_num[2]) + 0.04 * math.sin(q_num[1:].sum())
-        br = W.Branch(int(np.sign(h)), int(np.sign(math.sin(q_num[2]))), int(np.sign(math.sin(q_num[1:].sum()))))
-        q_cf = W.ik_closed_form(mech.params, X, n, br)
+        br = WK.Branch(int(np.sign(h)), int(np.sign(math.sin(q_num[2]))), int(np.sign(math.sin(q_num[1:].sum()))))
+        q_cf = WK.ik_closed_form(mech.params, X, n, br)
         np.testing.assert_allclose(np.angle(np.exp(1j * (q_num - q_cf))), 0, atol=1e-9)
 
 
@@ -182,9 +182,9 @@ def test_ik_refuses_unreachable_targets(mech):
     for _ in range(20):
         d = rng.normal(size=3)
         X = d / np.linalg.norm(d) * reach * rng.uniform(1.01, 3)
-        for br in W.BRANCHES:
-            with pytest.raises(W.IKError, match="out of reach"):
-                W.ik_closed_form(mech.params, X, rng.uniform(-1, 1), br)
+        for br in WK.BRANCHES:
+            with pytest.raises(WK.IKError, match="out of reach"):
+                WK.ik_closed_form(mech.params, X, rng.uniform(-1, 1), br)
 
 
 def test_ik_cli(capsys):
@@ -195,7 +195,7 @@ def test_ik_cli(capsys):
                  "--branch", "shoulder=-,knee=+", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["branch"] == "shoulder=-,knee=+,foot=+" and out["fk_error_m"] < 1e-12
-    assert set(out["joints"]) == set(W.LEG_JOINTS)
+    assert set(out["joints"]) == set(WM.LEG_JOINTS)
     assert main(["ik", "walking_leg", "--target", "0,0,1"]) == 2
     assert "out of reach" in capsys.readouterr().err
     assert main(["ik", "walking_leg", "--target", "0,0.1,0.3", "--foot-angle", "-1.2"]) == 2
@@ -217,8 +217,8 @@ def test_newton_euler_of_the_paper_equals_rnea_with_base_motion_and_ground_force
                             rng.uniform(-3, 3, 5)])
         pd, pdd = rng.uniform(-3, 3, 10), rng.uniform(-20, 20, 10)
         F = rng.uniform(-30, 30, 3)
-        tau_ne = W.newton_euler(mech.params, p, pd, pdd, F)
-        tau_pin = W.pinocchio_torques(mech, p, pd, pdd, F)
+        tau_ne = WNE.newton_euler(mech.params, p, pd, pdd, F)
+        tau_pin = WR.pinocchio_torques(mech, p, pd, pdd, F)
         scale = max(1.0, np.abs(tau_pin).max())
         np.testing.assert_allclose(tau_ne, tau_pin, rtol=0, atol=1e-12 * scale)
 
@@ -228,14 +228,14 @@ def _static_stance(mech, R0, angles, iterations=60):
     putting the foot tip on the ground (E3 = 0) under the whole robot's COM."""
     model, data = mech.model, mech.data
     X0 = np.array([mech.params[k] for k in ("X01", "X02", "X03")])
-    A0 = W.A01(*angles)
+    A0 = WK.A01(*angles)
     qleg = np.array([0.0, 0.5, -1.0, 0.5])
     for _ in range(iterations):
         p = np.concatenate([R0, angles, qleg])
         q, _ = mech.to_model(p)
-        com = W.P @ pin.centerOfMass(model, data, q)          # E components
+        com = WM.P @ pin.centerOfMass(model, data, q)          # E components
         foot = np.array([com[0], com[1], 0.0])
-        qleg = W.ik_closed_form(mech.params, A0 @ (foot - R0) - X0, 1.0)
+        qleg = WK.ik_closed_form(mech.params, A0 @ (foot - R0) - X0, 1.0)
     return np.concatenate([R0, angles, qleg])
 
 
@@ -254,12 +254,12 @@ def test_static_stance_torques_are_gravity_minus_JT_F_and_F_balances_the_weight(
         F_E = np.array([0.0, 0.0, -weight])                    # up = -E3
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
-        fid = model.getFrameId(W.FOOT_FRAME)
+        fid = model.getFrameId(WM.FOOT_FRAME)
         assert abs(data.oMf[fid].translation[2]) < 1e-12      # on the ground
         J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
         g = pin.computeGeneralizedGravity(model, data, q)
-        rhs = g - J.T @ (W.P @ F_E)
-        tau = W.newton_euler(mech.params, p, np.zeros(10), np.zeros(10), F_E)
+        rhs = g - J.T @ (WM.P @ F_E)
+        tau = WNE.newton_euler(mech.params, p, np.zeros(10), np.zeros(10), F_E)
         np.testing.assert_allclose(tau, rhs[6:10], rtol=0, atol=1e-12 * weight)
         np.testing.assert_allclose(rhs[:6], 0, atol=1e-12 * weight)
         assert np.abs(tau[1:3]).max() > 0.1                    # the leg really carries load
@@ -287,7 +287,7 @@ def test_swing_tracks_the_ik_path_while_the_body_accelerates_and_turns(mech):
     ref, target = sc.extras["reference"], sc.extras["target"]
     err = np.array([tr.p[k, 6:9] - ref(t)[0] for k, t in enumerate(tr.t)])
     assert np.abs(err).max() < 0.015
-    foot = np.array([np.linalg.norm(W.foot_position(mech.params, tr.p[k, 6:10]) - target(t))
+    foot = np.array([np.linalg.norm(WK.foot_position(mech.params, tr.p[k, 6:10]) - target(t))
                      for k, t in enumerate(tr.t)])
     assert foot.max() < 3e-3
     path = np.array([target(t) for t in tr.t])
@@ -318,7 +318,7 @@ def test_stance_carries_the_supported_weight_through_the_sprung_foot(mech, scena
     leg, body = 0.15 + 0.14853845 + 0.03070001 + 0.00693606, 1.63315091
     assert F_des == pytest.approx((leg + body / 4) * 9.81, rel=1e-12)       # 7.3031 N
     assert abs(F[-1, 2] - F_des) < 5e-3 * F_des
-    assert np.all(np.hypot(F[:, 0], F[:, 1]) <= W.CONTACT["mu"] * F[:, 2] + 1e-12)
+    assert np.all(np.hypot(F[:, 0], F[:, 1]) <= WM.CONTACT["mu"] * F[:, 2] + 1e-12)
     assert np.all(F[tr.t < 0.2] == 0) and F[-1, 2] > 0              # in the air before touchdown
     deflection = tr.p[-1, 9] - mech.params["q40"]
     assert abs(deflection - (sc.extras["q_loaded"][3] - mech.params["q40"])) < 2e-3
@@ -328,7 +328,7 @@ def test_stance_carries_the_supported_weight_through_the_sprung_foot(mech, scena
     for q in tr.q[tr.t > 0.35]:
         pin.forwardKinematics(model, data, q)
         pin.updateFramePlacements(model, data)
-        tips.append(W.P @ data.oMf[model.getFrameId(W.FOOT_FRAME)].translation)
+        tips.append(WM.P @ data.oMf[model.getFrameId(WM.FOOT_FRAME)].translation)
     tips = np.array(tips)
     assert np.abs(tips[:, :2] - sc.extras["foothold"][:2]).max() < 1e-3
     assert tr.energy_balance_error() < 1e-9

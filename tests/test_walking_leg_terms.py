@@ -14,7 +14,7 @@ import pytest
 import sympy as sp
 
 import lagrangian_zoo as lz
-from lagrangian_zoo.mechanisms import walking_leg as W
+from lagrangian_zoo.mechanisms.walking_leg import model as WM, newton_euler as WNE, paper as WP
 
 TOL = 1e-9
 N_STATES = 12
@@ -22,14 +22,14 @@ N_STATES = 12
 
 def _classify():
     mech = lz.load("walking_leg")
-    rows, refs = W.printed_term_data()
+    rows, refs = WP.printed_term_data()
     rng = np.random.default_rng(17)
-    names = W.COORDINATES.names
+    names = WM.COORDINATES.names
     states = []
     for _ in range(N_STATES):
         values = {}
         for n in names:
-            lo, hi = W.TERM_RANGES.get(n, (-1.0, 1.0) if n.startswith("R0") else (-math.pi, math.pi))
+            lo, hi = WP.TERM_RANGES.get(n, (-1.0, 1.0) if n.startswith("R0") else (-math.pi, math.pi))
             values[n] = rng.uniform(lo, hi)
             values["d" + n] = rng.uniform(-5, 5)
         states.append(values)
@@ -101,7 +101,7 @@ def _pinocchio_base_terms(mech, p, pd, pdd):
     motion adds); d_i along the joint axes = -(rnea moving - rnea still). Base state from Pinocchio's
     rpy functions: R_wb = P rpy(phi, theta, psi) P, r_w = P R0."""
     model, data = mech.model, mech.model.createData()
-    P = W.P
+    P = WM.P
     rpy, drpy, ddrpy = p[3:6], pd[3:6], pdd[3:6]
     R = P @ pin.rpy.rpyToMatrix(*rpy) @ P
     q = pin.neutral(model)
@@ -117,7 +117,7 @@ def _pinocchio_base_terms(mech, p, pd, pdd):
     def link_terms(v, a):
         pin.forwardKinematics(model, data, q, v, a)
         out = {}
-        for k, name in enumerate(W.LEG_JOINTS, start=1):
+        for k, name in enumerate(WM.LEG_JOINTS, start=1):
             j = model.getJointId(name)
             Rj, vj, aj, Y = data.oMi[j].rotation, data.v[j], data.a[j], model.inertias[j]
             c, w, al = Y.lever, vj.angular, aj.angular
@@ -154,8 +154,8 @@ def base_errors():
                             rng.uniform(-3, 3, 5)])
         pd, pdd = rng.uniform(-3, 3, 10), rng.uniform(-20, 20, 10)
         ref = _pinocchio_base_terms(mech, p, pd, pdd)
-        rows.append((ref, W.base_motion_terms(mech.params, p, pd, pdd),
-                     W.base_motion_terms(mech.params, p, pd, pdd, q4_as_printed=False)))
+        rows.append((ref, WNE.base_motion_terms(mech.params, p, pd, pdd),
+                     WNE.base_motion_terms(mech.params, p, pd, pdd, q4_as_printed=False)))
     for ref, _, _ in rows:
         for k in BASE_TERMS:
             scales[k] = max(scales[k], float(np.max(np.abs(ref[k]))))
@@ -218,7 +218,7 @@ def chain():
 
 
 def _rows(b_basis="joint rates", a_frame="foot frame"):
-    rows, _ = W.printed_term_data(b_basis, a_frame)
+    rows, _ = WP.printed_term_data(b_basis, a_frame)
     return {r[0]: r for r in rows}
 
 
@@ -339,14 +339,14 @@ def test_eq6_drops_the_ground_force_and_newton_euler_says_so():
     for _ in range(6):
         p = np.concatenate([rng.uniform(-1, 1, 3), rng.uniform(-1, 1, 3), rng.uniform(-3, 3, 4)])
         pd, pdd, F = rng.uniform(-3, 3, 10), rng.uniform(-5, 5, 10), rng.uniform(-30, 30, 3)
-        diff = (W.newton_euler(mech.params, p, pd, pdd, F, eq6_as_printed=True)
-                - W.newton_euler(mech.params, p, pd, pdd, F))
+        diff = (WNE.newton_euler(mech.params, p, pd, pdd, F, eq6_as_printed=True)
+                - WNE.newton_euler(mech.params, p, pd, pdd, F))
         model, data = mech.model, mech.model.createData()
         q, _ = mech.to_model(p)
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         J = pin.getFrameJacobian(model, data, model.getFrameId("foot_tip"), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        gen = J[:3, 6:10].T @ (W.P @ F)
+        gen = J[:3, 6:10].T @ (WM.P @ F)
         np.testing.assert_allclose(diff, [0, 0, gen[2], 0], atol=1e-12 * max(1, np.abs(gen).max()))
         J1, R = _foot_jacobian(mech, p[6:])
         for k in (1, 2):
@@ -373,7 +373,7 @@ def test_eq21_read_with_the_gammas_against_sympy(chain):
     """Eq. 21's garbled h23, h24, h33, h34 read as printed with the gammas: each differs from the sympy
     mass matrix of the planar chain (h34 through its undefined I1), each correction equals it."""
     H, _ = chain
-    rows = {r[0]: r for r in W.printed_term_data(h_form="gammas")[0]}
+    rows = {r[0]: r for r in WP.printed_term_data(h_form="gammas")[0]}
     for ij in ("23", "24", "33", "34"):
         _, printed, _, _, _, corrected, _ = rows[f"h{ij}"]
         ref = H[int(ij[0]) - 2, int(ij[1]) - 2]

@@ -15,7 +15,8 @@ This notebook: the free-floating leg conserving momentum, the paper's inverse ki
 Newton-Euler equations against Pinocchio, a stance with ground contact, a swing under body motion,
 and the term-by-term check of the paper's printed kinematics and dynamics."""),
     new_code_cell(SETUP),
-    new_code_cell('''from lagrangian_zoo.mechanisms import walking_leg as W
+    new_code_cell('''from lagrangian_zoo.mechanisms.walking_leg import kinematics as WK, newton_euler as WNE
+from lagrangian_zoo.mechanisms.walking_leg import references as WR
 
 mech = lz.load("walking_leg")
 print(mech.model.nq, mech.model.nv, mech.joint_names)
@@ -42,13 +43,13 @@ ax.grid(True)'''),
                       "closed form, checked by Pinocchio's forward kinematics; the same from the command line: "
                       "`lagrangian-zoo ik walking_leg --target 0.05,0.2,0.25 --foot-angle 0.9`."),
     new_code_cell('''target, n = [0.05, 0.2, 0.25], 0.9
-for br in W.BRANCHES:
-    q = W.ik_closed_form(mech.params, target, n, br)
-    X, nn, _ = W._leg_kinematics(mech, q)
+for br in WK.BRANCHES:
+    q = WK.ik_closed_form(mech.params, target, n, br)
+    X, nn, _ = WK._leg_kinematics(mech, q)
     print(f"{str(br):28s} q = {np.round(q, 4)}  FK error {np.linalg.norm(X - target):.1e} m")
 try:
-    W.ik_closed_form(mech.params, [0.0, 0.0, 0.6], 1.0)
-except W.IKError as exc:
+    WK.ik_closed_form(mech.params, [0.0, 0.0, 0.6], 1.0)
+except WK.IKError as exc:
     print("refused:", exc)'''),
     new_markdown_cell("## The paper's Newton-Euler equations (eqs. 5-8) against Pinocchio's RNEA\nRandom "
                       "states, base motions (positions, Euler angles and their derivatives) and ground forces."),
@@ -57,7 +58,7 @@ worst = 0.0
 for _ in range(50):
     p, pd, pdd = rng.uniform(-1, 1, 10), rng.uniform(-3, 3, 10), rng.uniform(-20, 20, 10)
     F = rng.uniform(-30, 30, 3)
-    diff = W.newton_euler(mech.params, p, pd, pdd, F) - W.pinocchio_torques(mech, p, pd, pdd, F)
+    diff = WNE.newton_euler(mech.params, p, pd, pdd, F) - WR.pinocchio_torques(mech, p, pd, pdd, F)
     worst = max(worst, np.abs(diff).max())
 print(f"max |tau_paper - tau_rnea| = {worst:.1e} N m")'''),
     new_markdown_cell("""## Stance: the body plants the foot and the leg carries load
@@ -96,7 +97,7 @@ print(f"energy balance {st.energy_balance_error():.1e} J")'''),
 sw_sc = mech.spec.scenario("swing", mech)
 sw = lz.run_scenario(mech, sw_sc)
 ref, target = sw_sc.extras["reference"], sw_sc.extras["target"]
-foot = np.array([W.foot_position(mech.params, p[6:10]) for p in sw.p])
+foot = np.array([WK.foot_position(mech.params, p[6:10]) for p in sw.p])
 path = np.array([target(t) for t in sw.t])
 fig, ax = plt.subplots(figsize=(6, 4))
 ax.plot(path[:, 1], -path[:, 2], "k:", label="IK swing path")
@@ -127,8 +128,8 @@ for r in crosscheck.reading_counts(mech, n_states=12, seed=0):   # the chosen re
                       "vectors; eq. 34 (Q4) has I3 where I4 belongs, and every d_i contains Q4."),
     new_code_cell('''rng = np.random.default_rng(1)
 p, pd, pdd = rng.uniform(-1, 1, 10), rng.uniform(-2, 2, 10), rng.uniform(-5, 5, 10)
-printed = W.base_motion_terms(mech.params, p, pd, pdd)
-fixed = W.base_motion_terms(mech.params, p, pd, pdd, q4_as_printed=False)
+printed = WNE.base_motion_terms(mech.params, p, pd, pdd)
+fixed = WNE.base_motion_terms(mech.params, p, pd, pdd, q4_as_printed=False)
 for k in ("Q4", "d1_axis", "d4_axis"):
     print(k, "as printed", np.round(printed[k], 6), " with I4:", np.round(fixed[k], 6))'''),
 ]

@@ -1,0 +1,46 @@
+"""walking_leg's references and controller helpers: the minimum-jerk step, the IK reference of a
+body-relative target path (cubic spline of eq. 43), and the control rate."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...errors import ZooError
+from .kinematics import ik_free_foot
+
+
+def smooth_step(t, t0, t1):
+    """Minimum-jerk 0 -> 1 over [t0, t1] and its first two derivatives [1, 1/s, 1/s^2]."""
+    if t <= t0:
+        return 0.0, 0.0, 0.0
+    if t >= t1:
+        return 1.0, 0.0, 0.0
+    T = t1 - t0
+    x = (t - t0) / T
+    return (10 * x ** 3 - 15 * x ** 4 + 6 * x ** 5, (30 * x ** 2 - 60 * x ** 3 + 30 * x ** 4) / T,
+            (60 * x - 180 * x ** 2 + 120 * x ** 3) / T ** 2)
+
+
+def _ik_reference(params, target_fn, branch, t_end, samples=1201):
+    """r(t), r'(t) of the actuated joints from eq. 43 (free foot at its rest angle) along a
+    body-relative target X_d(t), t in [0, t_end]: the IK solved at ``samples`` times and
+    interpolated by a cubic spline (r' its derivative; interpolation error ~(t_end/samples)^4 times the
+    fourth derivative,
+    below 1e-9 rad here), so that the controller does not iterate eq. 43 at every integrator stage."""
+    from scipy.interpolate import CubicSpline
+    ts = np.linspace(0.0, t_end, samples)
+    Q = np.unwrap(np.array([ik_free_foot(params, target_fn(t), branch)[:3] for t in ts]), axis=0)
+    spline = CubicSpline(ts, Q, axis=0)
+    dspline = spline.derivative()
+
+    def ref(t):
+        t = min(max(t, 0.0), t_end)
+        return spline(t), dspline(t)
+    return ref
+
+
+def _control_period(rate):
+    if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not (math.isfinite(rate) and rate > 0):
+        raise ZooError(f"control rate {rate!r} Hz is not allowed; it must be a number > 0")
+    return 1.0 / float(rate)
