@@ -85,6 +85,29 @@ def test_base_acceleration_map_against_pinocchio_differences(mech):
     np.testing.assert_allclose(a, (v_plus - v_minus) / (2 * h), atol=1e-8 * np.abs(a).max())
 
 
+def test_base_motion_gives_each_time_its_own_state(mech):
+    """model.base_motion maps a base state once and reuses it while the state repeats (a body at rest).
+    Asked in an order that would expose a stale or shared value (moving, at rest, moving again, at rest,
+    with the caller writing into what it got), each answer is the coordinate map of that time's state,
+    bit for bit (the same double-precision computation, so 0 tolerance)."""
+    def fn(t):   # moves for t < 1 s, then rests at the pose it reached
+        s = min(t, 1.0)
+        rate = 1.0 if t < 1.0 else 0.0
+        return (np.array([0.1 * s, -0.2 * s, -0.3 - 0.05 * s, 0.2 * s, -0.1 * s, 0.3 * s]),
+                rate * np.array([0.1, -0.2, -0.05, 0.2, -0.1, 0.3]), np.zeros(6))
+
+    motion = WM.base_motion(mech, fn).motion_fn
+    for t in (0.2, 1.5, 2.0, 0.3, 2.5, 2.5, 0.2):
+        p6, pd6, pdd6 = fn(t)
+        p, pd, pdd = (np.concatenate([x, np.zeros(4)]) for x in (p6, pd6, pdd6))
+        q, v = mech.coordinates.to_model(mech.model, p, pd)
+        a = mech.coordinates.acceleration_to_model(mech.model, p, pd, pdd)
+        got = motion(t)
+        for x, ref in zip(got, (q[:7], v[:6], a[:6])):
+            np.testing.assert_array_equal(x, ref)
+            x[:] = np.nan          # the caller's copy: the next answer must not see this
+
+
 def test_passive_conserves_momentum_about_com_and_energy():
     """Zero gravity, free-floating, no contact, no damping; 1 s of tumbling with every joint moving.
     Centroidal momentum (linear, angular about the COM): relative drift max|h(t) - h(0)| / |h(0)|
@@ -134,7 +157,7 @@ def _sample_for_branch(rng, br):
 
 
 def _fk(mech, q):
-    X, n, _ = WK._leg_kinematics(mech, q)
+    X, n, _ = WK.leg_kinematics(mech, q)
     return X, n
 
 

@@ -45,7 +45,7 @@ ax.grid(True)'''),
     new_code_cell('''target, n = [0.05, 0.2, 0.25], 0.9
 for br in WK.BRANCHES:
     q = WK.ik_closed_form(mech.params, target, n, br)
-    X, nn, _ = WK._leg_kinematics(mech, q)
+    X, nn, _ = WK.leg_kinematics(mech, q)
     print(f"{str(br):28s} q = {np.round(q, 4)}  FK error {np.linalg.norm(X - target):.1e} m")
 try:
     WK.ik_closed_form(mech.params, [0.0, 0.0, 0.6], 1.0)

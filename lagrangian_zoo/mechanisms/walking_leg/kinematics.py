@@ -141,7 +141,7 @@ def ik_closed_form(params, target, foot_angle: float = 1.0, branch=None) -> np.n
     return np.array([q1, q2, q3, (q4 + math.pi) % (2 * math.pi) - math.pi])
 
 
-def _leg_kinematics(mech, qleg):
+def leg_kinematics(mech, qleg):
     """(foot position from the shoulder in e0 [m], n_d3, 4 x 4 Jacobian of (X_d, n_d3)) from Pinocchio
     with the body at the origin, level."""
     model, data = mech.model, mech.data
@@ -168,7 +168,7 @@ def ik_numerical(mech, target, foot_angle: float = 1.0, q_start=None, damping: f
     goal = np.append(X, float(foot_angle))
     q = np.array([0.0, 1.2, -1.6, 0.4]) if q_start is None else np.array(q_start, dtype=float)
     for _ in range(max_iter):
-        Xq, n, J = _leg_kinematics(mech, q)
+        Xq, n, J = leg_kinematics(mech, q)
         e = goal - np.append(Xq, n)
         if np.abs(e).max() < tol:
             return q
@@ -185,7 +185,7 @@ class LegIK:
 
     def solve(self, mech, target, foot_angle=1.0, branch=None) -> dict:
         q = ik_closed_form(mech.params, target, foot_angle, branch)
-        X, n, _ = _leg_kinematics(mech, q)
+        X, n, _ = leg_kinematics(mech, q)
         return {"joints": dict(zip(LEG_JOINTS, q.tolist())),
                 "coordinates": dict(zip(("q1", "q2", "q3", "q4"), q.tolist())),
                 "branch": str(Branch.parse(branch)), "target": [float(x) for x in target],

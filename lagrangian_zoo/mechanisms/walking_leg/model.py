@@ -92,15 +92,25 @@ CONTACT = {"k": 2.0e4, "c": 10.0, "mu": 0.8, "v_eps": 0.05}
 
 def base_motion(mech, fn):
     """A PrescribedMotion of the free-flyer root from fn(t) -> (p, p', p'') of the paper's six base
-    coordinates (R01, R02, R03 [m], phi, theta, psi [rad]) and their derivatives."""
+    coordinates (R01, R02, R03 [m], phi, theta, psi [rad]) and their derivatives.
+
+    The coordinate map runs once per distinct base state: a body that has come to rest (the stance
+    after its descent) gives the same (p, p', p'') at every stage, and the map (~0.6 ms a call, 60
+    calls per 1 ms control period) was most of a stance run's time. The last value is kept as one
+    tuple, so that a shared scenario never pairs one state's key with another's value."""
     from ...plant import PrescribedMotion
     model = mech.model
+    last = [None]   # (key: the base state's bytes, (q[:7], v[:6], a[:6]))
 
     def motion(t):
         p6, pd6, pdd6 = (np.asarray(x, dtype=float) for x in fn(t))
-        p, pd, pdd = (np.concatenate([x, np.zeros(4)]) for x in (p6, pd6, pdd6))
-        q, v = COORDINATES.to_model(model, p, pd)
-        a = COORDINATES.acceleration_to_model(model, p, pd, pdd)
-        return q[:7], v[:6], a[:6]
+        key = np.concatenate([p6, pd6, pdd6]).tobytes()
+        hit = last[0]
+        if hit is None or hit[0] != key:
+            p, pd, pdd = (np.concatenate([x, np.zeros(4)]) for x in (p6, pd6, pdd6))
+            q, v = COORDINATES.to_model(model, p, pd)
+            a = COORDINATES.acceleration_to_model(model, p, pd, pdd)
+            hit = last[0] = (key, (q[:7], v[:6], a[:6]))
+        return tuple(x.copy() for x in hit[1])
 
     return PrescribedMotion("root_joint", motion)

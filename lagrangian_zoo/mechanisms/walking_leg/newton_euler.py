@@ -20,42 +20,11 @@ def newton_euler(params, p, pd, pdd, F_G=(0.0, 0.0, 0.0), eq6_as_printed: bool =
     p, pd, pdd = (np.asarray(x, dtype=float) for x in (p, pd, pdd))
     F_G = np.asarray(F_G, dtype=float)
     g = params["g"]
-    phi, theta, _ = p[3:6]
-    dphi, dtheta, _ = pd[3:6]
-    A0 = A01(*p[3:6])
-    W = omega0_matrix(phi, theta)
-    Wdot = omega0_matrix_rate(phi, theta, dphi, dtheta)
-    # body: omega0 and alpha0 = d omega0/dt (eq. 25) in E components
-    w = A0.T @ W @ pd[3:6]
-    alpha = A0.T @ (W @ pdd[3:6] + Wdot @ pd[3:6])
-    # rows of A_{i,E}: the unit vectors of frame i in E components
-    frames = []
-    A = A10(p[6]) @ A0
-    frames.append(A)
-    for i in (7, 8, 9):
-        A = A_joint(p[i]) @ A
-        frames.append(A)
-    axes = [frames[0][0]] + [frames[k][2] for k in (1, 2, 3)]          # e11, e23, e33, e43
-    L = [params["L1"], params["L2"], params["L3"], params["L4"]]
-    xC = [params["xC1"], params["xC2"], params["xC3"], params["xC4"]]
+    k = _paper_kinematics(params, p, pd, pdd)
+    frames, axes, x, xc = k["frames"], k["axes"], k["x"], k["xc"]
+    omegas, alphas, a_com = _link_motion(params, pdd, k)
     m = [params["m1"], params["m2"], params["m3"], params["m4"]]
     Idiag = [np.array([params[f"I{i}_11"], params[f"I{i}_22"], params[f"I{i}_33"]]) for i in (1, 2, 3, 4)]
-    X0 = A0.T @ np.array([params["X01"], params["X02"], params["X03"]])
-    # acceleration of the shoulder point (eq. 26): R0'' + alpha0 x X0 + omega0 x (omega0 x X0)
-    a_joint = pdd[:3] + np.cross(alpha, X0) + np.cross(w, np.cross(w, X0))
-    omegas, alphas, a_com, x, xc = [], [], [], [], []
-    for i in range(4):
-        e1 = frames[i][0]
-        Omega = pd[6 + i] * axes[i]
-        alpha = alpha + pdd[6 + i] * axes[i] + np.cross(w, Omega)      # d/dt of eq. 17
-        w = w + Omega                                                  # eq. 17
-        xi, xci = L[i] * e1, xC[i] * e1
-        a_com.append(a_joint + np.cross(alpha, xci) + np.cross(w, np.cross(w, xci)))
-        a_joint = a_joint + np.cross(alpha, xi) + np.cross(w, np.cross(w, xi))
-        omegas.append(w.copy())
-        alphas.append(alpha.copy())
-        x.append(xi)
-        xc.append(xci)
     tau = np.zeros(4)
     E3 = np.array([0.0, 0.0, 1.0])
     for i in range(4):        # eq. 8 (i = 0), 7, 6, 5: links i..4 about joint i
@@ -69,6 +38,25 @@ def newton_euler(params, p, pd, pdd, F_G=(0.0, 0.0, 0.0), eq6_as_printed: bool =
             total -= np.cross(sum(x[i:], np.zeros(3)), F_G)
         tau[i] = total @ axes[i]
     return tau
+
+
+def _link_motion(params, pdd, k):
+    """Angular velocities, angular accelerations and centre-of-mass accelerations of links 1..4 (E
+    components), outward from the body (``k``: ``_paper_kinematics``) by eq. 17 and its derivative."""
+    w, alpha = k["w0"], k["alpha0"]
+    X0 = k["A0"].T @ np.array([params["X01"], params["X02"], params["X03"]])
+    # acceleration of the shoulder point (eq. 26): R0'' + alpha0 x X0 + omega0 x (omega0 x X0)
+    a_joint = pdd[:3] + np.cross(alpha, X0) + np.cross(w, np.cross(w, X0))
+    omegas, alphas, a_com = [], [], []
+    for i in range(4):
+        Omega, xi, xci = k["Omega"][i], k["x"][i], k["xc"][i]
+        alpha = alpha + pdd[6 + i] * k["axes"][i] + np.cross(w, Omega)   # d/dt of eq. 17
+        w = w + Omega                                                    # eq. 17
+        a_com.append(a_joint + np.cross(alpha, xci) + np.cross(w, np.cross(w, xci)))
+        a_joint = a_joint + np.cross(alpha, xi) + np.cross(w, np.cross(w, xi))
+        omegas.append(w.copy())
+        alphas.append(alpha.copy())
+    return omegas, alphas, a_com
 
 
 def _paper_kinematics(params, p, pd, pdd):

@@ -45,6 +45,20 @@ def printed_term_data(b_basis: str = "joint rates", a_frame: str = "foot frame",
         rows.append((name, None if printed is None else _expand(printed), eq, name, unreadable,
                      None if corrected is None else _expand(corrected), reason))
 
+    _add_kinematics(add)
+    _add_H(add, h_form)
+    _add_A(add, a_frame)
+    _add_G(add)
+    _add_eq6(add)
+    if b_basis == "joint rates":
+        _add_B_joint(add)
+    else:
+        _add_B_link(add)
+    return rows, refs
+
+
+def _add_kinematics(add):
+    """Eqs. 9, 11-17: the frames, the angular velocities and the centres of mass."""
     for i in range(3):
         for j in range(3):
             add(f"A01_{i + 1}{j + 1}", _A01[i][j], "eq. 11", _ref_rotation("E", "body_e0", i, j))
@@ -66,6 +80,10 @@ def printed_term_data(b_basis: str = "joint rates", a_frame: str = "foot frame",
     for name, text in _com_terms().items():
         i, k = int(name[2]), int(name[4]) - 1
         add(name, text, "eq. 9 (with eqs. 11, 13, 15)", _ref_com(LEG_JOINTS[i - 1], k))
+
+
+def _add_H(add, h_form):
+    """Eq. 21: the leg's mass matrix H (h23-h34 per ``h_form``)."""
     for ij, text in _H.items():
         i, j = int(ij[0]), int(ij[1])
         if h_form == "gammas" and ij in _H_GAMMA:
@@ -76,6 +94,10 @@ def printed_term_data(b_basis: str = "joint rates", a_frame: str = "foot frame",
                 reason="the leg's inertia about the joint axes, from eqs. 19-20 and the link geometry of eq. 9")
         else:
             add(f"h{ij}", text, "eq. 21", _ref_H(i, j))
+
+
+def _add_A(add, a_frame):
+    """Eq. 23: the ground force's matrix A, F_G on the foot's axes or the shoulder's (``a_frame``)."""
     for ij, text in (_A_FOOT.items() if a_frame == "foot frame" else ()):
         i, j = int(ij[0]), int(ij[1]) - 1
         fix = _A_FOOT_CORR.get(ij)
@@ -91,6 +113,10 @@ def printed_term_data(b_basis: str = "joint rates", a_frame: str = "foot frame",
                        "-s_4 x F_G), as row 3's entry a4 does about the knee")
         else:
             add(f"A_{ij}", text, "eq. 23", _ref_A(i, j))
+
+
+def _add_G(add):
+    """Eq. 24: the gravity matrix G (gravity acceleration on e13, e11, e12)."""
     for ij, text in _G.items():
         i, j = int(ij[0]), int(ij[1]) - 1
         if ij == "11":
@@ -106,28 +132,25 @@ def printed_term_data(b_basis: str = "joint rates", a_frame: str = "foot frame",
                 reason="-(s_i + ... + x_Ck) x m_k g of eqs. 5-8 along the joint axis, with eq. 19's alpha, beta")
         else:
             add(f"G_{ij}", text, "eq. 24", _ref_G(i, j))
-    _add_eq6(add)
-    if b_basis == "joint rates":
-        _add_B_joint(add)
-        return rows, refs
+
+
+def _add_B_link(add):
+    """Eq. 22 in the link-rate reading: B on (q1'^2, q1'q2', q1'q3', q1'q4', w2^2, w3^2, w4^2)."""
     for ij, text in _B.items():
         i, j = int(ij[0]), int(ij[1])
-        for key, val in _K.items():
-            text = None if text is None else text.replace(key, f"({val})")
+        text = _with_K(text)
         if text is None:
             add(f"b{ij}", None, "eq. 22", _ref_B(i, j), unreadable=_B_UNREADABLE[ij], corrected=_B_RECON[ij],
                 reason="the centripetal torques of eqs. 5-8 (link rates w_k^2) with eq. 19's lengths")
         elif ij in _B_CORR:
-            corr = _B_CORR[ij][0] or _B_RECON[ij]
-            for key, val in _K.items():
-                corr = corr.replace(key, f"({val})")
-            add(f"b{ij}", text, "eq. 22", _ref_B(i, j), corrected=corr, reason=_B_CORR[ij][1])
+            add(f"b{ij}", text, "eq. 22", _ref_B(i, j), corrected=_with_K(_B_CORR[ij][0] or _B_RECON[ij]),
+                reason=_B_CORR[ij][1])
         else:
             add(f"b{ij}", text, "eq. 22", _ref_B(i, j))
-    return rows, refs
 
 
 def _with_K(text):
+    """``text`` with eq. 20's K1..K3 written out (None stays None)."""
     for key, val in _K.items():
         text = None if text is None else text.replace(key, f"({val})")
     return text

@@ -127,26 +127,26 @@ def _ref_H(i, j):
     return fn
 
 
-def _ref_A(i, j):
-    """-(J^T e1j)_i: the joint torque per unit ground force along e1j at the foot tip."""
+def _ref_force_lever(joint, sign, i, j):
+    """sign (J^T e_j)_i, e_j the j-th axis of ``joint``'s frame and J the foot tip's Jacobian: the joint
+    torque per unit ground force along e_j at the foot tip (sign -1: tau = ... + A F_G, +1: tau + A F_G = ...)."""
     def fn(mech, values):
         model, data, q, _ = _pin_state(mech, values)
         pin.computeJointJacobians(model, data, q)
         Jf = pin.getFrameJacobian(model, data, model.getFrameId(FOOT_FRAME), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        e1 = data.oMi[model.getJointId("shoulder")].rotation[:, j]
-        return float(-(Jf[:3, 5 + i] @ e1))
+        e = data.oMi[model.getJointId(joint)].rotation[:, j]
+        return float(sign * (Jf[:3, 5 + i] @ e))
     return fn
+
+
+def _ref_A(i, j):
+    """-(J^T e1j)_i: the joint torque per unit ground force along e1j at the foot tip."""
+    return _ref_force_lever("shoulder", -1.0, i, j)
 
 
 def _ref_A_foot(i, j):
     """+(J^T e4j)_i: the joint torque per unit ground force along e4j at the foot tip (tau + A F_G = ...)."""
-    def fn(mech, values):
-        model, data, q, _ = _pin_state(mech, values)
-        pin.computeJointJacobians(model, data, q)
-        Jf = pin.getFrameJacobian(model, data, model.getFrameId(FOOT_FRAME), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        e4 = data.oMi[model.getJointId("foot")].rotation[:, j]
-        return float(Jf[:3, 5 + i] @ e4)
-    return fn
+    return _ref_force_lever("foot", 1.0, i, j)
 
 
 def _ref_G(i, j):

@@ -5,12 +5,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pinocchio as pin
 
 from ...errors import ZooError
 from ...forces import GroundContact
 from ...spec import Scenario
-from .control import _control_period, _ik_reference, smooth_step
+from .control import control_period, ik_reference, smooth_step, stance_controller
 from .kinematics import Branch, body_relative_target, foot_position, ik_closed_form, ik_free_foot, loaded_posture
 from .model import CONTACT, FOOT_FRAME, base_motion
 
@@ -19,17 +18,9 @@ from .model import CONTACT, FOOT_FRAME, base_motion
 STANCE_POSTURE = (0.0, 2.0, -2.6)
 
 
-def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20.0, kd: float = 0.3,
-           t_final: float = 0.7, dt: float = 5e-5, rate: float = 1000.0) -> Scenario:
-    """The body, prescribed, descends `drop` [m] in 0.3 s and plants the foot at an IK foothold; the leg
-    (PD + gravity compensation, kp [N m/rad], kd [N m s/rad]) then presses with a feedforward -J^T F_des
-    ramped in over 0.35-0.55 s, F_des = the leg's weight + `load_fraction` of the body's (Solo stands on
-    four legs: 0.25), carried through the sprung foot (compliant ground contact with friction cone).
-    rate: control rate [Hz] (zero-order hold; 1 kHz, the usual torque-loop rate of legged robots)."""
-    from ...control import JointPD
-    prm = mech.params
-    if not (0 <= load_fraction <= 1 and drop > 0):
-        raise ZooError(f"stance: load_fraction {load_fraction!r} must be in [0, 1] and drop {drop!r} m > 0")
+def _stance_geometry(prm):
+    """STANCE_POSTURE with the foot spring at rest: (its foot angle n_d3, its IK branch, the body COM's
+    height above the ground with the foot just touching [m], the foothold in E [m] on the ground)."""
     qleg = np.array([*STANCE_POSTURE, prm["q40"]])
     X = foot_position(prm, qleg)
     n = math.cos(qleg[1:].sum())
@@ -39,6 +30,21 @@ def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20
     R0_end = np.array([0.0, 0.0, -height])
     foothold = R0_end + np.array([prm["X01"], prm["X02"], prm["X03"]]) + X
     foothold[2] = 0.0
+    return n, branch, height, foothold
+
+
+def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20.0, kd: float = 0.3,
+           t_final: float = 0.7, dt: float = 5e-5, rate: float = 1000.0) -> Scenario:
+    """The body, prescribed, descends `drop` [m] in 0.3 s and plants the foot at an IK foothold; the leg
+    (PD + gravity compensation, kp [N m/rad], kd [N m s/rad]) then presses with a feedforward -J^T F_des
+    ramped in over 0.35-0.55 s, F_des = the leg's weight + `load_fraction` of the body's (Solo stands on
+    four legs: 0.25), carried through the sprung foot (compliant ground contact with friction cone).
+    rate: control rate [Hz] (zero-order hold; 1 kHz, the usual torque-loop rate of legged robots)."""
+    from ...inputs import ZeroOrderHold
+    prm = mech.params
+    if not (0 <= load_fraction <= 1 and drop > 0):
+        raise ZooError(f"stance: load_fraction {load_fraction!r} must be in [0, 1] and drop {drop!r} m > 0")
+    n, branch, height, foothold = _stance_geometry(prm)
 
     def body(t):
         s, sd, sdd = smooth_step(t, 0.0, 0.3)
@@ -47,32 +53,15 @@ def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20
 
     p_end = body(1.0)[0]
     q_free = ik_closed_form(prm, body_relative_target(prm, p_end, foothold), n, branch)
-    model = mech.model
-    data = model.createData()
-    fid = model.getFrameId(FOOT_FRAME)
     leg_mass = sum(prm[f"m{i}"] for i in (1, 2, 3, 4))
     F_des = (leg_mass + load_fraction * prm["m0"]) * prm["g"]
     # the PD setpoint moves from the free posture (foot touching, spring at rest) to the loaded one
     # (spring deflected, foot pressed in) as the load comes on, so that the joints end on target
     q_load = loaded_posture(mech, p_end, foothold, [0.0, 0.0, -F_des], q_free, branch)
-
-    def reference(t):
-        s, sd, _ = smooth_step(t, 0.35, 0.55)
-        return q_free[:3] + s * (q_load[:3] - q_free[:3]), sd * (q_load[:3] - q_free[:3])
-
-    def feedforward(t, q, v):
-        ramp = smooth_step(t, 0.35, 0.55)[0]
-        if ramp == 0.0:
-            return np.zeros(3)
-        pin.computeJointJacobians(model, data, q)
-        J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3, 6:9]
-        return -J.T @ np.array([0.0, 0.0, ramp * F_des])
-
-    ctrl = JointPD(mech, reference, kp=kp, kd=kd, feedforward=feedforward)
+    ctrl = stance_controller(mech, q_free, q_load, F_des, kp, kd)
     p0 = np.concatenate([body(0.0)[0], q_free])
-    from ...inputs import ZeroOrderHold
     sc = Scenario("stance", stance.__doc__, p0=p0.tolist(), pd0=[0.0] * 10, t_final=t_final, dt=dt,
-                  inputs=ZeroOrderHold(ctrl, _control_period(rate)), elements=(GroundContact(FOOT_FRAME, **CONTACT),),
+                  inputs=ZeroOrderHold(ctrl, control_period(rate)), elements=(GroundContact(FOOT_FRAME, **CONTACT),),
                   prescribed=base_motion(mech, body),
                   extras={"foothold": foothold, "foot_angle": n, "supported_force": F_des, "branch": str(branch),
                           "q_free": q_free, "q_loaded": q_load})
@@ -104,14 +93,14 @@ def swing(mech, duration: float = 0.6, step: float = 0.12, lift: float = 0.05, a
                 np.array([accel * t, 0.0, 0.0, roll * w * math.cos(w * t), 0.0, yaw * w * math.cos(w * t)]),
                 np.array([accel, 0.0, 0.0, -roll * w * w * math.sin(w * t), 0.0, -yaw * w * w * math.sin(w * t)]))
 
-    ref = _ik_reference(prm, target, branch, duration)
+    ref = ik_reference(prm, target, branch, duration)
     ctrl = JointPD(mech, ref, kp=kp, kd=kd)
     q0 = ik_free_foot(prm, target(0.0), branch)
     p0 = np.concatenate([body(0.0)[0], q0])
     pd0 = np.concatenate([body(0.0)[1], np.zeros(4)])
     from ...inputs import ZeroOrderHold
     sc = Scenario("swing", swing.__doc__, p0=p0.tolist(), pd0=pd0.tolist(), t_final=duration, dt=dt,
-                  inputs=ZeroOrderHold(ctrl, _control_period(rate)), prescribed=base_motion(mech, body),
+                  inputs=ZeroOrderHold(ctrl, control_period(rate)), prescribed=base_motion(mech, body),
                   extras={"target": target, "reference": ref})
     return sc
 
