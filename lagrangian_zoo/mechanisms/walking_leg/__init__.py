@@ -10,7 +10,8 @@ Files: ``model.py`` parameters, coordinate map, foot spring, ground contact, mov
 ``kinematics.py`` the paper's frames (eqs. 11-17) and inverse kinematics (eq. 43); ``newton_euler.py``
 the paper's Newton-Euler equations (eqs. 5-39); ``paper.py`` citation, readings and printed terms
 (``paper_terms.py`` their tables, ``references.py`` Pinocchio's values of them); ``control.py``
-references and the control rate; ``scenarios.py`` passive, stance, swing.
+the stance controller, the swing's IK reference, the minimum-jerk step and the control rate;
+``scenarios.py`` passive, stance, swing. Table of concerns: robots/walking_leg/README.md, "Files".
 """
 from __future__ import annotations
 
