@@ -10,7 +10,7 @@ import sympy as sp
 
 from lagrangian_zoo.control import PID
 from lagrangian_zoo.control.pid_cascade import PIDCascade
-from lagrangian_zoo.control.references import min_jerk
+from lagrangian_zoo.control.references import min_jerk, min_jerk_step
 from lagrangian_zoo.errors import ModelError, ZooError
 from lagrangian_zoo.parameter_study import Axis, Panel, markdown_table, plot_panels, run_axes
 from lagrangian_zoo.symbolic import parse, state_namespace
@@ -30,6 +30,16 @@ def test_min_jerk_at_a_hand_computed_point_and_at_rest_outside_the_move():
     assert min_jerk(2.0, 1.0, 3.0, 2.0, 6.0) == pytest.approx((4.0, 3.75), abs=1e-15)   # midway: 15/8 * 4/2
     assert min_jerk(0.5, 1.0, 3.0, 2.0, 6.0) == (2.0, 0.0)
     assert min_jerk(3.5, 1.0, 3.0, 2.0, 6.0) == (6.0, 0.0)
+
+
+def test_min_jerk_step_acceleration_at_a_hand_computed_point():
+    """The unit step over [1, 3] (T = 2) at t = 1.5 (s = 1/4): s = 0.103515625, s' = 1.0546875 / 2,
+    s'' = (60/4 - 180/16 + 120/64) / 4 = 5.625 / 4 = 1.40625 (binary fractions: round-off, 1e-15);
+    before and after the move it rests at 0 and 1 with no rate or acceleration."""
+    s, sd, sdd = min_jerk_step(1.5, 1.0, 3.0)
+    assert (s, sd, sdd) == pytest.approx((0.103515625, 0.52734375, 1.40625), abs=1e-15)
+    assert min_jerk_step(0.5, 1.0, 3.0) == (0.0, 0.0, 0.0)
+    assert min_jerk_step(3.5, 1.0, 3.0) == (1.0, 0.0, 0.0)
 
 
 def test_min_jerk_rate_is_the_derivative_and_ends_are_smooth():

@@ -1,4 +1,4 @@
-"""walking_leg's controllers and their references: the minimum-jerk step, the stance controller (joint
+"""walking_leg's controllers and their references: the stance controller (joint
 PD with a force feedforward through the foot), the IK reference of a body-relative target path (cubic
 spline of eq. 43, the swing's), and the control rate."""
 from __future__ import annotations
@@ -11,18 +11,6 @@ import pinocchio as pin
 from ...errors import ZooError
 from .kinematics import ik_free_foot
 from .model import FOOT_FRAME
-
-
-def smooth_step(t, t0, t1):
-    """Minimum-jerk 0 -> 1 over [t0, t1] and its first two derivatives [1, 1/s, 1/s^2]."""
-    if t <= t0:
-        return 0.0, 0.0, 0.0
-    if t >= t1:
-        return 1.0, 0.0, 0.0
-    T = t1 - t0
-    x = (t - t0) / T
-    return (10 * x ** 3 - 15 * x ** 4 + 6 * x ** 5, (30 * x ** 2 - 60 * x ** 3 + 30 * x ** 4) / T,
-            (60 * x - 180 * x ** 2 + 120 * x ** 3) / T ** 2)
 
 
 def ik_reference(params, target_fn, branch, t_end, samples=1201):
@@ -55,16 +43,17 @@ def stance_controller(mech, q_free, q_load, F_des, kp, kd, ramp=(0.35, 0.55)):
     while a feedforward -J^T (0, 0, s F_des) presses the foot down, s the minimum-jerk 0 -> 1 over
     ``ramp`` [s] and J the foot tip's world-aligned Jacobian (Pinocchio's world, z up); F_des [N]."""
     from ...control import JointPD
+    from ...control.references import min_jerk_step
     model = mech.model
     data = model.createData()
     fid = model.getFrameId(FOOT_FRAME)
 
     def reference(t):
-        s, sd, _ = smooth_step(t, *ramp)
+        s, sd, _ = min_jerk_step(t, *ramp)
         return q_free[:3] + s * (q_load[:3] - q_free[:3]), sd * (q_load[:3] - q_free[:3])
 
     def feedforward(t, q, v):
-        s = smooth_step(t, *ramp)[0]
+        s = min_jerk_step(t, *ramp)[0]
         if s == 0.0:
             return np.zeros(3)
         pin.computeJointJacobians(model, data, q)

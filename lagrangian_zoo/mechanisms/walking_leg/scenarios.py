@@ -9,7 +9,7 @@ import numpy as np
 from ...errors import ZooError
 from ...forces import GroundContact
 from ...spec import Scenario
-from .control import control_period, ik_reference, smooth_step, stance_controller
+from .control import control_period, ik_reference, stance_controller
 from .kinematics import Branch, body_relative_target, foot_position, ik_closed_form, ik_free_foot, loaded_posture
 from .model import CONTACT, FOOT_FRAME, base_motion
 
@@ -46,8 +46,10 @@ def stance(mech, load_fraction: float = 0.25, drop: float = 0.03, kp: float = 20
         raise ZooError(f"stance: load_fraction {load_fraction!r} must be in [0, 1] and drop {drop!r} m > 0")
     n, branch, height, foothold = _stance_geometry(prm)
 
+    from ...control.references import min_jerk_step   # here: importing the registry stays free of scipy
+
     def body(t):
-        s, sd, sdd = smooth_step(t, 0.0, 0.3)
+        s, sd, sdd = min_jerk_step(t, 0.0, 0.3)
         return (np.array([0.0, 0.0, -height - drop * (1 - s), 0.0, 0.0, 0.0]),
                 np.array([0.0, 0.0, drop * sd, 0, 0, 0]), np.array([0.0, 0.0, drop * sdd, 0, 0, 0]))
 
@@ -84,8 +86,10 @@ def swing(mech, duration: float = 0.6, step: float = 0.12, lift: float = 0.05, a
     mid = np.array([0.0, 0.12, 0.28])
     w = 2 * math.pi / duration
 
+    from ...control.references import min_jerk_step
+
     def target(t):
-        s = smooth_step(t, 0.0, duration)[0]
+        s = min_jerk_step(t, 0.0, duration)[0]
         return mid + np.array([step * (s - 0.5), 0.0, -lift * math.sin(math.pi * s)])
 
     def body(t):
