@@ -1,6 +1,7 @@
 """What a mechanism module declares: its parameters, variants, coordinate map and scenarios.
 
-A mechanism module (``lagrangian_zoo/mechanisms/<name>.py``) builds one ``MechanismSpec``; the
+A mechanism package (``lagrangian_zoo/mechanisms/<name>/``: ``model``, ``paper``, ``scenarios``, and
+``control`` or ``studies`` where it has them) builds one ``MechanismSpec`` in its ``__init__``; the
 generic core (loading, simulation, cross-check, control, replay, CLI) needs nothing else.
 """
 from __future__ import annotations
