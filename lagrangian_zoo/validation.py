@@ -8,7 +8,11 @@ in ``allow`` and are then only required to be positive semi-definite.
 """
 from __future__ import annotations
 
+import hashlib
+import importlib.metadata
 import io
+import os
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -20,8 +24,45 @@ from .errors import ModelError
 INERTIA_RTOL = 1e-9
 
 
+def validated_dir() -> Path:
+    """Where the URDF texts yourdfpy has accepted are remembered: one empty file per text, named by
+    its SHA-256 and yourdfpy's version, under ``$LAGRANGIAN_ZOO_CACHE`` (default
+    ``$XDG_CACHE_HOME/lagrangian-zoo``, else ``~/.cache/lagrangian-zoo``), as the kernel's cache."""
+    if os.environ.get("LAGRANGIAN_ZOO_CACHE"):
+        return Path(os.environ["LAGRANGIAN_ZOO_CACHE"]).expanduser() / "validated-urdf"
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "lagrangian-zoo" / "validated-urdf"
+
+
+def _validated_mark(urdf: str) -> Path | None:
+    """The file that marks ``urdf`` as accepted by this yourdfpy version; None without yourdfpy."""
+    try:
+        version = importlib.metadata.version("yourdfpy")
+    except importlib.metadata.PackageNotFoundError:
+        return None
+    digest = hashlib.sha256(urdf.encode("utf-8")).hexdigest()
+    return validated_dir() / f"{digest}-yourdfpy-{version}"
+
+
 def validate_urdf_text(urdf: str, name: str = "model") -> None:
-    """Parse and validate the URDF with yourdfpy (strict handler: any schema error fails)."""
+    """Parse and validate the URDF with yourdfpy (strict handler: any schema error fails).
+
+    A text yourdfpy (this version) has accepted once is remembered on disk (``validated_dir``) and
+    not parsed again: importing yourdfpy imports trimesh, scipy and networkx (~1 s of CPU), which
+    was most of ``lagrangian-zoo urdf NAME``. The text is the whole input of the check, so the
+    verdict is the same; a rejected text is never remembered."""
+    mark = _validated_mark(urdf)
+    if mark is not None and mark.is_file():
+        return
+    _validate_with_yourdfpy(urdf, name)
+    if mark is not None:
+        try:  # an empty file: creating it is atomic, so concurrent loads cannot see half of it
+            mark.parent.mkdir(parents=True, exist_ok=True)
+            mark.touch()
+        except OSError:  # a read-only cache only costs the parse next time
+            pass
+
+
+def _validate_with_yourdfpy(urdf: str, name: str) -> None:
     import yourdfpy
 
     try:
@@ -116,8 +157,6 @@ def validate_mass_matrix(model: pin.Model, n_random: int = 3, seed: int = 0) -> 
 
     The ModelError names the joints that the null motion moves (components of its eigenvector
     above 10 % of the largest) and the configuration."""
-    from .simulate import velocity_names
-
     data = model.createData()
     rng = np.random.default_rng(seed)  # a local generator: no global state touched
     configs = [pin.neutral(model)] + [pin.integrate(model, pin.neutral(model), rng.uniform(-np.pi, np.pi, model.nv))
@@ -129,6 +168,7 @@ def validate_mass_matrix(model: pin.Model, n_random: int = 3, seed: int = 0) -> 
             raise ModelError(f"mass matrix has non-finite entries at q = {np.round(q, 4).tolist()}")
         eig, vec = np.linalg.eigh(M)
         if eig[0] <= MASS_MATRIX_RCOND * max(eig[-1], np.finfo(float).tiny):
+            from .simulate import velocity_names  # here only: simulate imports scipy (~0.3 s)
             null = np.abs(vec[:, 0])
             joints = [n for n, x in zip(velocity_names(model), null) if x > 0.1 * null.max()]
             raise ModelError(f"the mass matrix is singular at q = {np.round(q, 4).tolist()} (smallest eigenvalue "
