@@ -1,0 +1,89 @@
+"""Where a replay's camera stands and the floor grid under the scene: the scene is moved so that the
+centre of its box over the whole trajectory sits at the origin, and the camera is placed along a
+fixed direction at the distance where every shape is in view."""
+from __future__ import annotations
+
+import numpy as np
+from meshcat.commands import SetObject, SetProperty, SetTransform
+import meshcat.geometry as mg
+from meshcat.path import Path as MPath
+
+from .replay_shapes import pack
+
+FLOOR = ("meshcat", "zoo_floor")
+FLOOR_COLOR = 0x8a8a8a
+
+
+def _nice(x: float) -> float:
+    """The 1-2-5 number nearest above x > 0 (grid spacings of 1 cm, 2 cm, 5 cm, 10 cm, ...)."""
+    e = 10.0 ** np.floor(np.log10(x))
+    return float(next(m * e for m in (1, 2, 5, 10) if m * e >= x * (1 - 1e-12)))
+
+
+def floor_grid(centres, radii) -> tuple[np.ndarray, float]:
+    """Segments (2N x 3, z = 0) of a square grid about the world origin under the shapes, and its
+    spacing [m]: half-width 1.5 times the shapes' largest horizontal reach, about 10 squares across."""
+    reach = float(np.max(np.linalg.norm(centres[:, :2], axis=1) + radii)) if len(centres) else 1.0
+    spacing = _nice(max(3.0 * reach / 10, 1e-3))
+    n = int(np.ceil(1.5 * reach / spacing))
+    ends = n * spacing
+    ticks = np.arange(-n, n + 1) * spacing
+    seg = [((t, -ends, 0.0), (t, ends, 0.0)) for t in ticks] + [((-ends, t, 0.0), (ends, t, 0.0)) for t in ticks]
+    return np.array(seg, dtype=float).reshape(-1, 3), spacing
+
+
+def _floor_commands(centres, radii, root) -> list[str]:
+    """The floor grid at world z = 0, moved with the scene (same transform as ``root``); meshcat's
+    own grid hidden."""
+    if len(centres) == 0:
+        return []
+    pts, _ = floor_grid(centres, radii)
+    lo, hi = (centres - radii[:, None]).min(axis=0), (centres + radii[:, None]).max(axis=0)
+    shift = np.eye(4)
+    shift[:3, 3] = -(lo + hi) / 2       # as in _camera_commands: the scene box centred at the origin
+    lines = mg.LineSegments(mg.PointsGeometry(pts.T), mg.LineBasicMaterial(color=FLOOR_COLOR))
+    return [pack(SetObject(lines, path=MPath(FLOOR))), pack(SetTransform(shift, MPath(FLOOR))),
+            pack(SetProperty("visible", False, MPath(("Grid",))))]
+
+
+# meshcat's default camera (viewer/dist/main.min.js, Viewer.create_camera): THREE.PerspectiveCamera(75,
+# aspect, 0.01, 100), i.e. a 75 deg vertical field of view, at /Cameras/default/rotated/<object> under
+# a fixed Rx(pi/2) (three.js is y-up). Its OrbitControls never set a target, so the camera always
+# looks at the world origin (Object3D.lookAt takes world coordinates): the scene is moved so that the
+# centre of its box sits there, rather than the camera.
+CAMERA_FOV_DEG = 75.0
+CAMERA_ROTATED = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], dtype=float)  # Rx(pi/2)
+VIEW_FROM = np.array([1.0, -0.8, 0.6]) / np.linalg.norm([1.0, -0.8, 0.6])  # origin -> camera, world z up
+FILL = 0.9  # the scene fills 90 % of the half-height (a small margin); wider windows show more sideways
+
+
+def camera_distance(centres, radii, half_angle: float, direction=VIEW_FROM) -> float:
+    """Smallest distance [m] from the origin along ``direction`` at which a camera looking at the
+    origin sees every sphere (centre, radius) whole inside its view cone of ``half_angle`` [rad].
+
+    A sphere at c is inside the cone of apex d u and axis -u iff a sin(alpha) - rho cos(alpha) >= r,
+    with a = d - c.u its depth and rho = |c - (c.u) u| its distance from the axis: linear in d."""
+    c = np.atleast_2d(centres)
+    along = c @ direction
+    rho = np.linalg.norm(c - np.outer(along, direction), axis=1)
+    need = (np.asarray(radii) + rho * np.cos(half_angle)) / np.sin(half_angle) + along
+    return float(need.max())
+
+
+def _camera_commands(centres, radii, root) -> list[str]:
+    """Frame every shape at every frame: move the scene (and the floor, ``_floor_commands``) so that the centre of
+    the shapes' box is at the origin, put the camera where the whole box fits the default field of
+    view, and hide the world axes (0.5 m long, they would dwarf a small mechanism)."""
+    if len(centres) == 0:
+        return []
+    lo, hi = (centres - radii[:, None]).min(axis=0), (centres + radii[:, None]).max(axis=0)
+    shift = np.eye(4)
+    shift[:3, 3] = -(lo + hi) / 2
+    half = np.arctan(FILL * np.tan(np.radians(CAMERA_FOV_DEG) / 2))
+    d = max(camera_distance(centres + shift[:3, 3], radii, half), 0.05)
+    local = CAMERA_ROTATED.T @ (d * VIEW_FROM)  # the camera's position is in its y-up parent frame
+    return [pack(SetTransform(shift, MPath(root))),
+            pack(SetTransform(np.eye(4), MPath(("Cameras", "default")))),
+            pack(SetProperty("position", local.tolist(), MPath(("Cameras", "default", "rotated", "<object>")))),
+            pack(SetProperty("visible", False, MPath(("Axes",))))]
+
