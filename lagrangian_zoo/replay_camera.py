@@ -57,23 +57,37 @@ VIEW_FROM = np.array([1.0, -0.8, 0.6]) / np.linalg.norm([1.0, -0.8, 0.6])  # ori
 FILL = 0.9  # the scene fills 90 % of the half-height (a small margin); wider windows show more sideways
 
 
+def camera_axes(direction=VIEW_FROM) -> tuple[np.ndarray, np.ndarray]:
+    """(right, up): the screen's axes in the world of a camera at ``direction`` looking at the
+    origin with world z up (meshcat's camera keeps z up: its OrbitControls orbit about z)."""
+    right = np.cross(-direction, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    return right, np.cross(right, -direction)
+
+
 def camera_distance(centres, radii, half_angle: float, direction=VIEW_FROM) -> float:
     """Smallest distance [m] from the origin along ``direction`` at which a camera looking at the
-    origin sees every sphere (centre, radius) whole inside its view cone of ``half_angle`` [rad].
+    origin sees every sphere (centre, radius; points with radius 0) whole inside the square pyramid
+    of half-angle ``half_angle`` [rad] about its axis, sideways and up-down: the view of a window
+    at least as wide as tall, whose vertical field of view is 2 ``half_angle``.
 
-    A sphere at c is inside the cone of apex d u and axis -u iff a sin(alpha) - rho cos(alpha) >= r,
-    with a = d - c.u its depth and rho = |c - (c.u) u| its distance from the axis: linear in d."""
+    A sphere at c is inside the side plane x = a tan(alpha) iff a tan(alpha) - x >= r / cos(alpha),
+    with a = d - c.u its depth and x its screen coordinate (c.right, and likewise -x, +-y): linear
+    in d, so d is the largest of the four bounds over all spheres."""
     c = np.atleast_2d(centres)
+    right, up = camera_axes(direction)
     along = c @ direction
-    rho = np.linalg.norm(c - np.outer(along, direction), axis=1)
-    need = (np.asarray(radii) + rho * np.cos(half_angle)) / np.sin(half_angle) + along
+    off_axis = np.maximum(np.abs(c @ right), np.abs(c @ up))
+    t = np.tan(half_angle)
+    need = along + (off_axis + np.asarray(radii) / np.cos(half_angle)) / t
     return float(need.max())
 
 
 def _camera_commands(centres, radii, root) -> list[str]:
     """Frame every shape at every frame: move the scene (and the floor, ``_floor_commands``) so that the centre of
-    the shapes' box is at the origin, put the camera where the whole box fits the default field of
-    view, and hide the world axes (0.5 m long, they would dwarf a small mechanism)."""
+    the box of the shapes' points (``replay_shapes.corner_points``: the corners of each shape's own
+    box, at every frame) is at the origin, put the camera where every point is in the default field
+    of view, and hide the world axes (0.5 m long, they would dwarf a small mechanism)."""
     if len(centres) == 0:
         return []
     lo, hi = (centres - radii[:, None]).min(axis=0), (centres + radii[:, None]).max(axis=0)

@@ -11,7 +11,7 @@ from meshcat.path import Path as MPath
 
 from .errors import ZooError
 from .replay_camera import _camera_commands, _floor_commands
-from .replay_shapes import (_Y_TO_Z, COVER_OPACITY, MESH_FORMATS, _color, _link_of, _meshcat_shape, bounding_radius,
+from .replay_shapes import (_Y_TO_Z, COVER_OPACITY, MESH_FORMATS, _color, _link_of, _meshcat_shape, corner_points,
                             covering_boxes, pack, trace_points)
 
 TRACE_COLOR = 0xD62728  # the traced paths: one red line per frame (``MechanismSpec.replay_traces``)
@@ -49,7 +49,8 @@ def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=(), con
 
 def _shape_objects(model, gmodel, Q, root) -> tuple[list[str], list]:
     """The set_object commands of every visual shape (a box covering other links translucent), and
-    the shapes as (geometry index, node, bounding radius [m]); a ZooError for a shape the page cannot draw."""
+    the shapes as (geometry index, node, corners of its box in its frame); a ZooError for a shape the page
+    cannot draw."""
     cmds, shapes = [], []
     covering = covering_boxes(model, gmodel, Q[0]) if len(Q) else set()
     for i, go in enumerate(gmodel.geometryObjects):
@@ -66,23 +67,24 @@ def _shape_objects(model, gmodel, Q, root) -> tuple[list[str], list]:
         node = MPath(root + (f"g{i}_{go.name}",))
         cmds.append(pack(SetObject(shape, material, node.append("shape"))))
         cmds.append(pack(SetTransform(fix, node.append("shape"))))
-        shapes.append((i, node, bounding_radius(go.geometry)))
+        shapes.append((i, node, corner_points(go.geometry)))
     return cmds, shapes
 
 
 def _animate_shapes(model, gmodel, Q, shapes, anim) -> tuple[list[str], list, list]:
     """Each shape's placement at every configuration of Q into ``anim``; returns the first frame's
-    set_transform commands and, for the camera, the shapes' centres and radii at every frame."""
+    set_transform commands and, for the camera, the world points of the shapes' box corners at every
+    frame (and their radii, 0)."""
     data, gdata = model.createData(), gmodel.createData()
     cmds, centres, radii = [], [], []
     for frame, q in enumerate(Q):
         pin.framesForwardKinematics(model, data, q)
         pin.updateGeometryPlacements(model, data, gmodel, gdata, q)
-        for i, node, radius in shapes:
+        for i, node, corners in shapes:
             T = np.array(gdata.oMg[i].homogeneous)
             anim.at_frame(_Node(node), frame).set_transform(T)
-            centres.append(T[:3, 3])
-            radii.append(radius)
+            centres.extend(corners @ T[:3, :3].T + T[:3, 3])
+            radii.extend([0.0] * len(corners))
             if frame == 0:
                 cmds.append(pack(SetTransform(T, node)))
     return cmds, centres, radii

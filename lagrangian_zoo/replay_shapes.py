@@ -74,6 +74,34 @@ def bounding_radius(geom) -> float:
     return 0.0
 
 
+def local_box(geom) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) corners [m] of the box about a coal primitive or mesh in its own frame (a
+    cylinder's and capsule's axis is z); both 0 for shapes the replay does not draw."""
+    kind = type(geom).__name__
+    if kind == "Box":
+        half = np.asarray(geom.halfSide, dtype=float)
+    elif kind == "Cylinder":
+        half = np.array([geom.radius, geom.radius, geom.halfLength])
+    elif kind == "Sphere":
+        half = np.full(3, geom.radius)
+    elif kind == "Capsule":
+        half = np.array([geom.radius, geom.radius, geom.halfLength + geom.radius])
+    elif kind.startswith("BVHModel") or kind == "Convex":   # a mesh, scaled as loaded
+        geom.computeLocalAABB()
+        return np.asarray(geom.aabb_local.min_, dtype=float), np.asarray(geom.aabb_local.max_, dtype=float)
+    else:
+        half = np.zeros(3)
+    return -half, half
+
+
+def corner_points(geom) -> np.ndarray:
+    """The 8 corners (8 x 3, the shape's frame) of ``local_box``: their hull holds the shape, so a
+    camera that sees them sees the shape (tighter than its bounding sphere for a long rod or a
+    flat plate, which is what made a thin pendulum small in its replay)."""
+    lo, hi = local_box(geom)
+    return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+
+
 def _link_of(model, go) -> str:
     return model.frames[go.parentFrame].name if go.parentFrame < len(model.frames) else model.names[go.parentJoint]
 

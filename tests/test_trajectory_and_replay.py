@@ -150,53 +150,72 @@ def framed_trajectories(torque_test):
             "still upright": _still([0.0, 0.0, 0.0]), "still hanging": _still([0.0, 0.0, np.pi])}
 
 
+def _corners(g) -> np.ndarray:
+    """The 8 corners of a meshcat geometry's own box (three.js: a cylinder's axis is y)."""
+    if g["type"] == "BoxGeometry":
+        half = np.array([g["width"], g["height"], g["depth"]]) / 2
+    elif g["type"] == "CylinderGeometry":
+        half = np.array([g["radiusTop"], g["height"] / 2, g["radiusTop"]])
+    else:
+        assert g["type"] == "SphereGeometry"
+        half = np.full(3, g["radius"])
+    return np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
+
+
+def _rotation(quat_xyzw) -> np.ndarray:
+    x, y, z, w = quat_xyzw
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
 @pytest.mark.parametrize("case", ["paper_torque_test", "swing_up_and_balance", "still upright", "still hanging"])
 def test_replay_camera_sees_every_shape_at_every_frame(framed_trajectories, case):
-    """Every shape's bounding sphere, at every frame, lies inside the view cone of meshcat's default
-    camera as placed by the page's commands, and the scene fills most of that cone (not a small
+    """Every shape, at every frame, lies inside the view of meshcat's default camera as placed by
+    the page's commands, in a window at least as wide as tall (the square pyramid of half-angle
+    fov/2 about the view axis, screen up = world z), and the scene fills most of it (not a small
     mechanism under a big grid). The camera model is read from meshcat's viewer: a PerspectiveCamera
     whose vertical field of view is parsed from main.min.js, under a fixed Rx(pi/2), looking at the
-    world origin (its OrbitControls target is never moved). Shapes' sizes come from the set_object
-    geometry (meshcat's own box/cylinder/sphere fields), their centres from the animation tracks."""
+    world origin (its OrbitControls target is never moved). A shape is inside when the 8 corners of
+    its own box are (their hull holds it): sizes from the set_object geometry (meshcat's own
+    box/cylinder/sphere fields), the shape's fixed transform from its set_transform, its pose at
+    every frame from the animation's position and quaternion tracks."""
     js = _main_js()
     fov = float(re.search(r"create_camera\(\)\{.*?new THREE\.PerspectiveCamera\(([\d.]+),", js).group(1))
     assert 'makeRotationX(Math.PI/2),this.set_transform(["Cameras","default","rotated"]' in js
     assert "controls.target" not in js  # the camera keeps looking at the world origin
-    alpha = np.radians(fov) / 2  # the cone inscribed in the frustum of a window at least as wide as tall
+    tan_half = np.tan(np.radians(fov) / 2)
     cmds = _commands(replay_html(framed_trajectories[case], fps=10))
     cam_local = next(c["value"] for c in cmds if c["type"] == "set_property" and c["property"] == "position"
                      and c["path"] == "/Cameras/default/rotated/<object>")
     rx = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], dtype=float)
     default = _matrix(cmds, "/Cameras/default")
     eye = default[:3, :3] @ rx @ np.asarray(cam_local) + default[:3, 3]
+    forward = -eye / np.linalg.norm(eye)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
     root = _matrix(cmds, "/meshcat/zoo")
     np.testing.assert_array_equal(_matrix(cmds, "/meshcat/zoo_floor"), root)  # the floor moves with the mechanism
-    radii = {}
+    corners = {}
     for c in cmds:
         if c["type"] == "set_object" and c["path"] != "/meshcat/zoo_floor":
-            g = c["object"]["geometries"][0]
             node = c["path"].rsplit("/", 1)[0]
-            if g["type"] == "BoxGeometry":
-                radii[node] = np.linalg.norm([g["width"], g["height"], g["depth"]]) / 2
-            elif g["type"] == "CylinderGeometry":
-                radii[node] = np.hypot(g["radiusTop"], g["height"] / 2)
-            else:
-                assert g["type"] == "SphereGeometry"
-                radii[node] = g["radius"]
-            assert np.allclose(_matrix(cmds, c["path"])[:3, 3], 0)  # shape centred on its node
+            fix = _matrix(cmds, c["path"])
+            corners[node] = _corners(c["object"]["geometries"][0]) @ fix[:3, :3].T + fix[:3, 3]
     clips = {c["path"]: c["clip"] for c in cmds[-1]["animations"]}
-    assert set(clips) == set(radii)
+    assert set(clips) == set(corners)
     worst = 0.0
     for node, clip in clips.items():
-        keys = next(tr for tr in clip["tracks"] if tr["name"] == ".position")["keys"]
-        for k in keys:
-            centre = root[:3, :3] @ np.array(k["value"]) + root[:3, 3]
-            to_shape, to_target = centre - eye, -eye
-            off_axis = np.arccos(np.clip(to_shape @ to_target / np.linalg.norm(to_shape) / np.linalg.norm(to_target),
-                                         -1, 1))
-            worst = max(worst, off_axis + np.arcsin(radii[node] / np.linalg.norm(to_shape)))
-    assert worst <= alpha, (case, np.degrees(worst), np.degrees(alpha))
-    assert worst >= 0.8 * alpha, (case, np.degrees(worst))  # fills the view: 0.9 of the half-height by design
+        track = {tr["name"]: tr["keys"] for tr in clip["tracks"]}
+        for kp, kq in zip(track[".position"], track[".quaternion"]):
+            pts = corners[node] @ _rotation(kq["value"]).T + np.array(kp["value"])
+            rel = pts @ root[:3, :3].T + root[:3, 3] - eye
+            depth = rel @ forward
+            assert np.all(depth > 0)
+            worst = max(worst, float(np.max(np.maximum(np.abs(rel @ right), np.abs(rel @ up)) / depth)))
+    assert worst <= tan_half * (1 + 1e-9), (case, worst / tan_half)
+    assert worst >= 0.8 * tan_half, (case, worst / tan_half)  # fills the view: 0.9 of the half-height by design
 
 
 def test_caption_tells_how_the_animation_plays(torque_test):
