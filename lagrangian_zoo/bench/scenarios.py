@@ -1,6 +1,6 @@
 """Benchmark sections on the real models: each mechanism's scenarios against MuJoCo on its MJCF export.
 
-``bench.py`` compares the bare URDF in both engines (the same equations, so the trajectories must
+``lagrangian_zoo.bench`` compares the bare URDF in both engines (the same equations, so the trajectories must
 agree). Here this project runs its real model (the Plant of a scenario: force elements, velocity
 constraints, contact, prescribed motion, controllers) through ``simulate``, whatever path it takes
 (compiled kernel or Python; the path is reported), and MuJoCo steps the project's own MJCF export
@@ -10,7 +10,7 @@ through ``mujoco.rollout``. MuJoCo's model lacks what MJCF cannot say (listed pe
 trajectories are not compared: what is compared is the cost of simulating the scenario.
 
 Controllers: the MuJoCo peer evaluates the same controller object at the same rate from Python
-(state mapped back to Pinocchio's (q, v) by ``mjcf.StateMap``, output held as ``ctrl`` over the
+(state mapped back to Pinocchio's (q, v) by ``mujoco_compare.StateMap``, output held as ``ctrl`` over the
 control period) and steps the period in C with ``mj_step(m, d, nstep)``: what a MuJoCo user with a
 Python controller does, and cheaper than a ``rollout`` call per period (that call's Python-side
 argument handling costs more than the 1-20 MuJoCo steps of one control period). Continuous-time
@@ -31,11 +31,11 @@ import time
 
 import numpy as np
 
-from . import kernel
-from .errors import ZooError
-from .inputs import Continuous, ZeroOrderHold
-from .run import scenario_setup
-from .simulate import as_inputs, simulate
+from .. import kernel
+from ..errors import ZooError
+from ..inputs import Continuous, ZeroOrderHold
+from ..run import scenario_setup
+from ..simulate import as_inputs, simulate
 
 MAX_REPEATS = 5
 MIN_SAMPLE = 0.02          # [s] shortest timed sample (two scheduler time slices)
@@ -127,9 +127,9 @@ class MujocoScenario:
 
     def __init__(self, mech, sc, q0, v0):
         """mech: the mechanism as the scenario runs it (``run.scenario_setup``'s), q0, v0 its start."""
-        from .backends import require
-        from .mjcf import compile_mjcf, export_mjcf
-        from .mujoco_compare import StateMap, settle_vertical_slide
+        from ..backends import require
+        from ..mjcf import compile_mjcf, export_mjcf
+        from ..mujoco_compare import StateMap, settle_vertical_slide
         mujoco = self.mujoco = require("mujoco")
         from mujoco import rollout
         self._rollout_mod = rollout
@@ -250,28 +250,42 @@ def marginal_rate(run_of, n: int, budget: float) -> tuple[float, float, float]:
     return rate, max(0.0, t_1 - n1 / rate), t_n
 
 
+def ours_rate(su, inputs, total: int, budget: float) -> tuple[str, int, float, float]:
+    """(path, n, steps/s, seconds per call besides the steps) of ``simulate`` on the set-up's plant
+    from its start with ``inputs``: a warm-up run (first-use costs, untimed; it tells the path),
+    n steps for ~``budget`` s (``steps_for``), the marginal rate (``marginal_rate``)."""
+    plant, q0, v0, dt = su.plant, su.q0, su.v0, su.sc.dt
+
+    def ours(n):
+        return simulate(plant, q0, v0, n * dt, inputs=inputs, dt=dt)
+    path = path_of(ours(min(WARMUP_STEPS, total)), plant, inputs)
+    n = steps_for(ours, total, budget)
+    rate, per_call, _ = marginal_rate(ours, n, budget)
+    return path, n, rate, per_call
+
+
+def mujoco_run_of(mj: "MujocoScenario"):
+    """run(k): MuJoCo's first k steps of the scenario, the runner of each k built (and warmed up) once."""
+    runners = {}
+
+    def run(k):
+        if k not in runners:
+            runners[k] = mj.runner(k)
+            runners[k]()                              # warm-up
+        return runners[k]()
+    return run
+
+
 def time_scenario(mech, name, sc, budget: float) -> dict:
     """Steps/s of this project (``simulate`` on the scenario's plant) and of MuJoCo (its MJCF
     export, ``MujocoScenario``) over the scenario's first n steps, n for ~``budget`` s of ours:
     marginal rates (``marginal_rate``; ``per_call_s`` is the rest of a call's time)."""
     su = setup(mech, name, sc)
-    sc, plant, q0, v0 = su.sc, su.plant, su.q0, su.v0
+    sc = su.sc
     dt, total = sc.dt, max(1, int(round(sc.t_final / sc.dt)))
-
-    def ours(n):
-        return simulate(plant, q0, v0, n * dt, inputs=sc.inputs, dt=dt)
-    result = ours(min(WARMUP_STEPS, total))          # first-use costs, untimed
-    path = path_of(result, plant, sc.inputs)
-    n = steps_for(ours, total, budget)
-    rate_ours, call_ours, _ = marginal_rate(ours, n, budget)
+    path, n, rate_ours, call_ours = ours_rate(su, sc.inputs, total, budget)
     mj = su.mujoco
-    runners = {}
-
-    def theirs(k):
-        if k not in runners:
-            runners[k] = mj.runner(k)
-            runners[k]()                              # warm-up
-        return runners[k]()
+    theirs = mujoco_run_of(mj)
     theirs(n)
     theirs(max(1, n // 4))
     rate_mj, call_mj, _ = marginal_rate(theirs, n, budget / 4)
@@ -287,7 +301,7 @@ def time_scenario(mech, name, sc, budget: float) -> dict:
 
 def scenarios_section(names, budget: float, log) -> dict:
     """name -> {passive: ..., controlled: ...} for every mechanism in ``names``."""
-    from .mechanism import load
+    from ..mechanism import load
     out = {}
     for name in names:
         mech = load(name)
