@@ -218,12 +218,24 @@ def controllability_report(mech, at: str | None = None, n_states: int = 3, seed:
     (``extras["control"]["accessibility"]``: fields, names, to_state, scales, time_scale,
     input_scales) if it has one, else central differences of its flow from Pinocchio.
     """
-    from .linearize import linearize_mechanism
-    from .reduced_linearization import linearize_reduced
     data = mech.spec.extras.get("control") or {}
     at = at or data.get("target") or (sorted(mech.spec.equilibria)[0] if mech.spec.equilibria else None)
     if at is None:
         raise ZooError(f"{mech.name} declares no equilibria (SPEC.equilibria)")
+    linear, red = _linear_ranks(mech, at, data, friction)
+    make = data.get("accessibility")
+    model = make(mech) if make is not None else _flow_model(mech, red, friction)
+    samples = _accessibility_samples(mech, model, at, n_states, seed, max_depth)
+    return {"mechanism": mech.name, "variant": mech.variant, "equilibrium": at, "linear": linear,
+            "nonlinear": {"states": list(model["names"]), "source": model.get("source", ""), "max_depth": max_depth,
+                          "samples": samples}}
+
+
+def _linear_ranks(mech, at: str, data: dict, friction: bool) -> tuple[dict, object]:
+    """The Kalman ranks at equilibrium ``at`` (full, reduced, and the controller's coordinates if
+    declared; see ``controllability_report``), and the reduced linearisation."""
+    from .linearize import linearize_mechanism
+    from .reduced_linearization import linearize_reduced
     full = linearize_mechanism(mech, at, friction=friction)
     red = linearize_reduced(mech, at, friction=friction)
     linear = {"full": {"states": [f"dq{i}" for i in range(mech.model.nv)] + [f"v{i}" for i in range(mech.model.nv)],
@@ -237,22 +249,29 @@ def controllability_report(mech, at: str | None = None, n_states: int = 3, seed:
         linear["controller"] = {"states": list(ctl.state_names), "rank": ctl.controllability_rank(), "n": ctl.nx,
                                 "uncontrollable": ctl.uncontrollable_directions(),
                                 "open_loop_poles": [[float(z.real), float(z.imag)] for z in ctl.poles()]}
-    make = data.get("accessibility")
-    if make is not None:
-        model = make(mech)
-    else:
-        fields, names, to_state, _ = mechanism_fields(mech, None, friction)
-        # scales from the linearisation (ranks do not depend on them; the differences' accuracy does):
-        # time 1 / (fastest open-loop pole), coordinates 1, velocities 1/time, inputs giving unit
-        # accelerations in the scaled time
-        poles = np.abs(red.poles())
-        T = 1.0 / poles.max() if poles.max() > 1e-9 else 1.0
-        n_z = len(names) - _nu_size(mech)
-        col = np.linalg.norm(red.B[n_z:], axis=0)
-        model = {"fields": fields, "names": names, "to_state": to_state,
-                 "scales": np.concatenate([np.ones(n_z), np.full(len(names) - n_z, 1.0 / T)]), "time_scale": T,
-                 "input_scales": np.where(col > 0, 1.0 / (T * T * np.maximum(col, 1e-300)), 1.0),
-                 "source": "central differences of the Pinocchio flow"}
+    return linear, red
+
+
+def _flow_model(mech, red, friction: bool) -> dict:
+    """The accessibility model of a mechanism that declares none: central differences of its flow
+    from Pinocchio (``mechanism_fields``), scaled from the reduced linearisation ``red``."""
+    fields, names, to_state, _ = mechanism_fields(mech, None, friction)
+    # scales from the linearisation (ranks do not depend on them; the differences' accuracy does):
+    # time 1 / (fastest open-loop pole), coordinates 1, velocities 1/time, inputs giving unit
+    # accelerations in the scaled time
+    poles = np.abs(red.poles())
+    T = 1.0 / poles.max() if poles.max() > 1e-9 else 1.0
+    n_z = len(names) - _nu_size(mech)
+    col = np.linalg.norm(red.B[n_z:], axis=0)
+    return {"fields": fields, "names": names, "to_state": to_state,
+            "scales": np.concatenate([np.ones(n_z), np.full(len(names) - n_z, 1.0 / T)]), "time_scale": T,
+            "input_scales": np.where(col > 0, 1.0 / (T * T * np.maximum(col, 1e-300)), 1.0),
+            "source": "central differences of the Pinocchio flow"}
+
+
+def _accessibility_samples(mech, model: dict, at: str, n_states: int, seed: int, max_depth: int) -> list[dict]:
+    """The accessibility rank at the equilibrium ``at`` (at rest) and at ``n_states`` random states
+    (default_rng(seed): coordinates uniform in +-1, reduced velocities normal, deviation 0.5)."""
     sf = scaled_fields(model["fields"], model["scales"], model["time_scale"], model.get("input_scales"))
     rng = np.random.default_rng(seed)
     n_p = len(mech.coordinates.names)
@@ -267,9 +286,7 @@ def controllability_report(mech, at: str | None = None, n_states: int = 3, seed:
         samples.append({"state": label, "paper_coordinates": p.tolist(), "reduced_velocities": nu.tolist(),
                         "rank": res["rank"], "n": res["n"], "depth": res["depth"],
                         "smallest_singular_values": res["singular_values"][-3:]})
-    return {"mechanism": mech.name, "variant": mech.variant, "equilibrium": at, "linear": linear,
-            "nonlinear": {"states": list(model["names"]), "source": model.get("source", ""), "max_depth": max_depth,
-                          "samples": samples}}
+    return samples
 
 
 def _nu_size(mech) -> int:

@@ -119,65 +119,22 @@ def coriolis(sym: PaperModel, pt: PrintedTerms, X: States, urdf: dict, tol: floa
     one by one with the Christoffel entries of the energy and of the URDF; otherwise an entry C_ij is
     judged by its row: sum_l C_il p'_l with C_ij as printed and the other entries corrected.
     """
-    import sympy as sp
     cterms = [t for t in pt.terms if t.kind == "C"]
     if not cterms:
         return {}, CoriolisForm(None, "no C terms printed")
     if not sym.has_energy:
         raise ModelError("C terms need the paper's energies (PrintedTerms.kinetic, potential) as their reference")
-    el = sym.el
-
-    def ev(expr):
-        return _strip(sym.evaluate(expr, X))
-    PD = _strip(X.pd)
-    n = len(sym.coords)
-    rows = sorted({t.index[0] - 1 for t in cterms})
-    by_index = {(t.index[0] - 1, t.index[1] - 1): t for t in cterms}
-    missing = [f"({i + 1},{j + 1})" for i in rows for j in range(n) if (i, j) not in by_index]
-    if missing:
-        raise ModelError(f"C entries {', '.join(missing)} are not declared; declare every entry of a "
-                         "printed row (printed=None for entries the paper does not print)")
-    symbol = cterms[0].name.rstrip("0123456789_")
-    Cqd = el.C * sp.Matrix(sym.qd)
-    printed = {t.name: ev(sym.printed[t.name]) for t in cterms}
-    corrected = {t.name: ev(sym.corrected[t.name]) for t in cterms}
-    christ = {t.name: ev(el.C[i, j]) for (i, j), t in by_index.items()}
-    mdot = {t.name: ev(el.Mdot[i, j]) for (i, j), t in by_index.items()}
-    sc = scale(list(christ.values()) + [_strip(u.Chr[:, i, j]) for (i, j) in by_index for u in urdf.values()])
+    E = _c_entries(sym, pt, X, cterms)
+    sc = scale(list(E.christ.values()) + [_strip(u.Chr[:, i, j]) for (i, j) in E.by_index for u in urdf.values()])
 
     def same(a, b):
         return error(a, b, sc, labels).max_rel <= tol
-    flags = {k: EntryForm(christoffel=same(corrected[k], christ[k]), dM_dt=same(corrected[k], mdot[k]),
-                          printed_christoffel=same(printed[k], christ[k])) for k in christ}
+    flags = {k: EntryForm(christoffel=same(E.corrected[k], E.christ[k]), dM_dt=same(E.corrected[k], E.mdot[k]),
+                          printed_christoffel=same(E.printed[k], E.christ[k])) for k in E.christ}
     christoffel = all(f.christoffel for f in flags.values())
-    values = {}
-    for i in rows:
-        fixed = [by_index[i, j].name for j in range(n) if pt.correction(_source(by_index[i, j]))]
-        name = f"{symbol}qdot{i + 1}"
-        values[name] = Evaluated(
-            name, "Cqdot", "Cqdot",
-            printed=sum(printed[by_index[i, j].name] * PD[:, j] for j in range(n)),
-            corrected=sum(corrected[by_index[i, j].name] * PD[:, j] for j in range(n)),
-            energy=ev(Cqd[i]), urdf={v: _strip(u.Cqd[:, i]) for v, u in urdf.items()},
-            note=f"row {i + 1} of C(q,q')q'", equation=cterms[0].equation,
-            printed_text=" + ".join(f"{by_index[i, j].name}*d{sym.coords[j]}" for j in range(n)),
-            corrected_text=("with corrected " + ", ".join(fixed)) if fixed else None,
-            source_term=name, has_correction=bool(fixed))
-    for (i, j), t in sorted(by_index.items()):
-        common = dict(name=t.name, kind="C", equation=t.equation, printed_text=_printed_text(t),
-                      corrected_text=sym.text.get(t.name), source_term=_source(t),
-                      has_correction=pt.correction(_source(t)) is not None, unreadable=_unreadable(pt, t))
-        if christoffel:
-            values[t.name] = Evaluated(group="C", printed=printed[t.name], corrected=corrected[t.name],
-                                       energy=christ[t.name], urdf={v: _strip(u.Chr[:, i, j]) for v, u in urdf.items()},
-                                       note=t.note, **common)
-        else:
-            row = values[f"{symbol}qdot{i + 1}"]
-            values[t.name] = Evaluated(group="Cqdot", corrected=row.corrected, energy=row.energy,
-                                       printed=row.corrected + (printed[t.name] - corrected[t.name]) * PD[:, j],
-                                       urdf=dict(row.urdf),
-                                       note="; ".join(x for x in (t.note, f"judged by row {i + 1}'s product") if x),
-                                       **common)
+    values = _c_rows(sym, pt, X, urdf, E, cterms)
+    for (i, j), t in sorted(E.by_index.items()):
+        values[t.name] = _c_entry(sym, pt, urdf, E, values, christoffel, i, j, t)
     if christoffel:
         summary = "Christoffel form: every printed entry is compared with Gamma_ijk q'_k"
     else:
@@ -186,9 +143,84 @@ def coriolis(sym: PaperModel, pt: PrintedTerms, X: States, urdf: dict, tol: floa
         summary = ("not the Christoffel form (corrected entries equal to Christoffel entries: "
                    f"{', '.join(chr_names) or 'none'}; equal to dM/dt entries: {', '.join(mdot_names) or 'none'}); "
                    "entries are judged by their rows' products")
-    u_chr = {v: max(error(_strip(u.Chr[:, i, j]), christ[t.name], sc, labels).max_rel
-                    for (i, j), t in by_index.items()) for v, u in urdf.items()}
+    u_chr = {v: max(error(_strip(u.Chr[:, i, j]), E.christ[t.name], sc, labels).max_rel
+                    for (i, j), t in E.by_index.items()) for v, u in urdf.items()}
     return values, CoriolisForm("christoffel" if christoffel else "other factorization", summary, flags, u_chr)
+
+
+@dataclass
+class _CEntries:
+    """The printed C entries at the states: by (row, column) from 0, their printed and corrected
+    values, the Christoffel and dM/dt entries of the paper's energy, the rates, the C symbol."""
+    by_index: dict
+    rows: list
+    printed: dict
+    corrected: dict
+    christ: dict
+    mdot: dict
+    PD: np.ndarray
+    symbol: str
+
+
+def _c_entries(sym: PaperModel, pt: PrintedTerms, X: States, cterms) -> _CEntries:
+    """The C entries evaluated (``_CEntries``); a ModelError if a printed row lacks an entry."""
+    el = sym.el
+    n = len(sym.coords)
+    rows = sorted({t.index[0] - 1 for t in cterms})
+    by_index = {(t.index[0] - 1, t.index[1] - 1): t for t in cterms}
+    missing = [f"({i + 1},{j + 1})" for i in rows for j in range(n) if (i, j) not in by_index]
+    if missing:
+        raise ModelError(f"C entries {', '.join(missing)} are not declared; declare every entry of a "
+                         "printed row (printed=None for entries the paper does not print)")
+
+    def ev(expr):
+        return _strip(sym.evaluate(expr, X))
+    return _CEntries(by_index=by_index, rows=rows,
+                     printed={t.name: ev(sym.printed[t.name]) for t in cterms},
+                     corrected={t.name: ev(sym.corrected[t.name]) for t in cterms},
+                     christ={t.name: ev(el.C[i, j]) for (i, j), t in by_index.items()},
+                     mdot={t.name: ev(el.Mdot[i, j]) for (i, j), t in by_index.items()},
+                     PD=_strip(X.pd), symbol=cterms[0].name.rstrip("0123456789_"))
+
+
+def _c_rows(sym: PaperModel, pt: PrintedTerms, X: States, urdf: dict, E: _CEntries, cterms) -> dict:
+    """name -> Evaluated of each printed row's product C(q, q') q' (printed, corrected, energy, URDF)."""
+    import sympy as sp
+    n = len(sym.coords)
+    Cqd = sym.el.C * sp.Matrix(sym.qd)
+    values = {}
+    for i in E.rows:
+        entries = [E.by_index[i, j] for j in range(n)]
+        fixed = [t.name for t in entries if pt.correction(_source(t))]
+        name = f"{E.symbol}qdot{i + 1}"
+        values[name] = Evaluated(
+            name, "Cqdot", "Cqdot",
+            printed=sum(E.printed[t.name] * E.PD[:, j] for j, t in enumerate(entries)),
+            corrected=sum(E.corrected[t.name] * E.PD[:, j] for j, t in enumerate(entries)),
+            energy=_strip(sym.evaluate(Cqd[i], X)), urdf={v: _strip(u.Cqd[:, i]) for v, u in urdf.items()},
+            note=f"row {i + 1} of C(q,q')q'", equation=cterms[0].equation,
+            printed_text=" + ".join(f"{t.name}*d{sym.coords[j]}" for j, t in enumerate(entries)),
+            corrected_text=("with corrected " + ", ".join(fixed)) if fixed else None,
+            source_term=name, has_correction=bool(fixed))
+    return values
+
+
+def _c_entry(sym: PaperModel, pt: PrintedTerms, urdf: dict, E: _CEntries, values: dict, christoffel: bool,
+             i: int, j: int, t) -> Evaluated:
+    """The Evaluated of entry C_ij: against the Christoffel entries if the paper's C is in that form,
+    else judged by its row's product (the entry as printed, the others corrected)."""
+    common = dict(name=t.name, kind="C", equation=t.equation, printed_text=_printed_text(t),
+                  corrected_text=sym.text.get(t.name), source_term=_source(t),
+                  has_correction=pt.correction(_source(t)) is not None, unreadable=_unreadable(pt, t))
+    if christoffel:
+        return Evaluated(group="C", printed=E.printed[t.name], corrected=E.corrected[t.name],
+                         energy=E.christ[t.name], urdf={v: _strip(u.Chr[:, i, j]) for v, u in urdf.items()},
+                         note=t.note, **common)
+    row = values[f"{E.symbol}qdot{i + 1}"]
+    return Evaluated(group="Cqdot", corrected=row.corrected, energy=row.energy,
+                     printed=row.corrected + (E.printed[t.name] - E.corrected[t.name]) * E.PD[:, j],
+                     urdf=dict(row.urdf), note="; ".join(x for x in (t.note, f"judged by row {i + 1}'s product") if x),
+                     **common)
 
 
 def assumption_size(sym: PaperModel, a: Assumption, X: States, urdf: dict, labels) -> AssumptionSize:
@@ -252,23 +284,13 @@ def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float
     """
     step = progress or (lambda stage: None)
     from ..mechanism import load
-    from ..mechanisms import get, names
-
-    if isinstance(n_states, bool) or not isinstance(n_states, (int, np.integer)) or not 1 <= n_states <= MAX_STATES:
-        raise ZooError(f"number of random states (--states) must be an integer from 1 to {MAX_STATES:,}, "
-                       f"got {n_states!r}")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ZooError(f"seed (--seed) must be a non-negative integer, got {seed!r}")
+    _check_sampling(n_states, seed)
     start = time.perf_counter()
     if isinstance(mech_or_name, str):
         mech, overrides = load(mech_or_name, **overrides), {}
     else:
         mech = mech_or_name
-    pt = mech.spec.printed_terms if printed_terms is None else printed_terms
-    if pt is None:
-        have = [n for n in names() if get(n).printed_terms is not None]
-        raise ZooError(f"mechanism {mech.name!r} has no printed terms to cross-check (its SPEC.printed_terms "
-                       f"is not set); mechanisms with printed terms: {', '.join(have) or '(none)'}")
+    pt = _printed_terms_of(mech, printed_terms)
     step("loading the model and its assumption variants")
     variants = reference_mechanisms(mech, pt, overrides)
     mech = variants["consistent"]
@@ -293,37 +315,66 @@ def run_check(mech_or_name, n_states: int = 200, seed: int = 0, tolerance: float
     step("comparing the Coriolis terms")
     c_values, cform = coriolis(sym, pt, X, urdf, tolerance, labels)
     values.update(c_values)
-    # report in the paper's order, the rows C q' right after the last C entry
-    order = [t.name for t in pt.terms]
-    rows = [k for k, v in c_values.items() if v.kind == "Cqdot"]
-    if rows:
-        last = max(i for i, t in enumerate(pt.terms) if t.kind == "C")
-        order[last + 1:last + 1] = rows
-    values = {k: values[k] for k in order}
+    values = _in_paper_order(values, pt, c_values)
     step("classifying")
     scales = _group_scales(values)
-    results = []
-    for name, v in values.items():
-        c = compare(v.printed, v.corrected, v.energy, v.urdf, scales[v.group], labels)
-        verdict = classify_term(c, v.has_correction, assumption_of, tolerance, unreadable=bool(v.unreadable))
-        corr = pt.correction(v.source_term) if v.has_correction else None
-        if verdict.status == "paper typo" and corr is not None and corr.kind == "modelling assumption":
-            # the printed form is the paper's model, not a slip of its pen: the correction is what
-            # the zoo's model does instead (its reason says why)
-            verdict = Verdict("modelling assumption", verdict.variant,
-                              verdict.why + " (the printed form is a modelling assumption of the paper)")
-        shown_corrected = verdict.status in ("paper typo", "unreadable") or (
-            verdict.status == "modelling assumption" and corr is not None and corr.kind == "modelling assumption")
-        results.append(TermResult(
-            term=name, kind=v.kind, status=verdict.status, max_abs_err=c.printed_urdf.max_abs,
-            max_rel_err=c.printed_urdf.max_rel, note="; ".join(x for x in (v.note, verdict.why) if x),
-            printed=v.printed_text, corrected=v.corrected_text if shown_corrected else None, comparisons=c,
-            equation=v.equation, assumption=assumption_of.get(verdict.variant), variant=verdict.variant,
-            worst_state=c.printed_urdf.worst_state,
-            fragments=tuple(corr.replace) if corr is not None and corr.expr is None else (),
-            reason=corr.reason if corr is not None else "", unreadable=v.unreadable))
+    results = [_term_result(name, v, pt, scales[v.group], labels, assumption_of, tolerance)
+               for name, v in values.items()]
     assumptions = [assumption_size(sym, a, X, urdf, labels) for a in pt.assumptions]
     report = CrossCheckReport(mech.name, pt.source, n_states, len(labels) - n_states, seed, tolerance,
                               dict(mech.params), results, cform, assumptions)
     report.elapsed_s = time.perf_counter() - start
     return report
+
+
+def _check_sampling(n_states, seed) -> None:
+    """The number of random states (1 to MAX_STATES) and the seed (>= 0), or a ZooError."""
+    if isinstance(n_states, bool) or not isinstance(n_states, (int, np.integer)) or not 1 <= n_states <= MAX_STATES:
+        raise ZooError(f"number of random states (--states) must be an integer from 1 to {MAX_STATES:,}, "
+                       f"got {n_states!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ZooError(f"seed (--seed) must be a non-negative integer, got {seed!r}")
+
+
+def _printed_terms_of(mech, printed_terms: PrintedTerms | None) -> PrintedTerms:
+    """``printed_terms`` if given, else the mechanism's; a ZooError naming the mechanisms that have some."""
+    from ..mechanisms import get, names
+    pt = mech.spec.printed_terms if printed_terms is None else printed_terms
+    if pt is None:
+        have = [n for n in names() if get(n).printed_terms is not None]
+        raise ZooError(f"mechanism {mech.name!r} has no printed terms to cross-check (its SPEC.printed_terms "
+                       f"is not set); mechanisms with printed terms: {', '.join(have) or '(none)'}")
+    return pt
+
+
+def _in_paper_order(values: dict, pt: PrintedTerms, c_values: dict) -> dict:
+    """``values`` in the paper's order, the rows C q' right after the last C entry."""
+    order = [t.name for t in pt.terms]
+    rows = [k for k, v in c_values.items() if v.kind == "Cqdot"]
+    if rows:
+        last = max(i for i, t in enumerate(pt.terms) if t.kind == "C")
+        order[last + 1:last + 1] = rows
+    return {k: values[k] for k in order}
+
+
+def _term_result(name: str, v, pt: PrintedTerms, group_scale, labels, assumption_of: dict,
+                 tolerance: float) -> TermResult:
+    """The comparison and verdict of one evaluated term."""
+    c = compare(v.printed, v.corrected, v.energy, v.urdf, group_scale, labels)
+    verdict = classify_term(c, v.has_correction, assumption_of, tolerance, unreadable=bool(v.unreadable))
+    corr = pt.correction(v.source_term) if v.has_correction else None
+    if verdict.status == "paper typo" and corr is not None and corr.kind == "modelling assumption":
+        # the printed form is the paper's model, not a slip of its pen: the correction is what
+        # the zoo's model does instead (its reason says why)
+        verdict = Verdict("modelling assumption", verdict.variant,
+                          verdict.why + " (the printed form is a modelling assumption of the paper)")
+    shown_corrected = verdict.status in ("paper typo", "unreadable") or (
+        verdict.status == "modelling assumption" and corr is not None and corr.kind == "modelling assumption")
+    return TermResult(
+        term=name, kind=v.kind, status=verdict.status, max_abs_err=c.printed_urdf.max_abs,
+        max_rel_err=c.printed_urdf.max_rel, note="; ".join(x for x in (v.note, verdict.why) if x),
+        printed=v.printed_text, corrected=v.corrected_text if shown_corrected else None, comparisons=c,
+        equation=v.equation, assumption=assumption_of.get(verdict.variant), variant=verdict.variant,
+        worst_state=c.printed_urdf.worst_state,
+        fragments=tuple(corr.replace) if corr is not None and corr.expr is None else (),
+        reason=corr.reason if corr is not None else "", unreadable=v.unreadable)
