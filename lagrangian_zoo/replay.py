@@ -24,8 +24,8 @@ import pinocchio as pin
 from .atomic import write_text
 from .errors import ZooError
 # re-exported: the scene's parts lived here before (tests and scripts import them from lagrangian_zoo.replay)
-from .replay_camera import camera_distance, floor_grid  # noqa: F401
-from .replay_scene import ground_contacts, scene_commands
+from .replay_camera import PAGE_FIT_JS, camera_distance, floor_grid, page_camera_fit  # noqa: F401
+from .replay_scene import framed_points, ground_contacts, scene_commands
 from .replay_shapes import add_slider_rails, bounding_radius, covering_boxes, trace_points  # noqa: F401
 from .trajectory import Trajectory
 
@@ -60,6 +60,7 @@ var ZOO_COMMANDS = {commands};
 function zooBytes(s) {{ var b = atob(s), a = new Uint8Array(b.length);
   for (var i = 0; i < b.length; i++) a[i] = b.charCodeAt(i); return a; }}
 for (var k = 0; k < ZOO_COMMANDS.length; k++) viewer.handle_command_bytearray(zooBytes(ZOO_COMMANDS[k]));
+{fitjs}
 </script></body></html>
 """
 
@@ -86,7 +87,8 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
     add_slider_rails(model, gmodel)
     times, Q = resample(model, traj.t, traj.q, fps)
     scene = mech.spec.scene(mech) if mech.spec.scene is not None else ()
-    cmds = scene_commands(model, gmodel, times, Q, fps, traces=getattr(mech.spec, "replay_traces", ()), scene=scene,
+    traces = getattr(mech.spec, "replay_traces", ())
+    cmds = scene_commands(model, gmodel, times, Q, fps, traces=traces, scene=scene,
                           contacts=ground_contacts(mech, traj.scenario))
     mainjs = (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text(encoding="utf-8")
     title = f"{traj.mechanism} / {traj.scenario}"
@@ -100,9 +102,10 @@ def replay_html(traj: Trajectory, fps: float = 30.0, mech=None) -> str:
                         "integrator": traj.integrator, "duration": float(traj.t[-1]), "fps": fps,
                         "frames": len(times), "joint_names": list(traj.joint_names),
                         "coordinate_names": list(traj.coordinate_names), "input_names": list(traj.input_names),
-                        "params": {k: float(v) for k, v in mech.params.items()}})
+                        "params": {k: float(v) for k, v in mech.params.items()},
+                        "camera": page_camera_fit(*framed_points(model, gmodel, Q, traces))})
     return PAGE.format(title=html.escape(title), caption=caption, mainjs=mainjs.replace("</script>", "<\\/script>"),
-                       meta=meta, commands=script_json(cmds))
+                       meta=meta, commands=script_json(cmds), fitjs=PAGE_FIT_JS)
 
 
 MANIFOLD_TOL = 1e-6   # |norm - 1| of a quaternion or (cos, sin) pair: RK4 on the manifold keeps ~1e-15;

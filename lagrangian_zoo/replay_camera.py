@@ -54,6 +54,7 @@ def _floor_commands(centres, radii, root) -> list[str]:
 CAMERA_FOV_DEG = 75.0
 CAMERA_ROTATED = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], dtype=float)  # Rx(pi/2)
 VIEW_FROM = np.array([1.0, -0.8, 0.6]) / np.linalg.norm([1.0, -0.8, 0.6])  # origin -> camera, world z up
+MIN_DISTANCE = 0.05  # [m] the camera never closer to the centre than this (meshcat's near plane is 0.01 m)
 FILL = 0.9  # the scene fills 90 % of the half-height (a small margin); wider windows show more sideways
 
 
@@ -65,22 +66,83 @@ def camera_axes(direction=VIEW_FROM) -> tuple[np.ndarray, np.ndarray]:
     return right, np.cross(right, -direction)
 
 
-def camera_distance(centres, radii, half_angle: float, direction=VIEW_FROM) -> float:
+def camera_distance(centres, radii, half_angle: float, direction=VIEW_FROM, aspect: float = 1.0) -> float:
     """Smallest distance [m] from the origin along ``direction`` at which a camera looking at the
-    origin sees every sphere (centre, radius; points with radius 0) whole inside the square pyramid
-    of half-angle ``half_angle`` [rad] about its axis, sideways and up-down: the view of a window
-    at least as wide as tall, whose vertical field of view is 2 ``half_angle``.
+    origin sees every sphere (centre, radius; points with radius 0) whole in a window of width /
+    height ``aspect`` whose vertical half-angle is ``half_angle`` [rad] (the horizontal one has
+    tan = aspect tan(half_angle)). The default aspect 1 is the view of any window at least as wide
+    as tall.
 
     A sphere at c is inside the side plane x = a tan(alpha) iff a tan(alpha) - x >= r / cos(alpha),
     with a = d - c.u its depth and x its screen coordinate (c.right, and likewise -x, +-y): linear
     in d, so d is the largest of the four bounds over all spheres."""
-    c = np.atleast_2d(centres)
+    fit = camera_fit(centres, radii, np.tan(half_angle), direction)
+    return fit_distance(fit, aspect)
+
+
+def camera_fit(centres, radii, tan_half: float, direction=VIEW_FROM) -> dict:
+    """What places the camera for any window shape (``fit_distance``; the page does the same in
+    JavaScript at load, ``PAGE_FIT_JS``): the bound of the up-down fit, and the (depth, sideways
+    offset, radius) of the spheres that can bound the sideways fit for some aspect (those no other
+    sphere is deeper, further sideways and larger than: the others never set the distance)."""
+    c = np.atleast_2d(np.asarray(centres, dtype=float))
+    r = np.broadcast_to(np.asarray(radii, dtype=float), (len(c),))
     right, up = camera_axes(direction)
     along = c @ direction
-    off_axis = np.maximum(np.abs(c @ right), np.abs(c @ up))
-    t = np.tan(half_angle)
-    need = along + (off_axis + np.asarray(radii) / np.cos(half_angle)) / t
-    return float(need.max())
+    vertical = float(np.max(along + (np.abs(c @ up) + r * np.hypot(1.0, tan_half)) / tan_half))
+    side = np.column_stack([along, np.abs(c @ right), r])
+    return {"tan_v": float(tan_half), "vertical": vertical, "sideways": side[sorted(_pareto(side))].tolist()}
+
+
+def _pareto(side: np.ndarray) -> list[int]:
+    """Indices of the rows (depth, sideways offset, radius) that no other row matches or exceeds in
+    all three: rows in order of depth (descending), kept while they reach further sideways or are
+    larger than every row kept before."""
+    order = np.lexsort((-side[:, 1], -side[:, 2], -side[:, 0]))
+    keep, best = [], []
+    for k in order:
+        x, r = side[k, 1], side[k, 2]
+        if not any(bx >= x and br >= r for bx, br in best):
+            keep.append(int(k))
+            best.append((x, r))
+    return keep
+
+
+def fit_distance(fit: dict, aspect: float) -> float:
+    """The camera distance [m] of ``camera_fit`` in a window of width / height ``aspect``."""
+    t_v = fit["tan_v"]
+    t_h = t_v * aspect
+    d = fit["vertical"]
+    for along, x, r in fit["sideways"]:
+        d = max(d, along + (x + r * np.hypot(1.0, t_h)) / t_h)
+    return float(d)
+
+
+# the page: the camera placed for its own window's shape at load (the commands place it for a
+# square window, which a wider one shows with room to spare sideways)
+PAGE_FIT_JS = """function zooFitCamera() {
+  var f = ZOO_META.camera; if (!f) return;
+  var aspect = Math.max(window.innerWidth, 1) / Math.max(window.innerHeight, 1);
+  var th = f.tan_v * aspect, d = f.vertical;
+  for (var k = 0; k < f.sideways.length; k++) {
+    var s = f.sideways[k];
+    d = Math.max(d, s[0] + (s[1] + s[2] * Math.sqrt(1 + th * th)) / th);
+  }
+  d = Math.max(d, f.min_distance);
+  viewer.set_property(["Cameras", "default", "rotated", "<object>"], "position",
+                      [d * f.direction[0], d * f.direction[1], d * f.direction[2]]);
+}
+zooFitCamera();"""
+
+
+def page_camera_fit(centres, radii) -> dict | None:
+    """The page's ``ZOO_META.camera`` (``PAGE_FIT_JS``): ``camera_fit`` of the shapes about the centre
+    of their box, with the fixed view direction in the camera's parent frame; None with no shapes."""
+    if len(centres) == 0:
+        return None
+    lo, hi = (centres - radii[:, None]).min(axis=0), (centres + radii[:, None]).max(axis=0)
+    fit = camera_fit(centres - (lo + hi) / 2, radii, FILL * np.tan(np.radians(CAMERA_FOV_DEG) / 2))
+    return {**fit, "min_distance": MIN_DISTANCE, "direction": (CAMERA_ROTATED.T @ VIEW_FROM).tolist()}
 
 
 def _camera_commands(centres, radii, root) -> list[str]:
@@ -94,7 +156,7 @@ def _camera_commands(centres, radii, root) -> list[str]:
     shift = np.eye(4)
     shift[:3, 3] = -(lo + hi) / 2
     half = np.arctan(FILL * np.tan(np.radians(CAMERA_FOV_DEG) / 2))
-    d = max(camera_distance(centres + shift[:3, 3], radii, half), 0.05)
+    d = max(camera_distance(centres + shift[:3, 3], radii, half), MIN_DISTANCE)
     local = CAMERA_ROTATED.T @ (d * VIEW_FROM)  # the camera's position is in its y-up parent frame
     return [pack(SetTransform(shift, MPath(root))),
             pack(SetTransform(np.eye(4), MPath(("Cameras", "default")))),

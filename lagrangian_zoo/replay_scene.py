@@ -31,26 +31,23 @@ def scene_commands(model, gmodel, times, Q, fps: float, traces=(), scene=(), con
     root = ("meshcat", "zoo")
     anim = Animation(default_framerate=fps)
     cmds, shapes = _shape_objects(model, gmodel, Q, root)
-    moves, centres, radii = _animate_shapes(model, gmodel, Q, shapes, anim)
-    cmds += moves
+    cmds += _animate_shapes(model, gmodel, Q, shapes, anim)
     for name, pts in trace_points(model, Q, traces).items():
         line = mg.Line(mg.PointsGeometry(pts.T.astype(np.float32)), mg.LineBasicMaterial(color=TRACE_COLOR))
         cmds.append(pack(SetObject(line, path=MPath(root + (f"trace_{name}",)))))
-        centres.extend(pts)
-        radii.extend([0.0] * len(pts))
     for item in scene:
         cmds += _scenery_commands(item, times, root, anim)
-    cmds.extend(_contact_commands(model, Q, contacts, np.array(centres), np.array(radii), root, anim))
-    cmds.extend(_camera_commands(np.array(centres), np.array(radii), root))
-    cmds.extend(_floor_commands(np.array(centres), np.array(radii), root))
+    centres, radii = framed_points(model, gmodel, Q, traces)
+    cmds.extend(_contact_commands(model, Q, contacts, centres, radii, root, anim))
+    cmds.extend(_camera_commands(centres, radii, root))
+    cmds.extend(_floor_commands(centres, radii, root))
     cmds.append(pack(SetAnimation(anim, play=True, repetitions=1000)))
     return cmds
 
 
 def _shape_objects(model, gmodel, Q, root) -> tuple[list[str], list]:
     """The set_object commands of every visual shape (a box covering other links translucent), and
-    the shapes as (geometry index, node, corners of its box in its frame); a ZooError for a shape the page
-    cannot draw."""
+    the shapes as (geometry index, node); a ZooError for a shape the page cannot draw."""
     cmds, shapes = [], []
     covering = covering_boxes(model, gmodel, Q[0]) if len(Q) else set()
     for i, go in enumerate(gmodel.geometryObjects):
@@ -67,27 +64,40 @@ def _shape_objects(model, gmodel, Q, root) -> tuple[list[str], list]:
         node = MPath(root + (f"g{i}_{go.name}",))
         cmds.append(pack(SetObject(shape, material, node.append("shape"))))
         cmds.append(pack(SetTransform(fix, node.append("shape"))))
-        shapes.append((i, node, corner_points(go.geometry)))
+        shapes.append((i, node))
     return cmds, shapes
 
 
-def _animate_shapes(model, gmodel, Q, shapes, anim) -> tuple[list[str], list, list]:
+def _animate_shapes(model, gmodel, Q, shapes, anim) -> list[str]:
     """Each shape's placement at every configuration of Q into ``anim``; returns the first frame's
-    set_transform commands and, for the camera, the world points of the shapes' box corners at every
-    frame (and their radii, 0)."""
+    set_transform commands."""
     data, gdata = model.createData(), gmodel.createData()
-    cmds, centres, radii = [], [], []
+    cmds = []
     for frame, q in enumerate(Q):
         pin.framesForwardKinematics(model, data, q)
         pin.updateGeometryPlacements(model, data, gmodel, gdata, q)
-        for i, node, corners in shapes:
+        for i, node in shapes:
             T = np.array(gdata.oMg[i].homogeneous)
             anim.at_frame(_Node(node), frame).set_transform(T)
-            centres.extend(corners @ T[:3, :3].T + T[:3, 3])
-            radii.extend([0.0] * len(corners))
             if frame == 0:
                 cmds.append(pack(SetTransform(T, node)))
-    return cmds, centres, radii
+    return cmds
+
+
+def framed_points(model, gmodel, Q, traces=()) -> tuple[np.ndarray, np.ndarray]:
+    """(points (N x 3) [m], radii (N,), all 0) the camera frames: the world corners of every drawn
+    shape's own box (``corner_points``) at every configuration of Q, and the traced frames' paths."""
+    data, gdata = model.createData(), gmodel.createData()
+    corners = [corner_points(go.geometry) for go in gmodel.geometryObjects]
+    points = []
+    for q in Q:
+        pin.framesForwardKinematics(model, data, q)
+        pin.updateGeometryPlacements(model, data, gmodel, gdata, q)
+        for M, c in zip(gdata.oMg, corners):
+            points.append(c @ np.asarray(M.rotation).T + np.asarray(M.translation))
+    points += list(trace_points(model, Q, traces).values())
+    points = np.concatenate(points) if points else np.zeros((0, 3))
+    return points, np.zeros(len(points))
 
 
 def _scenery_commands(item: dict, times, root, anim) -> list[str]:

@@ -9,6 +9,7 @@ a positive control (the same page with the JSON escaping switched off) proves th
 """
 import io
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -142,6 +143,27 @@ FIELDS = ("scenario", "integrator", "coordinate_names", "input_names")
 def base_npz(tmp_path_factory):
     traj = lz.run_scenario("rotary_pendulum", "paper_torque_test", t_final=0.3)
     return traj.save(tmp_path_factory.mktemp("npz") / "base.npz")
+
+
+def test_page_places_its_camera_for_its_window(browser, base_npz, tmp_path):
+    """At load the page's JavaScript (``replay_camera.PAGE_FIT_JS``) puts the camera where
+    ``fit_distance`` says for the window's aspect (480 x 360 here), not where the commands put it
+    (a square window): the camera's position read back from three.js, to 1e-9 relative."""
+    from lagrangian_zoo.replay_camera import fit_distance
+    page_file = tmp_path / "fit.html"
+    write_replay(Trajectory.load(base_npz), page_file, fps=10)
+    meta = json.loads(re.search(r"var ZOO_META = (\{.*?\});\n", page_file.read_text()).group(1))["camera"]
+    page = Page(browser, page_file)
+    try:
+        pos = page.page.evaluate('(() => { const p = viewer.scene_tree.find(["Cameras", "default", "rotated", '
+                                 '"<object>"]).object.position; return [p.x, p.y, p.z]; })()')
+        errors = list(page.errors)
+    finally:
+        page.close()
+    assert errors == [], errors
+    expected = fit_distance(meta, VIEW["width"] / VIEW["height"]) * np.asarray(meta["direction"])
+    np.testing.assert_allclose(pos, expected, rtol=1e-9)
+    assert np.linalg.norm(expected) <= fit_distance(meta, 1.0) * (1 + 1e-12)   # wider than square: never further
 
 
 def _crafted(base, field, value, path):

@@ -169,32 +169,22 @@ def _rotation(quat_xyzw) -> np.ndarray:
                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
-@pytest.mark.parametrize("case", ["paper_torque_test", "swing_up_and_balance", "still upright", "still hanging"])
-def test_replay_camera_sees_every_shape_at_every_frame(framed_trajectories, case):
-    """Every shape, at every frame, lies inside the view of meshcat's default camera as placed by
-    the page's commands, in a window at least as wide as tall (the square pyramid of half-angle
-    fov/2 about the view axis, screen up = world z), and the scene fills most of it (not a small
-    mechanism under a big grid). The camera model is read from meshcat's viewer: a PerspectiveCamera
-    whose vertical field of view is parsed from main.min.js, under a fixed Rx(pi/2), looking at the
-    world origin (its OrbitControls target is never moved). A shape is inside when the 8 corners of
-    its own box are (their hull holds it): sizes from the set_object geometry (meshcat's own
-    box/cylinder/sphere fields), the shape's fixed transform from its set_transform, its pose at
-    every frame from the animation's position and quaternion tracks."""
+def _camera_model():
+    """(tan of meshcat's vertical half field of view, its camera's parent rotation): parsed from
+    main.min.js, a PerspectiveCamera under a fixed Rx(pi/2) looking at the world origin (its
+    OrbitControls target is never moved)."""
     js = _main_js()
     fov = float(re.search(r"create_camera\(\)\{.*?new THREE\.PerspectiveCamera\(([\d.]+),", js).group(1))
     assert 'makeRotationX(Math.PI/2),this.set_transform(["Cameras","default","rotated"]' in js
     assert "controls.target" not in js  # the camera keeps looking at the world origin
-    tan_half = np.tan(np.radians(fov) / 2)
-    cmds = _commands(replay_html(framed_trajectories[case], fps=10))
-    cam_local = next(c["value"] for c in cmds if c["type"] == "set_property" and c["property"] == "position"
-                     and c["path"] == "/Cameras/default/rotated/<object>")
-    rx = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], dtype=float)
-    default = _matrix(cmds, "/Cameras/default")
-    eye = default[:3, :3] @ rx @ np.asarray(cam_local) + default[:3, 3]
-    forward = -eye / np.linalg.norm(eye)
-    right = np.cross(forward, [0.0, 0.0, 1.0])
-    right /= np.linalg.norm(right)
-    up = np.cross(right, forward)
+    return np.tan(np.radians(fov) / 2), np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], dtype=float)
+
+
+def _framed_points(cmds) -> np.ndarray:
+    """World points whose hull holds every shape at every frame: the 8 corners of each shape's own
+    box (sizes from the set_object geometry: meshcat's box/cylinder/sphere fields; the shape's fixed
+    transform from its set_transform), posed by the animation's position and quaternion tracks and
+    moved with the scene root."""
     root = _matrix(cmds, "/meshcat/zoo")
     np.testing.assert_array_equal(_matrix(cmds, "/meshcat/zoo_floor"), root)  # the floor moves with the mechanism
     corners = {}
@@ -205,17 +195,65 @@ def test_replay_camera_sees_every_shape_at_every_frame(framed_trajectories, case
             corners[node] = _corners(c["object"]["geometries"][0]) @ fix[:3, :3].T + fix[:3, 3]
     clips = {c["path"]: c["clip"] for c in cmds[-1]["animations"]}
     assert set(clips) == set(corners)
-    worst = 0.0
+    out = []
     for node, clip in clips.items():
         track = {tr["name"]: tr["keys"] for tr in clip["tracks"]}
         for kp, kq in zip(track[".position"], track[".quaternion"]):
             pts = corners[node] @ _rotation(kq["value"]).T + np.array(kp["value"])
-            rel = pts @ root[:3, :3].T + root[:3, 3] - eye
-            depth = rel @ forward
-            assert np.all(depth > 0)
-            worst = max(worst, float(np.max(np.maximum(np.abs(rel @ right), np.abs(rel @ up)) / depth)))
-    assert worst <= tan_half * (1 + 1e-9), (case, worst / tan_half)
-    assert worst >= 0.8 * tan_half, (case, worst / tan_half)  # fills the view: 0.9 of the half-height by design
+            out.append(pts @ root[:3, :3].T + root[:3, 3])
+    return np.concatenate(out)
+
+
+def _view_fraction(points, eye, tan_v, aspect) -> float:
+    """The largest, over the points, of |x| / (depth tan_h) and |y| / (depth tan_v) for a camera at
+    ``eye`` looking at the origin with world z up in a window of width/height ``aspect``
+    (tan_h = aspect tan_v): <= 1 iff every point is in view."""
+    forward = -eye / np.linalg.norm(eye)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    rel = points - eye
+    depth = rel @ forward
+    assert np.all(depth > 0)
+    sideways = np.max(np.abs(rel @ right) / (depth * aspect * tan_v))
+    return float(max(sideways, np.max(np.abs(rel @ up) / (depth * tan_v))))
+
+
+@pytest.mark.parametrize("case", ["paper_torque_test", "swing_up_and_balance", "still upright", "still hanging"])
+def test_replay_camera_sees_every_shape_at_every_frame(framed_trajectories, case):
+    """Every shape, at every frame, lies inside the view of meshcat's default camera as placed by
+    the page's commands, in a window at least as wide as tall (aspect 1: the square pyramid of
+    half-angle fov/2 about the view axis, screen up = world z), and the scene fills most of it (not
+    a small mechanism under a big grid)."""
+    tan_v, rx = _camera_model()
+    cmds = _commands(replay_html(framed_trajectories[case], fps=10))
+    cam_local = next(c["value"] for c in cmds if c["type"] == "set_property" and c["property"] == "position"
+                     and c["path"] == "/Cameras/default/rotated/<object>")
+    default = _matrix(cmds, "/Cameras/default")
+    eye = default[:3, :3] @ rx @ np.asarray(cam_local) + default[:3, 3]
+    worst = _view_fraction(_framed_points(cmds), eye, tan_v, 1.0)
+    assert worst <= 1 + 1e-9, (case, worst)
+    assert worst >= 0.8, (case, worst)  # fills the view: 0.9 of the half-height by design
+
+
+@pytest.mark.parametrize("aspect", [0.6, 1.0, 1.5, 2.4])
+def test_page_places_the_camera_for_its_window(framed_trajectories, aspect):
+    """The page moves the camera for its own window's shape at load (``PAGE_FIT_JS`` evaluating
+    ``ZOO_META.camera``; ``fit_distance`` is the same formula in Python): at every aspect every
+    shape is in view and fills at least 0.8 of the limiting side; at aspect 1 it is where the
+    commands put it. (That the page's JavaScript does what fit_distance says is test_browser's.)"""
+    from lagrangian_zoo.replay_camera import fit_distance
+    tan_v, rx = _camera_model()
+    page = replay_html(framed_trajectories["paper_torque_test"], fps=10)
+    meta = json.loads(re.search(r"var ZOO_META = (\{.*?\});\n", page).group(1))["camera"]
+    cmds = _commands(page)
+    eye = rx @ (fit_distance(meta, aspect) * np.asarray(meta["direction"]))
+    worst = _view_fraction(_framed_points(cmds), eye, tan_v, aspect)
+    assert 0.8 <= worst <= 1 + 1e-9, (aspect, worst)
+    if aspect == 1.0:
+        cam_local = next(c["value"] for c in cmds if c["type"] == "set_property" and c["property"] == "position"
+                         and c["path"] == "/Cameras/default/rotated/<object>")
+        np.testing.assert_allclose(rx @ np.asarray(cam_local), eye, rtol=1e-12)
 
 
 def test_caption_tells_how_the_animation_plays(torque_test):
