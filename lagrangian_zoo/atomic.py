@@ -20,6 +20,8 @@ import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
+from .interrupts import raise_if_interrupted
+
 TMP_SUFFIX = ".tmp"
 
 
@@ -115,6 +117,7 @@ def _write_replace(path, folder, fd, tmp, mode, encoding):
             yield f
             f.flush()
             os.fsync(f.fileno())
+        raise_if_interrupted()   # a signal some library swallowed during the write: no file
         os.replace(tmp, path)
     except BaseException:  # KeyboardInterrupt and the CLI's SIGTERM exception too
         if fd is not None:

@@ -269,3 +269,26 @@ def test_every_output_of_the_library_goes_through_atomic_output():
         (1, "write_text"), (2, "open(..., 'w')"), (3, "savefig"), (4, "savez")]
     assert _raw_writes("with atomic_output(p) as f:\n    fig.savefig(f)\n"
                        "write_text(p, 'x')\nopen(p)\ntraj.save(p)") == []
+
+
+@pytest.mark.parametrize("sig,exc", [(signal.SIGTERM, "Terminated"), (signal.SIGINT, "KeyboardInterrupt")])
+def test_a_signal_a_library_swallows_still_ends_the_command_and_writes_no_file(tmp_path, sig, exc):
+    """trimesh (under yourdfpy) wraps its optional imports in ``except BaseException``: a SIGTERM or
+    Ctrl-C landing there was lost, and the command ran on and wrote its output with exit 0 (found
+    with the CLI interrupted 1.6 s after start). Here a stand-in library swallows the signal's
+    exception; the write that follows must not commit, and the block must still raise it."""
+    from lagrangian_zoo import interrupts
+    target = tmp_path / "out.txt"
+    with pytest.raises(BaseException) as caught:
+        with interrupts.sigterm_raises():
+            try:                                   # the library that swallows everything
+                os.kill(os.getpid(), sig)
+                time.sleep(1.0)                    # the handler runs here
+            except BaseException:
+                pass
+            write_text(target, "must not appear")
+    assert type(caught.value).__name__ == exc
+    assert _listing(tmp_path) == []
+    with interrupts.sigterm_raises():              # the next block starts clean
+        write_text(target, "fine")
+    assert target.read_text() == "fine"
