@@ -12,7 +12,7 @@ if [ ! -x "$VENV/bin/python" ]; then
     python3 -m venv "$VENV"
 fi
 . "$VENV/bin/activate"
-python -m pip install --quiet --disable-pip-version-check -c ci/min-versions.txt -e . pytest hypothesis mujoco
+python -m pip install --quiet --disable-pip-version-check -c ci/min-versions.txt -e . pytest pytest-xdist hypothesis mujoco
 # every pin really installed (a constraint pip could not honour would have failed above; this also
 # catches a dependency missing from the file)
 python - <<'PY'
