@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import ZooError
+from .errors import StateError, ZooError
 
 # Breakpoints are materialised as a list: a control rate so high that there would be more of them
 # than this is refused (it would exhaust memory; no mechanism here needs more than ~1e4 per second).
@@ -118,3 +118,24 @@ class Continuous:
     def reset(self):
         if hasattr(self.law, "reset"):
             self.law.reset()
+
+
+def as_inputs(inputs, nu: int):
+    """Accept what a user is likely to pass: None (zero), an input object of lagrangian_zoo.inputs,
+    a constant vector, or a plain function u(t, q, v) (treated as a continuous-time law)."""
+    if inputs is None:
+        return Zero(nu)
+    if hasattr(inputs, "breakpoints") and hasattr(inputs, "hold"):
+        return inputs
+    if callable(inputs):
+        return Continuous(inputs)
+    try:
+        value = np.asarray(inputs, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise ZooError(f"inputs must be None, a vector of {nu} numbers, a function u(t, q, v) or an "
+                       f"object of lagrangian_zoo.inputs; got {inputs!r}") from None
+    return Constant(value) if value.size == nu else _bad_size(value, nu)
+
+
+def _bad_size(value, nu):
+    raise StateError(f"constant input has {value.size} entries; this plant has {nu} actuated inputs")
