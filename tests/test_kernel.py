@@ -228,7 +228,7 @@ def test_the_cache_key_follows_the_source(tmp_path, monkeypatch):
     first = kernel.library_path()
     src = tmp_path / "rk4_kernel.cpp"
     src.write_text(kernel.SOURCE.read_text() + "\n// changed\n")
-    monkeypatch.setattr(kernel, "SOURCE", src)
+    monkeypatch.setattr(kernel.cache, "SOURCE", src)   # the key is computed in kernel/cache.py
     assert kernel.library_path() != first and kernel.library_path().parent == tmp_path
 
 
