@@ -111,7 +111,7 @@ class Plant:
             raise StateError(f"input u must be {self.nu} numbers, got {u!r}") from None
         if u.size != self.nu:
             raise StateError(f"input u has {u.size} entries; this plant has {self.nu} actuated inputs")
-        if not np.all(np.isfinite(u)):
+        if not np.isfinite(u).all():      # the method: np.all's dispatch costs more, once per control sample
             raise StateError(f"input u has non-finite entries: {u.tolist()}")
         return u
 

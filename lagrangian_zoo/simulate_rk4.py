@@ -13,45 +13,48 @@ import pinocchio as pin
 from . import kernel
 from .divergence import MAX_SPEED, Stop, diverging, offending
 from .integrators.rk4 import manifold_step
-from .integrators.timegrid import segment_end
 from .single_run import ChartRHS
 
 
 class CompiledSegments:
-    """The compiled kernel's RK4 over held input segments of one plant. The plant's description and
-    friction arrays are taken once per run: a zero-order-hold controller at a few steps per sample
-    calls ``run`` once per sample, so what it costs in Python is the controller rate's overhead."""
+    """The compiled kernel's RK4 over held input segments of one plant (``kernel.HeldSegments``: the
+    call prepared once per run, samples written into the record in place). A zero-order-hold
+    controller at a few steps per sample calls ``run`` once per sample, so its Python per call is the
+    controller rate's overhead over a passive run (measured by ``bench_rate``)."""
 
-    def __init__(self, compiled, plant):
-        self.compiled, self.plant = compiled, plant
-        damping, coulomb, self.v_eps = kernel.friction_arrays(plant)
-        self.damping, self.coulomb = damping[None], None if coulomb is None else coulomb[None]
+    def __init__(self, compiled, plant, steps, on_grid, segment):
+        self.plant, self.steps = plant, steps
+        damping, coulomb, v_eps = kernel.friction_arrays(plant)
         self.desc = kernel.describe(plant)
+        self.held = kernel.HeldSegments(compiled, steps, damping, coulomb, v_eps, self.desc, MAX_SPEED)
+        # for each step, the index of the next step starting on the grid (samples recorded before it)
+        self.grid_steps = np.flatnonzero(on_grid[:-1]).astype(np.int32)
+        # the steps where a new input segment starts (``segment_end`` without a Python loop per step)
+        self.changes = np.flatnonzero(np.diff(segment)) + 1
+        self.last = len(steps) - 1
 
-    def run(self, steps, segment, on_grid, k, u_held, state, record):
+    def _segment_end(self, k) -> int:
+        j = self.changes.searchsorted(k, side="right")
+        return min(int(self.changes[j]), self.last) if j < self.changes.size else self.last
+
+    def run(self, k, u_held, state, record):
         """RK4 steps k, k+1, ... of one held input segment. Records the samples on the grid before
         each step, as the Python loop does. Returns the index of the segment's last step end (the next
         loop index), or None when a step diverged: the state and record are then those before that
         step (state["step"]), which the Python loop redoes to report it."""
-        k_end = segment_end(segment, k)
-        plant, desc = self.plant, self.desc
-        tau = (plant.B @ u_held)[None]
-        Q = np.array(state["q"], dtype=float)[None]
-        V = np.array(state["v"], dtype=float)[None]
-        W = np.array(state["W"], dtype=float)[None]
+        k_end = self._segment_end(k)
+        steps, held, plant = self.steps, self.held, self.plant
+        held.tau[0] = plant.B @ u_held
+        held.Q[0], held.V[0], held.W[0] = state["q"], state["v"], state["W"]
         while k < k_end:
             k1 = min(k_end, k + kernel.CHUNK)
-            hs, ts = np.diff(steps[k:k1 + 1]), steps[k:k1]
-            rel = np.flatnonzero(on_grid[k:k1])
-            pm = kernel.prescribed_table(plant, ts, hs) if desc.prescribed else None
-            Qr, Vr, Wr, Er, fail = self.compiled.rk4(Q, V, W, tau, self.damping, self.coulomb, self.v_eps, hs, rel,
-                                                     energy=True, max_speed=MAX_SPEED, desc=desc, ts=ts, pm=pm)
-            bad = int(fail[0])
-            keep = slice(None) if bad < 0 else rel < bad
-            idx = rel[keep]
-            record.extend(steps[k + idx], Qr[keep, 0], Vr[keep, 0], np.broadcast_to(u_held, (idx.size, plant.nu)),
-                          Wr[keep, 0], Er[keep, 0].sum(axis=1), Er[keep, 0, 0])
-            state["q"], state["v"], state["W"] = Q[0].copy(), V[0].copy(), W[0].copy()
+            g = self.grid_steps
+            pm = kernel.prescribed_table(plant, steps[k:k1], np.diff(steps[k:k1 + 1])) if self.desc.prescribed else None
+            bad, rel = held.run(k, k1, g[g.searchsorted(k):g.searchsorted(k1)], record, pm)
+            kept = rel if bad < 0 else rel[rel < bad]
+            record.commit(steps[k + kept], u_held)
+            # views of the stepper's state (the next segment starts from them; a Python step replaces them)
+            state["q"], state["v"], state["W"] = held.Q[0], held.V[0], held.W[0]
             if bad >= 0:
                 state["step"], state["t"] = k + bad, steps[k + bad]
                 return None
@@ -83,7 +86,7 @@ def run_rk4(plant, run, steps, segment, on_grid, box):
     compiled = kernel.for_plant(plant, run.inputs.hold)   # None: the Python step does every step
     box["path"] = ("compiled RK4 kernel" if compiled is not None
                    else f"Python RK4 ({kernel.why_not(plant, run.inputs.hold)})")
-    segments = CompiledSegments(compiled, plant) if compiled is not None else None
+    segments = CompiledSegments(compiled, plant, steps, on_grid, segment) if compiled is not None else None
     rate = ChartRHS(plant).rows(run.current_u)
     state, last = run.state, len(steps) - 1
     current_seg, k = -1, -1
@@ -95,7 +98,7 @@ def run_rk4(plant, run, steps, segment, on_grid, box):
             run.hold(t)
             current_seg = segment[k]
             if segments is not None and k < last:
-                done = segments.run(steps, segment, on_grid, k, run.u_held, state, run.record)
+                done = segments.run(k, run.u_held, state, run.record)
                 if done is not None:       # else it diverged at step k: the Python step below reports it
                     k = done - 1
                     continue

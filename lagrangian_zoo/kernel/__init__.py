@@ -48,7 +48,7 @@ from .building import BUILD_TIMEOUT, build, stopwatch  # noqa: F401 - the kernel
 from .cache import (ABI_VERSION, DEFINES, FLAGS, SOURCE, _lock_path, _sha256, cache_dir, command,  # noqa: F401
                     compiler, library_path, manifest_path, pin_prefix, verify)
 from .elements import describe, prescribed_table  # noqa: F401 - the kernel's plant descriptions
-from .model import AXIS_KINDS, KIND_CODES, Model  # noqa: F401
+from .model import AXIS_KINDS, KIND_CODES, HeldSegments, Model  # noqa: F401
 
 MODES = ("auto", "off", "require")
 # trajectory-steps per kernel call (~2 s at the kernel's speed): simulate and the batch engine split

@@ -179,3 +179,73 @@ def _components(desc, par, ts, pm, nsteps):
             raise ZooError("prescribed motion needs its table at every step (elements.prescribed_table)")
         pm = np.ascontiguousarray(pm, dtype=float)
     return np.ascontiguousarray(desc.ints, dtype=np.int32), par, ts, pm
+
+
+class HeldSegments:
+    """One trajectory stepped by the kernel over held-input segments of a fixed step grid, with the
+    call's arguments prepared once per run: per segment only the input torque, the step range and
+    the record's rows change. A zero-order-hold controller calls ``run`` once per sample, a few
+    steps each, so what a call costs in Python is the controller rate's overhead (``bench_rate``).
+
+    steps: the step ends [s] (len n + 1); the state (q, v, W) lives in ``Q``, ``V``, ``W`` (1, ...);
+    samples go straight into a ``recording.Record``'s buffers."""
+
+    def __init__(self, km: Model, steps, damping, coulomb, v_eps, desc, max_speed):
+        self.km, self.lib, self.max_speed = km, km.lib, float(max_speed)
+        self.Q, self.V, self.W = np.zeros((1, km.nq)), np.zeros((1, km.nv)), np.zeros((1, 3))
+        self.tau = np.zeros((1, km.nv))
+        self.damping = np.ascontiguousarray(np.atleast_2d(damping), dtype=float)
+        self.mu = None if coulomb is None else np.ascontiguousarray(np.atleast_2d(coulomb), dtype=float)
+        self.eps = np.ascontiguousarray(np.atleast_1d(v_eps), dtype=float)
+        self.ts = np.ascontiguousarray(steps[:-1], dtype=float)
+        self.hs = np.ascontiguousarray(np.diff(steps), dtype=float)
+        self.ints = self.par = None
+        if desc is not None:
+            self.ints = np.ascontiguousarray(desc.ints, dtype=np.int32)
+            self.par = np.ascontiguousarray(np.atleast_2d(desc.par), dtype=float)
+            if self.par.shape[1] == 0:      # a valid pointer (see _components)
+                self.par = np.zeros((1, 1))
+        self.fail = np.empty(1, dtype=np.int32)
+        self.err = ctypes.create_string_buffer(512)
+        self.rel = np.empty(0, dtype=np.int32)
+        # the addresses, taken once: ``ndarray.ctypes`` costs ~1.5 us a call, ~15 per call of lz_rk4
+        mu, ints, par = self.mu, self.ints, self.par
+        self._head = (km.handle, 1, 1, _ptr(self.Q), _ptr(self.V), _ptr(self.W), _ptr(self.tau), 1,
+                      _ptr(self.damping), 1, _ptr(mu), 0 if mu is None else 1, _ptr(self.eps), 1, _ptr(ints),
+                      0 if ints is None else ints.size, _ptr(par), 0 if par is None else 1,
+                      0 if par is None else par.shape[1])
+        self._ts, self._hs, self._fail = _ptr(self.ts), _ptr(self.hs), _ptr(self.fail)
+        self._record, self._rel = (None, None), _ptr(self.rel)
+
+    def _relative(self, idx, k):
+        """idx - k as the int32 record indices of a call, in a buffer of this stepper (reused)."""
+        if self.rel.size < idx.size:
+            self.rel = np.empty(max(idx.size, 2 * self.rel.size), dtype=np.int32)
+            self._rel = _ptr(self.rel)
+        rel = self.rel[:idx.size]
+        np.subtract(idx, k, out=rel)
+        return rel
+
+    def _record_ptrs(self, record):
+        """The base addresses of a Record's q, v, work and parts buffers (again when they grew)."""
+        if self._record[0] is not record.data:
+            d = record.data
+            self._record = (d, (_ptr(d["q"]), _ptr(d["v"]), _ptr(d["work"]), _ptr(d["parts"])))
+        return self._record[1]
+
+    def run(self, k, k1, idx, record, pm=None):
+        """Steps k .. k1 - 1 from the state in Q, V, W (updated in place), recording the state before
+        each step idx[j] (ascending, in [k, k1)) into ``record`` from its reserved row on
+        (``Record.reserve``; the energies into its parts). pm: the prescribed motion's table of these
+        steps, or None. Returns (the step, relative to k, the row diverged at, before which it
+        stopped, else -1; the record indices idx - k)."""
+        nq, nv = self.km.nq, self.km.nv
+        rel = self._relative(idx, k)
+        i = record.reserve(rel.size)
+        q, v, w, e = self._record_ptrs(record)
+        rc = self.lib.lz_rk4(*self._head, _ptr(pm), k1 - k, self._ts + 8 * k, self._hs + 8 * k, rel.size, self._rel,
+                             q + 8 * nq * i, v + 8 * nv * i, w + 24 * i, e + 16 * i, self.max_speed, self._fail,
+                             self.err, 512)
+        if rc < 0:
+            raise ZooError(f"the kernel refused the plant's description: {self.err.value.decode()}")
+        return int(self.fail[0]), rel

@@ -1,0 +1,38 @@
+"""Print what a zero-order-hold controller costs over a passive run (``lagrangian_zoo.bench_rate``).
+
+    python scripts/bench_controller_rate.py [NAME ...] [--rate HZ] [--t-final S] [--repeats N] [--json]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from lagrangian_zoo.bench_rate import DEFAULT_MECHANISMS, controller_rate_section
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("names", nargs="*", help=f"mechanisms (default: {' '.join(DEFAULT_MECHANISMS)})")
+    ap.add_argument("--rate", type=float, default=250.0, help="control rate [Hz] (default 250)")
+    ap.add_argument("--t-final", type=float, default=2.0, help="simulated time per run [s] (default 2)")
+    ap.add_argument("--repeats", type=int, default=5, help="timed runs per figure, the shortest counts (default 5)")
+    ap.add_argument("--json", action="store_true", help="print the section as JSON")
+    args = ap.parse_args(argv)
+    section = controller_rate_section(args.names or DEFAULT_MECHANISMS, args.rate, args.t_final, args.repeats,
+                                      log=lambda s: print(s, file=sys.stderr, flush=True))
+    if args.json:
+        print(json.dumps(section, indent=1))
+        return 0
+    print(f"controller at {section['rate_hz']:g} Hz ({section['controller']}); clock: {section['clock']}")
+    print(f"{'mechanism':16s} {'dt [s]':>8s} {'steps/sample':>12s} {'passive steps/s':>16s} "
+          f"{'controlled steps/s':>19s} {'overhead':>9s} {'us/sample':>9s}  path")
+    for name, r in section["mechanisms"].items():
+        print(f"{name:16s} {r['dt']:8.2g} {r['steps_per_sample']:12.1f} {r['passive_steps_per_s']:16,d} "
+              f"{r['controlled_steps_per_s']:19,d} {r['overhead_percent']:8.1f}% {r['overhead_us_per_sample']:9.1f}  "
+              f"{r['path_controlled']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
