@@ -7,28 +7,14 @@ import copy
 import numpy as np
 
 from .errors import StateError, ZooError
-from .inputs import Constant, PiecewiseConstant, as_inputs
+from .inputs import Constant, Continuous, PiecewiseConstant, as_inputs
 from .integrators.timegrid import TIME_EPS
 
 
-class BatchContinuous:
+class BatchContinuous(Continuous):
     """A continuous-time law on the whole batch: ``law(t, Q (B, nq), V (B, nv)) -> (B, nu)``,
-    evaluated at every stage."""
-    hold = False
+    evaluated at every stage (``inputs.Continuous`` on arrays of rows)."""
     batched = True
-
-    def __init__(self, law):
-        self.law = law
-
-    def breakpoints(self, t0, t1):
-        return []
-
-    def __call__(self, t, Q, V):
-        return self.law(t, Q, V)
-
-    def reset(self):
-        if hasattr(self.law, "reset"):
-            self.law.reset()
 
 
 class BatchZeroOrderHold(BatchContinuous):

@@ -93,3 +93,15 @@ def controller_rate_section(names=DEFAULT_MECHANISMS, rate: float = 250.0, t_fin
             log(f"controller rate: {name}")
         out["mechanisms"][name] = controller_rate(name, rate, t_final, repeats)
     return out
+
+
+def format_section(section: dict) -> str:
+    """The section as a text table, one row per mechanism."""
+    lines = [f"controller at {section['rate_hz']:g} Hz ({section['controller']}); clock: {section['clock']}",
+             f"{'mechanism':16s} {'dt [s]':>8s} {'steps/sample':>12s} {'passive steps/s':>16s} "
+             f"{'controlled steps/s':>19s} {'overhead':>9s} {'us/sample':>9s}  path"]
+    for name, r in section["mechanisms"].items():
+        lines.append(f"{name:16s} {r['dt']:8.2g} {r['steps_per_sample']:12.1f} {r['passive_steps_per_s']:16,d} "
+                     f"{r['controlled_steps_per_s']:19,d} {r['overhead_percent']:8.1f}% "
+                     f"{r['overhead_us_per_sample']:9.1f}  {r['path_controlled']}")
+    return "\n".join(lines)

@@ -8,7 +8,7 @@ import argparse
 import json
 import sys
 
-from lagrangian_zoo.bench_rate import DEFAULT_MECHANISMS, controller_rate_section
+from lagrangian_zoo.bench_rate import DEFAULT_MECHANISMS, controller_rate_section, format_section
 
 
 def main(argv=None) -> int:
@@ -24,13 +24,7 @@ def main(argv=None) -> int:
     if args.json:
         print(json.dumps(section, indent=1))
         return 0
-    print(f"controller at {section['rate_hz']:g} Hz ({section['controller']}); clock: {section['clock']}")
-    print(f"{'mechanism':16s} {'dt [s]':>8s} {'steps/sample':>12s} {'passive steps/s':>16s} "
-          f"{'controlled steps/s':>19s} {'overhead':>9s} {'us/sample':>9s}  path")
-    for name, r in section["mechanisms"].items():
-        print(f"{name:16s} {r['dt']:8.2g} {r['steps_per_sample']:12.1f} {r['passive_steps_per_s']:16,d} "
-              f"{r['controlled_steps_per_s']:19,d} {r['overhead_percent']:8.1f}% {r['overhead_us_per_sample']:9.1f}  "
-              f"{r['path_controlled']}")
+    print(format_section(section))
     return 0
 
 
