@@ -27,15 +27,18 @@ class CompiledSegments:
         damping, coulomb, v_eps = kernel.friction_arrays(plant)
         self.desc = kernel.describe(plant)
         self.held = kernel.HeldSegments(compiled, steps, damping, coulomb, v_eps, self.desc, MAX_SPEED)
-        # for each step, the index of the next step starting on the grid (samples recorded before it)
+        # every step starts on the recording grid unless a breakpoint falls between grid samples
+        self.every_step = bool(np.all(on_grid[:-1]))
         self.grid_steps = np.flatnonzero(on_grid[:-1]).astype(np.int32)
-        # the steps where a new input segment starts (``segment_end`` without a Python loop per step)
-        self.changes = np.flatnonzero(np.diff(segment)) + 1
         self.last = len(steps) - 1
+        # the steps where a new input segment starts, walked by a cursor (run is called in step order)
+        self.changes = (np.flatnonzero(np.diff(segment)) + 1).tolist() + [self.last]
+        self._next = 0
 
     def _segment_end(self, k) -> int:
-        j = self.changes.searchsorted(k, side="right")
-        return min(int(self.changes[j]), self.last) if j < self.changes.size else self.last
+        while self.changes[self._next] <= k:
+            self._next += 1
+        return min(self.changes[self._next], self.last)
 
     def run(self, k, u_held, state, record):
         """RK4 steps k, k+1, ... of one held input segment. Records the samples on the grid before
@@ -48,11 +51,14 @@ class CompiledSegments:
         held.Q[0], held.V[0], held.W[0] = state["q"], state["v"], state["W"]
         while k < k_end:
             k1 = min(k_end, k + kernel.CHUNK)
-            g = self.grid_steps
             pm = kernel.prescribed_table(plant, steps[k:k1], np.diff(steps[k:k1 + 1])) if self.desc.prescribed else None
-            bad, rel = held.run(k, k1, g[g.searchsorted(k):g.searchsorted(k1)], record, pm)
-            kept = rel if bad < 0 else rel[rel < bad]
-            record.commit(steps[k + kept], u_held)
+            if self.every_step:
+                bad = held.run_steps(k, k1, record, pm)
+                record.commit(steps[k:k1 if bad < 0 else k + bad], u_held)
+            else:
+                g = self.grid_steps
+                bad, rel = held.run(k, k1, g[g.searchsorted(k):g.searchsorted(k1)], record, pm)
+                record.commit(steps[k + (rel if bad < 0 else rel[rel < bad])], u_held)
             # views of the stepper's state (the next segment starts from them; a Python step replaces them)
             state["q"], state["v"], state["W"] = held.Q[0], held.V[0], held.W[0]
             if bad >= 0:

@@ -46,13 +46,13 @@ def test_zoh_controller_runs_one_kernel_call_per_hold_interval(monkeypatch):
     mech = lz.load("twip")
     _, plant, q0, v0 = scenario_setup(mech, mech.spec.scenario("passive", mech))
     calls = []
-    run = kernel_model.HeldSegments.run
+    call = kernel_model.HeldSegments._call       # every lz_rk4 call of a held segment goes through it
 
     def counted(self, *args, **kwargs):
         calls.append(args[:2])          # (k, k1): the steps of this call
-        return run(self, *args, **kwargs)
+        return call(self, *args, **kwargs)
 
-    monkeypatch.setattr(kernel_model.HeldSegments, "run", counted)
+    monkeypatch.setattr(kernel_model.HeldSegments, "_call", counted)
     law = Feedback(plant, 0.05)
     res = simulate(plant, q0, v0, T_FINAL, inputs=ZeroOrderHold(law, PERIOD), dt=DT)
     n_samples = round(T_FINAL / PERIOD)
@@ -82,3 +82,22 @@ def test_controller_rate_section_times_both_runs_on_the_kernel():
     assert r["steps"] == round(0.1 / r["dt"]) and r["steps_per_sample"] == pytest.approx(1 / (250.0 * r["dt"]))
     assert r["passive_steps_per_s"] > 0 and r["controlled_steps_per_s"] > 0
     assert np.isfinite(r["overhead_percent"]) and r["meets_limit"] == (r["overhead_percent"] <= 20.0)
+
+
+def test_hold_intervals_off_the_recording_grid(monkeypatch):
+    """A 3.5 ms period on a 1 ms grid: the steps split at each sample (steps that start between
+    grid samples are not recorded). The compiled segments against the Python RK4 loop (the
+    reference of tests/test_kernel.py, LAGRANGIAN_ZOO_KERNEL=off) to KERNEL_TOL."""
+    mech = lz.load("twip")
+    _, plant, q0, v0 = scenario_setup(mech, mech.spec.scenario("passive", mech))
+
+    def run():
+        return simulate(plant, q0, v0, T_FINAL, inputs=ZeroOrderHold(Feedback(plant, 0.05), 0.0035), dt=DT)
+
+    compiled = run()
+    monkeypatch.setenv("LAGRANGIAN_ZOO_KERNEL", "off")
+    python = run()
+    assert compiled["path"] == "compiled RK4 kernel" and python["path"].startswith("Python RK4")
+    assert len(compiled["t"]) == round(T_FINAL / DT) + 1
+    for key in ("t", "q", "v", "u", "energy", "work_input", "work_friction", "work_external"):
+        np.testing.assert_allclose(compiled[key], python[key], rtol=0, atol=KERNEL_TOL, err_msg=key)

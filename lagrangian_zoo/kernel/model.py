@@ -215,7 +215,8 @@ class HeldSegments:
                       0 if ints is None else ints.size, _ptr(par), 0 if par is None else 1,
                       0 if par is None else par.shape[1])
         self._ts, self._hs, self._fail = _ptr(self.ts), _ptr(self.hs), _ptr(self.fail)
-        self._record, self._rel = (None, None), _ptr(self.rel)
+        self.every = np.arange(0, dtype=np.int32)
+        self._record, self._rel, self._every = (None, None), _ptr(self.rel), _ptr(self.every)
 
     def _relative(self, idx, k):
         """idx - k as the int32 record indices of a call, in a buffer of this stepper (reused)."""
@@ -239,13 +240,24 @@ class HeldSegments:
         (``Record.reserve``; the energies into its parts). pm: the prescribed motion's table of these
         steps, or None. Returns (the step, relative to k, the row diverged at, before which it
         stopped, else -1; the record indices idx - k)."""
-        nq, nv = self.km.nq, self.km.nv
         rel = self._relative(idx, k)
-        i = record.reserve(rel.size)
+        return self._call(k, k1, rel.size, self._rel, record, pm), rel
+
+    def run_steps(self, k, k1, record, pm=None) -> int:
+        """``run`` recording the state before every step k .. k1 - 1 (a grid without off-grid
+        breakpoints: no index array to build). Returns the step a row diverged at, else -1."""
+        if self.every.size < k1 - k:
+            self.every = np.arange(max(k1 - k, 2 * self.every.size), dtype=np.int32)
+            self._every = _ptr(self.every)
+        return self._call(k, k1, k1 - k, self._every, record, pm)
+
+    def _call(self, k, k1, nrec, rel_ptr, record, pm):
+        nq, nv = self.km.nq, self.km.nv
+        i = record.reserve(nrec)
         q, v, w, e = self._record_ptrs(record)
-        rc = self.lib.lz_rk4(*self._head, _ptr(pm), k1 - k, self._ts + 8 * k, self._hs + 8 * k, rel.size, self._rel,
+        rc = self.lib.lz_rk4(*self._head, _ptr(pm), k1 - k, self._ts + 8 * k, self._hs + 8 * k, nrec, rel_ptr,
                              q + 8 * nq * i, v + 8 * nv * i, w + 24 * i, e + 16 * i, self.max_speed, self._fail,
                              self.err, 512)
         if rc < 0:
             raise ZooError(f"the kernel refused the plant's description: {self.err.value.decode()}")
-        return int(self.fail[0]), rel
+        return int(self.fail[0])
