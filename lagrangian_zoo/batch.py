@@ -208,6 +208,7 @@ class _Loop:
     def __init__(self, rhs, Q0, V0, u_obj, rec, progress):
         self.rhs, self.u_obj, self.rec, self.progress = rhs, u_obj, rec, progress
         self.state = {"Q": Q0.copy(), "V": V0.copy(), "W": np.zeros((rhs.B, 3)), "U": None}
+        self.calls, self.reached = 0, 0.0       # right-hand side evaluations; furthest time [s] (progress)
 
     def u_of(self, t, Q, V):
         """The batch's inputs (B, nu) at (t, Q, V), checked: a non-finite row is bad input, or divergence."""
@@ -229,6 +230,13 @@ class _Loop:
 
     def hold(self, t):
         self.state["U"] = self.u_of(t, self.state["Q"], self.state["V"])
+
+    def tick(self, t, every=256):
+        """Report progress (the furthest time reached) every ``every`` right-hand side evaluations."""
+        self.calls += 1
+        if self.progress is not None and self.calls % every == 0:
+            self.reached = max(self.reached, t)
+            self.progress(self.reached / self.rec.times[-1])
 
     def push(self, t, Q, V, W):
         if self.rec.wants(t):
@@ -292,6 +300,7 @@ def _adaptive_chart(loop, t, tb, samples, rtol, atol, max_step):
         K = rhs(tt, Y, Qa, loop.current_u)
         if not np.all(np.isfinite(K)):
             bad.setdefault("t", tt)
+        loop.tick(tt)
         return K
 
     mine = np.clip(samples[(samples >= t - TIME_EPS) & (samples <= tb + TIME_EPS)], t, tb)

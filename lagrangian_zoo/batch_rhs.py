@@ -99,7 +99,7 @@ class _Group:
 
 
 class BatchRHS:
-    """y = (delta, v, W_in, W_fr, W_ext) per row, in the chart at Qa; as ``simulate._RHS``."""
+    """y = (delta, v, W_in, W_fr, W_ext) per row, in the chart at Qa; as ``single_run.ChartRHS``."""
 
     def __init__(self, plants, threads: int = 1):
         self.plants = plants
