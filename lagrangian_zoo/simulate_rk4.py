@@ -20,7 +20,7 @@ class CompiledSegments:
     """The compiled kernel's RK4 over held input segments of one plant (``kernel.HeldSegments``: the
     call prepared once per run, samples written into the record in place). A zero-order-hold
     controller at a few steps per sample calls ``run`` once per sample, so its Python per call is the
-    controller rate's overhead over a passive run (measured by ``bench_rate``)."""
+    controller rate's overhead over a passive run (measured by ``bench.controller_rate``)."""
 
     def __init__(self, compiled, plant, steps, on_grid, segment):
         self.plant, self.steps = plant, steps

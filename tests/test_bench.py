@@ -60,6 +60,11 @@ def test_bench_quick_json_structure_and_agreement(capsys):
             assert isinstance(e["ratio_vs_mujoco"], float) and e["ratio_vs_mujoco"] > 0, (name, role)
             assert e["path"].startswith(("compiled", "python")) and 0 < e["steps"] <= e["scenario_steps"]
     assert res["scenarios"]["twip"]["controlled"]["scenario"] == "balance"
+    rate = res["controller_rate"]
+    assert rate["rate_hz"] == 250.0 and set(rate["mechanisms"]) == set(list_mechanisms())
+    for name, r in rate["mechanisms"].items():   # both runs on the kernel: the overhead is the controller's
+        assert r["passive_steps_per_s"] > 0 and r["controlled_steps_per_s"] > 0, name
+        assert r["path_passive"].startswith("compiled") and r["path_controlled"].startswith("compiled"), name
     assert res["scenarios"]["rotary_pendulum"]["controlled"]["scenario"] == "swing_up_and_balance"
     # progress: one line per item on stderr, none on stdout (which is the JSON alone)
     lines = captured.err.strip().splitlines()
@@ -67,7 +72,7 @@ def test_bench_quick_json_structure_and_agreement(capsys):
 
 
 TINY = dict(single_t=0.05, batch_B=3, batch_steps=20, wp_B=2, wp_T=0.05, repeats=1, real_B=1, real_budget=0.01,
-            scenario_budget=0.01, python_budget=0.01, wp_budget=0.01)
+            scenario_budget=0.01, python_budget=0.01, wp_budget=0.01, rate_t=0.01, rate_repeats=1)
 
 
 def _tiny(monkeypatch):

@@ -12,7 +12,7 @@ import pytest
 import lagrangian_zoo as lz
 from reference_step import rk4_run
 from lagrangian_zoo import kernel
-from lagrangian_zoo.bench_rate import controller_rate_section
+from lagrangian_zoo.bench.controller_rate import controller_rate_section
 from lagrangian_zoo.inputs import ZeroOrderHold
 from lagrangian_zoo.kernel import model as kernel_model
 from lagrangian_zoo.run import scenario_setup
@@ -74,7 +74,7 @@ def test_zoh_controller_runs_one_kernel_call_per_hold_interval(monkeypatch):
 
 
 def test_controller_rate_section_times_both_runs_on_the_kernel():
-    """The bench section (lagrangian_zoo.bench_rate) on a short horizon: both runs on the compiled
+    """The bench section (lagrangian_zoo.bench.controller_rate) on a short horizon: both runs on the compiled
     kernel, the step counts of the horizon and the rate, figures that are rates."""
     section = controller_rate_section(("rotary_pendulum",), rate=250.0, t_final=0.1, repeats=1)
     r = section["mechanisms"]["rotary_pendulum"]

@@ -42,10 +42,14 @@ cannot say, so only costs are compared, never trajectories):
                   they take (reported), vs rollout and an mj_step loop;
   scenarios       every mechanism's ``passive`` and main controlled scenario (``controlled_scenario``)
                   in ``simulate`` vs MuJoCo, steps/s and ``ratio_vs_mujoco``.
+And one section of this project alone (``bench.controller_rate``, CPU time):
+  controller_rate every mechanism's passive run with and without a 250 Hz zero-order-hold controller:
+                  the controller's overhead [%] and its cost per control sample [us].
 
 Files: ``pair`` (the URDF in both engines, state maps, sampled states), ``timings`` (single, batch,
 floor), ``order`` (the integrator-order comparison), ``real_model`` (the largest section),
-``scenarios`` (every mechanism's scenarios on its MJCF export; timers), ``tables`` (the table).
+``scenarios`` (every mechanism's scenarios on its MJCF export; timers), ``controller_rate``, ``tables``
+(the table).
 """
 from __future__ import annotations
 
@@ -75,9 +79,11 @@ AGREEMENT_TOL = 1e-8
 # real_budget, scenario_budget: about how long [s] one timed figure of this project runs.
 # python_budget, wp_budget: the same for the Python-path single run and the integrator-order timings.
 FULL = dict(single_t=10.0, batch_B=200, batch_steps=1000, wp_B=20, wp_T=2.0, repeats=3,
-            real_B=8, real_budget=2.0, scenario_budget=2.0, python_budget=1.0, wp_budget=1.0)
+            real_B=8, real_budget=2.0, scenario_budget=2.0, python_budget=1.0, wp_budget=1.0,
+            rate_t=2.0, rate_repeats=3)
 QUICK = dict(single_t=2.0, batch_B=100, batch_steps=400, wp_B=20, wp_T=2.0, repeats=3,
-             real_B=2, real_budget=0.3, scenario_budget=0.3, python_budget=0.2, wp_budget=0.2)
+             real_B=2, real_budget=0.3, scenario_budget=0.3, python_budget=0.2, wp_budget=0.2,
+             rate_t=0.25, rate_repeats=2)
 
 
 def bench_mechanism(mech, cfg, threads=(1, 2), log=print) -> dict:
@@ -130,6 +136,7 @@ def scenario_mechanisms() -> list[str]:
 def run_bench(quick: bool = False, log=print, clock_name: str = "wall") -> dict:
     """Every section (see the module docstring); ``log`` gets one progress line per item;
     ``clock_name``: "wall" or "cpu" (``bench.scenarios.use_clock``)."""
+    from .controller_rate import controller_rate_section
     from .scenarios import scenarios_section, use_clock
     use_clock(clock_name)
     cfg = QUICK if quick else FULL
@@ -138,6 +145,8 @@ def run_bench(quick: bool = False, log=print, clock_name: str = "wall") -> dict:
     other = largest_mechanism()
     out["largest"] = bench_real_model(other, cfg, log=log) if other else None
     out["scenarios"] = scenarios_section(scenario_mechanisms(), cfg["scenario_budget"], log)
+    out["controller_rate"] = controller_rate_section(scenario_mechanisms(), t_final=cfg["rate_t"],
+                                                     repeats=cfg["rate_repeats"], log=log)
     out["config"] = {"quick": quick, "clock": clock_name, **cfg, "agreement_tolerance": AGREEMENT_TOL,
                      "target_error": TARGET_ERROR}
     out["agreement"]["all_ok"] = out["agreement"]["ok"]

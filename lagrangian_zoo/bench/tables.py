@@ -14,7 +14,11 @@ def format_table(res: dict) -> str:
         rows += _scenario_rows(name, entry)
     widths = [max(len(str(x[i])) for x in rows + [HEAD]) for i in range(len(HEAD))]
     line = lambda r: "  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip()  # noqa: E731
-    return "\n".join([line(HEAD), line(["-" * w for w in widths])] + [line(r) for r in rows])
+    table = "\n".join([line(HEAD), line(["-" * w for w in widths])] + [line(r) for r in rows])
+    if (res.get("controller_rate") or {}).get("mechanisms"):
+        from .controller_rate import format_section
+        table += "\n\n" + format_section(res["controller_rate"])
+    return table
 
 
 def _model_rows(r: dict, urdf_pair: bool) -> list[tuple]:

@@ -185,7 +185,7 @@ class HeldSegments:
     """One trajectory stepped by the kernel over held-input segments of a fixed step grid, with the
     call's arguments prepared once per run: per segment only the input torque, the step range and
     the record's rows change. A zero-order-hold controller calls ``run`` once per sample, a few
-    steps each, so what a call costs in Python is the controller rate's overhead (``bench_rate``).
+    steps each, so what a call costs in Python is the controller rate's overhead (``bench.controller_rate``).
 
     steps: the step ends [s] (len n + 1); the state (q, v, W) lives in ``Q``, ``V``, ``W`` (1, ...);
     samples go straight into a ``recording.Record``'s buffers."""

@@ -19,14 +19,13 @@ import time
 
 import numpy as np
 
-from .inputs import ZeroOrderHold
-from .mechanism import load
-from .run import scenario_setup
-from .simulate import simulate
+from ..inputs import ZeroOrderHold
+from ..mechanism import load
+from ..run import scenario_setup
+from ..simulate import simulate
 
 GAIN = 1e-3            # [N m s/rad or N s/m] the feedback's gain: small enough to leave the passive motion
 LIMIT_PERCENT = 20.0   # issue 18's goal for a 250 Hz controller
-DEFAULT_MECHANISMS = ("rotary_pendulum", "twip", "walking_leg")
 
 
 class VelocityFeedback:
@@ -82,7 +81,7 @@ def controller_rate(name: str, rate: float = 250.0, t_final: float = 2.0, repeat
             "path_passive": paths["passive"], "path_controlled": paths["controlled"]}
 
 
-def controller_rate_section(names=DEFAULT_MECHANISMS, rate: float = 250.0, t_final: float = 2.0,
+def controller_rate_section(names, rate: float = 250.0, t_final: float = 2.0,
                             repeats: int = 5, log=None) -> dict:
     """The section: {"rate_hz", "clock", "controller", "limit_percent", "mechanisms": {name: ...}}
     (``controller_rate`` per mechanism). log: a callable for a progress line per mechanism."""
