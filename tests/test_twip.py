@@ -1,4 +1,4 @@
-"""twip: the two-wheeled self-balancing robot (lagrangian_zoo/mechanisms/twip.py).
+"""twip: the two-wheeled self-balancing robot (lagrangian_zoo/mechanisms/twip/).
 
 Hand values (NXTway-GS defaults; r = 0.04, d = 0.14, Mw = 0.03, Iw = 2.4e-5, M = 0.05, m = 0.6,
 l = 0.072, IM = m l^2/3, Jyaw = 1.06e-3, wheel diametral inertia Mw (3 r^2 + w^2)/12, w = 0.02):

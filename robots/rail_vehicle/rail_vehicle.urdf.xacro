@@ -9,7 +9,7 @@
   at rail-head height, midway between the bogie centres. It moves with the vehicle at constant speed
   on straight track, so it is inertial. Every body has its own chain of joints from the track frame
   (absolute coordinates); the suspension is force elements between the frames <name>_a, <name>_b
-  (lagrangian_zoo/mechanisms/rail_vehicle.py), not joints.
+  (lagrangian_zoo/mechanisms/rail_vehicle/model.py), not joints.
   Generated URDF: rail_vehicle.urdf (lagrangian-zoo urdf rail_vehicle -o ...).
 -->
 <robot name="rail_vehicle" xmlns:xacro="http://www.ros.org/wiki/xacro">
