@@ -38,6 +38,8 @@ class PartitionBasis:
     def __init__(self, independent, names=None):
         self.independent = np.asarray(independent, dtype=int).reshape(-1)
         self.names = tuple(names) if names is not None else tuple(f"v[{i}]" for i in self.independent)
+        self._deps: dict = {}
+        self._last = None   # (plant, q bytes, A, S) at the last configuration asked for
 
     @classmethod
     def from_joints(cls, model, pairs, names=None):
@@ -56,29 +58,42 @@ class PartitionBasis:
         return self.independent.size
 
     def _split(self, nv):
-        dep = np.setdiff1d(np.arange(nv), self.independent)
-        return self.independent, dep
+        if nv not in self._deps:
+            self._deps[nv] = np.setdiff1d(np.arange(nv), self.independent)
+        return self.independent, self._deps[nv]
 
-    def matrix(self, plant, q) -> np.ndarray:
-        """S(q) (nv x k): v = S nu."""
+    def _at(self, plant, q):
+        """(A, S) at q, remembered for the last (plant, q): a step asks for S, then S' nu, at one q,
+        and the cross-check's references ask for S several times per state."""
+        q = np.asarray(q, dtype=float)
+        key = q.tobytes()
+        last = self._last
+        if last is not None and last[0] is plant and last[1] == key:
+            return last[2], last[3]
         A = plant.constraint_matrix(q)
         ind, dep = self._split(plant.nv)
         S = np.zeros((plant.nv, ind.size))
         S[ind, np.arange(ind.size)] = 1.0
         if dep.size:
-            A_D = A[:, dep]
-            if np.linalg.matrix_rank(A_D) < dep.size:
+            # lstsq's rank uses matrix_rank's threshold (eps * max(shape) * largest singular value)
+            sol, _, rank, _ = np.linalg.lstsq(A[:, dep], A[:, ind], rcond=None)
+            if rank < dep.size:
                 raise ModelError(f"the constraints do not determine the velocities {dep.tolist()} from the "
                                  f"independent ones {ind.tolist()}; choose other reduced velocities")
-            S[dep] = -np.linalg.lstsq(A_D, A[:, ind], rcond=None)[0]
-        return S
+            S[dep] = -sol
+        self._last = (plant, key, A, S)
+        return A, S
+
+    def matrix(self, plant, q) -> np.ndarray:
+        """S(q) (nv x k): v = S nu (a fresh array)."""
+        return self._at(plant, q)[1].copy()
 
     def rate(self, plant, q, v) -> np.ndarray:
         """S'(q, q') nu for v = S nu (nv,): P [0; -A_D^+ (Adot v)]."""
         ind, dep = self._split(plant.nv)
         out = np.zeros(plant.nv)
         if dep.size:
-            A = plant.constraint_matrix(q)
+            A = self._at(plant, q)[0]
             drift = constraint_drift(plant, q, v)
             out[dep] = -np.linalg.lstsq(A[:, dep], drift, rcond=None)[0]
         return out

@@ -21,8 +21,7 @@ def reference(name):
 def _state(mech, values, alpha=None, nu=None):
     """(plant, basis, q, nu) at the sampled pose; nu = (v, omega, alpha') from the symbols."""
     al = values["alpha"] if alpha is None else alpha
-    p = [values["x"], values["y"], values["theta"], values["theta_r"], values["theta_l"], al]
-    q, _ = mech.to_model(p)
+    q = _pose(mech, (values["x"], values["y"], values["theta"], values["theta_r"], values["theta_l"], al))
     if nu is None:
         nu = np.array([values["v"], values["dtheta"], values["dalpha"]])
     plant, basis = _plant_of(mech)
@@ -30,6 +29,33 @@ def _state(mech, values, alpha=None, nu=None):
 
 
 _PLANTS: dict = {}
+_POSES: dict = {}
+_REDUCED: dict = {}
+
+
+def _pose(mech, p: tuple):
+    """q of the paper pose p (a tuple), remembered for the last few poses of ``mech``: the
+    references at one state ask for the same pose many times (a fresh copy each time)."""
+    key = (id(mech), mech.variant, p)
+    hit = _POSES.get(key)
+    if hit is None or hit[0] is not mech:
+        if len(_POSES) > 16:
+            _POSES.clear()
+        hit = _POSES[key] = (mech, mech.to_model(list(p))[0])
+    return hit[1].copy()
+
+
+def _reduced(plant, basis, q, nu, u):
+    """nullspace.reduced_terms(plant, basis, q, nu, u), remembered for the last few calls: the
+    forces Q_* and the residuals EOM_* of one state need the same terms (callers only read them)."""
+    from ...nullspace import reduced_terms
+    key = (id(plant), q.tobytes(), np.asarray(nu, dtype=float).tobytes(), np.asarray(u, dtype=float).tobytes())
+    hit = _REDUCED.get(key)
+    if hit is None or hit[0] is not plant:
+        if len(_REDUCED) > 16:
+            _REDUCED.clear()
+        hit = _REDUCED[key] = (plant, reduced_terms(plant, basis, q, nu, u))
+    return hit[1]
 
 
 def _memo_last(fn):
@@ -73,11 +99,10 @@ def _wheel_forces(mech, plant, basis, q, d_r, d_l):
 
 
 def _generalised_forces(mech, values, q=None):
-    from ...nullspace import reduced_terms
     plant, basis, q0, nu = _state(mech, values)
     q = q0 if q is None else q
     u = np.array([values["tau_r"], values["tau_l"]])
-    r = reduced_terms(plant, basis, q, nu, u)
+    r = _reduced(plant, basis, q, nu, u)
     return r["f_r"] + _wheel_forces(mech, plant, basis, q, values["d_r"], values["d_l"])
 
 
@@ -87,13 +112,12 @@ _forces_at = _memo_last(lambda mech, values: _generalised_forces(mech, values))
 @_memo_last
 def _residual(mech, values):
     """M_r nu' + b_r - (f_r + forces): the three reduced equations' residuals (v, omega, alpha rows)."""
-    from ...nullspace import reduced_terms
     nudot = np.array([values["dv"], values["ddtheta"], values["ddalpha"]])
 
     def rows(alpha=None, nu=None):
         plant, basis, q, n = _state(mech, values, alpha, nu)
         u = np.array([values["tau_r"], values["tau_l"]])
-        r = reduced_terms(plant, basis, q, n, u)
+        r = _reduced(plant, basis, q, n, u)
         return r["M_r"] @ nudot + r["b_r"] - r["f_r"] - _wheel_forces(mech, plant, basis, q, values["d_r"],
                                                                      values["d_l"])
     if mech.variant not in PLANAR:
@@ -106,14 +130,13 @@ def _residual(mech, values):
 @_memo_last
 def _first_order(mech, values):
     """(v', omega', alpha'') at the slides' state y (y1 alpha, y2 alpha', y3 theta, y4 omega, y6 v)."""
-    from ...nullspace import reduced_terms
     vals = dict(values, alpha=values["y1"], theta=values["y3"], v=values["y6"], dtheta=values["y4"],
                 dalpha=values["y2"])
     u = np.array([values["tau_r"], values["tau_l"]])
 
     def solve(alpha=None, nu=None):
         plant, basis, q, n = _state(mech, vals, alpha, nu)
-        r = reduced_terms(plant, basis, q, n, u)
+        r = _reduced(plant, basis, q, n, u)
         rhs = r["f_r"] + _wheel_forces(mech, plant, basis, q, values["d_r"], values["d_l"]) - r["b_r"]
         return np.linalg.solve(r["M_r"], rhs)
     if mech.variant not in PLANAR:

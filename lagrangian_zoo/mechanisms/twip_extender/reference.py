@@ -3,6 +3,8 @@ reference values).
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pinocchio as pin
 
@@ -10,10 +12,18 @@ from .model import NAMES
 
 def _inertias(mech) -> dict:
     """pin.Inertia of every URDF link with mass, read from the URDF text by yourdfpy (not from the
-    parameters): Pinocchio merges fixed links, so per-part energies need them."""
+    parameters): Pinocchio merges fixed links, so per-part energies need them. A fresh dict of
+    fresh copies (callers may keep or change them)."""
+    return {link: pin.Inertia(I) for link, I in _urdf_inertias(mech.urdf).items()}
+
+
+@functools.lru_cache(maxsize=16)
+def _urdf_inertias(urdf: str) -> dict:
+    """The links' inertias of one URDF text, parsed once per process (the cross-check asks at
+    every state; parsing took ~8 ms of yourdfpy each time)."""
     import io
     import yourdfpy
-    robot = yourdfpy.URDF.load(io.StringIO(mech.urdf), build_scene_graph=False, load_meshes=False)
+    robot = yourdfpy.URDF.load(io.StringIO(urdf), build_scene_graph=False, load_meshes=False)
     out = {}
     for link in robot.robot.links:
         if link.inertial is None or link.inertial.mass is None:
