@@ -84,10 +84,15 @@ def urdf_terms(mech, X: States, references: dict | None = None, christoffel: boo
     M, Chr = np.empty((N, n, n)), np.empty((N, n, n))
     Cqd, G, Fv, Q = (np.empty((N, n)) for _ in range(4))
     KE, PE = np.empty((N, model.njoints - 1)), np.empty((N, model.njoints - 1))
+    # an affine map's J is the same at every state (and dJ/dp = 0): built once, not once per state
+    affine = (isinstance(cmap, JointCoordinateMap) and not hasattr(cmap, "jacobian_derivatives")
+              and type(cmap).jacobian is JointCoordinateMap.jacobian)
+    if affine:
+        J_const, dJ_const = cmap.jacobian(model, P[0]), jacobian_derivatives(cmap, model, P[0])
     for k in range(N):
         q, v = cmap.to_model(model, P[k], PD[k])
-        J = cmap.jacobian(model, P[k])
-        dJ = jacobian_derivatives(cmap, model, P[k])
+        J = J_const if affine else cmap.jacobian(model, P[k])
+        dJ = dJ_const if affine else jacobian_derivatives(cmap, model, P[k])
         Mq = dynamics.mass_matrix(model, data, q)
         h = dynamics.nonlinear_effects(model, data, q, v)
         g = dynamics.gravity(model, data, q)
