@@ -26,6 +26,42 @@ def build_urdf(xacro_path: str | Path, args: dict | None = None) -> str:
     if not path.is_file():
         raise ModelError(f"xacro file not found: {path}")
     mappings = {k: format_arg(v) for k, v in (args or {}).items()}
+    key = (str(path.resolve()), tuple(sorted(mappings.items())))
+    hit = _BUILT.get(key)
+    if hit is not None and hit[1] == _stamps(hit[2]):
+        return hit[0]
+    first_include = len(xacro.all_includes)
+    try:
+        text = _process(path, mappings)
+        files = (key[0], *dict.fromkeys(str(Path(f).resolve()) for f in xacro.all_includes[first_include:]))
+    finally:
+        del xacro.all_includes[first_include:]     # xacro only appends to it (for its --deps output)
+    if len(_BUILT) >= _BUILT_MAX:
+        _BUILT.pop(next(iter(_BUILT)))
+    _BUILT[key] = (text, _stamps(files), files)
+    return text
+
+
+# URDF text per (xacro file, arguments), kept while the file and its includes keep their contents
+# (compared byte for byte: a file rewritten within the clock's tick keeps its mtime): loading one
+# mechanism again (a sweep's points, a variant's reference, the tests) pays xacro's 0.1-0.3 s once
+_BUILT: dict = {}
+_BUILT_MAX = 64
+
+
+def _stamps(files) -> tuple:
+    """The contents of each file (bytes; None for a file that has gone)."""
+    out = []
+    for f in files:
+        try:
+            out.append(Path(f).read_bytes())
+        except OSError:
+            out.append(None)
+    return tuple(out)
+
+
+def _process(path: Path, mappings: dict) -> str:
+    """xacro on ``path`` with string ``mappings``: the URDF text (errors as ModelError)."""
     try:
         doc = xacro.process_file(str(path), mappings=mappings)
     except xml.parsers.expat.ExpatError as exc:
