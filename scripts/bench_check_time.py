@@ -1,10 +1,13 @@
-"""CPU time of ``lagrangian-zoo check NAME`` per mechanism and per stage (issue 18 goal: < 2 s).
+"""CPU and wall time of the issue-18 timing goals: ``lagrangian-zoo check NAME`` per mechanism
+(goal < 2 s), and with ``--studies`` the twip_extender damping study on 2 workers and one
+critical-speed search of rail_vehicle (goals < 10 s each).
 
-Each run is a fresh process (imports included, as a user's command pays them); the figure is the
-median of ``--repeat`` runs of CPU time (user + sys of the child, so a loaded machine does not
-inflate it) and wall time. ``--stages`` also prints the CPU time at each stage of one run.
+Each run is a fresh process (imports included, as a user's command pays them); the figures are the
+medians of ``--repeat`` runs of CPU time (user + sys of the child and its workers: a loaded machine
+inflates wall time much more than CPU time) and of wall time. ``--stages`` also prints the CPU time
+at each stage of one check.
 
-    python scripts/bench_check_time.py [NAME ...] [--repeat 3] [--stages]
+    python scripts/bench_check_time.py [NAME ...] [--repeat 3] [--stages] [--studies]
 """
 from __future__ import annotations
 
@@ -33,18 +36,32 @@ print(json.dumps(marks))
 """
 
 
-def one_run(name: str, stages: bool):
-    """(cpu_s, wall_s, stage marks or None) of one fresh ``lagrangian-zoo check NAME --json``."""
+STUDY = r"""
+from lagrangian_zoo.mechanisms.twip_extender.studies import damping_study
+damping_study(workers=2)
+"""
+STUDIES = {"twip_extender damping study (2 workers)": [sys.executable, "-c", STUDY],
+           "rail_vehicle critical speed (conicity 0.2)": [sys.executable, "-m", "lagrangian_zoo", "critical-speed",
+                                                          "rail_vehicle", "--conicity", "0.2", "--json"]}
+
+
+def timed(cmd):
+    """(cpu_s, wall_s, completed process) of ``cmd`` in a fresh process (its workers' CPU included)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    cmd = [sys.executable, "-c", CHILD, name] if stages else \
-        [sys.executable, "-m", "lagrangian_zoo", "check", name, "--json"]
     out = subprocess.run(cmd, capture_output=True, text=True, env=os.environ)
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), wall, out
+
+
+def one_run(name: str, stages: bool):
+    """(cpu_s, wall_s, stage marks or None) of one fresh ``lagrangian-zoo check NAME --json``."""
+    cmd = [sys.executable, "-c", CHILD, name] if stages else \
+        [sys.executable, "-m", "lagrangian_zoo", "check", name, "--json"]
+    cpu, wall, out = timed(cmd)
     if out.returncode not in (0, 1):
         raise SystemExit(f"check {name} failed:\n{out.stderr}")
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return cpu, wall, (json.loads(out.stdout.strip().splitlines()[-1]) if stages else None)
 
 
@@ -53,6 +70,7 @@ def main(argv=None):
     ap.add_argument("names", nargs="*", default=list(NAMES))
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--stages", action="store_true", help="also print one run's CPU time per stage")
+    ap.add_argument("--studies", action="store_true", help="also time the damping study and a critical-speed search")
     args = ap.parse_args(argv)
     print(f"{'mechanism':<16} {'CPU s (median)':>14} {'wall s (median)':>15}  runs (CPU)")
     for name in args.names:
@@ -65,6 +83,12 @@ def main(argv=None):
             for stage, t in marks:
                 print(f"    {t:6.2f} s CPU (+{t - prev:5.2f})  {stage}")
                 prev = t
+    for label, cmd in (STUDIES.items() if args.studies else ()):
+        runs = [timed(cmd) for _ in range(args.repeat)]
+        if any(r[2].returncode for r in runs):
+            raise SystemExit(f"{label} failed:\n{runs[0][2].stderr}")
+        cpu, wall = statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs)
+        print(f"{label}: CPU {cpu:.2f} s, wall {wall:.2f} s (medians of {args.repeat})", flush=True)
 
 
 if __name__ == "__main__":

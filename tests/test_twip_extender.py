@@ -129,6 +129,25 @@ def test_constants_inferred_from_the_component_energies():
     assert paper_terms.UNUSED_CONSTANTS == ("C11", "C17", "C19")
 
 
+def test_link_inertias_read_as_yourdfpy_reads_them():
+    """The cross-check's link inertias (read with ElementTree when no inertial frame is rotated) are
+    yourdfpy's, a second URDF parser, exactly (0 tolerance: the same decimal text, R = I); a rotated
+    inertial frame is read through yourdfpy's rpy, R I R^T (hand value: a quarter turn about z swaps
+    ixx and iyy)."""
+    from lagrangian_zoo.mechanisms.twip_extender import reference
+    for m in (lz.load("twip_extender"), lz.load("twip_extender", variant="paper", M=0.7)):
+        ours, theirs = reference._urdf_inertias(m.urdf), reference._urdf_inertias_yourdfpy(m.urdf)
+        assert list(ours) == list(theirs)
+        for link, inertia in ours.items():
+            for attr in ("mass", "lever", "inertia"):
+                assert np.array_equal(getattr(inertia, attr), getattr(theirs[link], attr)), (link, attr)
+    rotated = ('<robot name="r"><link name="a"><inertial><origin xyz="0 0 0.5" rpy="0 0 1.5707963267948966"/>'
+               '<mass value="2"/><inertia ixx="1" ixy="0" ixz="0" iyy="3" iyz="0" izz="5"/></inertial></link></robot>')
+    a = reference._urdf_inertias(rotated)["a"]
+    assert np.allclose(np.diag(a.inertia), [3.0, 1.0, 5.0], atol=1e-12)   # cos(pi/2) ~ 6e-17
+    assert np.allclose(a.lever, [0.0, 0.0, 0.5], atol=0)
+
+
 def test_com_formulas_equal_pinocchio_center_of_mass(mech):
     """Eqs. 45-48 (with the inferred C13, C14, C8) against Pinocchio's centerOfMass of the
     link-1 subtree at random states, to round-off; and that subtree is the intermediate body: with

@@ -11,16 +11,36 @@ import pinocchio as pin
 from .model import NAMES
 
 def _inertias(mech) -> dict:
-    """pin.Inertia of every URDF link with mass, read from the URDF text by yourdfpy (not from the
-    parameters): Pinocchio merges fixed links, so per-part energies need them. A fresh dict of
-    fresh copies (callers may keep or change them)."""
+    """pin.Inertia of every URDF link with mass, read from the URDF text (not from the parameters):
+    Pinocchio merges fixed links, so per-part energies need them. A fresh dict of fresh copies
+    (callers may keep or change them)."""
     return {link: pin.Inertia(I) for link, I in _urdf_inertias(mech.urdf).items()}
 
 
 @functools.lru_cache(maxsize=16)
 def _urdf_inertias(urdf: str) -> dict:
-    """The links' inertias of one URDF text, parsed once per process (the cross-check asks at
-    every state; parsing took ~8 ms of yourdfpy each time)."""
+    """The links' inertias of one URDF text, read once per process (the cross-check asks at every
+    state). Inertial frames without rotation (this model's) are read with ElementTree, which gives
+    yourdfpy's numbers exactly (R = I) without importing it (~0.7 s of CPU with trimesh); rotated
+    ones go through yourdfpy's own rpy convention."""
+    import xml.etree.ElementTree as ET
+    inertials = [(link.get("name"), link.find("inertial")) for link in ET.fromstring(urdf).findall("link")]
+    inertials = [(name, e) for name, e in inertials if e is not None and e.find("mass") is not None]
+    origins = [e.find("origin") for _, e in inertials]
+    if any(o is not None and any(float(x) != 0.0 for x in o.get("rpy", "0 0 0").split()) for o in origins):
+        return _urdf_inertias_yourdfpy(urdf)
+    out = {}
+    for (name, e), o in zip(inertials, origins):
+        c = np.array([float(x) for x in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()])
+        i = {k: float(v) for k, v in e.find("inertia").attrib.items()}
+        inertia = np.array([[i["ixx"], i["ixy"], i["ixz"]], [i["ixy"], i["iyy"], i["iyz"]],
+                            [i["ixz"], i["iyz"], i["izz"]]])
+        out[name] = pin.Inertia(float(e.find("mass").get("value")), c, inertia)
+    return out
+
+
+def _urdf_inertias_yourdfpy(urdf: str) -> dict:
+    """As ``_urdf_inertias``, read by yourdfpy (inertial frames rotated by rpy)."""
     import io
     import yourdfpy
     robot = yourdfpy.URDF.load(io.StringIO(urdf), build_scene_graph=False, load_meshes=False)

@@ -57,7 +57,8 @@ _REF_CACHE: dict = {}
 def _reference(name):
     """fn(mech, values) for the cross-check: one Pinocchio evaluation per state serves every term."""
     def fn(mech, values):
-        key = (id(mech), mech.variant, tuple(sorted((k, float(v)) for k, v in values.items())))
+        # one state's symbols, order aside (a frozenset hashes them without sorting: ~30 terms ask per state)
+        key = (id(mech), mech.variant, frozenset((k, float(v)) for k, v in values.items()))
         if key not in _REF_CACHE:
             if len(_REF_CACHE) > 5000:
                 _REF_CACHE.clear()
