@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-import scipy.linalg
 
 COULOMB_V_EPS = 1e-3
 RK4_STABILITY = 2.785  # classical RK4 is stable for h * lambda in [-2.785, 0] on the real axis
@@ -91,6 +90,7 @@ def friction_stiffness(model, data, q, v_eps: float = COULOMB_V_EPS, basis=None,
     M = mass_matrix(model, data, q)
     if basis is not None:
         D, M = basis.T @ D @ basis, basis.T @ M @ basis
+    import scipy.linalg   # here: its only user; importing dynamics (check, list) stays free of scipy (0.3 s)
     return float(scipy.linalg.eigh(D, M, eigvals_only=True).max())
 
 
