@@ -8,6 +8,7 @@ from pathlib import Path
 import xacro
 
 from .errors import ModelError
+from .interrupts import raise_if_interrupted
 
 
 def format_arg(value) -> str:
@@ -69,6 +70,9 @@ def _process(path: Path, mappings: dict) -> str:
     except xacro.XacroException as exc:
         raise ModelError(f"xacro could not process {path}: {_one_line(exc)}") from None
     except Exception as exc:  # xacro raises bare NameError/SyntaxError for bad ${} expressions
+        # a Ctrl-C or SIGTERM inside xacro can surface as another error (xacro's handler of its own
+        # KeyboardInterrupt fails with UnboundLocalError): the signal, not a bad xacro file
+        raise_if_interrupted()
         raise ModelError(f"xacro could not process {path}: {type(exc).__name__}: {_one_line(exc)}") from None
     return strip_generated_banner(doc)
 
@@ -103,11 +107,24 @@ def root_link(urdf: str) -> str:
     return roots[0]
 
 
-def with_root_joint(urdf: str, root: str | None, nq: int, nv: int, default_root: str | None) -> str:
+def armature_note(armature: dict) -> str:
+    """The sentence that lists what URDF cannot carry of a model's rotor inertia: ``armature``
+    {joint name: value [kg m^2 or kg]} (Pinocchio's ``model.armature``, MuJoCo's joint ``armature``);
+    "" when there is none."""
+    if not armature:
+        return ""
+    items = ", ".join(f"{name} {value!r}" for name, value in armature.items())
+    return (f" URDF has no rotor inertia: lagrangian-zoo's model adds armature (kg m^2) {items}; after loading, "
+            f"set model.armature[model.joints[model.getJointId(name)].idx_v] = value for each.")
+
+
+def with_root_joint(urdf: str, root: str | None, nq: int, nv: int, default_root: str | None,
+                    armature: dict | None = None) -> str:
     """``urdf`` as a user's ``pin.buildModelFromUrdf(file)`` should load it: with ``root`` ("planar",
     "free_flyer") written into the file as a joint ``root_joint`` from a link ``world`` to the root
     link, or (None) without one, and a comment saying which root the file has and the (nq, nv) a
-    loader gets. ``default_root`` is the mechanism's own root joint, named in the comment."""
+    loader gets. ``default_root`` is the mechanism's own root joint, named in the comment;
+    ``armature`` {joint: value} the rotor inertia the file cannot carry, listed in it."""
     base = root_link(urdf)
     if root is None:
         note = (f"This URDF has no root joint: pin.buildModelFromUrdf(file) fixes link '{base}' to the world "
@@ -121,6 +138,7 @@ def with_root_joint(urdf: str, root: str | None, nq: int, nv: int, default_root:
                 f"nq = {nq}, nv = {nv}; do not add another root joint when loading it.")
         extra = (f'  <link name="world"/>\n  <joint name="root_joint" type="{URDF_ROOT_TYPES[root]}">\n'
                  f'    <parent link="world"/>\n    <child link="{base}"/>\n    <axis xyz="0 0 1"/>\n  </joint>\n')
+    note += armature_note(armature or {})
     head, sep, rest = urdf.partition("?>") if urdf.lstrip().startswith("<?xml") else ("", "", urdf)
     start = rest.index("<robot")
     end = rest.index(">", start) + 1

@@ -292,3 +292,26 @@ def test_a_signal_a_library_swallows_still_ends_the_command_and_writes_no_file(t
     with interrupts.sigterm_raises():              # the next block starts clean
         write_text(target, "fine")
     assert target.read_text() == "fine"
+
+
+def test_a_signal_inside_xacro_is_the_signal_not_a_bad_file(tmp_path, monkeypatch):
+    """Ctrl-C inside xacro.process_file surfaced as "xacro could not process ...: UnboundLocalError"
+    (xacro's own KeyboardInterrupt handling fails; seen under pytest-xdist) and the CLI exited 2 as for
+    a bad file. A stand-in xacro does the same; the build must raise the interrupt instead."""
+    import xacro
+
+    from lagrangian_zoo import interrupts
+
+    def interrupted_xacro(path, mappings=None):
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(1.0)
+        except KeyboardInterrupt:
+            raise UnboundLocalError("cannot access local variable 'ArgException'") from None
+
+    monkeypatch.setattr(xacro, "process_file", interrupted_xacro)
+    src = tmp_path / "m.urdf.xacro"
+    src.write_text('<robot name="m"/>')
+    with pytest.raises(KeyboardInterrupt):
+        with interrupts.sigterm_raises():
+            build_urdf(src)

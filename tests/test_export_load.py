@@ -47,6 +47,17 @@ def test_exported_urdf_loads_with_the_mechanisms_root(tmp_path, name):
     expected = ROOT_TYPES[mech.spec.root_joint]
     assert (first == expected) if expected else first not in ROOT_TYPES.values(), first
     q = random_q(mech.model)
+    # the rotor inertia URDF cannot carry (twip's Jm) is listed in the file and in the output; set as
+    # the file says, the user's model has the library's mass matrix
+    head = path.read_text().split("-->")[0]
+    listed = {}
+    if "adds armature (kg m^2) " in head:
+        items = head.split("adds armature (kg m^2) ")[1].split(";")[0]
+        listed = {joint: float(value) for joint, value in (item.split() for item in items.split(", "))}
+    assert len(listed) == int(np.count_nonzero(mech.model.armature)), listed
+    for joint, value in listed.items():
+        model.armature[model.joints[model.getJointId(joint)].idx_v] = value
+    assert ("armature" in out) == bool(listed)
     M_file = pin.crba(model, model.createData(), q)
     M_lib = pin.crba(mech.model, mech.data, q)
     assert np.abs(np.triu(M_file) - np.triu(M_lib)).max() <= TOL * max(1.0, np.abs(M_lib).max())

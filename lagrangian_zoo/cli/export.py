@@ -16,9 +16,10 @@ def _write_urdf(mech, path, root) -> int:
     """The URDF with ``root`` written in (or none), and what pin.buildModelFromUrdf makes of it."""
     from ..atomic import write_text
     from ..mechanism import build_model
-    from ..urdf_build import with_root_joint
+    from ..urdf_build import armature_note, with_root_joint
     model = build_model(mech.urdf, root, mech.name)
-    text = with_root_joint(mech.urdf, root, model.nq, model.nv, mech.spec.root_joint)
+    armature = _armature(mech.model)
+    text = with_root_joint(mech.urdf, root, model.nq, model.nv, mech.spec.root_joint, armature)
     write_text(path, text)
     if root is None:
         how = "no root joint: pin.buildModelFromUrdf(file) fixes the root link to the world"
@@ -28,8 +29,14 @@ def _write_urdf(mech, path, root) -> int:
             how += f" (lagrangian-zoo's model has a {mech.spec.root_joint} root; --root {mech.spec.root_joint})"
     else:
         how = f"root joint {root} written in: pin.buildModelFromUrdf(file) loads it as it is"
-    print(f"wrote {path} (URDF, {how}; nq = {model.nq}, nv = {model.nv})")
+    print(f"wrote {path} (URDF, {how}; nq = {model.nq}, nv = {model.nv})" + armature_note(armature))
     return 0
+
+
+def _armature(model) -> dict:
+    """{joint name: armature} of the model's one-velocity joints with a non-zero armature."""
+    return {model.names[j]: float(model.armature[model.joints[j].idx_v]) for j in range(1, model.njoints)
+            if model.joints[j].nv == 1 and model.armature[model.joints[j].idx_v] != 0.0}
 
 
 def add_parser(sub):
