@@ -82,3 +82,53 @@ def test_prescribed_run_follows_the_drive_and_balances_energy():
     assert np.abs(dE).max() > 0.1
     W = out["work_input"] + out["work_friction"] + out["work_external"]
     np.testing.assert_allclose(dE, W, atol=1e-8 * np.abs(dE).max())
+
+
+# ---- the drive's power on the Python path -------------------------------------------------------
+# The run above goes through the compiled kernel (its own drive power), and the test before it checks
+# the acceleration and drive_force, not the powers: neither sees Plant._evaluate_prescribed's power.
+
+def test_prescribed_powers_are_the_hand_values():
+    """At random states and times, Plant.powers (the integrators' power terms, Python path): input
+    tau th', friction -b th'^2 (the URDF damping), external = the drive's power f x'(t) with f the
+    hand drive force and x'(t) the prescribed speed (not the integrated state's -7 m/s). Round-off:
+    1e-12 relative."""
+    plant = _plant()
+    rng = np.random.default_rng(3)
+    for _ in range(30):
+        t = rng.uniform(0, 3)
+        th, thd, tau = rng.uniform(-3, 3), rng.uniform(-4, 4), rng.uniform(-1, 1)
+        q, v = np.array([123.0, th]), np.array([-7.0, thd])
+        _, xd, xdd = (c[0] for c in cart(t))
+        f = hand_drive_force(th, thd, hand_theta_dd(th, thd, xdd, tau), xdd)
+        p_in, p_fr, p_ext = plant.powers(q, v, [tau], t)
+        np.testing.assert_allclose(p_in, tau * thd, rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(p_fr, -B * thd ** 2, rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(p_ext, f * xd, rtol=1e-12, atol=1e-12)
+
+
+def test_prescribed_run_on_python_path_drive_work_from_trajectory(monkeypatch):
+    """2 s of forced swinging on the Python right-hand side (LAGRANGIAN_ZOO_KERNEL=off; the path is
+    asserted), recorded every 2 ms: work_external equals the drive's work computed here from the
+    recorded trajectory alone, W(t) = int f x' dt with f = hand_drive_force(th, th', hand th'', x'')
+    and x'(t) = A w cos(w t), by the cumulative Simpson rule (error ~h^4 |p''''| t / 180 ~ 1e-9 J for
+    h = 2e-3 s, |p''''| <= 6.4e3 W/s^4 measured; bound 1e-7 of the work exchanged (0.3 J), measured
+    1.3e-9), and
+    E(t) - E(0) = work_input + work_friction + work_external (integration error, rtol 1e-10: 1e-8
+    of the energy exchanged, as in the kernel run)."""
+    from scipy.integrate import cumulative_simpson
+    monkeypatch.setenv("LAGRANGIAN_ZOO_KERNEL", "off")
+    plant = _plant()
+    q0, v0 = np.array([0.0, 0.3]), np.array([A * OM, 0.0])
+    out = simulate(plant, q0, v0, 2.0, dt=2e-3, integrator="adaptive")
+    assert out["path"].startswith("Python DOP853 (") and "compiled" not in out["path"]
+    t, th, thd = out["t"], out["q"][:, 1], out["v"][:, 1]
+    xd = A * OM * np.cos(OM * t)
+    xdd = -A * OM ** 2 * np.sin(OM * t)
+    power = hand_drive_force(th, thd, hand_theta_dd(th, thd, xdd), xdd) * xd
+    W_drive = cumulative_simpson(power, x=t, initial=0.0)
+    assert np.abs(W_drive).max() > 0.1   # the drive does real work
+    np.testing.assert_allclose(out["work_external"], W_drive, rtol=0, atol=1e-7 * np.abs(W_drive).max())
+    dE = out["energy"] - out["energy"][0]
+    W = out["work_input"] + out["work_friction"] + out["work_external"]
+    np.testing.assert_allclose(dE, W, rtol=0, atol=1e-8 * np.abs(dE).max())

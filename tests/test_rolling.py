@@ -298,3 +298,89 @@ def test_wheeled_drift_turning_while_pitching(name):
         pin.updateFramePlacements(model, data)
         centripetal = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
         assert np.linalg.norm(centripetal[:2]) >= 0.005 * c.radius * scale, "a special state: nothing to cancel"
+
+
+# ---- the Python KKT solve with a non-zero drift ------------------------------------------------
+# The cart's A(q) is constant in Pinocchio's body-frame planar velocities (its drift is 0), and the
+# disc runs above go through the compiled kernel's own KKT solve: neither exercises the sign of the
+# drift in constraints._range_space. The tests below do, on the disc (drift ~ rho w^2 ~ 10 m/s^2).
+
+def _disc_lambda(plant, q, v):
+    """(a, lam) of the Python KKT solve (constraints.constrained_acceleration) for the free disc."""
+    model, data = plant.model, plant.data
+    M = dynamics.mass_matrix(model, data, q)
+    h = dynamics.nonlinear_effects(model, data, q, v)
+    drift = np.concatenate([c.drift(model, data, q, v) for c in plant.constraints])
+    return constrained_acceleration(M, -h, plant.constraint_matrix(q), drift)
+
+
+def test_upright_disc_rolling_straight_hand_acceleration_and_contact_force():
+    """An upright disc (mass 1 kg, radius rho) rolling straight at spin w about its axle, any heading:
+    steady rolling is exact, so the centre moves at rho w along the heading with no acceleration and
+    the ground pushes with the weight only: contact force (world x, y, z) = (0, 0, m g). In
+    Pinocchio's body-frame velocities: v = (rho w, 0, 0, 0, w, 0), and a = d/dt (R^T v_world) =
+    -w_b x v_b = (0, 0, rho w^2, 0, 0, 0). The drift here is rho w^2 along the normal (the rim
+    point's centripetal acceleration), so a drift with the wrong sign moves a_z and the normal
+    force by 2 rho w^2 (up to 40 m/s^2). Bound 1e-12 relative to the largest hand value (round-off
+    of a 6 x 6 Cholesky solve of condition ~1e3)."""
+    plant = disc_plant()
+    m = sum(inertia.mass for inertia in plant.model.inertias)
+    g = np.linalg.norm(plant.model.gravity.linear)
+    assert m == 1.0 and abs(g - 9.81) < 1e-12   # tests/models/disc.urdf; Pinocchio's default gravity
+    rng = np.random.default_rng(21)
+    for w in (-20.0, -3.0, 0.5, 7.0, 20.0):
+        yaw = rng.uniform(-np.pi, np.pi)
+        rot = pin.utils.rpyToMatrix(0.0, 0.0, yaw)
+        q = np.concatenate([[*rng.normal(size=2), RHO], pin.Quaternion(rot).coeffs()])
+        v = np.array([RHO * w, 0.0, 0.0, 0.0, w, 0.0])
+        assert np.abs(plant.constraint_matrix(q) @ v).max() < 1e-15   # it rolls
+        a, lam = _disc_lambda(plant, q, v)
+        scale = max(m * g, RHO * w ** 2)
+        np.testing.assert_allclose(a, [0, 0, RHO * w ** 2, 0, 0, 0], rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(lam, [0, 0, m * g], rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(plant.acceleration(q, v, np.zeros(0)), a, rtol=0, atol=1e-12 * scale)
+
+
+def test_disc_kkt_acceleration_keeps_the_contact_rolling():
+    """Tilted, turning, spinning disc at random rolling states (drift ~1-10 m/s^2): the Python KKT
+    acceleration keeps the contact velocity A(q) v at zero to first order, checked without the
+    analytic drift: d/dt (A(q(t)) v(t)) by a central difference along q' = v, v' = a (step 1e-5:
+    truncation ~1e-10 |v|^2, round-off ~1e-11 |v|^2; bound 1e-7 |v|^2, as in
+    test_disc_matrix_and_drift). A drift of the wrong sign leaves 2 Adot v there."""
+    plant = disc_plant()
+    model = plant.model
+    basis = PartitionBasis.from_joints(model, [("root_joint", 3), ("root_joint", 4), ("root_joint", 5)])
+    rng = np.random.default_rng(22)
+    h = 1e-5
+    for _ in range(10):
+        q, rot = _disc_state(rng, rng.uniform(-0.6, 0.6))
+        w_world = rot @ np.array([0.0, rng.uniform(-15, 15), 0.0]) + np.array([0.0, 0.0, rng.uniform(-3, 3)])
+        v = basis.matrix(plant, q) @ (rot.T @ w_world)
+        a = plant.acceleration(q, v, np.zeros(0))
+        rate = (plant.constraint_matrix(pin.integrate(model, q, h * v)) @ (v + h * a)
+                - plant.constraint_matrix(pin.integrate(model, q, -h * v)) @ (v - h * a)) / (2 * h)
+        scale = np.abs(v).max() ** 2
+        drift = plant.constraints[0].drift(model, plant.data, q, v)
+        assert np.abs(drift).max() > 0.01 * scale   # not a special state: the drift's sign matters here
+        np.testing.assert_allclose(rate, 0.0, rtol=0, atol=1e-7 * scale)
+
+
+def test_disc_rolls_on_the_python_path(monkeypatch):
+    """The disc run of test_disc_rolls_kkt_equals_null_space_energy_conserved on the Python right-hand
+    side (LAGRANGIAN_ZOO_KERNEL=off; the path is asserted), 0.5 s: energy conserved (bound 1e-9
+    relative), no slip (1e-9 m/s), contact on the ground (1e-9 m). Without Baumgarte stabilisation
+    (constraints.py) A v only keeps its initial value, so a wrong acceleration-level constraint shows
+    as slip growing at ~2 Adot v t (~1 m/s here)."""
+    monkeypatch.setenv("LAGRANGIAN_ZOO_KERNEL", "off")
+    plant = disc_plant()
+    basis = PartitionBasis.from_joints(plant.model, [("root_joint", 3), ("root_joint", 4), ("root_joint", 5)])
+    q0, rot = _disc_state(np.random.default_rng(7), 0.25)
+    w_world = rot @ np.array([0.0, -12.0, 0.0]) + np.array([0.0, 0.0, 1.5])
+    v0 = basis.matrix(plant, q0) @ (rot.T @ w_world)
+    out = simulate(plant, q0, v0, 0.5, dt=1e-2, integrator="adaptive", rtol=1e-11, atol=1e-13, check_balance=False)
+    assert out["path"].startswith("Python DOP853 (") and "compiled" not in out["path"]
+    E = out["energy"]
+    assert np.abs(E - E[0]).max() < 1e-9 * abs(E[0])
+    assert max_contact_slip(plant, out["q"], out["v"]) < 1e-9
+    heights = [plant.constraints[0].contact_point(plant.model, plant.data, q)[2] for q in out["q"]]
+    assert np.abs(heights).max() < 1e-9
