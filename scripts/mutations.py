@@ -210,7 +210,11 @@ def run_one(mut: Mutation, tree: Path, full: bool, kernel_cache: Path, timeout: 
     if mut.file == KERNEL_SOURCE:
         env["LAGRANGIAN_ZOO_CACHE"] = str(kernel_cache)
     selection = ["tests"] if full else list(mut.tests)
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-m", "not slow", "-p", "no:cacheprovider", *selection]
+    # -n 0: one process. Under pyproject's "-n auto" (pytest-xdist) a -x stop after a failure exits 2
+    # ("interrupted"), which read as ERROR, not KILLED, for every mutation; one process also makes the
+    # first failure the first in file order.
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-n", "0", "-m", "not slow", "-p", "no:cacheprovider",
+           *selection]
     start = time.monotonic()
     try:
         proc = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True, timeout=timeout)
