@@ -346,7 +346,8 @@ def test_disc_kkt_acceleration_keeps_the_contact_rolling():
     acceleration keeps the contact velocity A(q) v at zero to first order, checked without the
     analytic drift: d/dt (A(q(t)) v(t)) by a central difference along q' = v, v' = a (step 1e-5:
     truncation ~1e-10 |v|^2, round-off ~1e-11 |v|^2; bound 1e-7 |v|^2, as in
-    test_disc_matrix_and_drift). A drift of the wrong sign leaves 2 Adot v there."""
+    test_disc_matrix_and_drift; measured 5.8e-10 |v|^2). A drift of the wrong sign leaves 2 Adot v
+    there (the drift is >= 0.043 |v|^2 at these states, asserted >= 0.01 |v|^2)."""
     plant = disc_plant()
     model = plant.model
     basis = PartitionBasis.from_joints(model, [("root_joint", 3), ("root_joint", 4), ("root_joint", 5)])
@@ -368,7 +369,8 @@ def test_disc_kkt_acceleration_keeps_the_contact_rolling():
 def test_disc_rolls_on_the_python_path(monkeypatch):
     """The disc run of test_disc_rolls_kkt_equals_null_space_energy_conserved on the Python right-hand
     side (LAGRANGIAN_ZOO_KERNEL=off; the path is asserted), 0.5 s: energy conserved (bound 1e-9
-    relative), no slip (1e-9 m/s), contact on the ground (1e-9 m). Without Baumgarte stabilisation
+    relative, measured 6e-12), no slip (1e-9 m/s, measured 1.6e-11), contact on the ground (1e-9 m,
+    measured 2.7e-12): the bounds of the kernel run above. Without Baumgarte stabilisation
     (constraints.py) A v only keeps its initial value, so a wrong acceleration-level constraint shows
     as slip growing at ~2 Adot v t (~1 m/s here)."""
     monkeypatch.setenv("LAGRANGIAN_ZOO_KERNEL", "off")
