@@ -164,6 +164,14 @@ MUTATIONS = [
       KERNEL_SOURCE,
       "out = T * (pddot + wdot.cross(r) + w.cross(rdot));", "out = T * (pddot + w.cross(rdot));",
       ("tests/test_kernel_elements.py",)),
+    M("kernel_kkt_multiplier_sign", "kernel range-space KKT: the drift enters with the wrong sign",
+      KERNEL_SOURCE,
+      "Vec lam = cS.solve(-drift - A * Minv_rhs);", "Vec lam = cS.solve(drift - A * Minv_rhs);",
+      ("tests/test_rolling.py::test_disc_rolls_kkt_equals_null_space_energy_conserved",)),
+    M("kernel_drive_power_dropped", "kernel: the prescribed drive's work left out of work_external",
+      KERNEL_SOURCE,
+      "pw[2] += fb * ve[bj];", "pw[2] += 0.0 * fb * ve[bj];",
+      ("tests/test_prescribed_motion.py::test_prescribed_run_follows_the_drive_and_balances_energy",)),
     # ---- coordinate maps (lagrangian_zoo/coordinates.py) -----------------------------------------
     M("planar_velocity_map_transposed", "planar base: world -> body velocity rotated the wrong way",
       "lagrangian_zoo/coordinates.py",
@@ -210,7 +218,11 @@ def run_one(mut: Mutation, tree: Path, full: bool, kernel_cache: Path, timeout: 
     if mut.file == KERNEL_SOURCE:
         env["LAGRANGIAN_ZOO_CACHE"] = str(kernel_cache)
     selection = ["tests"] if full else list(mut.tests)
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-m", "not slow", "-p", "no:cacheprovider", *selection]
+    # -n 0: one process. Under pyproject's "-n auto" (pytest-xdist) a -x stop after a failure exits 2
+    # ("interrupted"), which read as ERROR, not KILLED, for every mutation; one process also makes the
+    # first failure the first in file order.
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-n", "0", "-m", "not slow", "-p", "no:cacheprovider",
+           *selection]
     start = time.monotonic()
     try:
         proc = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True, timeout=timeout)
