@@ -12,7 +12,7 @@ The regularisation makes the ODE stiff near v = 0: there friction acts as a damp
 with rates up to ``friction_stiffness`` [1/s]. Fixed-step RK4 needs dt * rate < RK4_STABILITY,
 else a stopped joint chatters at amplitude ~v_eps instead of resting (the adaptive integrator
 shortens its steps by itself). The exact, set-valued Coulomb law with stick-slip is the Plant's
-``coulomb="exact"`` (adaptive integrator, event detection: see simulate.py).
+``coulomb="exact"`` (adaptive integrator, event detection: see simulate/adaptive_events.py).
 """
 from __future__ import annotations
 

@@ -17,7 +17,7 @@ from .coordinates import as_vector
 from .errors import StateError, unknown
 
 # Coulomb friction models: "regularised" -mu tanh(v / v_eps) (default, any integrator) or "exact"
-# stick-slip (adaptive integrator only; see ``Plant.stick_slip_mode`` and simulate.py).
+# stick-slip (adaptive integrator only; see ``Plant.stick_slip_mode`` and simulate/adaptive_events.py).
 COULOMB_MODELS = ("regularised", "exact")
 # a holding force may exceed the friction limit by this relative margin before the joint slips:
 # round-off of the KKT solve (~1e-15 relative) must not make a joint held at exactly mu chatter
@@ -259,11 +259,11 @@ class Plant:
 
     @property
     def switching_elements(self) -> list:
-        """The force elements whose law is not smooth in the state (``switching`` in forces.py)."""
+        """The force elements whose law is not smooth in the state (``switching`` in forces/)."""
         return [e for e in self.elements if hasattr(e, "switching")]
 
     def switching(self, q, v) -> np.ndarray:
-        """The switching functions of all non-smooth force elements, stacked (forces.py); their sign
+        """The switching functions of all non-smooth force elements, stacked (forces/); their sign
         changes are where the right-hand side changes branch."""
         els = self.switching_elements
         if not els:

@@ -3,7 +3,7 @@
 Written from each element's declared law (its docstring: the constants k, c, mu, ... it holds), with
 the kinematics from Pinocchio called here (frame placements and frame velocities,
 ``pin.getFrameVelocity``), not from the element's own code: a dropped damper, a lost factor or a
-flipped friction direction in lagrangian_zoo/forces.py then shows in |E - E0 - W| with W from here.
+flipped friction direction in lagrangian_zoo/forces/ then shows in |E - E0 - W| with W from here.
 
 ``element_terms(model, data, element, q, v, t) -> (Q, P)``: Q the element's generalised force
 (nv,) (by J^T f with Jacobians computed here; None where not needed: see ``Q_KNOWN``) and P its

@@ -15,7 +15,7 @@ import pytest
 import lagrangian_zoo as lz
 from lagrangian_zoo.errors import BackendError, ZooError
 from lagrangian_zoo.mjcf import export_mjcf
-from lagrangian_zoo.mujoco_compare import StateMap
+from lagrangian_zoo.mjcf.compare import StateMap
 
 NAMES = lz.list_mechanisms()
 

@@ -30,7 +30,7 @@ from reference_step import rk4_run
 import lagrangian_zoo as lz
 from lagrangian_zoo.batch import (BatchContinuous, BatchZeroOrderHold, PerTrajectory, check_threads,
                                   simulate_batch)
-from lagrangian_zoo.batch_manifold import ManifoldIntegrator
+from lagrangian_zoo.batch.manifold import ManifoldIntegrator
 from lagrangian_zoo.constraints import LinearVelocityConstraint
 from lagrangian_zoo.errors import StateError, ZooError
 from lagrangian_zoo.forces import JointSpring, SpringDamper

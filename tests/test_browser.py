@@ -146,10 +146,10 @@ def base_npz(tmp_path_factory):
 
 
 def test_page_places_its_camera_for_its_window(browser, base_npz, tmp_path):
-    """At load the page's JavaScript (``replay_camera.PAGE_FIT_JS``) puts the camera where
+    """At load the page's JavaScript (``replay.camera.PAGE_FIT_JS``) puts the camera where
     ``fit_distance`` says for the window's aspect (480 x 360 here), not where the commands put it
     (a square window): the camera's position read back from three.js, to 1e-9 relative."""
-    from lagrangian_zoo.replay_camera import fit_distance
+    from lagrangian_zoo.replay.camera import fit_distance
     page_file = tmp_path / "fit.html"
     write_replay(Trajectory.load(base_npz), page_file, fps=10)
     meta = json.loads(re.search(r"var ZOO_META = (\{.*?\});\n", page_file.read_text()).group(1))["camera"]

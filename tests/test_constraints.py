@@ -133,7 +133,7 @@ def test_chaplygin_sleigh_matches_hand_equations(integrator):
 def test_planar_root_knife_edge_matches_prismatic_chain():
     """The same sleigh on a planar root joint (nq = 4, nv = 3, body-frame velocity): the knife edge
     is the constant row w_lateral = 0. Its world trajectory (x, y, th) equals the chain model's:
-    the chart path of simulate.py and the constraint machinery agree across parametrisations."""
+    the chart path of simulate/ and the constraint machinery agree across parametrisations."""
     model = G.skate_planar()
     plant = Plant(model, friction=False, constraints=[LinearVelocityConstraint([[0.0, 1.0, 0.0]])])
     th0, u0, w0 = 0.3, 0.5, 4.0

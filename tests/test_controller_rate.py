@@ -1,5 +1,5 @@
 """Controllers at their own rate (issue 18): a zero-order-hold controller is evaluated in Python once
-per sample and each hold interval runs in the compiled kernel (``simulate_rk4.CompiledSegments``,
+per sample and each hold interval runs in the compiled kernel (``simulate.rk4.CompiledSegments``,
 ``kernel.HeldSegments``), never the Python right-hand side.
 
 The independent reference is tests/reference_step.py (a plainly written RK4 on the Python plant,

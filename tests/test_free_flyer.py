@@ -3,7 +3,7 @@ roots, unaligned revolute axes, prismatic joints; toy models of tests/models and
 
 What these tests prove for the later free-floating mechanisms (walking leg, rail vehicle):
 dynamics identities hold at random states, passive motion conserves energy through the chart /
-pin.dIntegrate path of simulate.py, the quaternion stays unit, the momentum of a free system is
+pin.dIntegrate path of simulate/, the quaternion stays unit, the momentum of a free system is
 conserved in zero gravity even with internal friction, motors and springs, and trajectories of
 nq != nv models survive the .npz round trip.
 """

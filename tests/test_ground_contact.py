@@ -1,4 +1,4 @@
-"""GroundContact (forces.py): compliant flat-ground point contact with a friction cone, and JointPD
+"""GroundContact (forces/external.py): compliant flat-ground point contact with a friction cone, and JointPD
 (control): generic checks on a small model (a free body with a tip frame)."""
 import numpy as np
 import pinocchio as pin

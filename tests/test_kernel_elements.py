@@ -2,7 +2,7 @@
 rk4_kernel.cpp) against the independent Python reference.
 
 The reference is tests/reference_step.py: a plainly written RK4 on the manifold calling the Python
-plant (``Plant.evaluate``: forces.py, constraints.py, plant.py), which the rest of the suite checks
+plant (``Plant.evaluate``: forces/, constraints.py, plant.py), which the rest of the suite checks
 against hand derivations, sympy and MuJoCo. The kernel is a second implementation of the same laws
 in C++; the two share only Pinocchio's compiled algorithms, so any wrong term, sign or drift in the
 C++ (or in its description from Python) shows as a difference far above round-off.

@@ -33,7 +33,7 @@ import lagrangian_zoo as lz
 from lagrangian_zoo.coordinates import joint_limit_violations
 from lagrangian_zoo.inputs import Constant, PiecewiseConstant
 from lagrangian_zoo.mjcf import compile_mjcf, export_mjcf
-from lagrangian_zoo.mujoco_compare import body_positions, contact_slip, run_mujoco
+from lagrangian_zoo.mjcf.compare import body_positions, contact_slip, run_mujoco
 
 NAMES = lz.list_mechanisms()
 AGREE_RAD = 1e-8          # see the module docstring
@@ -72,7 +72,7 @@ def test_every_export_compiles_without_warnings(mech):
     assert warnings == []
     data = mujoco.MjData(model)
     sc = mech.spec.scenario(mech.spec.default_scenario, mech)
-    from lagrangian_zoo.mujoco_compare import StateMap
+    from lagrangian_zoo.mjcf.compare import StateMap
     data.qpos[:], data.qvel[:] = StateMap(mech, model, exp).to_mujoco(*mech.to_model(sc.p0, sc.pd0))
     for _ in range(100):
         mujoco.mj_step(model, data)
@@ -172,7 +172,7 @@ def _assert_rigid_bodies_agree(mech, exp, n_states=3):
     import mujoco
     import pinocchio as pin
 
-    from lagrangian_zoo.mujoco_compare import StateMap
+    from lagrangian_zoo.mjcf.compare import StateMap
     m, warnings = compile_mjcf(exp.xml)
     assert warnings == []
     smap, d = StateMap(mech, m, exp), mujoco.MjData(m)
@@ -258,7 +258,7 @@ def test_planar_root_against_mujoco():
     import pinocchio as pin
 
     from lagrangian_zoo.coordinates import JointCoordinateMap
-    from lagrangian_zoo.mujoco_compare import StateMap
+    from lagrangian_zoo.mjcf.compare import StateMap
     from lagrangian_zoo.simulate import simulate
     from lagrangian_zoo.spec import MechanismSpec, Scenario
     model = Path(__file__).parent / "models" / "skate_body.urdf"
@@ -354,7 +354,7 @@ def test_springs_become_tendons_and_joint_stiffness(tmp_path):
     import pinocchio as pin
 
     from lagrangian_zoo.forces import JointSpring, SpringDamper
-    from lagrangian_zoo.mujoco_compare import StateMap
+    from lagrangian_zoo.mjcf.compare import StateMap
     sys.path.insert(0, str(Path(__file__).parent))
     from test_custom_spec import make_spec
     elements = [SpringDamper("base", "slider", k=40.0, c=0.3, l0=0.2), JointSpring("arm_joint", k=2.0, c=0.05,

@@ -16,7 +16,7 @@ import pytest
 
 import lagrangian_zoo as lz
 from lagrangian_zoo.mjcf import compile_mjcf, export_mjcf
-from lagrangian_zoo.mujoco_compare import StateMap
+from lagrangian_zoo.mjcf.compare import StateMap
 
 REL = 1e-9   # see the module docstring
 

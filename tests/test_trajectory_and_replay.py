@@ -242,7 +242,7 @@ def test_page_places_the_camera_for_its_window(framed_trajectories, aspect):
     ``ZOO_META.camera``; ``fit_distance`` is the same formula in Python): at every aspect every
     shape is in view and fills at least 0.8 of the limiting side; at aspect 1 it is where the
     commands put it. (That the page's JavaScript does what fit_distance says is test_browser's.)"""
-    from lagrangian_zoo.replay_camera import fit_distance
+    from lagrangian_zoo.replay.camera import fit_distance
     tan_v, rx = _camera_model()
     page = replay_html(framed_trajectories["paper_torque_test"], fps=10)
     meta = json.loads(re.search(r"var ZOO_META = (\{.*?\});\n", page).group(1))["camera"]

@@ -6,7 +6,7 @@ For each mechanism, its ``passive`` scenario's plant, initial state and step are
 feedback u = -GAIN B^T v (one matrix-vector product per sample, the cost of a small LQR; the gain is
 so small that the motion, and so the work per step, stays that of the passive run). With the compiled
 kernel, the passive run is one kernel call; the controlled one is one kernel call per hold interval,
-the controller evaluated in Python between them (``simulate_rk4.CompiledSegments``). The overhead
+the controller evaluated in Python between them (``simulate.rk4.CompiledSegments``). The overhead
 is (passive steps/s) / (controlled steps/s) - 1, in CPU time of this process (``time.process_time``:
 on a loaded machine, wall time measures the other processes too), the shortest of ``repeats`` runs of
 each, interleaved, after a warm-up run (which pays for the kernel build and first-use costs). Also

@@ -10,7 +10,7 @@ through ``mujoco.rollout``. MuJoCo's model lacks what MJCF cannot say (listed pe
 trajectories are not compared: what is compared is the cost of simulating the scenario.
 
 Controllers: the MuJoCo peer evaluates the same controller object at the same rate from Python
-(state mapped back to Pinocchio's (q, v) by ``mujoco_compare.StateMap``, output held as ``ctrl`` over the
+(state mapped back to Pinocchio's (q, v) by ``mjcf.compare.StateMap``, output held as ``ctrl`` over the
 control period) and steps the period in C with ``mj_step(m, d, nstep)``: what a MuJoCo user with a
 Python controller does, and cheaper than a ``rollout`` call per period (that call's Python-side
 argument handling costs more than the 1-20 MuJoCo steps of one control period). Continuous-time
@@ -120,7 +120,7 @@ def path_of(result: dict, plant, inputs) -> str:
 class MujocoScenario:
     """A scenario of a mechanism in MuJoCo on its MJCF export, RK4 at the scenario's step.
 
-    Set up as ``mujoco_compare.run_mujoco`` sets it up (the scenario's variant and parameters, friction off
+    Set up as ``mjcf.compare.run_mujoco`` sets it up (the scenario's variant and parameters, friction off
     when the scenario switches it off, a planar root's vertical slide settled on the floor), but
     what MJCF cannot carry (the scenario's force elements, prescribed motion) is left out and listed
     in ``omits`` instead of refused: only the cost is compared."""
@@ -129,7 +129,7 @@ class MujocoScenario:
         """mech: the mechanism as the scenario runs it (``run.scenario_setup``'s), q0, v0 its start."""
         from ..backends import require
         from ..mjcf import compile_mjcf, export_mjcf
-        from ..mujoco_compare import StateMap, settle_vertical_slide
+        from ..mjcf.compare import StateMap, settle_vertical_slide
         mujoco = self.mujoco = require("mujoco")
         from mujoco import rollout
         self._rollout_mod = rollout
