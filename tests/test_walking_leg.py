@@ -1,5 +1,5 @@
 """walking_leg: model, free-floating passive motion, coordinate map, IK, Newton-Euler of the paper,
-prescribed base motion, ground contact, statics (issue 10)."""
+prescribed base motion, ground contact, statics."""
 import math
 
 import numpy as np
