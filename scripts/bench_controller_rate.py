@@ -1,6 +1,7 @@
 """Print what a zero-order-hold controller costs over a passive run (``lagrangian_zoo.bench.controller_rate``).
 
-    python scripts/bench_controller_rate.py [NAME ...] [--rate HZ] [--t-final S] [--repeats N] [--json]
+    python scripts/bench_controller_rate.py [NAME ...] [--rate HZ] [--t-final S] [--repeats N]
+                                            [--clock wall|cpu] [--json]
 """
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import json
 import sys
 
 from lagrangian_zoo.bench.controller_rate import controller_rate_section, format_section
+from lagrangian_zoo.bench.scenarios import CLOCKS, use_clock
 from lagrangian_zoo.mechanism import list_mechanisms
 
 
@@ -18,8 +20,11 @@ def main(argv=None) -> int:
     ap.add_argument("--rate", type=float, default=250.0, help="control rate [Hz] (default 250)")
     ap.add_argument("--t-final", type=float, default=2.0, help="simulated time per run [s] (default 2)")
     ap.add_argument("--repeats", type=int, default=5, help="timed runs per figure, the shortest counts (default 5)")
+    ap.add_argument("--clock", choices=tuple(CLOCKS), default="cpu",
+                    help="this thread's CPU time (default: leaves out a loaded machine's other work) or wall clock")
     ap.add_argument("--json", action="store_true", help="print the section as JSON")
     args = ap.parse_args(argv)
+    use_clock(args.clock)
     section = controller_rate_section(args.names or list_mechanisms(), args.rate, args.t_final, args.repeats,
                                       log=lambda s: print(s, file=sys.stderr, flush=True))
     if args.json:

@@ -7,15 +7,13 @@ feedback u = -GAIN B^T v (one matrix-vector product per sample, the cost of a sm
 so small that the motion, and so the work per step, stays that of the passive run). With the compiled
 kernel, the passive run is one kernel call; the controlled one is one kernel call per hold interval,
 the controller evaluated in Python between them (``simulate.rk4.CompiledSegments``). The overhead
-is (passive steps/s) / (controlled steps/s) - 1, in CPU time of this process (``time.process_time``:
-on a loaded machine, wall time measures the other processes too), the shortest of ``repeats`` runs of
+is (passive steps/s) / (controlled steps/s) - 1, timed by the bench's clock (``bench.scenarios.clock``:
+wall by default, this thread's CPU time with ``--clock cpu``), the shortest of ``repeats`` runs of
 each, interleaved, after a warm-up run (which pays for the kernel build and first-use costs). Also
 reported: the overhead per control sample [us] (what the Python controller, the input check and
 the kernel call's set-up cost per hold interval), the figure that carries over to other rates.
 """
 from __future__ import annotations
-
-import time
 
 import numpy as np
 
@@ -23,6 +21,7 @@ from ..inputs import ZeroOrderHold
 from ..mechanism import load
 from ..run import scenario_setup
 from ..simulate import simulate
+from .scenarios import clock, clock_name
 
 GAIN = 1e-3            # [N m s/rad or N s/m] the feedback's gain: small enough to leave the passive motion
 LIMIT_PERCENT = 20.0   # issue 18's goal for a 250 Hz controller
@@ -38,19 +37,20 @@ class VelocityFeedback:
         return -self.gain * (self.Bt @ v)
 
 
-def _cpu_seconds(runs, repeats: int) -> list[float]:
-    """The shortest CPU time [s] of each of ``runs`` (callables) over ``repeats`` rounds that call them
+def _seconds(runs, repeats: int) -> list[float]:
+    """The shortest time [s] of each of ``runs`` (callables) over ``repeats`` rounds that call them
     in turn (interleaved: a change of the machine's load shows in all of them alike), after one
     warm-up round. The shortest, not the median: on a loaded machine other processes only ever add
-    CPU time (cache and core contention), and the least disturbed run is the best estimate."""
+    time (cache and core contention), and the least disturbed run is the best estimate."""
+    now = clock()
     for run in runs:
         run()
     times = [[] for _ in runs]
     for _ in range(repeats):
         for run, ts in zip(runs, times):
-            start = time.process_time()
+            start = now()
             run()
-            ts.append(time.process_time() - start)
+            ts.append(now() - start)
     return [min(ts) for ts in times]
 
 
@@ -71,7 +71,7 @@ def controller_rate(name: str, rate: float = 250.0, t_final: float = 2.0, repeat
         zoh = ZeroOrderHold(VelocityFeedback(plant), 1.0 / rate)
         paths["controlled"] = simulate(plant, q0, v0, t_final, inputs=zoh, dt=dt)["path"]
 
-    fast, slow = (n_steps / t for t in _cpu_seconds((passive, controlled), repeats))
+    fast, slow = (n_steps / t for t in _seconds((passive, controlled), repeats))
     overhead = 100.0 * (fast / slow - 1.0)
     per_sample = (1.0 / slow - 1.0 / fast) / (rate * dt)
     return {"dt": dt, "t_final": t_final, "steps": n_steps, "steps_per_sample": 1.0 / (rate * dt),
@@ -85,7 +85,7 @@ def controller_rate_section(names, rate: float = 250.0, t_final: float = 2.0,
                             repeats: int = 5, log=None) -> dict:
     """The section: {"rate_hz", "clock", "controller", "limit_percent", "mechanisms": {name: ...}}
     (``controller_rate`` per mechanism). log: a callable for a progress line per mechanism."""
-    out = {"rate_hz": rate, "clock": "cpu (time.process_time, this process)",
+    out = {"rate_hz": rate, "clock": clock_name(),
            "controller": f"ZeroOrderHold of u = -{GAIN:g} B^T v", "limit_percent": LIMIT_PERCENT, "mechanisms": {}}
     for name in names:
         if log is not None:

@@ -55,6 +55,11 @@ def use_clock(name: str) -> None:
     _clock["name"] = name
 
 
+def clock_name() -> str:
+    """The single-threaded runs' clock as a label: "wall" or "cpu (this thread)"."""
+    return "cpu (this thread)" if _clock["name"] == "cpu" else "wall"
+
+
 def clock(threads: int = 1):
     """The timer for a run on ``threads`` threads (see ``use_clock``)."""
     return CLOCKS[_clock["name"]] if threads == 1 else time.perf_counter
